@@ -1,0 +1,33 @@
+cmake_minimum_required(VERSION 3.22)
+project(SkeletonLab VERSION 0.1.0 LANGUAGES CXX)
+
+option(SKELETONLAB_BUILD_TESTS "Build the test suite" ON)
+option(SKELETONLAB_BUILD_BENCHMARKS "Build the benchmarks" ON)
+option(SKELETONLAB_BUILD_DESKTOP "Build the Qt5 desktop editor" ON)
+option(SKELETONLAB_BUILD_PYTHON "Generate the Python client's stubs" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(SKELETONLAB_CCACHE ccache)
+if(SKELETONLAB_CCACHE AND NOT CMAKE_CXX_COMPILER_LAUNCHER)
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${SKELETONLAB_CCACHE})
+endif()
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+# Warnings for our own targets only.
+add_library(skeletonlab_warnings INTERFACE)
+target_compile_options(skeletonlab_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter)
+
+add_subdirectory(core)
+
+if(SKELETONLAB_BUILD_TESTS OR SKELETONLAB_BUILD_BENCHMARKS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

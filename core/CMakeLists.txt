@@ -1,0 +1,37 @@
+# The skeleton library. Layered static libraries, one per area, so that each
+# area links only what it needs; skeletonlab::core is all of them.
+#
+#   base (status, graph, edit) <- io
+#   base <- ops (ops, algo) <- doc (document, history, selection, clipboard)
+
+set(SKELETONLAB_CORE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
+set(SKELETONLAB_CORE_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+
+add_library(skeletonlab_core_base STATIC
+  src/status.cc
+  src/graph/skeleton.cc
+  src/graph/topology.cc
+  src/graph/validate.cc
+  src/edit/edit.cc
+  src/edit/connectivity.cc
+)
+add_library(skeletonlab::core_base ALIAS skeletonlab_core_base)
+target_include_directories(skeletonlab_core_base
+  PUBLIC ${SKELETONLAB_CORE_INCLUDE}
+  PRIVATE ${SKELETONLAB_CORE_SRC})
+target_link_libraries(skeletonlab_core_base PUBLIC Eigen3::Eigen PRIVATE skeletonlab_warnings)
+
+foreach(area io ops doc)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
+    add_subdirectory(src/${area})
+  endif()
+endforeach()
+
+add_library(skeletonlab_core INTERFACE)
+add_library(skeletonlab::core ALIAS skeletonlab_core)
+target_link_libraries(skeletonlab_core INTERFACE skeletonlab_core_base)
+foreach(area io ops doc)
+  if(TARGET skeletonlab_core_${area})
+    target_link_libraries(skeletonlab_core INTERFACE skeletonlab_core_${area})
+  endif()
+endforeach()

@@ -1,0 +1,164 @@
+// The skeleton graph: nodes with a position, a ball radius and an articulation
+// flag, joined by undirected links.
+//
+// Lookup by id is O(1) (hash map to a slot), neighbour access is O(degree).
+// Node ids are stable: the skeleton never renumbers, and `next_id()` only grows,
+// so an id given once is never given again (it survives a save and a reload in
+// the native format). Slots are an internal detail and may be reused.
+//
+// Thread-safety: none; a Skeleton is a value. The server serializes access.
+#pragma once
+
+#include <Eigen/Core>
+#include <cstddef>
+#include <cstdint>
+#include <span>
+#include <string>
+#include <unordered_map>
+#include <vector>
+
+#include "skeletonlab/graph/ids.h"
+#include "skeletonlab/status.h"
+
+namespace skeletonlab {
+
+using Vec3 = Eigen::Vector3d;
+
+// One node: everything a delta needs to recreate it.
+struct Node {
+  NodeId id{};
+  Vec3 position = Vec3::Zero();
+  double radius = 0.0;        // ball radius, model units, >= 0
+  bool articulation = false;  // only meaningful (and only allowed) on joints
+
+  friend bool operator==(const Node& x, const Node& y) {
+    return x.id == y.id && x.position == y.position && x.radius == y.radius &&
+           x.articulation == y.articulation;
+  }
+};
+
+std::string ToString(const Node& n);
+
+// OK when the position is finite and the radius finite and >= 0.
+Status ValidateNodeValues(const Node& n);
+
+// A small vector of neighbour ids with room for two inline (joints, leaves and
+// chains never touch the heap).
+class NeighborList {
+ public:
+  NeighborList() = default;
+  NeighborList(const NeighborList& o);
+  NeighborList(NeighborList&& o) noexcept;
+  NeighborList& operator=(const NeighborList& o);
+  NeighborList& operator=(NeighborList&& o) noexcept;
+  ~NeighborList();
+
+  std::size_t size() const { return size_; }
+  const NodeId* data() const { return cap_ > kInline ? heap_ : inline_; }
+  std::span<const NodeId> span() const { return {data(), size_}; }
+  void push_back(NodeId id);
+  // Removes one occurrence of `id`; returns false when absent. Order is not kept.
+  bool erase(NodeId id);
+  bool contains(NodeId id) const;
+  void clear();
+
+ private:
+  static constexpr std::uint32_t kInline = 2;
+  NodeId* mutable_data() { return cap_ > kInline ? heap_ : inline_; }
+  std::uint32_t size_ = 0;
+  std::uint32_t cap_ = kInline;
+  union {
+    NodeId inline_[kInline];
+    NodeId* heap_;
+  };
+};
+
+class Skeleton {
+ public:
+  Skeleton() = default;
+
+  // --- reading -------------------------------------------------------------
+  std::size_t NodeCount() const { return index_.size(); }
+  std::size_t LinkCount() const { return link_count_; }
+  bool empty() const { return index_.empty(); }
+
+  bool Contains(NodeId id) const { return index_.count(id) != 0; }
+  // nullptr when absent.
+  const Node* Find(NodeId id) const;
+  // REQUIRES: Contains(id).
+  const Node& Get(NodeId id) const;
+  // REQUIRES: Contains(id).
+  std::span<const NodeId> Neighbors(NodeId id) const;
+  // REQUIRES: Contains(id).
+  std::size_t Degree(NodeId id) const { return Neighbors(id).size(); }
+  // O(min degree). False when either end is absent.
+  bool HasLink(NodeId a, NodeId b) const;
+
+  // The id the next new node receives. Only grows.
+  NodeId next_id() const { return next_id_; }
+
+  // Calls f(const Node&) for every node, in internal (slot) order.
+  template <typename F>
+  void ForEachNode(F&& f) const {
+    for (const Slot& s : slots_)
+      if (s.alive) f(s.node);
+  }
+  // Calls f(Link) once per link (a < b), in internal order.
+  template <typename F>
+  void ForEachLink(F&& f) const {
+    for (const Slot& s : slots_) {
+      if (!s.alive) continue;
+      for (NodeId n : s.neighbors.span())
+        if (s.node.id < n) f(Link{s.node.id, n});
+    }
+  }
+  // All ids in increasing order. O(n log n).
+  std::vector<NodeId> SortedIds() const;
+  // All links in increasing order. O(m log m).
+  std::vector<Link> SortedLinks() const;
+
+  // --- building and mutating -----------------------------------------------
+  // Documents change only through Apply(edit); readers and Apply use these.
+
+  // Adds a node with its own id. Fails (ALREADY_EXISTS) when the id is present,
+  // INVALID_ARGUMENT for non-finite values. Raises next_id() past the id.
+  Status AddNode(const Node& node);
+  // Adds a node with the next id and returns that id.
+  // REQUIRES: values valid (see ValidateNodeValues).
+  NodeId AddNewNode(const Vec3& position, double radius);
+  // Replaces position, radius and flag. REQUIRES: Contains(node.id).
+  void SetNode(const Node& node);
+  // REQUIRES: Contains(id) and Degree(id) == 0.
+  void RemoveNode(NodeId id);
+  // Fails for missing ends, self-links and existing links.
+  Status AddLink(NodeId a, NodeId b);
+  // Fails when the link is absent.
+  Status RemoveLink(NodeId a, NodeId b);
+  // Raises next_id() to at least `next`; never lowers it.
+  void ReserveIdsBelow(NodeId next) {
+    if (next > next_id_) next_id_ = next;
+  }
+  void Reserve(std::size_t nodes);
+
+  // Same nodes (ids and exact values) and same links; next_id() is ignored.
+  friend bool operator==(const Skeleton& x, const Skeleton& y);
+  // A short human-readable description of the first differences (tests).
+  static std::string Describe(const Skeleton& x, const Skeleton& y);
+
+ private:
+  struct Slot {
+    Node node;
+    NeighborList neighbors;
+    bool alive = false;
+  };
+  Slot& SlotOf(NodeId id);
+  const Slot& SlotOf(NodeId id) const;
+
+  std::vector<Slot> slots_;
+  std::vector<std::uint32_t> free_slots_;
+  std::unordered_map<NodeId, std::uint32_t> index_;
+  std::size_t link_count_ = 0;
+  NodeId next_id_{0};
+};
+
+}  // namespace skeletonlab

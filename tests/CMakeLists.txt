@@ -1,0 +1,22 @@
+find_package(GTest REQUIRED CONFIG)
+include(GoogleTest)
+
+set(SKELETONLAB_TEST_DATA_DIR ${CMAKE_CURRENT_SOURCE_DIR}/data)
+
+add_subdirectory(testing)
+
+# skeletonlab_add_test(NAME name SOURCES ... LIBS ...): one GoogleTest binary,
+# each of its tests registered with CTest.
+function(skeletonlab_add_test)
+  cmake_parse_arguments(T "" "NAME" "SOURCES;LIBS" ${ARGN})
+  add_executable(${T_NAME} ${T_SOURCES})
+  target_link_libraries(${T_NAME} PRIVATE ${T_LIBS} skeletonlab_testing GTest::gmock GTest::gtest_main
+                        skeletonlab_warnings)
+  gtest_discover_tests(${T_NAME} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+add_subdirectory(core)
+
+if(SKELETONLAB_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,6 @@
+# Benchmarks print figures; they are not tests.
+foreach(area io ops doc)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
+    include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
+  endif()
+endforeach()
