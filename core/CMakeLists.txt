@@ -14,6 +14,7 @@ add_library(skeletonlab_core_base STATIC
   src/graph/validate.cc
   src/edit/edit.cc
   src/edit/connectivity.cc
+  src/edit/edit_builder.cc
 )
 add_library(skeletonlab::core_base ALIAS skeletonlab_core_base)
 target_include_directories(skeletonlab_core_base

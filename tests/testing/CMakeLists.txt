@@ -8,3 +8,11 @@ target_include_directories(skeletonlab_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR
 target_compile_definitions(skeletonlab_testing PUBLIC
   SKELETONLAB_TEST_DATA_DIR="${SKELETONLAB_TEST_DATA_DIR}")
 target_link_libraries(skeletonlab_testing PUBLIC skeletonlab::core_base GTest::gtest)
+
+# The real skeletons of tests/data loaded through the readers: for tests that run
+# an operation over every test skeleton. Needs the io library.
+if(TARGET skeletonlab_core_io AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/real_skeletons.cc)
+  add_library(skeletonlab_testing_real STATIC real_skeletons.cc)
+  target_link_libraries(skeletonlab_testing_real PUBLIC skeletonlab_testing skeletonlab::core_io)
+  target_compile_definitions(skeletonlab_testing_real PUBLIC SKELETONLAB_HAVE_REAL_SKELETONS=1)
+endif()

@@ -5,4 +5,5 @@ skeletonlab_add_test(NAME core_base_tests
     validate_test.cc
     ../edit/edit_test.cc
     ../edit/connectivity_test.cc
+    ../edit/edit_builder_test.cc
   LIBS skeletonlab::core_base)

@@ -1,0 +1,56 @@
+#include "skeletonlab/edit/edit_builder.h"
+
+#include <gtest/gtest.h>
+
+#include "testing/test_skeletons.h"
+#include "testing/test_util.h"
+
+namespace skeletonlab {
+namespace {
+
+using namespace skeletonlab::testing;
+
+TEST(EditBuilderTest, MidpointAsAnExample) {
+  Skeleton s = MakeChain(3);
+  EditBuilder b(s);
+  NodeId a{0}, c{1};
+  NodeId m = b.AddNode(Vec3(0.5, 0, 0), 0.25);
+  b.RemoveLink(a, c);
+  b.AddLink(a, m);
+  b.AddLink(m, c);
+  EXPECT_EQ(b.Degree(m), 2u);
+  EXPECT_FALSE(b.HasLink(a, c));
+  EXPECT_TRUE(s.HasLink(a, c));  // the base is untouched
+  Edit e = b.Finish();
+  EXPECT_EQ(e.added_nodes.size(), 1u);
+  EXPECT_EQ(e.removed_links, std::vector<Link>{MakeLink(a, c)});
+  EXPECT_EQ(e.added_links.size(), 2u);
+  EXPECT_EQ(e.next_id, NodeId{4});
+  EXPECT_TRUE(ApplyValidateUndo(s, e));
+}
+
+TEST(EditBuilderTest, RemovingANodeRemovesItsLinksAndClearsFlags) {
+  Skeleton s = MakeHuman();
+  EditBuilder b(s);
+  b.RemoveNode(NodeId{5});  // the left hand: elbow 4 becomes a leaf
+  Edit e = b.Finish();
+  ASSERT_EQ(e.changed_nodes.size(), 1u);
+  EXPECT_EQ(e.changed_nodes[0].before.id, NodeId{4});
+  EXPECT_TRUE(e.changed_nodes[0].before.articulation);
+  EXPECT_FALSE(e.changed_nodes[0].after.articulation);
+  EXPECT_TRUE(ApplyValidateUndo(s, e));
+}
+
+TEST(EditBuilderTest, ChangesThatCancelLeaveNoTrace) {
+  Skeleton s = MakeChain(3);
+  EditBuilder b(s);
+  Vec3 p = s.Get(NodeId{1}).position;
+  b.SetPosition(NodeId{1}, Vec3(9, 9, 9));
+  b.SetPosition(NodeId{1}, p);
+  b.RemoveLink(NodeId{0}, NodeId{1});
+  b.AddLink(NodeId{0}, NodeId{1});
+  EXPECT_TRUE(b.Finish().empty());
+}
+
+}  // namespace
+}  // namespace skeletonlab
