@@ -1,8 +1,11 @@
 # The skeleton library. Layered static libraries, one per area, so that each
 # area links only what it needs; skeletonlab::core is all of them.
 #
-#   base (status, graph, edit) <- io
-#   base <- ops (ops, algo) <- doc (document, history, selection, clipboard)
+#   base (status, graph, edit) <- io (skeleton formats)
+#   base <- mesh (triangle meshes, mesh files)
+#   base <- ops (operations, algo/; mesh operations use only the SurfaceQuery interface)
+#   mesh, ops <- cgal (the only code that includes CGAL: SurfaceQuery on an AABB tree, extraction)
+#   base <- doc (document, per-user history, selection, clipboard)
 
 set(SKELETONLAB_CORE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
 set(SKELETONLAB_CORE_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
@@ -22,7 +25,7 @@ target_include_directories(skeletonlab_core_base
   PRIVATE ${SKELETONLAB_CORE_SRC})
 target_link_libraries(skeletonlab_core_base PUBLIC Eigen3::Eigen PRIVATE skeletonlab_warnings)
 
-foreach(area io ops doc)
+foreach(area io mesh ops cgal doc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
     add_subdirectory(src/${area})
   endif()
@@ -31,7 +34,7 @@ endforeach()
 add_library(skeletonlab_core INTERFACE)
 add_library(skeletonlab::core ALIAS skeletonlab_core)
 target_link_libraries(skeletonlab_core INTERFACE skeletonlab_core_base)
-foreach(area io ops doc)
+foreach(area io mesh ops cgal doc)
   if(TARGET skeletonlab_core_${area})
     target_link_libraries(skeletonlab_core INTERFACE skeletonlab_core_${area})
   endif()

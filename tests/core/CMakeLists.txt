@@ -1,4 +1,4 @@
-foreach(area graph edit io ops doc)
+foreach(area graph edit io mesh ops cgal doc)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
     add_subdirectory(${area})
   endif()

@@ -1,0 +1,37 @@
+// Helpers shared by operations: parameter checks that produce the standard
+// refusals, and edit steps that several operations reuse.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+#include "skeletonlab/edit/edit_builder.h"
+#include "skeletonlab/graph/skeleton.h"
+#include "skeletonlab/graph/topology.h"
+#include "skeletonlab/status.h"
+
+namespace skeletonlab::ops {
+
+// NOT_FOUND naming every id of `ids` that is not a node of `s`.
+Status RequireNodes(const Skeleton& s, std::span<const NodeId> ids);
+// INVALID_ARGUMENT when `ids` is empty or lists a node twice.
+Status RequireDistinctNonEmpty(std::span<const NodeId> ids, const char* what);
+// NOT_FOUND for missing nodes, FAILED_PRECONDITION (NOT_LINKED) when not linked.
+Status RequireLinked(const Skeleton& s, NodeId a, NodeId b);
+// The branch named by `reference` (any of its links), or NOT_FOUND.
+StatusOr<Branch> RequireBranch(const Skeleton& s, Link reference);
+// INVALID_ARGUMENT when not finite (named `what` in the message).
+Status RequireFinite(const Vec3& v, const char* what);
+Status RequireFinite(double x, const char* what);
+
+// "3, 5, 8": ids for messages.
+std::string JoinIds(std::span<const NodeId> ids);
+
+// Merges node `b` into node `a` inside `builder`: `a` inherits every link of
+// `b` (links that would duplicate an existing link of `a`, or would be the link
+// a-b itself, are dropped), then `b` is removed. The position and radius of `a`
+// are left to the caller. REQUIRES: a != b, both exist in the builder.
+void MergeInto(EditBuilder& builder, NodeId a, NodeId b);
+
+}  // namespace skeletonlab::ops

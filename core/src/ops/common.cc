@@ -1,0 +1,83 @@
+#include "skeletonlab/ops/common.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace skeletonlab::ops {
+
+std::string JoinIds(std::span<const NodeId> ids) {
+  std::string out;
+  for (NodeId id : ids) {
+    if (!out.empty()) out += ", ";
+    out += ToString(id);
+  }
+  return out;
+}
+
+Status RequireNodes(const Skeleton& s, std::span<const NodeId> ids) {
+  std::vector<NodeId> missing;
+  for (NodeId id : ids)
+    if (!s.Contains(id) && std::find(missing.begin(), missing.end(), id) == missing.end())
+      missing.push_back(id);
+  if (missing.empty()) return Status::Ok();
+  return Status::NotFound((missing.size() == 1 ? "unknown node " : "unknown nodes ") +
+                          JoinIds(missing))
+      .WithReason("UNKNOWN_NODE")
+      .WithNodes(missing);
+}
+
+Status RequireDistinctNonEmpty(std::span<const NodeId> ids, const char* what) {
+  if (ids.empty())
+    return Status::InvalidArgument(std::string("no ") + what + " given").WithReason("EMPTY");
+  std::vector<NodeId> sorted(ids.begin(), ids.end());
+  std::sort(sorted.begin(), sorted.end());
+  auto dup = std::adjacent_find(sorted.begin(), sorted.end());
+  if (dup != sorted.end())
+    return Status::InvalidArgument(std::string(what) + " lists node " + ToString(*dup) + " twice")
+        .WithReason("DUPLICATE")
+        .WithNodes({*dup});
+  return Status::Ok();
+}
+
+Status RequireLinked(const Skeleton& s, NodeId a, NodeId b) {
+  std::vector<NodeId> both{a, b};
+  SKL_RETURN_IF_ERROR(RequireNodes(s, both));
+  if (!s.HasLink(a, b))
+    return Status::FailedPrecondition("nodes " + ToString(a) + " and " + ToString(b) +
+                                      " are not linked")
+        .WithReason("NOT_LINKED")
+        .WithNodes({a, b});
+  return Status::Ok();
+}
+
+StatusOr<Branch> RequireBranch(const Skeleton& s, Link reference) {
+  std::vector<NodeId> both{reference.a, reference.b};
+  SKL_RETURN_IF_ERROR(RequireNodes(s, both));
+  if (!s.HasLink(reference.a, reference.b))
+    return Status::NotFound("no branch " + ToString(reference) + ": nodes " +
+                            ToString(reference.a) + " and " + ToString(reference.b) +
+                            " are not linked")
+        .WithReason("UNKNOWN_BRANCH")
+        .WithNodes({reference.a, reference.b});
+  return BranchOf(s, reference);
+}
+
+Status RequireFinite(const Vec3& v, const char* what) {
+  if (v.allFinite()) return Status::Ok();
+  return Status::InvalidArgument(std::string(what) + " is not finite").WithReason("NON_FINITE");
+}
+
+Status RequireFinite(double x, const char* what) {
+  if (std::isfinite(x)) return Status::Ok();
+  return Status::InvalidArgument(std::string(what) + " is not finite").WithReason("NON_FINITE");
+}
+
+void MergeInto(EditBuilder& builder, NodeId a, NodeId b) {
+  SKL_CHECK(a != b && builder.Contains(a) && builder.Contains(b));
+  std::vector<NodeId> inherited(builder.Neighbors(b).begin(), builder.Neighbors(b).end());
+  builder.RemoveNode(b);
+  for (NodeId n : inherited)
+    if (n != a && !builder.HasLink(a, n)) builder.AddLink(a, n);
+}
+
+}  // namespace skeletonlab::ops
