@@ -5,6 +5,7 @@ option(SKELETONLAB_BUILD_TESTS "Build the test suite" ON)
 option(SKELETONLAB_BUILD_BENCHMARKS "Build the benchmarks" ON)
 option(SKELETONLAB_BUILD_DESKTOP "Build the Qt5 desktop editor" ON)
 option(SKELETONLAB_BUILD_PYTHON "Generate the Python client's stubs" ON)
+option(SKELETONLAB_BUILD_SERVER "Build the gRPC server and the clients" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -26,6 +27,9 @@ add_library(skeletonlab_warnings INTERFACE)
 target_compile_options(skeletonlab_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter)
 
 add_subdirectory(core)
+if(SKELETONLAB_BUILD_SERVER)
+  add_subdirectory(proto)
+endif()
 
 if(SKELETONLAB_BUILD_TESTS OR SKELETONLAB_BUILD_BENCHMARKS)
   enable_testing()
