@@ -1,0 +1,115 @@
+// Shared back end of the readers: collects an import's nodes, link requests and
+// flags, resolves the links (duplicates, self-links, links to missing nodes,
+// links listed from both ends), and produces the skeleton with its report.
+// Internal to the io library.
+#pragma once
+
+#include <cstdint>
+#include <optional>
+#include <string_view>
+#include <vector>
+
+#include "skeletonlab/graph/skeleton.h"
+#include "skeletonlab/io/report.h"
+#include "skeletonlab/status.h"
+
+namespace skeletonlab::io_internal {
+
+// Report items keyed by kind, in order of first occurrence.
+class RepairLog {
+ public:
+  // Adds `count` to the item `kind` (created with `message` the first time),
+  // remembering `line` (when > 0) and `node` as examples.
+  void Add(std::string_view kind, std::string_view message, std::int64_t line = 0,
+           std::optional<NodeId> node = std::nullopt, std::size_t count = 1);
+  std::vector<Repair> Take() { return std::move(items_); }
+
+ private:
+  std::vector<Repair> items_;
+  std::size_t last_ = 0;
+};
+
+class SkeletonAssembler {
+ public:
+  // Which end of a link request listed it (formats where each node lists its
+  // neighbours, such as `.skel`); kNone elsewhere.
+  enum class Lister : std::uint8_t { kNone, kFirst, kSecond };
+
+  struct Options {
+    // Each node lists its neighbours, so a link normally appears twice.
+    bool listed_from_both_ends = false;
+    // Whether the format has radii (zero radii are then noted), or they were set to 0.
+    bool has_radii = true;
+    // The kind and message under which links to missing nodes are reported.
+    std::string_view missing_kind = repair_kind::kMissingNodeLinks;
+    std::string_view missing_message = "links to nodes that do not exist, dropped";
+  };
+
+  explicit SkeletonAssembler(RepairLog* log) : log_(log) {}
+
+  // Capacity hints; capped by the caller to what the input can hold.
+  void Reserve(std::size_t nodes, std::size_t link_requests);
+
+  // Adds a node. INVALID_ARGUMENT (with `line`) for non-finite values, a
+  // negative radius, or an id already present (DUPLICATE_ID).
+  Status AddNode(const Node& node, std::int64_t line);
+  bool HasNode(NodeId id) const { return skeleton_.Contains(id); }
+  const Skeleton& skeleton() const { return skeleton_; }
+
+  // Asks for link a-b, resolved in Finish().
+  void RequestLink(std::uint64_t a, std::uint64_t b, std::int64_t line,
+                   Lister lister = Lister::kNone) {
+    LinkRequest r;
+    bool swap = b < a;
+    r.lo = swap ? b : a;
+    r.hi = swap ? a : b;
+    r.line = static_cast<std::uint32_t>(line > 0xffffffffll ? 0xffffffffll : line);
+    r.lister = lister == Lister::kNone
+                   ? 0
+                   : ((lister == Lister::kFirst) != swap ? kListerLo : kListerHi);
+    links_.push_back(r);
+  }
+
+  // Marks a node as an articulation, applied in Finish() (cleared and reported
+  // when the node is missing or not a joint).
+  void RequestArticulation(std::uint64_t id, std::int64_t line) {
+    articulations_.push_back({id, line});
+  }
+  // The next id the file records (native JSON, `.skel` extension line).
+  void RequestNextId(std::uint64_t next, std::int64_t line) {
+    next_id_ = next;
+    next_id_line_ = line;
+  }
+
+  // Resolves links and flags, notes isolated nodes and zero radii, and returns
+  // the skeleton with its report (format, counts, the log's items).
+  ImportResult Finish(SkeletonFormat format, const Options& options);
+
+ private:
+  static constexpr std::uint8_t kListerLo = 1;
+  static constexpr std::uint8_t kListerHi = 2;
+  struct LinkRequest {
+    std::uint64_t lo, hi;
+    std::uint32_t line;
+    std::uint8_t lister;
+  };
+  struct FlagRequest {
+    std::uint64_t id;
+    std::int64_t line;
+  };
+  void ResolveLinks(const Options& options);
+
+  RepairLog* log_;
+  Skeleton skeleton_;
+  std::vector<LinkRequest> links_;
+  std::vector<FlagRequest> articulations_;
+  std::optional<std::uint64_t> next_id_;
+  std::int64_t next_id_line_ = 0;
+};
+
+// Total capacity a reader may reserve for `records` announced by a header, so
+// that a garbage count cannot trigger a huge allocation: at most one record per
+// `min_bytes` bytes of content.
+std::size_t CappedReserve(std::uint64_t records, std::size_t content_size, std::size_t min_bytes);
+
+}  // namespace skeletonlab::io_internal

@@ -1,0 +1,44 @@
+#include "io/export_util.h"
+
+#include <string>
+
+namespace skeletonlab::io_internal {
+
+void AddLostRadii(const Skeleton& s, ExportReport* report) {
+  std::size_t n = 0;
+  s.ForEachNode([&](const Node& node) { n += node.radius != 0; });
+  if (n > 0)
+    report->lost.push_back({"radii", n,
+                            "the format has no radii: " + std::to_string(n) +
+                                " non-zero radii were not written (they read back as 0)"});
+}
+
+void AddLostArticulations(const Skeleton& s, ExportReport* report) {
+  std::size_t n = 0;
+  s.ForEachNode([&](const Node& node) { n += node.articulation; });
+  if (n > 0)
+    report->lost.push_back({"articulation flags", n,
+                            "the format has no articulation flags: " + std::to_string(n) +
+                                " were not written"});
+}
+
+void AddLostNextId(const Skeleton& s, const std::vector<NodeId>& sorted_ids,
+                   ExportReport* report) {
+  std::uint64_t implied = sorted_ids.empty() ? 0 : Value(sorted_ids.back()) + 1;
+  if (Value(s.next_id()) > implied)
+    report->lost.push_back({"next id", 0,
+                            "the next id " + ToString(s.next_id()) +
+                                " is not kept; after a reload new nodes may reuse ids from " +
+                                std::to_string(implied)});
+}
+
+void AddLostIds(const std::vector<NodeId>& order, ExportReport* report) {
+  std::size_t changed = 0;
+  for (std::size_t i = 0; i < order.size(); ++i) changed += Value(order[i]) != i;
+  if (changed > 0)
+    report->lost.push_back({"node ids", changed,
+                            "the format numbers nodes in file order from 0: " +
+                                std::to_string(changed) + " nodes read back under other ids"});
+}
+
+}  // namespace skeletonlab::io_internal

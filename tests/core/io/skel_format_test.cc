@@ -1,0 +1,236 @@
+#include "skeletonlab/io/skel_format.h"
+
+#include <gtest/gtest.h>
+
+#include "skeletonlab/graph/topology.h"
+#include "skeletonlab/graph/validate.h"
+#include "testing/real_skeletons.h"
+#include "testing/test_skeletons.h"
+#include "testing/test_util.h"
+
+namespace skeletonlab {
+namespace {
+
+using ::skeletonlab::testing::Build;
+
+constexpr char kHeader[] = "ID Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST\n";
+
+ImportResult MustRead(std::string_view text) {
+  StatusOr<ImportResult> r = ReadSkel(text);
+  EXPECT_TRUE(r.ok()) << r.status().ToString();
+  if (!r.ok()) return {};
+  EXPECT_OK(Validate(r->skeleton));
+  return std::move(r).value();
+}
+
+void ExpectInvalidAt(std::string_view text, std::int64_t line, std::string_view reason) {
+  StatusOr<ImportResult> r = ReadSkel(text);
+  ASSERT_FALSE(r.ok()) << "accepted:\n" << text;
+  EXPECT_EQ(r.status().code(), StatusCode::kInvalidArgument) << r.status().ToString();
+  EXPECT_EQ(r.status().line(), line) << r.status().ToString();
+  EXPECT_EQ(r.status().reason(), reason) << r.status().ToString();
+}
+
+TEST(ReadSkelTest, ReadsStandardFileWithLinksFromBothEnds) {
+  std::string text = std::string(kHeader) +
+                     "3\n"
+                     "0 0 0 0 0.5 1 1\n"
+                     "1 1 0 0 0.25 2 0 2\n"
+                     "2 2 0 0 0.125 1 1\n";
+  ImportResult r = MustRead(text);
+  EXPECT_EQ(r.skeleton, Build({{0, 0, 0, 0, 0.5}, {1, 1, 0, 0, 0.25}, {2, 2, 0, 0, 0.125}},
+                              {{0, 1}, {1, 2}}));
+  EXPECT_EQ(r.report.format, SkeletonFormat::kSkel);
+  EXPECT_EQ(r.report.nodes, 3u);
+  EXPECT_EQ(r.report.links, 2u);
+  EXPECT_EQ(r.report.components, 1u);
+  EXPECT_EQ(r.report.Count(repair_kind::kLinksListedTwice), 2u);
+  EXPECT_EQ(r.report.Find(repair_kind::kHeaderRepaired), nullptr);
+  EXPECT_EQ(r.report.Find(repair_kind::kDuplicateLinks), nullptr);
+  EXPECT_EQ(r.report.Find(repair_kind::kOneSidedLinks), nullptr);
+}
+
+TEST(ReadSkelTest, AcceptsAndReportsHeaderTypo) {
+  ImportResult r = MustRead("D Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST\n1\n7 1 2 3 0.5 0\n");
+  const Repair* h = r.report.Find(repair_kind::kHeaderRepaired);
+  ASSERT_NE(h, nullptr);
+  EXPECT_EQ(h->lines, std::vector<std::int64_t>{1});
+  EXPECT_NE(h->message.find("D Cx"), std::string::npos) << h->message;
+  EXPECT_EQ(r.skeleton.NodeCount(), 1u);
+}
+
+TEST(ReadSkelTest, AcceptsAnyNonNumericHeaderAndAMissingOne) {
+  EXPECT_EQ(MustRead("whatever tool wrote this\n1\n0 0 0 0 1 0\n").report.Count(
+                repair_kind::kHeaderRepaired),
+            1u);
+  ImportResult no_header = MustRead("2\n0 0 0 0 1 1 1\n1 1 0 0 1 1 0\n");
+  EXPECT_EQ(no_header.report.Count(repair_kind::kHeaderRepaired), 1u);
+  EXPECT_EQ(no_header.skeleton.LinkCount(), 1u);
+  // Extra spaces in the standard header are not a typo.
+  EXPECT_EQ(MustRead("ID  Cx Cy Cz RADIUS #NEIGHBORS   NEIGHBORS_LIST  \n1\n0 0 0 0 1 0\n")
+                .report.Find(repair_kind::kHeaderRepaired),
+            nullptr);
+}
+
+TEST(ReadSkelTest, KeepsSparseIds) {
+  std::string text = std::string(kHeader) +
+                     "3\n"
+                     "1000 0 0 0 1 1 7\n"
+                     "7 1 0 0 1 2 1000 123456789012\n"
+                     "123456789012 2 0 0 1 1 7\n";
+  ImportResult r = MustRead(text);
+  EXPECT_TRUE(r.skeleton.HasLink(NodeId{1000}, NodeId{7}));
+  EXPECT_TRUE(r.skeleton.HasLink(NodeId{7}, NodeId{123456789012}));
+  EXPECT_EQ(r.skeleton.next_id(), NodeId{123456789013});
+}
+
+TEST(ReadSkelTest, KeepsAndReportsValenceZeroNodes) {
+  std::string text = std::string(kHeader) + "4\n0 0 0 0 1 1 1\n1 1 0 0 1 1 0\n5 9 9 9 1 0\n6 8 8 8 1 0\n";
+  ImportResult r = MustRead(text);
+  EXPECT_EQ(r.skeleton.NodeCount(), 4u);
+  const Repair* iso = r.report.Find(repair_kind::kIsolatedNodes);
+  ASSERT_NE(iso, nullptr);
+  EXPECT_EQ(iso->count, 2u);
+  EXPECT_EQ(iso->nodes, (std::vector<NodeId>{NodeId{5}, NodeId{6}}));
+  EXPECT_EQ(r.report.components, 3u);
+}
+
+TEST(ReadSkelTest, IgnoresTrailingSpacesTabsAndCarriageReturns) {
+  std::string text = "ID Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST \r\n2 \r\n"
+                     "0 0 0 0 1 1 1 \t\r\n1 1 0 0 1 1 0   \r\n\r\n\n";
+  ImportResult r = MustRead(text);
+  EXPECT_EQ(r.skeleton.LinkCount(), 1u);
+  EXPECT_TRUE(r.report.repairs.size() == 1) << r.report.Summary();  // only LINKS_LISTED_TWICE
+}
+
+TEST(ReadSkelTest, RepairsOneSidedDuplicateSelfAndMissingLinks) {
+  std::string text = std::string(kHeader) +
+                     "4\n"
+                     "0 0 0 0 1 3 1 1 0\n"   // 1 twice (duplicate), 0 (self-link)
+                     "1 1 0 0 1 2 0 9\n"     // 9 does not exist
+                     "2 2 0 0 1 1 1\n"       // 2-1 listed only here (one-sided)
+                     "3 3 0 0 1 0\n";
+  ImportResult r = MustRead(text);
+  EXPECT_EQ(r.skeleton, Build({{0, 0, 0, 0, 1}, {1, 1, 0, 0, 1}, {2, 2, 0, 0, 1}, {3, 3, 0, 0, 1}},
+                              {{0, 1}, {1, 2}}));
+  EXPECT_EQ(r.report.Count(repair_kind::kDuplicateLinks), 1u);
+  EXPECT_EQ(r.report.Count(repair_kind::kSelfLinks), 1u);
+  EXPECT_EQ(r.report.Count(repair_kind::kMissingNodeLinks), 1u);
+  EXPECT_EQ(r.report.Count(repair_kind::kOneSidedLinks), 1u);
+  EXPECT_EQ(r.report.Find(repair_kind::kMissingNodeLinks)->lines, std::vector<std::int64_t>{4});
+  EXPECT_EQ(r.report.Find(repair_kind::kSelfLinks)->lines, std::vector<std::int64_t>{3});
+  EXPECT_EQ(r.report.Find(repair_kind::kOneSidedLinks)->lines, std::vector<std::int64_t>{5});
+}
+
+TEST(ReadSkelTest, RefusesMalformedInputWithLineNumbers) {
+  const std::string h = kHeader;
+  ExpectInvalidAt("", 1, "EMPTY_FILE");
+  ExpectInvalidAt(" \n\n\t\n", 1, "EMPTY_FILE");
+  ExpectInvalidAt(h, 1, "TRUNCATED");
+  ExpectInvalidAt(h + "x\n", 2, "PARSE_ERROR");
+  ExpectInvalidAt(h + "-3\n", 2, "PARSE_ERROR");
+  ExpectInvalidAt(h + "2 5\n", 2, "PARSE_ERROR");
+  ExpectInvalidAt(h + "2\n0 0 0 0 1 0\n", 3, "TRUNCATED");              // fewer records
+  ExpectInvalidAt(h + "1\n0 0 0 0 1 0\n1 0 0 0 1 0\n", 4, "COUNT_MISMATCH");  // more records
+  ExpectInvalidAt(h + "1\n0 0 0 0 1 2 1\n", 3, "COUNT_MISMATCH");       // valence > listed
+  ExpectInvalidAt(h + "1\n0 0 0 0 1 0 4\n", 3, "COUNT_MISMATCH");       // valence < listed
+  ExpectInvalidAt(h + "1\n0 nan 0 0 1 0\n", 3, "NON_FINITE");
+  ExpectInvalidAt(h + "1\n0 0 inf 0 1 0\n", 3, "NON_FINITE");
+  ExpectInvalidAt(h + "1\n0 0 0 1e999 1 0\n", 3, "NON_FINITE");
+  ExpectInvalidAt(h + "1\n0 0 0 0 -0.5 0\n", 3, "NEGATIVE_RADIUS");
+  ExpectInvalidAt(h + "1\n0 0 0 0 nan 0\n", 3, "NON_FINITE");
+  ExpectInvalidAt(h + "1\n0 0 0\n", 3, "PARSE_ERROR");                  // truncated record
+  ExpectInvalidAt(h + "1\n0 0,5 0 0 1 0\n", 3, "PARSE_ERROR");
+  ExpectInvalidAt(h + "2\n0 0 0 0 1 0\n\n0 1 1 1 1 0\n", 5, "DUPLICATE_ID");
+  ExpectInvalidAt(h + "1\n-4 0 0 0 1 0\n", 3, "PARSE_ERROR");
+  ExpectInvalidAt(h + "1\n0 0 0 0 1 1 x\n", 3, "PARSE_ERROR");
+  ExpectInvalidAt("1.5 2 3\n", 1, "PARSE_ERROR");
+  ExpectInvalidAt(std::string("\x7f\x45LF\x02\x01\x01\0\0\0", 10) + "\n\x01\x02garbage", 2,
+                  "PARSE_ERROR");
+}
+
+TEST(ReadSkelTest, HugeDeclaredCountDoesNotAllocate) {
+  ExpectInvalidAt(std::string(kHeader) + "999999999999999\n0 0 0 0 1 0\n", 3, "TRUNCATED");
+}
+
+TEST(SkelRoundTripTest, KeepsIdsRadiiFlagsAndNextIdOfEveryTestSkeleton) {
+  for (const auto& [name, original] : testing::AllTestSkeletons()) {
+    ExportReport report;
+    std::string text = WriteSkel(original, &report);
+    EXPECT_TRUE(report.lost.empty()) << name << ": " << report.Summary();
+    EXPECT_EQ(report.nodes, original.NodeCount());
+    ImportResult back = MustRead(text);
+    EXPECT_EQ(back.skeleton, original) << name << "\n" << Skeleton::Describe(original, back.skeleton);
+    EXPECT_EQ(back.skeleton.next_id(), original.next_id()) << name;
+    EXPECT_EQ(back.report.Find(repair_kind::kHeaderRepaired), nullptr) << name;
+    // The writer lists each link from both ends and nothing else needs repair.
+    for (const Repair& rep : back.report.repairs)
+      EXPECT_TRUE(rep.kind == repair_kind::kLinksListedTwice ||
+                  rep.kind == repair_kind::kIsolatedNodes || rep.kind == repair_kind::kZeroRadii)
+          << name << ": " << back.report.Summary();
+  }
+}
+
+// SPEC section 8: the original tool wrote a wrong node count (nodes were lost on
+// reload) and did not save articulation flags.
+TEST(SkelRoundTripTest, RegressionCountAndArticulationsAfterDeletions) {
+  Skeleton s = testing::MakeHuman();  // articulations at 4, 7, 12, 15
+  // Delete a hand and a foot: ids become sparse, next_id stays 17.
+  ASSERT_OK(s.RemoveLink(NodeId{4}, NodeId{5}));
+  s.RemoveNode(NodeId{5});
+  ASSERT_OK(s.RemoveLink(NodeId{15}, NodeId{16}));
+  s.RemoveNode(NodeId{16});
+  // 4 and 15 are leaves now: the flags must go (a flag only lives on joints).
+  Node n4 = s.Get(NodeId{4});
+  n4.articulation = false;
+  s.SetNode(n4);
+  Node n15 = s.Get(NodeId{15});
+  n15.articulation = false;
+  s.SetNode(n15);
+  ASSERT_OK(Validate(s));
+  // An isolated node with a high id.
+  ASSERT_OK(s.AddNode(Node{NodeId{40}, Vec3(5, 5, 5), 0.1, false}));
+
+  std::string text = WriteSkel(s);
+  // Line 2 is the true count.
+  std::size_t l1 = text.find('\n');
+  std::size_t l2 = text.find('\n', l1 + 1);
+  EXPECT_EQ(text.substr(l1 + 1, l2 - l1 - 1), std::to_string(s.NodeCount()));
+  ImportResult back = MustRead(text);
+  EXPECT_EQ(back.skeleton, s) << Skeleton::Describe(s, back.skeleton);
+  EXPECT_EQ(back.report.nodes, 16u);
+  EXPECT_EQ(CountKinds(back.skeleton).articulation, 2u);
+  EXPECT_TRUE(back.skeleton.Get(NodeId{7}).articulation);
+  EXPECT_TRUE(back.skeleton.Get(NodeId{12}).articulation);
+  EXPECT_EQ(back.skeleton.next_id(), NodeId{41});
+}
+
+TEST(SkelRoundTripTest, KeepsNextIdAboveLargestId) {
+  Skeleton s = testing::MakeChain(3);
+  s.ReserveIdsBelow(NodeId{100});
+  std::string text = WriteSkel(s);
+  EXPECT_NE(text.find("\nNEXT_ID 100\n"), std::string::npos) << text;
+  EXPECT_EQ(MustRead(text).skeleton.next_id(), NodeId{100});
+}
+
+TEST(SkelRoundTripTest, NumbersRoundTripExactly) {
+  Skeleton s = Build({{0, 0.1, 1.0 / 3.0, -2.5e-310, 1e-300}, {1, 1e300, -0.0, 123456.789, 0}},
+                     {{0, 1}});
+  EXPECT_EQ(MustRead(WriteSkel(s)).skeleton, s);
+}
+
+TEST(ReadSkelTest, ExtensionLinesAreCheckedAndFlagsOnNonJointsCleared) {
+  std::string base = std::string(kHeader) + "3\n0 0 0 0 1 1 1\n1 1 0 0 1 2 0 2\n2 2 0 0 1 1 1\n";
+  ImportResult r = MustRead(base + "ARTICULATIONS 2 1 2\n");
+  EXPECT_TRUE(r.skeleton.Get(NodeId{1}).articulation);
+  EXPECT_FALSE(r.skeleton.Get(NodeId{2}).articulation);
+  EXPECT_EQ(r.report.Count(repair_kind::kArticulationCleared), 1u);
+  ExpectInvalidAt(base + "ARTICULATIONS 3 1 2\n", 6, "COUNT_MISMATCH");
+  ExpectInvalidAt(base + "NEXT_ID x\n", 6, "PARSE_ERROR");
+  ImportResult low = MustRead(base + "NEXT_ID 1\n");
+  EXPECT_EQ(low.skeleton.next_id(), NodeId{3});
+  EXPECT_EQ(low.report.Count(repair_kind::kNextIdRaised), 1u);
+}
+
+}  // namespace
+}  // namespace skeletonlab

@@ -1,0 +1,50 @@
+#include "testing/real_skeletons.h"
+
+#include <gtest/gtest.h>
+
+#include "skeletonlab/io/file.h"
+#include "skeletonlab/io/skel_format.h"
+#include "skeletonlab/io/swc_format.h"
+
+namespace skeletonlab::testing {
+
+std::string TestDataPath(std::string_view relative) {
+  return std::string(SKELETONLAB_TEST_DATA_DIR) + "/" + std::string(relative);
+}
+
+ImportResult LoadTestSkeleton(std::string_view file_name) {
+  std::string path = TestDataPath("skeletons/" + std::string(file_name));
+  StatusOr<std::string> content = ReadTextFile(path);
+  if (!content.ok()) {
+    ADD_FAILURE() << "cannot read " << path << ": " << content.status().ToString();
+    return {};
+  }
+  StatusOr<ImportResult> result = Status::InvalidArgument("no reader for " + path);
+  std::string_view name = file_name;
+  if (name.ends_with(".skel")) {
+    result = ReadSkel(*content);
+  } else if (name.ends_with(".swc")) {
+    result = ReadSwc(*content);
+  }
+  if (!result.ok()) {
+    ADD_FAILURE() << "cannot import " << path << ": " << result.status().ToString();
+    return {};
+  }
+  return std::move(result).value();
+}
+
+std::vector<NamedSkeleton> RealSkeletons() {
+  std::vector<NamedSkeleton> out;
+  out.push_back({"cactus", LoadTestSkeleton("cactus.skel").skeleton});
+  out.push_back({"dino", LoadTestSkeleton("dino.skel").skeleton});
+  out.push_back({"neuron", LoadTestSkeleton("neuron.swc").skeleton});
+  return out;
+}
+
+std::vector<NamedSkeleton> AllTestSkeletons() {
+  std::vector<NamedSkeleton> out = HandMadeSkeletons();
+  for (NamedSkeleton& s : RealSkeletons()) out.push_back(std::move(s));
+  return out;
+}
+
+}  // namespace skeletonlab::testing
