@@ -1,0 +1,447 @@
+#include "skeletonlab/doc/document.h"
+
+#include <algorithm>
+#include <utility>
+
+namespace skeletonlab {
+
+namespace {
+
+constexpr std::size_t kMessageConflicts = 10;  // conflicts spelled out in a message
+
+Status RequireUser(std::string_view user) {
+  if (user.empty())
+    return Status::InvalidArgument("a user name is required").WithReason("EMPTY_USER");
+  return Status::Ok();
+}
+
+std::string Subject(const Difference& d) {
+  if (d.link) return "link " + ToString(*d.link);
+  return "node " + ToString(d.node);
+}
+
+std::string ConflictMessage(const Difference& d, const std::optional<LastChange>& last) {
+  std::string m = Subject(d);
+  std::string who = last ? " by " + last->user + " at revision " + std::to_string(last->revision)
+                         : std::string(" (no record of who changed it)");
+  if (d.kind == DifferenceKind::kOther) {
+    m += " differs";
+    if (last)
+      m += " (last changed" + who + ")";
+    else
+      m += who;
+    if (!d.detail.empty()) m += ": " + d.detail;
+    return m;
+  }
+  m += " ";
+  m += DifferenceKindPhrase(d.kind);
+  m += who;
+  return m;
+}
+
+}  // namespace
+
+Document::Document(Skeleton skeleton, std::uint64_t revision, DocumentOptions options)
+    : skeleton_(std::move(skeleton)), revision_(revision), options_(options) {
+  if (options_.max_undo_steps == 0) options_.max_undo_steps = 1;
+}
+
+Status Document::CheckRevision(std::uint64_t expected) const {
+  if (expected == revision_) return Status::Ok();
+  return Status::Aborted("the document is at revision " + std::to_string(revision_) + ", not " +
+                         std::to_string(expected))
+      .WithReason("STALE_REVISION");
+}
+
+std::uint32_t Document::InternUser(std::string_view user) {
+  auto it = user_ids_.find(user);
+  if (it != user_ids_.end()) return it->second;
+  auto id = static_cast<std::uint32_t>(user_names_.size());
+  user_names_.emplace_back(user);
+  user_ids_.emplace(std::string(user), id);
+  return id;
+}
+
+bool Document::CanMerge(const UserHistory& history, const Edit& edit,
+                        std::string_view merge_key) const {
+  if (merge_key.empty() || history.undo.empty()) return false;
+  const HistoryStep& top = history.undo.back();
+  if (top.merge_key != merge_key || top.revision != history.last_revision) return false;
+  // Composing is only faithful when nobody else changed, since the top step, a
+  // node the new edit touches (their change would be folded into the step),
+  // and the step stays one consistent state only when nobody changed the nodes
+  // it touched either. O(size of the step + size of the edit), as Compose.
+  auto untouched_since = [&](NodeId id) {
+    auto it = node_changes_.find(id);
+    return it == node_changes_.end() || it->second.revision <= top.revision;
+  };
+  auto all_untouched = [&](const Edit& e) {
+    for (const Node& n : e.added_nodes)
+      if (!untouched_since(n.id)) return false;
+    for (const Node& n : e.removed_nodes)
+      if (!untouched_since(n.id)) return false;
+    for (const NodeChange& c : e.changed_nodes)
+      if (!untouched_since(c.after.id)) return false;
+    for (const std::vector<Link>* links : {&e.added_links, &e.removed_links})
+      for (const Link& l : *links)
+        if (!untouched_since(l.a) || !untouched_since(l.b)) return false;
+    return true;
+  };
+  return all_untouched(edit) && all_untouched(top.edit);
+}
+
+void Document::RecordApplied(std::string_view user, const Edit& applied) {
+  ++revision_;
+  if (applied.empty()) return;
+  Record r{revision_, InternUser(user)};
+  for (const Node& n : applied.added_nodes) node_changes_[n.id] = r;
+  for (const Node& n : applied.removed_nodes) node_changes_[n.id] = r;
+  for (const NodeChange& c : applied.changed_nodes) node_changes_[c.after.id] = r;
+  for (const std::vector<Link>* links : {&applied.added_links, &applied.removed_links}) {
+    for (const Link& l : *links) {
+      link_changes_[l] = r;
+      node_changes_[l.a] = r;
+      node_changes_[l.b] = r;
+    }
+  }
+  if (applied.removed_nodes.empty() && applied.removed_links.empty()) return;
+  for (auto& [name, selection] : selections_) selection.Prune(applied);
+}
+
+void Document::Trim(std::deque<HistoryStep>* stack) const {
+  while (stack->size() > options_.max_undo_steps) stack->pop_front();
+}
+
+void Document::PushCommit(std::string_view user, Edit edit, std::string_view op,
+                          std::string_view merge_key, bool merge) {
+  auto it = histories_.find(user);
+  if (it == histories_.end()) it = histories_.emplace(std::string(user), UserHistory()).first;
+  UserHistory& h = it->second;
+  h.redo.clear();
+  h.last_revision = revision_;
+  if (merge) {
+    HistoryStep& top = h.undo.back();
+    top.edit = Compose(top.edit, edit);
+    top.revision = revision_;
+    if (top.edit.empty()) h.undo.pop_back();  // the drag came back to its start
+    return;
+  }
+  HistoryStep step;
+  step.edit = std::move(edit);
+  step.revision = revision_;
+  step.op = std::string(op);
+  step.merge_key = std::string(merge_key);
+  h.undo.push_back(std::move(step));
+  Trim(&h.undo);
+}
+
+StatusOr<std::uint64_t> Document::Commit(std::string_view user, const Edit& edit,
+                                         std::string_view op, std::string_view merge_key) {
+  SKL_RETURN_IF_ERROR(RequireUser(user));
+  bool merge = false;
+  if (!edit.empty()) {
+    auto it = histories_.find(user);
+    merge = it != histories_.end() && CanMerge(it->second, edit, merge_key);
+  }
+  SKL_RETURN_IF_ERROR(Apply(edit, &skeleton_));
+  RecordApplied(user, edit);
+  if (!edit.empty()) PushCommit(user, edit, op, merge_key, merge);
+  return revision_;
+}
+
+StatusOr<BatchCommit> Document::CommitBatch(std::string_view user,
+                                            std::span<const BatchCommand> commands,
+                                            std::string_view op, std::string_view merge_key,
+                                            bool validate_only) {
+  SKL_RETURN_IF_ERROR(RequireUser(user));
+  BatchCommit out;
+  out.revision = revision_;
+  if (commands.size() == 1) {
+    // Nothing to apply tentatively: compute, then check or commit.
+    StatusOr<OpResult> r = RunCommand(commands[0], skeleton_);
+    if (!r.ok()) return CommandError(0, r.status());
+    out.reports.push_back(std::move(r->report));
+    if (validate_only) {
+      Status st = CheckApplicable(skeleton_, r->edit);
+      if (!st.ok()) return CommandError(0, st);
+      out.edit = std::move(r->edit);
+      return out;
+    }
+    StatusOr<std::uint64_t> committed = Commit(user, r->edit, op, merge_key);
+    if (!committed.ok()) return CommandError(0, committed.status());
+    out.revision = *committed;
+    out.committed = true;
+    out.edit = std::move(r->edit);
+    return out;
+  }
+  SKL_ASSIGN_OR_RETURN(BatchResult b, RunBatch(&skeleton_, commands));
+  out.reports = std::move(b.reports);
+  if (validate_only) {
+    SKL_CHECK(Apply(Inverse(b.edit), &skeleton_).ok());
+    out.edit = std::move(b.edit);
+    return out;
+  }
+  // The batch is applied already; the records have not moved, so the merge
+  // decision is the one Commit would make.
+  bool merge = false;
+  if (!b.edit.empty()) {
+    auto it = histories_.find(user);
+    merge = it != histories_.end() && CanMerge(it->second, b.edit, merge_key);
+  }
+  RecordApplied(user, b.edit);
+  if (!b.edit.empty()) PushCommit(user, b.edit, op, merge_key, merge);
+  out.revision = revision_;
+  out.committed = true;
+  out.edit = std::move(b.edit);
+  return out;
+}
+
+std::vector<Conflict> Document::ConflictsFor(const Edit& step) const {
+  std::vector<Difference> diffs = FindDifferences(skeleton_, step);
+  std::vector<Conflict> out;
+  if (diffs.empty()) {
+    // Only a malformed stored step gets here; CheckApplicable names it.
+    Status st = CheckApplicable(skeleton_, Inverse(step));
+    if (st.ok()) return out;
+    if (st.nodes().empty()) {
+      Conflict c;
+      c.difference.kind = DifferenceKind::kOther;
+      c.difference.detail = st.message();
+      c.message = "the step cannot be reverted: " + st.message();
+      out.push_back(std::move(c));
+      return out;
+    }
+    for (NodeId id : st.nodes()) {
+      Difference d;
+      d.kind = DifferenceKind::kOther;
+      d.node = id;
+      d.detail = st.message();
+      diffs.push_back(std::move(d));
+    }
+  }
+  out.reserve(diffs.size());
+  for (Difference& d : diffs) {
+    Conflict c;
+    c.nodes = d.Nodes();
+    if (d.link) {
+      c.last_change = LastChangeOf(*d.link);
+    } else {
+      c.last_change = LastChangeOf(d.node);
+    }
+    c.message = ConflictMessage(d, c.last_change);
+    c.difference = std::move(d);
+    out.push_back(std::move(c));
+  }
+  return out;
+}
+
+StatusOr<Committed> Document::Revert(std::string_view user, bool undo) {
+  SKL_RETURN_IF_ERROR(RequireUser(user));
+  const char* verb = undo ? "undo" : "redo";
+  auto it = histories_.find(user);
+  std::deque<HistoryStep>* from = nullptr;
+  std::deque<HistoryStep>* to = nullptr;
+  if (it != histories_.end()) {
+    from = undo ? &it->second.undo : &it->second.redo;
+    to = undo ? &it->second.redo : &it->second.undo;
+  }
+  if (from == nullptr || from->empty())
+    return Status::FailedPrecondition(std::string(user) + " has nothing to " + verb + " here")
+        .WithReason(undo ? "NOTHING_TO_UNDO" : "NOTHING_TO_REDO");
+  const HistoryStep& step = from->back();
+  std::vector<Conflict> conflicts = ConflictsFor(step.edit);
+  Edit inverse;
+  Status applied = Status::Ok();
+  if (conflicts.empty()) {
+    inverse = Inverse(step.edit);
+    applied = Apply(inverse, &skeleton_);
+  }
+  if (!conflicts.empty() || !applied.ok()) {
+    std::string message = std::string("cannot ") + verb + " " + step.op + " (revision " +
+                          std::to_string(step.revision) + "): ";
+    std::vector<NodeId> nodes;
+    if (conflicts.empty()) message += applied.message();
+    for (std::size_t i = 0; i < conflicts.size(); ++i) {
+      nodes.insert(nodes.end(), conflicts[i].nodes.begin(), conflicts[i].nodes.end());
+      if (i < kMessageConflicts) {
+        if (i > 0) message += "; ";
+        message += conflicts[i].message;
+      }
+    }
+    if (conflicts.size() > kMessageConflicts)
+      message += "; and " + std::to_string(conflicts.size() - kMessageConflicts) + " more";
+    if (conflicts.empty()) nodes = applied.nodes();
+    std::sort(nodes.begin(), nodes.end());
+    nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
+    return Status::FailedPrecondition(std::move(message))
+        .WithReason(undo ? "UNDO_CONFLICT" : "REDO_CONFLICT")
+        .WithNodes(std::move(nodes));
+  }
+  RecordApplied(user, inverse);
+  Committed out;
+  out.revision = revision_;
+  out.op = step.op;
+  out.edit = inverse;
+  HistoryStep moved;
+  moved.edit = std::move(inverse);
+  moved.revision = revision_;
+  moved.op = step.op;  // merge key dropped: an undo or redo ends a drag
+  from->pop_back();
+  to->push_back(std::move(moved));
+  Trim(to);
+  it->second.last_revision = revision_;
+  return out;
+}
+
+StatusOr<Committed> Document::Undo(std::string_view user) { return Revert(user, true); }
+StatusOr<Committed> Document::Redo(std::string_view user) { return Revert(user, false); }
+
+std::vector<Conflict> Document::UndoConflicts(std::string_view user) const {
+  const UserHistory* h = History(user);
+  if (h == nullptr || h->undo.empty()) return {};
+  return ConflictsFor(h->undo.back().edit);
+}
+
+std::vector<Conflict> Document::RedoConflicts(std::string_view user) const {
+  const UserHistory* h = History(user);
+  if (h == nullptr || h->redo.empty()) return {};
+  return ConflictsFor(h->redo.back().edit);
+}
+
+bool Document::CanUndo(std::string_view user) const {
+  const UserHistory* h = History(user);
+  return h != nullptr && !h->undo.empty();
+}
+
+bool Document::CanRedo(std::string_view user) const {
+  const UserHistory* h = History(user);
+  return h != nullptr && !h->redo.empty();
+}
+
+const UserHistory* Document::History(std::string_view user) const {
+  auto it = histories_.find(user);
+  return it == histories_.end() ? nullptr : &it->second;
+}
+
+std::vector<std::string> Document::Users() const {
+  std::vector<std::string> out;
+  out.reserve(histories_.size());
+  for (const auto& [name, h] : histories_) out.push_back(name);
+  return out;
+}
+
+std::optional<LastChange> Document::LastChangeOf(NodeId id) const {
+  auto it = node_changes_.find(id);
+  if (it == node_changes_.end()) return std::nullopt;
+  return ToLastChange(it->second);
+}
+
+std::optional<LastChange> Document::LastChangeOf(const Link& link) const {
+  auto it = link_changes_.find(MakeLink(link.a, link.b));
+  if (it == link_changes_.end()) return std::nullopt;
+  return ToLastChange(it->second);
+}
+
+HistoryData Document::ExportHistory() const {
+  HistoryData d;
+  for (const auto& [name, h] : histories_) d.users.emplace(name, h);
+  d.node_changes.reserve(node_changes_.size());
+  for (const auto& [id, r] : node_changes_) d.node_changes.emplace_back(id, ToLastChange(r));
+  std::sort(d.node_changes.begin(), d.node_changes.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  d.link_changes.reserve(link_changes_.size());
+  for (const auto& [l, r] : link_changes_) d.link_changes.emplace_back(l, ToLastChange(r));
+  std::sort(d.link_changes.begin(), d.link_changes.end(),
+            [](const auto& x, const auto& y) { return x.first < y.first; });
+  return d;
+}
+
+Status Document::RestoreHistory(HistoryData data) {
+  auto bad = [](std::string what, std::vector<NodeId> nodes = {}) {
+    return Status::InvalidArgument("stored history: " + std::move(what))
+        .WithReason("BAD_HISTORY")
+        .WithNodes(std::move(nodes));
+  };
+  auto check_revision = [&](std::uint64_t r) { return r >= 1 && r <= revision_; };
+  for (const auto& [name, h] : data.users) {
+    if (name.empty()) return bad("a user name is empty");
+    if (h.last_revision > revision_)
+      return bad("the latest commit of " + name + " is beyond revision " +
+                 std::to_string(revision_));
+    for (const std::deque<HistoryStep>* stack : {&h.undo, &h.redo})
+      for (const HistoryStep& s : *stack)
+        if (!check_revision(s.revision))
+          return bad("a step of " + name + " has revision " + std::to_string(s.revision) +
+                     ", outside 1.." + std::to_string(revision_));
+  }
+  for (const auto& [id, c] : data.node_changes)
+    if (c.user.empty() || !check_revision(c.revision))
+      return bad("the change record of node " + ToString(id) + " is invalid", {id});
+  for (const auto& [l, c] : data.link_changes)
+    if (c.user.empty() || !check_revision(c.revision) || !(l.a < l.b))
+      return bad("the change record of link " + ToString(l) + " is invalid", {l.a, l.b});
+
+  user_names_.clear();
+  user_ids_.clear();
+  node_changes_.clear();
+  link_changes_.clear();
+  node_changes_.reserve(data.node_changes.size());
+  for (const auto& [id, c] : data.node_changes)
+    node_changes_[id] = Record{c.revision, InternUser(c.user)};
+  link_changes_.reserve(data.link_changes.size());
+  for (const auto& [l, c] : data.link_changes)
+    link_changes_[l] = Record{c.revision, InternUser(c.user)};
+  histories_.clear();
+  for (auto& [name, h] : data.users) {
+    InternUser(name);
+    Trim(&h.undo);
+    Trim(&h.redo);
+    histories_.emplace(name, std::move(h));
+  }
+  return Status::Ok();
+}
+
+StatusOr<SelectionStep> Document::Select(std::string_view user, const SelectionRequest& request) {
+  SKL_RETURN_IF_ERROR(RequireUser(user));
+  auto it = selections_.find(user);
+  if (it == selections_.end())
+    it = selections_.emplace(std::string(user), Selection(options_.max_undo_steps)).first;
+  return it->second.Apply(skeleton_, request);
+}
+
+StatusOr<SelectionStep> Document::UndoSelection(std::string_view user) {
+  SKL_RETURN_IF_ERROR(RequireUser(user));
+  auto it = selections_.find(user);
+  if (it == selections_.end())
+    return Status::FailedPrecondition("no selection step to undo").WithReason("NOTHING_TO_UNDO");
+  return it->second.Undo(skeleton_);
+}
+
+StatusOr<SelectionStep> Document::RedoSelection(std::string_view user) {
+  SKL_RETURN_IF_ERROR(RequireUser(user));
+  auto it = selections_.find(user);
+  if (it == selections_.end())
+    return Status::FailedPrecondition("no selection step to redo").WithReason("NOTHING_TO_REDO");
+  return it->second.Redo(skeleton_);
+}
+
+const Selection* Document::FindSelection(std::string_view user) const {
+  auto it = selections_.find(user);
+  return it == selections_.end() ? nullptr : &it->second;
+}
+
+std::map<std::string, SelectionData, std::less<>> Document::ExportSelections() const {
+  std::map<std::string, SelectionData, std::less<>> out;
+  for (const auto& [name, sel] : selections_) out.emplace(name, sel.ToData());
+  return out;
+}
+
+Status Document::RestoreSelections(const std::map<std::string, SelectionData, std::less<>>& data) {
+  for (const auto& [name, d] : data) SKL_RETURN_IF_ERROR(RequireUser(name));
+  selections_.clear();
+  for (const auto& [name, d] : data)
+    selections_.emplace(name, Selection::FromData(skeleton_, d, options_.max_undo_steps));
+  return Status::Ok();
+}
+
+}  // namespace skeletonlab
