@@ -9,6 +9,20 @@
 
 namespace skeletonlab::io_internal {
 
+namespace {
+
+// Keeps `v` sorted, without repeats, holding the kMaxExamples smallest values.
+template <typename T>
+void KeepSmallest(std::vector<T>* v, T x) {
+  if (v->size() == Repair::kMaxExamples && !(x < v->back())) return;
+  auto it = std::lower_bound(v->begin(), v->end(), x);
+  if (it != v->end() && *it == x) return;
+  v->insert(it, x);
+  if (v->size() > Repair::kMaxExamples) v->pop_back();
+}
+
+}  // namespace
+
 void RepairLog::Add(std::string_view kind, std::string_view message, std::int64_t line,
                     std::optional<NodeId> node, std::size_t count) {
   Repair* item = nullptr;
@@ -29,12 +43,8 @@ void RepairLog::Add(std::string_view kind, std::string_view message, std::int64_
     item = &items_.back();
   }
   item->count += count;
-  if (line > 0 && item->lines.size() < Repair::kMaxExamples &&
-      std::find(item->lines.begin(), item->lines.end(), line) == item->lines.end())
-    item->lines.push_back(line);
-  if (node && item->nodes.size() < Repair::kMaxExamples &&
-      std::find(item->nodes.begin(), item->nodes.end(), *node) == item->nodes.end())
-    item->nodes.push_back(*node);
+  if (line > 0) KeepSmallest(&item->lines, line);
+  if (node) KeepSmallest(&item->nodes, *node);
 }
 
 std::size_t CappedReserve(std::uint64_t records, std::size_t content_size, std::size_t min_bytes) {

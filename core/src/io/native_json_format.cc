@@ -1,0 +1,341 @@
+#include "skeletonlab/io/native_json_format.h"
+
+#include <vector>
+
+#include "io/assembler.h"
+#include "io/json.h"
+#include "io/text_scan.h"
+
+namespace skeletonlab {
+namespace {
+
+using io_internal::JsonReader;
+using io_internal::RepairLog;
+using io_internal::SkeletonAssembler;
+
+constexpr std::string_view kFormatTag = "skeletonlab";
+constexpr std::uint64_t kVersion = 1;
+
+// Reports the member whose value comes next as unknown (the value is skipped by
+// the caller).
+void Ignored(RepairLog* log, JsonReader& json) {
+  json.Peek();
+  log->Add(repair_kind::kIgnoredFields, "unknown members, skipped", json.line());
+}
+
+Status ReadNode(JsonReader& json, SkeletonAssembler* out, RepairLog* log) {
+  json.Peek();  // to the node's first character
+  const std::int64_t line = json.line();
+  SKL_RETURN_IF_ERROR(json.BeginObject());
+  Node node;
+  bool articulation = false;
+  unsigned seen = 0;  // bits: id x y z r
+  bool more;
+  std::string_view key;
+  while (true) {
+    SKL_RETURN_IF_ERROR(json.NextMember(&more, &key));
+    if (!more) break;
+    if (key == "id") {
+      std::uint64_t id;
+      SKL_RETURN_IF_ERROR(json.ReadUint(&id));
+      node.id = NodeId{id};
+      seen |= 1;
+    } else if (key == "x") {
+      SKL_RETURN_IF_ERROR(json.ReadDouble(&node.position.x()));
+      seen |= 2;
+    } else if (key == "y") {
+      SKL_RETURN_IF_ERROR(json.ReadDouble(&node.position.y()));
+      seen |= 4;
+    } else if (key == "z") {
+      SKL_RETURN_IF_ERROR(json.ReadDouble(&node.position.z()));
+      seen |= 8;
+    } else if (key == "r") {
+      SKL_RETURN_IF_ERROR(json.ReadDouble(&node.radius));
+      seen |= 16;
+    } else if (key == "articulation") {
+      SKL_RETURN_IF_ERROR(json.ReadBool(&articulation));
+    } else {
+      Ignored(log, json);
+      SKL_RETURN_IF_ERROR(json.SkipValue());
+    }
+  }
+  if (seen != 31) {
+    static constexpr const char* kNames[] = {"id", "x", "y", "z", "r"};
+    std::string missing;
+    for (int i = 0; i < 5; ++i)
+      if (!(seen & (1u << i))) missing += std::string(missing.empty() ? "" : ", ") + kNames[i];
+    return io_internal::LineError(line, io_internal::kParseError,
+                                  "a node without " + missing);
+  }
+  SKL_RETURN_IF_ERROR(out->AddNode(node, line));
+  if (articulation) out->RequestArticulation(Value(node.id), line);
+  return Status::Ok();
+}
+
+Status ReadIdPair(JsonReader& json, std::uint64_t* a, std::uint64_t* b) {
+  SKL_RETURN_IF_ERROR(json.BeginArray());
+  bool more;
+  SKL_RETURN_IF_ERROR(json.NextElement(&more));
+  if (!more) return json.Error("a link needs two node ids");
+  SKL_RETURN_IF_ERROR(json.ReadUint(a));
+  SKL_RETURN_IF_ERROR(json.NextElement(&more));
+  if (!more) return json.Error("a link needs two node ids");
+  SKL_RETURN_IF_ERROR(json.ReadUint(b));
+  SKL_RETURN_IF_ERROR(json.NextElement(&more));
+  if (more) return json.Error("a link has more than two node ids");
+  return Status::Ok();
+}
+
+Status ReadComment(JsonReader& json, DocumentComment* c, RepairLog* log) {
+  SKL_RETURN_IF_ERROR(json.BeginObject());
+  bool more;
+  std::string_view key;
+  while (true) {
+    SKL_RETURN_IF_ERROR(json.NextMember(&more, &key));
+    if (!more) return Status::Ok();
+    if (key == "id") {
+      SKL_RETURN_IF_ERROR(json.ReadUint(&c->id));
+    } else if (key == "author") {
+      SKL_RETURN_IF_ERROR(json.ReadString(&c->author));
+    } else if (key == "text") {
+      SKL_RETURN_IF_ERROR(json.ReadString(&c->text));
+    } else if (key == "resolved") {
+      SKL_RETURN_IF_ERROR(json.ReadBool(&c->resolved));
+    } else if (key == "time_ms") {
+      SKL_RETURN_IF_ERROR(json.ReadInt(&c->time_ms));
+    } else if (key == "position") {
+      if (json.ReadNullIfPresent()) {
+        c->position.reset();
+        continue;
+      }
+      Vec3 p;
+      SKL_RETURN_IF_ERROR(json.BeginArray());
+      for (int k = 0; k < 3; ++k) {
+        SKL_RETURN_IF_ERROR(json.NextElement(&more));
+        if (!more) return json.Error("a position needs three coordinates");
+        SKL_RETURN_IF_ERROR(json.ReadDouble(&p[k]));
+      }
+      SKL_RETURN_IF_ERROR(json.NextElement(&more));
+      if (more) return json.Error("a position has more than three coordinates");
+      c->position = p;
+    } else if (key == "anchor") {
+      SKL_RETURN_IF_ERROR(json.BeginObject());
+      std::string kind;
+      bool has_node = false, has_link = false;
+      std::uint64_t node = 0, la = 0, lb = 0;
+      while (true) {
+        SKL_RETURN_IF_ERROR(json.NextMember(&more, &key));
+        if (!more) break;
+        if (key == "kind") {
+          SKL_RETURN_IF_ERROR(json.ReadString(&kind));
+        } else if (key == "node") {
+          SKL_RETURN_IF_ERROR(json.ReadUint(&node));
+          has_node = true;
+        } else if (key == "link") {
+          SKL_RETURN_IF_ERROR(ReadIdPair(json, &la, &lb));
+          has_link = true;
+        } else {
+          Ignored(log, json);
+          SKL_RETURN_IF_ERROR(json.SkipValue());
+        }
+      }
+      if (kind == "document") {
+        c->anchor = DocumentComment::Anchor::kDocument;
+      } else if (kind == "node" && has_node) {
+        c->anchor = DocumentComment::Anchor::kNode;
+        c->node = NodeId{node};
+      } else if (kind == "branch" && has_link && la != lb) {
+        c->anchor = DocumentComment::Anchor::kBranch;
+        c->branch = MakeLink(NodeId{la}, NodeId{lb});
+      } else {
+        return json.Error("a comment anchor must be {\"kind\":\"document\"}, "
+                          "{\"kind\":\"node\",\"node\":id} or "
+                          "{\"kind\":\"branch\",\"link\":[a,b]}");
+      }
+    } else {
+      Ignored(log, json);
+      SKL_RETURN_IF_ERROR(json.SkipValue());
+    }
+  }
+}
+
+}  // namespace
+
+StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
+  using namespace io_internal;
+  SKL_RETURN_IF_ERROR(CheckNotEmpty(content, "native JSON"));
+  RepairLog log;
+  SkeletonAssembler assembler(&log);
+  // A node object takes at least 40 bytes, a link 6.
+  assembler.Reserve(CappedReserve(content.size() / 40, content.size(), 1),
+                    CappedReserve(content.size() / 40, content.size(), 1));
+  JsonReader json(content);
+  DocumentExtras extras;
+  bool has_format = false, has_nodes = false;
+  SKL_RETURN_IF_ERROR(json.BeginObject());
+  bool more;
+  std::string_view key;
+  while (true) {
+    SKL_RETURN_IF_ERROR(json.NextMember(&more, &key));
+    if (!more) break;
+    if (key == "format") {
+      std::string f;
+      json.Peek();
+      const std::int64_t line = json.line();
+      SKL_RETURN_IF_ERROR(json.ReadString(&f));
+      if (f != kFormatTag)
+        return LineError(line, kParseError,
+                         "\"format\" is " + Quote(f) + ", not \"skeletonlab\": not a SkeletonLab "
+                         "document");
+      has_format = true;
+    } else if (key == "version") {
+      json.Peek();
+      const std::int64_t line = json.line();
+      std::uint64_t v;
+      SKL_RETURN_IF_ERROR(json.ReadUint(&v));
+      if (v != kVersion)
+        return LineError(line, "UNSUPPORTED_VERSION",
+                         "document version " + std::to_string(v) + " is not supported (only 1)");
+    } else if (key == "name") {
+      SKL_RETURN_IF_ERROR(json.ReadString(&extras.name));
+    } else if (key == "next_id") {
+      json.Peek();
+      const std::int64_t line = json.line();
+      std::uint64_t next;
+      SKL_RETURN_IF_ERROR(json.ReadUint(&next));
+      assembler.RequestNextId(next, line);
+    } else if (key == "nodes") {
+      has_nodes = true;
+      SKL_RETURN_IF_ERROR(json.BeginArray());
+      while (true) {
+        SKL_RETURN_IF_ERROR(json.NextElement(&more));
+        if (!more) break;
+        SKL_RETURN_IF_ERROR(ReadNode(json, &assembler, &log));
+      }
+    } else if (key == "links") {
+      SKL_RETURN_IF_ERROR(json.BeginArray());
+      while (true) {
+        SKL_RETURN_IF_ERROR(json.NextElement(&more));
+        if (!more) break;
+        json.Peek();
+        const std::int64_t line = json.line();
+        std::uint64_t a, b;
+        SKL_RETURN_IF_ERROR(ReadIdPair(json, &a, &b));
+        assembler.RequestLink(a, b, line);
+      }
+    } else if (key == "comments") {
+      SKL_RETURN_IF_ERROR(json.BeginArray());
+      while (true) {
+        SKL_RETURN_IF_ERROR(json.NextElement(&more));
+        if (!more) break;
+        DocumentComment c;
+        SKL_RETURN_IF_ERROR(ReadComment(json, &c, &log));
+        extras.comments.push_back(std::move(c));
+      }
+    } else {
+      Ignored(&log, json);
+      SKL_RETURN_IF_ERROR(json.SkipValue());
+    }
+  }
+  SKL_RETURN_IF_ERROR(json.ExpectEnd());
+  if (!has_format)
+    return LineError(1, kParseError, "no \"format\":\"skeletonlab\" member: not a SkeletonLab document");
+  if (!has_nodes) return LineError(1, kParseError, "the document has no \"nodes\" member");
+  ImportResult result = assembler.Finish(SkeletonFormat::kNativeJson, SkeletonAssembler::Options{});
+  result.extras = std::move(extras);
+  return result;
+}
+
+std::string WriteNativeJson(const Skeleton& skeleton, const DocumentExtras* extras,
+                            ExportReport* report) {
+  using namespace io_internal;
+  std::string out;
+  out.reserve(skeleton.NodeCount() * 110 + skeleton.LinkCount() * 20 + 256);
+  out += "{\"format\":\"skeletonlab\",\"version\":1,\"name\":";
+  AppendJsonString(&out, extras ? std::string_view(extras->name) : std::string_view());
+  out += ",\"next_id\":";
+  AppendUint(&out, Value(skeleton.next_id()));
+  out += ",\n\"nodes\":[";
+  bool first = true;
+  for (NodeId id : skeleton.SortedIds()) {
+    const Node& n = skeleton.Get(id);
+    out += first ? "\n{\"id\":" : ",\n{\"id\":";
+    first = false;
+    AppendUint(&out, Value(id));
+    out += ",\"x\":";
+    AppendDouble(&out, n.position.x());
+    out += ",\"y\":";
+    AppendDouble(&out, n.position.y());
+    out += ",\"z\":";
+    AppendDouble(&out, n.position.z());
+    out += ",\"r\":";
+    AppendDouble(&out, n.radius);
+    out += n.articulation ? ",\"articulation\":true}" : ",\"articulation\":false}";
+  }
+  out += "],\n\"links\":[";
+  first = true;
+  for (Link l : skeleton.SortedLinks()) {
+    out += first ? "\n[" : ",\n[";
+    first = false;
+    AppendUint(&out, Value(l.a));
+    out += ',';
+    AppendUint(&out, Value(l.b));
+    out += ']';
+  }
+  out += "],\n\"comments\":[";
+  if (extras != nullptr) {
+    first = true;
+    for (const DocumentComment& c : extras->comments) {
+      out += first ? "\n{\"id\":" : ",\n{\"id\":";
+      first = false;
+      AppendUint(&out, c.id);
+      out += ",\"author\":";
+      AppendJsonString(&out, c.author);
+      out += ",\"text\":";
+      AppendJsonString(&out, c.text);
+      out += c.resolved ? ",\"resolved\":true" : ",\"resolved\":false";
+      out += ",\"anchor\":";
+      switch (c.anchor) {
+        case DocumentComment::Anchor::kDocument:
+          out += "{\"kind\":\"document\"}";
+          break;
+        case DocumentComment::Anchor::kNode:
+          out += "{\"kind\":\"node\",\"node\":";
+          AppendUint(&out, Value(c.node));
+          out += '}';
+          break;
+        case DocumentComment::Anchor::kBranch:
+          out += "{\"kind\":\"branch\",\"link\":[";
+          AppendUint(&out, Value(c.branch.a));
+          out += ',';
+          AppendUint(&out, Value(c.branch.b));
+          out += "]}";
+          break;
+      }
+      out += ",\"position\":";
+      if (c.position && c.position->allFinite()) {
+        out += '[';
+        for (int k = 0; k < 3; ++k) {
+          if (k > 0) out += ',';
+          AppendDouble(&out, (*c.position)[k]);
+        }
+        out += ']';
+      } else {
+        out += "null";
+      }
+      out += ",\"time_ms\":";
+      AppendInt(&out, c.time_ms);
+      out += '}';
+    }
+  }
+  out += "]}\n";
+  if (report != nullptr) {
+    *report = ExportReport();
+    report->format = SkeletonFormat::kNativeJson;
+    report->nodes = skeleton.NodeCount();
+    report->links = skeleton.LinkCount();
+  }
+  return out;
+}
+
+}  // namespace skeletonlab

@@ -1,0 +1,134 @@
+#include "skeletonlab/io/native_json_format.h"
+
+#include <gtest/gtest.h>
+
+#include "core/io/io_test_util.h"
+#include "skeletonlab/graph/topology.h"
+#include "testing/real_skeletons.h"
+#include "testing/test_skeletons.h"
+
+namespace skeletonlab {
+namespace {
+
+using testing::Build;
+using testing::ExpectInvalidAt;
+using testing::MustRead;
+
+ImportResult Json(std::string_view text) { return MustRead(ReadNativeJson, text); }
+void JsonInvalid(std::string_view text, std::int64_t line, std::string_view reason) {
+  ExpectInvalidAt(ReadNativeJson, text, line, reason);
+}
+
+TEST(NativeJsonRoundTripTest, LosesNothingForEveryTestSkeleton) {
+  for (const auto& [name, original] : testing::AllTestSkeletons()) {
+    ExportReport report;
+    std::string text = WriteNativeJson(original, nullptr, &report);
+    EXPECT_TRUE(report.lost.empty()) << report.Summary();
+    ImportResult back = Json(text);
+    EXPECT_EQ(back.skeleton, original) << name << Skeleton::Describe(original, back.skeleton);
+    EXPECT_EQ(back.skeleton.next_id(), original.next_id()) << name;
+    EXPECT_EQ(CountKinds(back.skeleton).articulation, CountKinds(original).articulation) << name;
+    for (const Repair& r : back.report.repairs)
+      EXPECT_TRUE(r.kind == repair_kind::kIsolatedNodes || r.kind == repair_kind::kZeroRadii)
+          << name << ": " << back.report.Summary();
+  }
+}
+
+TEST(NativeJsonRoundTripTest, KeepsNextIdNameAndComments) {
+  Skeleton s = testing::MakeHuman();
+  s.ReserveIdsBelow(NodeId{1000});
+  DocumentExtras extras;
+  extras.name = "human \"v2\" \xc3\xa9\n\ttab";
+  DocumentComment node_comment;
+  node_comment.id = 1;
+  node_comment.author = "ann";
+  node_comment.text = "elbow too low \\ check\x01";
+  node_comment.anchor = DocumentComment::Anchor::kNode;
+  node_comment.node = NodeId{4};
+  node_comment.position = Vec3(-2, 5, 0.1);
+  node_comment.time_ms = 1700000000123;
+  DocumentComment branch_comment;
+  branch_comment.id = 2;
+  branch_comment.author = "bob";
+  branch_comment.text = "spurious?";
+  branch_comment.resolved = true;
+  branch_comment.anchor = DocumentComment::Anchor::kBranch;
+  branch_comment.branch = MakeLink(NodeId{10}, NodeId{11});
+  branch_comment.time_ms = -5;
+  DocumentComment doc_comment;
+  doc_comment.id = 3;
+  doc_comment.text = "";
+  extras.comments = {node_comment, branch_comment, doc_comment};
+
+  ImportResult back = Json(WriteNativeJson(s, &extras));
+  EXPECT_EQ(back.skeleton, s);
+  EXPECT_EQ(back.skeleton.next_id(), NodeId{1000});
+  EXPECT_EQ(back.extras.name, extras.name);
+  ASSERT_EQ(back.extras.comments.size(), 3u);
+  EXPECT_EQ(back.extras.comments[0], node_comment);
+  EXPECT_EQ(back.extras.comments[1], branch_comment);
+  EXPECT_EQ(back.extras.comments[2], doc_comment);
+}
+
+TEST(ReadNativeJsonTest, AcceptsAnyMemberOrderEscapesAndUnknownMembers) {
+  ImportResult r = Json(
+      "{\"links\":[[2,1]],\"nodes\":[{\"r\":0.5,\"z\":3,\"y\":2,\"x\":1,\"id\":1,\"color\":[1,2]},"
+      "{\"id\":2,\"x\":-1e2,\"y\":0,\"z\":0,\"r\":0}],\n\"extra\":{\"a\":[true,null,\"\\u00e9\\ud83d\\ude00\"]},"
+      "\"format\":\"skeletonlab\",\"name\":\"caf\\u00e9\"}");
+  EXPECT_EQ(r.skeleton, Build({{1, 1, 2, 3, 0.5}, {2, -100, 0, 0, 0}}, {{1, 2}}));
+  EXPECT_EQ(r.extras.name, "caf\xc3\xa9");
+  EXPECT_EQ(r.report.Count(repair_kind::kIgnoredFields), 2u);
+  EXPECT_EQ(r.skeleton.next_id(), NodeId{3});
+}
+
+TEST(ReadNativeJsonTest, RepairsLinksFlagsAndNextId) {
+  ImportResult r = Json(
+      "{\"format\":\"skeletonlab\",\"version\":1,\"next_id\":2,\n"
+      "\"nodes\":[\n"
+      "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1,\"articulation\":true},\n"
+      "{\"id\":1,\"x\":1,\"y\":0,\"z\":0,\"r\":1,\"articulation\":true},\n"
+      "{\"id\":2,\"x\":2,\"y\":0,\"z\":0,\"r\":1}],\n"
+      "\"links\":[[0,1],[1,2],[2,1],[1,1],[1,9]]}");
+  EXPECT_EQ(r.skeleton.LinkCount(), 2u);
+  EXPECT_TRUE(r.skeleton.Get(NodeId{1}).articulation);
+  EXPECT_FALSE(r.skeleton.Get(NodeId{0}).articulation);  // a leaf
+  EXPECT_EQ(r.report.Count(repair_kind::kArticulationCleared), 1u);
+  EXPECT_EQ(r.report.Find(repair_kind::kArticulationCleared)->lines, std::vector<std::int64_t>{3});
+  EXPECT_EQ(r.report.Count(repair_kind::kDuplicateLinks), 1u);
+  EXPECT_EQ(r.report.Count(repair_kind::kSelfLinks), 1u);
+  EXPECT_EQ(r.report.Count(repair_kind::kMissingNodeLinks), 1u);
+  EXPECT_EQ(r.report.Find(repair_kind::kMissingNodeLinks)->lines, std::vector<std::int64_t>{6});
+  EXPECT_EQ(r.report.Count(repair_kind::kNextIdRaised), 1u);
+  EXPECT_EQ(r.skeleton.next_id(), NodeId{3});
+}
+
+TEST(ReadNativeJsonTest, RefusesMalformedInputWithLineNumbers) {
+  const std::string head = "{\"format\":\"skeletonlab\",\n\"nodes\":[\n";
+  JsonInvalid("", 1, "EMPTY_FILE");
+  JsonInvalid("{", 1, "PARSE_ERROR");
+  JsonInvalid("[1,2]", 1, "PARSE_ERROR");
+  JsonInvalid("{\"nodes\":[]}", 1, "PARSE_ERROR");                        // no format
+  JsonInvalid("{\"format\":\"geojson\",\"nodes\":[]}", 1, "PARSE_ERROR");
+  JsonInvalid("{\"format\":\"skeletonlab\"}", 1, "PARSE_ERROR");          // no nodes
+  JsonInvalid("{\"format\":\"skeletonlab\",\n\"version\":2,\"nodes\":[]}", 2, "UNSUPPORTED_VERSION");
+  JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0}]}", 3, "PARSE_ERROR");  // no r
+  JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":-1}]}", 3, "NEGATIVE_RADIUS");
+  JsonInvalid(head + "{\"id\":0,\"x\":1e999,\"y\":0,\"z\":0,\"r\":1}]}", 3, "NON_FINITE");
+  JsonInvalid(head + "{\"id\":0,\"x\":NaN,\"y\":0,\"z\":0,\"r\":1}]}", 3, "PARSE_ERROR");
+  JsonInvalid(head + "{\"id\":-1,\"x\":0,\"y\":0,\"z\":0,\"r\":1}]}", 3, "PARSE_ERROR");
+  JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1},\n{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1}]}",
+              4, "DUPLICATE_ID");
+  JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1}\n\n", 5, "PARSE_ERROR");  // truncated
+  JsonInvalid(head + "{\"id\":0,\"x\":01,\"y\":0,\"z\":0,\"r\":1}]}", 3, "PARSE_ERROR");
+  JsonInvalid(head + "]}\n,", 4, "PARSE_ERROR");                             // trailing text
+  JsonInvalid(head + "],\"links\":[[0]]}", 3, "PARSE_ERROR");
+  JsonInvalid(head + "],\"name\":\"a\nb\"}", 3, "PARSE_ERROR");            // raw newline
+  JsonInvalid(head + "],\"name\":\"\\ud800\"}", 3, "PARSE_ERROR");         // lone surrogate
+  JsonInvalid(std::string(200, '[') , 1, "PARSE_ERROR");
+  JsonInvalid("{\"format\":\"skeletonlab\",\"nodes\":[],\"x\":" + std::string(200, '[') +
+                  std::string(200, ']') + "}",
+              1, "PARSE_ERROR");  // nesting deeper than the limit
+}
+
+}  // namespace
+}  // namespace skeletonlab
