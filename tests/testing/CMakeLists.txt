@@ -3,6 +3,7 @@
 add_library(skeletonlab_testing STATIC
   test_skeletons.cc
   test_util.cc
+  fake_surfaces.cc
 )
 target_include_directories(skeletonlab_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(skeletonlab_testing PUBLIC

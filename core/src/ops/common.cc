@@ -39,6 +39,14 @@ Status RequireDistinctNonEmpty(std::span<const NodeId> ids, const char* what) {
   return Status::Ok();
 }
 
+Status RequireDistinctPair(NodeId a, NodeId b, const char* what) {
+  if (a != b) return Status::Ok();
+  return Status::InvalidArgument(std::string(what) + " needs two distinct nodes, got node " +
+                                 ToString(a) + " twice")
+      .WithReason("SAME_NODE")
+      .WithNodes({a});
+}
+
 Status RequireLinked(const Skeleton& s, NodeId a, NodeId b) {
   std::vector<NodeId> both{a, b};
   SKL_RETURN_IF_ERROR(RequireNodes(s, both));

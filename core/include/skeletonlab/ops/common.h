@@ -17,6 +17,8 @@ namespace skeletonlab::ops {
 Status RequireNodes(const Skeleton& s, std::span<const NodeId> ids);
 // INVALID_ARGUMENT when `ids` is empty or lists a node twice.
 Status RequireDistinctNonEmpty(std::span<const NodeId> ids, const char* what);
+// INVALID_ARGUMENT (reason SAME_NODE) when a == b, for the two-node operations.
+Status RequireDistinctPair(NodeId a, NodeId b, const char* what);
 // NOT_FOUND for missing nodes, FAILED_PRECONDITION (NOT_LINKED) when not linked.
 Status RequireLinked(const Skeleton& s, NodeId a, NodeId b);
 // The branch named by `reference` (any of its links), or NOT_FOUND.
