@@ -2,4 +2,11 @@
 # pose and transform-all.
 list(APPEND SKELETONLAB_NODE_OPS_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/rotation.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/add_node.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/move.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/transform.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/set_radius.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/midpoint.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/slide.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/articulation.cc
 )

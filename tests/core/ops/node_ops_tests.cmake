@@ -1,5 +1,12 @@
 # Tests of the node-mode operations (SPEC 3.1), part of core_ops_tests.
 list(APPEND SKELETONLAB_NODE_OPS_TESTS
+  ${CMAKE_CURRENT_SOURCE_DIR}/add_node_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/move_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/transform_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/set_radius_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/midpoint_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/slide_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/articulation_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/rotation_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/fake_surfaces_test.cc
 )
