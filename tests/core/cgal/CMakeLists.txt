@@ -1,0 +1,9 @@
+# CGAL-backed code on real and generated meshes: the surface index, extraction,
+# and the mesh operations end to end on a real index.
+if(TARGET skeletonlab_core_cgal)
+  skeletonlab_add_test(NAME core_cgal_tests
+    SOURCES
+      surface_query_test.cc
+      extract_test.cc
+    LIBS skeletonlab::core_cgal)
+endif()
