@@ -14,6 +14,8 @@
 //
 // Errors: Require returns FAILED_PRECONDITION (reason CLIPBOARD_EMPTY) when
 // the user has copied nothing.
+// REQUIRES: T is move-constructible. The server instantiates it with
+// ops::Clipboard (ops/copy.h).
 #pragma once
 
 #include <cstddef>

@@ -21,20 +21,21 @@
 // merge key as their top step is composed into that step (one drag is one
 // step; the step's revision becomes the latest) when that step is the user's
 // latest commit and no other commit has touched, since, the nodes the step or
-// the new edit touch; otherwise it is a new step. A drag that returns exactly to its start
-// composes to nothing and its step disappears.
+// the new edit touch; otherwise it is a new step. A drag that returns exactly
+// to its start composes to nothing and its step disappears.
 // Undo reverts the user's top step by committing Inverse(step.edit) as a new
-// revision (author: the user, op "undo") and moves the step to the redo stack.
+// revision authored by the user (for the revision log: op "undo"; Committed.op
+// names the operation it reverted) and moves the step to the redo stack.
 // It is allowed when every node and link the step touched still holds the
 // values the step left, whoever touched it in between; otherwise it is refused
 // with FAILED_PRECONDITION, reason UNDO_CONFLICT, every differing node in
 // nodes(), and a message naming who changed each last and at which revision
 // ("node 12 was changed by bob at revision 41"). UndoConflicts gives the same
 // findings as data. Redo is the same against the values the undo left (op
-// "redo", reason REDO_CONFLICT). Undo and redo cost O(size of the step), never
-// O(document). Undo restores the step's topology as it was, so undoing an edit
-// that joined two components separates them again.
-// Each stack keeps at most options.max_undo_steps steps (oldest dropped first).
+// "redo", reason REDO_CONFLICT); the redone step is never merged into again. Undo and redo cost
+// O(size of the step), never O(document). Undo restores the step's topology as it was, so undoing
+// an edit that joined two components separates them again. Each stack keeps at most
+// options.max_undo_steps steps (oldest dropped first).
 //
 // Selections (selection.h) are per user; every committed edit prunes the nodes
 // and links it removed from every selection, O(size of the edit) per user.
@@ -54,6 +55,10 @@
 // The caller (the operation) is responsible for the rule that an edit must not
 // split a component (edit/connectivity.h); the document applies any edit that
 // is applicable, so that import-like and restore-like edits go through it too.
+//
+// REQUIRES: nothing for any call: users, edits, commands, requests and stored
+// data are all checked (a command must be a pure function of the skeleton it
+// is given, as every operation is).
 //
 // Thread-safety: none; the server runs one document's calls one at a time.
 #pragma once

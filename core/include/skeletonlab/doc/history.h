@@ -117,6 +117,7 @@ struct Difference {
 // a malformed stored step is only caught by CheckApplicable(s, Inverse(step)),
 // which Document runs as well (and reports as kOther). Never kOther itself.
 // O(size of the step + degrees of the nodes it added).
+// REQUIRES: nothing; any step against any skeleton.
 std::vector<Difference> FindDifferences(const Skeleton& s, const Edit& step);
 
 }  // namespace skeletonlab

@@ -31,6 +31,9 @@
 // O(branch length); kKind, kAllNodes and kAllBranches are whole-skeleton
 // passes, O(n) (kAllBranches O(n + m log m)); undo, redo O(size of the step).
 //
+// REQUIRES: every call that takes a skeleton gets the document's current one
+// (Document does this); requests themselves are checked.
+//
 // Thread-safety: none; the owning Document is serialized by the server.
 #pragma once
 
