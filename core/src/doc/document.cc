@@ -281,6 +281,7 @@ StatusOr<Committed> Document::Revert(std::string_view user, bool undo) {
   Committed out;
   out.revision = revision_;
   out.op = step.op;
+  out.step_revision = step.revision;
   out.edit = inverse;
   HistoryStep moved;
   moved.edit = std::move(inverse);

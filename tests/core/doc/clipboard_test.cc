@@ -45,6 +45,22 @@ TEST(ClipboardTest, OneClipboardPerUser) {
   EXPECT_NE(store.Get("bob"), nullptr);
 }
 
+TEST(ClipboardTest, HoldsWhatCopyProduces) {
+  UserClipboards store;
+  ops::Clipboard c;
+  Skeleton chain = testing::MakeChain(3);
+  c.nodes = {chain.Get(NodeId{0}), chain.Get(NodeId{1})};
+  c.links = {MakeLink(NodeId{0}, NodeId{1})};
+  c.source = NodeId{1};
+  store.Put("alice", c);
+  StatusOr<std::shared_ptr<const ops::Clipboard>> got = store.Require("alice");
+  ASSERT_OK(got);
+  EXPECT_EQ((*got)->nodes, c.nodes);
+  EXPECT_EQ((*got)->links, c.links);
+  EXPECT_EQ((*got)->source, NodeId{1});
+  EXPECT_EQ(store.Get("bob"), nullptr);
+}
+
 TEST(ClipboardTest, SafeFromSeveralThreads) {
   ClipboardStore<std::vector<int>> store;
   std::vector<std::thread> threads;

@@ -218,6 +218,7 @@ TEST(DocumentTest, UndoConflictNamesTheNodeWhoAndWhen) {
   StatusOr<Committed> bob_undo = doc.Undo("bob");
   ASSERT_OK(bob_undo);
   EXPECT_EQ(bob_undo->revision, 3u);
+  EXPECT_EQ(bob_undo->step_revision, 2u);
   EXPECT_EQ(doc.LastChangeOf(N(3)), (LastChange{"bob", 3}));
   EXPECT_TRUE(doc.UndoConflicts("alice").empty());
   StatusOr<Committed> alice_undo = doc.Undo("alice");
@@ -334,6 +335,7 @@ TEST(DocumentTest, RedoFollowsTheSameRule) {
   StatusOr<Committed> redo = doc.Redo("alice");
   ASSERT_OK(redo);
   EXPECT_EQ(redo->revision, 5u);
+  EXPECT_EQ(redo->step_revision, 2u);  // the undo it redoes
   EXPECT_EQ(doc.skeleton().Get(N(3)).position, Vec3(3, 1, 0));
   EXPECT_EQ(doc.LastChangeOf(N(3)), (LastChange{"alice", 5}));
 }

@@ -1,11 +1,12 @@
 // Per-user clipboards, independent of documents (SPEC 3.1: paste works across
 // documents).
 //
-// ClipboardStore<T> keeps one value per user: what the `copy` operation
-// produced (the copied subgraph, its source node). `T` is the operation's
-// clipboard type; the store is a template so that it does not depend on the
-// operations library. Values are shared immutably: Get hands out a pointer the
-// caller may keep while another thread replaces the user's clipboard.
+// ClipboardStore<T> keeps one value per user; UserClipboards is the one the
+// server keeps, of what the `copy` operation produced (ops::Clipboard: the
+// copied subgraph and its source node). The store is a template so that it
+// needs only the clipboard's type, not the operations library. Values are
+// shared immutably: Get hands out a pointer the caller may keep while another
+// thread replaces the user's clipboard.
 //
 // Thread-safety: every member is safe to call concurrently (one store serves
 // every document, and documents run their commands on different threads).
@@ -14,8 +15,7 @@
 //
 // Errors: Require returns FAILED_PRECONDITION (reason CLIPBOARD_EMPTY) when
 // the user has copied nothing.
-// REQUIRES: T is move-constructible. The server instantiates it with
-// ops::Clipboard (ops/copy.h).
+// REQUIRES: T is move-constructible.
 #pragma once
 
 #include <cstddef>
@@ -27,6 +27,7 @@
 #include <string_view>
 #include <utility>
 
+#include "skeletonlab/ops/copy.h"
 #include "skeletonlab/status.h"
 
 namespace skeletonlab {
@@ -85,5 +86,8 @@ class ClipboardStore {
   mutable std::mutex mu_;
   std::map<std::string, std::shared_ptr<const T>, std::less<>> entries_;  // guarded by mu_
 };
+
+// One clipboard per user, across every document.
+using UserClipboards = ClipboardStore<ops::Clipboard>;
 
 }  // namespace skeletonlab

@@ -100,9 +100,10 @@ struct Conflict {
 
 // What an undo or redo committed.
 struct Committed {
-  std::uint64_t revision = 0;  // the new revision
-  Edit edit;                   // the effect committed (the change-feed delta)
-  std::string op;              // the name of the operation whose step was reverted
+  std::uint64_t revision = 0;       // the new revision
+  Edit edit;                        // the effect committed (the change-feed delta)
+  std::string op;                   // the name of the operation whose step was reverted
+  std::uint64_t step_revision = 0;  // the revision of the step that was undone or redone
 };
 
 // What CommitBatch did (or, with validate_only, would do).
