@@ -3,9 +3,9 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <unordered_map>
 
 #include "io/text_scan.h"
-#include "skeletonlab/graph/topology.h"
 
 namespace skeletonlab::io_internal {
 
@@ -47,13 +47,24 @@ void RepairLog::Add(std::string_view kind, std::string_view message, std::int64_
   if (node) KeepSmallest(&item->nodes, *node);
 }
 
+void RepairLog::Drop(std::string_view kind) {
+  for (std::size_t i = 0; i < items_.size(); ++i) {
+    if (items_[i].kind == kind) {
+      items_.erase(items_.begin() + static_cast<std::ptrdiff_t>(i));
+      last_ = 0;
+      return;
+    }
+  }
+}
+
 std::size_t CappedReserve(std::uint64_t records, std::size_t content_size, std::size_t min_bytes) {
   std::uint64_t cap = content_size / (min_bytes == 0 ? 1 : min_bytes) + 1;
   return static_cast<std::size_t>(std::min(records, cap));
 }
 
 void SkeletonAssembler::Reserve(std::size_t nodes, std::size_t link_requests) {
-  skeleton_.Reserve(nodes);
+  nodes_.reserve(nodes);
+  node_lines_.reserve(nodes);
   links_.reserve(link_requests);
 }
 
@@ -68,144 +79,249 @@ Status SkeletonAssembler::AddNode(const Node& node, std::int64_t line) {
     AppendDouble(&m, node.radius);
     return LineError(line, kNegativeRadius, std::move(m));
   }
-  if (skeleton_.Contains(node.id)) {
-    Status s = LineError(line, kDuplicateId, "node id " + ToString(node.id) + " appears twice");
-    s.WithNodes({node.id});
-    return s;
-  }
-  Status s = skeleton_.AddNode(node);
-  SKL_CHECK(s.ok());
+  if (nodes_.size() >= 0xfffffffeull) return LineError(line, kParseError, "too many nodes");
+  nodes_.push_back(node);
+  node_lines_.push_back(ClampLine(line));
   return Status::Ok();
 }
 
-void SkeletonAssembler::ResolveLinks(const Options& options) {
-  std::sort(links_.begin(), links_.end(), [](const LinkRequest& x, const LinkRequest& y) {
-    if (x.lo != y.lo) return x.lo < y.lo;
-    if (x.hi != y.hi) return x.hi < y.hi;
-    return x.line < y.line;
-  });
-  std::size_t i = 0;
-  const std::size_t n = links_.size();
-  while (i < n) {
-    std::size_t j = i + 1;
-    std::uint8_t listers = links_[i].lister;
-    while (j < n && links_[j].lo == links_[i].lo && links_[j].hi == links_[i].hi) {
-      listers |= links_[j].lister;
-      ++j;
-    }
-    const LinkRequest& r = links_[i];
-    const std::size_t requests = j - i;
-    NodeId lo{r.lo}, hi{r.hi};
-    if (r.lo == r.hi) {
-      for (std::size_t k = i; k < j; ++k)
-        log_->Add(repair_kind::kSelfLinks, "links from a node to itself, dropped", links_[k].line,
-                  lo);
-    } else if (!skeleton_.Contains(lo) || !skeleton_.Contains(hi)) {
-      NodeId present = skeleton_.Contains(lo) ? lo : hi;
-      log_->Add(options.missing_kind, options.missing_message, r.line,
-                skeleton_.Contains(present) ? std::optional<NodeId>(present) : std::nullopt);
+namespace {
+
+constexpr std::uint32_t kNone32 = 0xffffffffu;
+
+// Node id -> dense index: a table when ids are dense enough, else a hash map.
+class IdIndex {
+ public:
+  // Fills the index; returns the position of the first node whose id repeats an
+  // earlier one, or nodes.size().
+  std::size_t Build(const PopulatedVector<Node>& nodes) {
+    std::uint64_t max_id = 0;
+    for (const Node& n : nodes) max_id = std::max(max_id, Value(n.id));
+    dense_ = max_id < 2 * static_cast<std::uint64_t>(nodes.size()) + 1024;
+    if (dense_) {
+      table_.assign(static_cast<std::size_t>(max_id) + 1, kNone32);
+      for (std::size_t i = 0; i < nodes.size(); ++i) {
+        std::uint32_t& slot = table_[Value(nodes[i].id)];
+        if (slot != kNone32) return i;
+        slot = static_cast<std::uint32_t>(i);
+      }
     } else {
-      Status s = skeleton_.AddLink(lo, hi);
-      SKL_CHECK(s.ok());
-      std::size_t duplicates = requests - 1;
+      map_.reserve(nodes.size());
+      for (std::size_t i = 0; i < nodes.size(); ++i)
+        if (!map_.emplace(Value(nodes[i].id), static_cast<std::uint32_t>(i)).second) return i;
+    }
+    return nodes.size();
+  }
+  std::uint32_t Find(std::uint64_t id) const {
+    if (dense_) return id < table_.size() ? table_[static_cast<std::size_t>(id)] : kNone32;
+    auto it = map_.find(id);
+    return it == map_.end() ? kNone32 : it->second;
+  }
+
+ private:
+  bool dense_ = true;
+  PopulatedVector<std::uint32_t> table_;
+  std::unordered_map<std::uint64_t, std::uint32_t> map_;
+};
+
+// Union-find over dense indices, for the component count.
+class DisjointSets {
+ public:
+  explicit DisjointSets(std::size_t n) : parent_(n) {
+    for (std::size_t i = 0; i < n; ++i) parent_[i] = static_cast<std::uint32_t>(i);
+  }
+  std::uint32_t Root(std::uint32_t x) {
+    while (parent_[x] != x) {
+      parent_[x] = parent_[parent_[x]];
+      x = parent_[x];
+    }
+    return x;
+  }
+  void Unite(std::uint32_t a, std::uint32_t b) {
+    a = Root(a);
+    b = Root(b);
+    if (a != b) parent_[std::max(a, b)] = std::min(a, b);
+  }
+  std::size_t CountRoots() {
+    std::size_t roots = 0;
+    for (std::size_t i = 0; i < parent_.size(); ++i) roots += Root(static_cast<std::uint32_t>(i)) == i;
+    return roots;
+  }
+
+ private:
+  PopulatedVector<std::uint32_t> parent_;
+};
+
+}  // namespace
+
+StatusOr<ImportResult> SkeletonAssembler::Finish(SkeletonFormat format, const Options& options) {
+  const std::size_t n = nodes_.size();
+  IdIndex index;
+  if (std::size_t dup = index.Build(nodes_); dup != n) {
+    Status s = LineError(node_lines_[dup], kDuplicateId,
+                         "node id " + ToString(nodes_[dup].id) + " appears twice");
+    s.WithNodes({nodes_[dup].id});
+    return s;
+  }
+
+  // Resolve requests to index pairs (lo < hi), bucketed by lo (counting sort).
+  constexpr std::uint8_t kByLo = 1, kByHi = 2;
+  struct Entry {
+    std::uint32_t hi;
+    std::uint32_t line;
+    std::uint8_t lister;  // kByLo / kByHi / 0
+  };
+  PopulatedVector<std::uint32_t> start(n + 1, 0);
+  PopulatedVector<std::uint32_t> lo_of(links_.size(), kNone32);
+  for (std::size_t k = 0; k < links_.size(); ++k) {
+    const LinkRequest& r = links_[k];
+    if (r.a == r.b) {
+      std::uint32_t i = index.Find(r.a);
+      log_->Add(repair_kind::kSelfLinks, "links from a node to itself, dropped", r.line,
+                i == kNone32 ? std::nullopt : std::optional<NodeId>(NodeId{r.a}));
+      continue;
+    }
+    std::uint32_t ia = index.Find(r.a), ib = index.Find(r.b);
+    if (ia == kNone32 || ib == kNone32) {
+      std::optional<NodeId> present;
+      if (ia != kNone32) present = NodeId{r.a};
+      if (ib != kNone32) present = NodeId{r.b};
+      log_->Add(options.missing_kind, options.missing_message, r.line, present);
+      continue;
+    }
+    lo_of[k] = std::min(ia, ib);
+    ++start[lo_of[k] + 1];
+  }
+  for (std::size_t i = 0; i < n; ++i) start[i + 1] += start[i];
+  PopulatedVector<Entry> entries(start[n]);
+  {
+    PopulatedVector<std::uint32_t> fill(start.begin(), start.end() - 1);
+    for (std::size_t k = 0; k < links_.size(); ++k) {
+      if (lo_of[k] == kNone32) continue;
+      const LinkRequest& r = links_[k];
+      std::uint32_t ia = index.Find(r.a), ib = index.Find(r.b);
+      std::uint32_t lo = std::min(ia, ib), hi = std::max(ia, ib);
+      std::uint8_t lister = 0;
+      if (r.lister == static_cast<std::uint8_t>(Lister::kFirst)) lister = ia == lo ? kByLo : kByHi;
+      if (r.lister == static_cast<std::uint8_t>(Lister::kSecond)) lister = ib == lo ? kByLo : kByHi;
+      entries[fill[lo]++] = Entry{hi, r.line, lister};
+    }
+  }
+  PopulatedVector<LinkRequest>().swap(links_);
+  PopulatedVector<std::uint32_t>().swap(lo_of);
+
+  // Unique links, degrees and components.
+  PopulatedVector<std::pair<std::uint32_t, std::uint32_t>> unique;
+  unique.reserve(entries.size() / (options.listed_from_both_ends ? 2 : 1) + 1);
+  PopulatedVector<std::uint32_t> degree(n, 0);
+  DisjointSets sets(n);
+  std::size_t listed_twice = 0;
+  for (std::size_t lo = 0; lo < n; ++lo) {
+    Entry* b = entries.data() + start[lo];
+    Entry* e = entries.data() + start[lo + 1];
+    if (e - b > 1)
+      std::sort(b, e, [](const Entry& x, const Entry& y) {
+        return x.hi != y.hi ? x.hi < y.hi : x.line < y.line;
+      });
+    for (Entry* g = b; g < e;) {
+      Entry* h = g + 1;
+      std::uint8_t listers = g->lister;
+      while (h < e && h->hi == g->hi) listers |= (h++)->lister;
+      const std::uint32_t hi = g->hi;
+      const NodeId lo_id = nodes_[lo].id, hi_id = nodes_[hi].id;
+      unique.emplace_back(static_cast<std::uint32_t>(lo), hi);
+      ++degree[lo];
+      ++degree[hi];
+      sets.Unite(static_cast<std::uint32_t>(lo), hi);
+      std::size_t duplicates = static_cast<std::size_t>(h - g) - 1;
       if (options.listed_from_both_ends) {
-        if (listers == (kListerLo | kListerHi)) {
+        if (listers == (kByLo | kByHi)) {
           --duplicates;
-          log_->Add(repair_kind::kLinksListedTwice,
-                    "links listed from both ends (the format's convention), merged", 0,
-                    std::nullopt);
+          ++listed_twice;
         } else {
-          NodeId silent = (listers & kListerLo) ? hi : lo;
           log_->Add(repair_kind::kOneSidedLinks,
-                    "links listed by one end only, kept (the other end's list was short)", r.line,
-                    silent);
+                    "links listed by one end only, kept (the other end's list was short)", g->line,
+                    (listers & kByLo) ? hi_id : lo_id);
         }
       }
       if (duplicates > 0) {
-        for (std::size_t k = i + 1; k < j; ++k) {
+        for (Entry* d = g + 1; d < h; ++d)
           log_->Add(repair_kind::kDuplicateLinks, "links listed more than once, duplicates dropped",
-                    links_[k].line, lo, 0);
-        }
-        // Count once per surplus listing.
+                    d->line, lo_id, 0);
         log_->Add(repair_kind::kDuplicateLinks, "links listed more than once, duplicates dropped",
                   0, std::nullopt, duplicates);
       }
+      g = h;
     }
-    i = j;
   }
-  std::vector<LinkRequest>().swap(links_);
-}
-
-ImportResult SkeletonAssembler::Finish(SkeletonFormat format, const Options& options) {
-  ResolveLinks(options);
+  if (listed_twice > 0)
+    log_->Add(repair_kind::kLinksListedTwice,
+              "links listed from both ends (the format's convention), merged", 0, std::nullopt,
+              listed_twice);
+  PopulatedVector<Entry>().swap(entries);
+  PopulatedVector<std::uint32_t>().swap(start);
 
   for (const FlagRequest& f : articulations_) {
-    NodeId id{f.id};
-    const Node* node = skeleton_.Find(id);
-    if (node == nullptr || skeleton_.Degree(id) != 2) {
+    std::uint32_t i = index.Find(f.id);
+    if (i == kNone32 || degree[i] != 2) {
       log_->Add(repair_kind::kArticulationCleared,
                 "articulation flags on missing nodes or on nodes that are not joints, cleared",
-                f.line, node ? std::optional<NodeId>(id) : std::nullopt);
+                f.line, i == kNone32 ? std::nullopt : std::optional<NodeId>(NodeId{f.id}));
       continue;
     }
-    Node flagged = *node;
-    flagged.articulation = true;
-    skeleton_.SetNode(flagged);
+    nodes_[i].articulation = true;
   }
   std::vector<FlagRequest>().swap(articulations_);
 
-  if (next_id_) {
-    if (NodeId{*next_id_} < skeleton_.next_id()) {
-      log_->Add(repair_kind::kNextIdRaised,
-                "the recorded next id was not above every node id; raised to " +
-                    ToString(skeleton_.next_id()),
-                next_id_line_);
-    }
-    skeleton_.ReserveIdsBelow(NodeId{*next_id_});
-  }
-
-  // Isolated nodes and radii, in id order so that examples are the smallest ids.
+  // Isolated nodes and zero radii.
   std::size_t isolated = 0, zero = 0;
-  std::vector<NodeId> isolated_examples, zero_examples;
-  skeleton_.ForEachNode([&](const Node& node) {
-    if (skeleton_.Degree(node.id) == 0) {
+  for (std::size_t i = 0; i < n; ++i) {
+    if (degree[i] == 0) {
       ++isolated;
-      isolated_examples.push_back(node.id);
-      if (isolated_examples.size() > 4 * Repair::kMaxExamples) {
-        std::sort(isolated_examples.begin(), isolated_examples.end());
-        isolated_examples.resize(Repair::kMaxExamples);
-      }
+      log_->Add(repair_kind::kIsolatedNodes, "nodes without links (valence 0), kept", 0,
+                nodes_[i].id, 0);
     }
-    if (options.has_radii && node.radius == 0) {
+    if (options.has_radii && nodes_[i].radius == 0) {
       ++zero;
-      zero_examples.push_back(node.id);
-      if (zero_examples.size() > 4 * Repair::kMaxExamples) {
-        std::sort(zero_examples.begin(), zero_examples.end());
-        zero_examples.resize(Repair::kMaxExamples);
-      }
+      log_->Add(repair_kind::kZeroRadii, "nodes with a zero radius, kept", 0, nodes_[i].id, 0);
     }
-  });
-  auto note = [&](std::string_view kind, std::string_view message, std::size_t count,
-                  std::vector<NodeId>& examples) {
-    if (count == 0) return;
-    std::sort(examples.begin(), examples.end());
-    if (examples.size() > Repair::kMaxExamples) examples.resize(Repair::kMaxExamples);
-    log_->Add(kind, message, 0, std::nullopt, count);
-    for (NodeId id : examples) log_->Add(kind, message, 0, id, 0);
-  };
-  note(repair_kind::kIsolatedNodes, "nodes without links (valence 0), kept", isolated,
-       isolated_examples);
-  note(repair_kind::kZeroRadii, "nodes with a zero radius, kept", zero, zero_examples);
-  if (skeleton_.empty()) log_->Add(repair_kind::kEmpty, "the file holds no nodes", 0);
+  }
+  if (isolated > 0)
+    log_->Add(repair_kind::kIsolatedNodes, "nodes without links (valence 0), kept", 0,
+              std::nullopt, isolated);
+  if (zero > 0)
+    log_->Add(repair_kind::kZeroRadii, "nodes with a zero radius, kept", 0, std::nullopt, zero);
+  if (n == 0) log_->Add(repair_kind::kEmpty, "the file holds no nodes", 0);
 
   ImportResult result;
   result.report.format = format;
-  result.report.nodes = skeleton_.NodeCount();
-  result.report.links = skeleton_.LinkCount();
-  result.report.components = CountComponents(skeleton_);
+  result.report.nodes = n;
+  result.report.links = unique.size();
+  result.report.components = sets.CountRoots();
+
+  // The skeleton itself.
+  Skeleton& s = result.skeleton;
+  s.Reserve(n);
+  for (const Node& node : nodes_) {
+    Status st = s.AddNode(node);
+    SKL_CHECK(st.ok());
+  }
+  for (auto [lo, hi] : unique) {
+    Status st = s.AddLink(nodes_[lo].id, nodes_[hi].id);
+    SKL_CHECK(st.ok());
+  }
+  PopulatedVector<Node>().swap(nodes_);
+  PopulatedVector<std::uint32_t>().swap(node_lines_);
+  if (next_id_) {
+    if (NodeId{*next_id_} < s.next_id()) {
+      log_->Add(repair_kind::kNextIdRaised,
+                "the recorded next id was not above every node id; raised to " +
+                    ToString(s.next_id()),
+                next_id_line_);
+    }
+    s.ReserveIdsBelow(NodeId{*next_id_});
+  }
   result.report.repairs = log_->Take();
-  result.skeleton = std::move(skeleton_);
-  skeleton_ = Skeleton();
   return result;
 }
 

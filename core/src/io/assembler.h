@@ -9,6 +9,7 @@
 #include <string_view>
 #include <vector>
 
+#include "io/populated_vector.h"
 #include "skeletonlab/graph/skeleton.h"
 #include "skeletonlab/io/report.h"
 #include "skeletonlab/status.h"
@@ -22,6 +23,8 @@ class RepairLog {
   // remembering `line` (when > 0) and `node` as examples.
   void Add(std::string_view kind, std::string_view message, std::int64_t line = 0,
            std::optional<NodeId> node = std::nullopt, std::size_t count = 1);
+  // Forgets the item `kind` (examples gathered for a note that turned out not to apply).
+  void Drop(std::string_view kind);
   std::vector<Repair> Take() { return std::move(items_); }
 
  private:
@@ -50,24 +53,15 @@ class SkeletonAssembler {
   // Capacity hints; capped by the caller to what the input can hold.
   void Reserve(std::size_t nodes, std::size_t link_requests);
 
-  // Adds a node. INVALID_ARGUMENT (with `line`) for non-finite values, a
-  // negative radius, or an id already present (DUPLICATE_ID).
+  // Adds a node. INVALID_ARGUMENT (with `line`) for non-finite values or a
+  // negative radius. A repeated id is refused by Finish() (DUPLICATE_ID, with
+  // the line of the later node).
   Status AddNode(const Node& node, std::int64_t line);
-  bool HasNode(NodeId id) const { return skeleton_.Contains(id); }
-  const Skeleton& skeleton() const { return skeleton_; }
 
-  // Asks for link a-b, resolved in Finish().
+  // Asks for link a-b (node ids), resolved in Finish().
   void RequestLink(std::uint64_t a, std::uint64_t b, std::int64_t line,
                    Lister lister = Lister::kNone) {
-    LinkRequest r;
-    bool swap = b < a;
-    r.lo = swap ? b : a;
-    r.hi = swap ? a : b;
-    r.line = static_cast<std::uint32_t>(line > 0xffffffffll ? 0xffffffffll : line);
-    r.lister = lister == Lister::kNone
-                   ? 0
-                   : ((lister == Lister::kFirst) != swap ? kListerLo : kListerHi);
-    links_.push_back(r);
+    links_.push_back(LinkRequest{a, b, ClampLine(line), static_cast<std::uint8_t>(lister)});
   }
 
   // Marks a node as an articulation, applied in Finish() (cleared and reported
@@ -81,15 +75,15 @@ class SkeletonAssembler {
     next_id_line_ = line;
   }
 
-  // Resolves links and flags, notes isolated nodes and zero radii, and returns
-  // the skeleton with its report (format, counts, the log's items).
-  ImportResult Finish(SkeletonFormat format, const Options& options);
+  // Resolves links and flags, notes isolated nodes and zero radii, builds the
+  // skeleton and its report (format, counts, components, the log's items).
+  // Everything but the final Skeleton is computed on dense indices: no hash
+  // lookups for dense ids, no comparison sort of the links. O(n + m) expected.
+  StatusOr<ImportResult> Finish(SkeletonFormat format, const Options& options);
 
  private:
-  static constexpr std::uint8_t kListerLo = 1;
-  static constexpr std::uint8_t kListerHi = 2;
   struct LinkRequest {
-    std::uint64_t lo, hi;
+    std::uint64_t a, b;  // ids; `a` is the lister when lister == kFirst
     std::uint32_t line;
     std::uint8_t lister;
   };
@@ -97,11 +91,14 @@ class SkeletonAssembler {
     std::uint64_t id;
     std::int64_t line;
   };
-  void ResolveLinks(const Options& options);
+  static std::uint32_t ClampLine(std::int64_t line) {
+    return static_cast<std::uint32_t>(line < 0 ? 0 : (line > 0xffffffffll ? 0xffffffffll : line));
+  }
 
   RepairLog* log_;
-  Skeleton skeleton_;
-  std::vector<LinkRequest> links_;
+  PopulatedVector<Node> nodes_;
+  PopulatedVector<std::uint32_t> node_lines_;
+  PopulatedVector<LinkRequest> links_;
   std::vector<FlagRequest> articulations_;
   std::optional<std::uint64_t> next_id_;
   std::int64_t next_id_line_ = 0;

@@ -204,7 +204,7 @@ StatusOr<ImportResult> ReadCgImpl(std::string_view content, bool cgr) {
 std::string WriteCgImpl(const Skeleton& skeleton, bool cgr, ExportReport* report) {
   using namespace io_internal;
   std::string out;
-  out.reserve(skeleton.NodeCount() * 64 + 32);
+  out.reserve(skeleton.NodeCount() * 104 + skeleton.LinkCount() * 28 + 32);
   out += cgr ? "# D:4 NV:" : "# D:3 NV:";
   AppendUint(&out, skeleton.NodeCount());
   out += " NE:";

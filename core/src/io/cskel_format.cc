@@ -140,7 +140,7 @@ StatusOr<ImportResult> ReadCskel(std::string_view content) {
 std::string WriteCskel(const Skeleton& skeleton, ExportReport* report) {
   using namespace io_internal;
   std::string out;
-  out.reserve(skeleton.NodeCount() * 60 + 32);
+  out.reserve(skeleton.NodeCount() * 80 + skeleton.LinkCount() * 36 + 32);
   AppendUint(&out, skeleton.NodeCount());
   out += ' ';
   AppendUint(&out, skeleton.LinkCount());

@@ -1,6 +1,7 @@
 #include "skeletonlab/io/file.h"
 
 #include <fcntl.h>
+#include <sys/mman.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -68,6 +69,54 @@ StatusOr<std::string> ReadTextFile(const std::string& path) {
     out.append(buf, static_cast<std::size_t>(n));
   }
   return out;
+}
+
+StatusOr<FileView> FileView::Open(const std::string& path) {
+  Fd fd(::open(path.c_str(), O_RDONLY | O_CLOEXEC));
+  if (fd.get() < 0) return ErrnoStatus(errno, "cannot open", path);
+  struct stat st;
+  if (::fstat(fd.get(), &st) != 0) return ErrnoStatus(errno, "cannot stat", path);
+  if (S_ISDIR(st.st_mode)) return Status::InvalidArgument(path + " is a directory");
+  FileView view;
+  if (S_ISREG(st.st_mode) && st.st_size > 0) {
+    const auto size = static_cast<std::size_t>(st.st_size);
+    void* map = ::mmap(nullptr, size, PROT_READ, MAP_PRIVATE | MAP_POPULATE, fd.get(), 0);
+    if (map != MAP_FAILED) {
+      ::madvise(map, size, MADV_SEQUENTIAL);
+      view.map_ = map;
+      view.map_size_ = size;
+      view.text_ = std::string_view(static_cast<const char*>(map), size);
+      return view;
+    }
+  }
+  SKL_ASSIGN_OR_RETURN(view.owned_, ReadTextFile(path));
+  view.text_ = view.owned_;
+  return view;
+}
+
+FileView::FileView(FileView&& other) noexcept { *this = std::move(other); }
+
+FileView& FileView::operator=(FileView&& other) noexcept {
+  if (this == &other) return *this;
+  Release();
+  map_ = other.map_;
+  map_size_ = other.map_size_;
+  owned_ = std::move(other.owned_);
+  text_ = map_ != nullptr ? other.text_ : std::string_view(owned_);
+  other.map_ = nullptr;
+  other.map_size_ = 0;
+  other.text_ = {};
+  return *this;
+}
+
+FileView::~FileView() { Release(); }
+
+void FileView::Release() {
+  if (map_ != nullptr) ::munmap(map_, map_size_);
+  map_ = nullptr;
+  map_size_ = 0;
+  text_ = {};
+  owned_.clear();
 }
 
 Status WriteTextFile(const std::string& path, std::string_view content) {

@@ -1,6 +1,8 @@
 #include "io/json.h"
 
+#include <charconv>
 #include <cmath>
+#include <type_traits>
 
 #include "io/text_scan.h"
 
@@ -346,6 +348,68 @@ Status JsonReader::ExpectEnd() {
   SkipSpace();
   if (pos_ < text_.size()) return Error("unexpected text after the document: " + Quote(text_.substr(pos_, 8)));
   return Status::Ok();
+}
+
+namespace {
+
+// A JSON number at [p, end): the first character a digit or '-', no leading
+// zeros; parsed with std::from_chars. Returns the end of the number or nullptr.
+template <typename T>
+const char* CanonicalNumber(const char* p, const char* end, T* out) {
+  const char* q = p;
+  if (q < end && *q == '-') ++q;
+  if (q >= end || *q < '0' || *q > '9') return nullptr;
+  if (*q == '0' && q + 1 < end && q[1] >= '0' && q[1] <= '9') return nullptr;
+  auto r = std::from_chars(p, end, *out);
+  if (r.ec != std::errc()) return nullptr;
+  if constexpr (std::is_floating_point_v<T>) {
+    if (!std::isfinite(*out) || r.ptr[-1] == '.') return nullptr;
+  }
+  return r.ptr;
+}
+
+bool Literal(const char*& p, const char* end, std::string_view lit) {
+  if (static_cast<std::size_t>(end - p) < lit.size() || std::string_view(p, lit.size()) != lit)
+    return false;
+  p += lit.size();
+  return true;
+}
+
+}  // namespace
+
+bool JsonReader::TryCanonicalNode(std::uint64_t* id, double xyzr[4], bool* articulation) {
+  SkipSpace();
+  const char* p = text_.data() + pos_;
+  const char* end = text_.data() + text_.size();
+  static constexpr std::string_view kKeys[4] = {",\"x\":", ",\"y\":", ",\"z\":", ",\"r\":"};
+  if (!Literal(p, end, "{\"id\":")) return false;
+  if (*p == '-' || !(p = CanonicalNumber(p, end, id))) return false;
+  for (int k = 0; k < 4; ++k) {
+    if (!Literal(p, end, kKeys[k])) return false;
+    if (!(p = CanonicalNumber(p, end, &xyzr[k]))) return false;
+  }
+  if (Literal(p, end, ",\"articulation\":true}")) {
+    *articulation = true;
+  } else if (Literal(p, end, ",\"articulation\":false}") || Literal(p, end, "}")) {
+    *articulation = false;
+  } else {
+    return false;
+  }
+  pos_ = static_cast<std::size_t>(p - text_.data());
+  return true;
+}
+
+bool JsonReader::TryCanonicalPair(std::uint64_t* a, std::uint64_t* b) {
+  SkipSpace();
+  const char* p = text_.data() + pos_;
+  const char* end = text_.data() + text_.size();
+  if (!Literal(p, end, "[") || p >= end || *p == '-' || !(p = CanonicalNumber(p, end, a)))
+    return false;
+  if (!Literal(p, end, ",") || p >= end || *p == '-' || !(p = CanonicalNumber(p, end, b)))
+    return false;
+  if (!Literal(p, end, "]")) return false;
+  pos_ = static_cast<std::size_t>(p - text_.data());
+  return true;
 }
 
 void AppendJsonString(std::string* out, std::string_view s) {

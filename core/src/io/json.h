@@ -55,6 +55,16 @@ class JsonReader {
   // OK when only whitespace is left.
   Status ExpectEnd();
 
+  // Fast paths for the exact text the native writer produces. Each tries to
+  // read, at the current position (after whitespace), one canonical value:
+  //   {"id":N,"x":X,"y":Y,"z":Z,"r":R,"articulation":B}   (node)
+  //   [A,B]                                               (link)
+  // On success the value is consumed and true returned; otherwise nothing is
+  // consumed and the caller reads the value with the general calls above (which
+  // also produce the errors). Numbers follow JSON's grammar.
+  bool TryCanonicalNode(std::uint64_t* id, double xyzr[4], bool* articulation);
+  bool TryCanonicalPair(std::uint64_t* a, std::uint64_t* b);
+
  private:
   void SkipSpace();
   Status Expect(char c, const char* what);

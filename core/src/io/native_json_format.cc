@@ -26,8 +26,21 @@ void Ignored(RepairLog* log, JsonReader& json) {
 Status ReadNode(JsonReader& json, SkeletonAssembler* out, RepairLog* log) {
   json.Peek();  // to the node's first character
   const std::int64_t line = json.line();
-  SKL_RETURN_IF_ERROR(json.BeginObject());
   Node node;
+  {
+    std::uint64_t id;
+    double v[4];
+    bool flag;
+    if (json.TryCanonicalNode(&id, v, &flag)) {
+      node.id = NodeId{id};
+      node.position = Vec3(v[0], v[1], v[2]);
+      node.radius = v[3];
+      SKL_RETURN_IF_ERROR(out->AddNode(node, line));
+      if (flag) out->RequestArticulation(id, line);
+      return Status::Ok();
+    }
+  }
+  SKL_RETURN_IF_ERROR(json.BeginObject());
   bool articulation = false;
   unsigned seen = 0;  // bits: id x y z r
   bool more;
@@ -166,9 +179,13 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
   SKL_RETURN_IF_ERROR(CheckNotEmpty(content, "native JSON"));
   RepairLog log;
   SkeletonAssembler assembler(&log);
-  // A node object takes at least 40 bytes, a link 6.
-  assembler.Reserve(CappedReserve(content.size() / 40, content.size(), 1),
-                    CappedReserve(content.size() / 40, content.size(), 1));
+  // Every node has an "id" member: their count bounds the nodes (comments have
+  // ids too); skeletons have about as many links as nodes.
+  std::size_t ids = 0;
+  for (std::size_t at = content.find("\"id\""); at != std::string_view::npos;
+       at = content.find("\"id\"", at + 4))
+    ++ids;
+  assembler.Reserve(ids, ids);
   JsonReader json(content);
   DocumentExtras extras;
   bool has_format = false, has_nodes = false;
@@ -220,7 +237,7 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
         json.Peek();
         const std::int64_t line = json.line();
         std::uint64_t a, b;
-        SKL_RETURN_IF_ERROR(ReadIdPair(json, &a, &b));
+        if (!json.TryCanonicalPair(&a, &b)) SKL_RETURN_IF_ERROR(ReadIdPair(json, &a, &b));
         assembler.RequestLink(a, b, line);
       }
     } else if (key == "comments") {
@@ -241,7 +258,8 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
   if (!has_format)
     return LineError(1, kParseError, "no \"format\":\"skeletonlab\" member: not a SkeletonLab document");
   if (!has_nodes) return LineError(1, kParseError, "the document has no \"nodes\" member");
-  ImportResult result = assembler.Finish(SkeletonFormat::kNativeJson, SkeletonAssembler::Options{});
+  SKL_ASSIGN_OR_RETURN(ImportResult result,
+                       assembler.Finish(SkeletonFormat::kNativeJson, SkeletonAssembler::Options{}));
   result.extras = std::move(extras);
   return result;
 }
@@ -250,7 +268,7 @@ std::string WriteNativeJson(const Skeleton& skeleton, const DocumentExtras* extr
                             ExportReport* report) {
   using namespace io_internal;
   std::string out;
-  out.reserve(skeleton.NodeCount() * 110 + skeleton.LinkCount() * 20 + 256);
+  out.reserve(skeleton.NodeCount() * 176 + skeleton.LinkCount() * 28 + 256);
   out += "{\"format\":\"skeletonlab\",\"version\":1,\"name\":";
   AppendJsonString(&out, extras ? std::string_view(extras->name) : std::string_view());
   out += ",\"next_id\":";

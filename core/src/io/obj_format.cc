@@ -85,7 +85,7 @@ StatusOr<ImportResult> ReadObj(std::string_view content, std::optional<double> w
 std::string WriteObj(const Skeleton& skeleton, ExportReport* report) {
   using namespace io_internal;
   std::string out;
-  out.reserve(skeleton.NodeCount() * 64 + 64);
+  out.reserve(skeleton.NodeCount() * 104 + skeleton.LinkCount() * 16 + 64);
   out += "# OBJ polyline written by SkeletonLab: ";
   AppendUint(&out, skeleton.NodeCount());
   out += " vertices, ";

@@ -61,7 +61,7 @@ StatusOr<ImportResult> ReadPolylines(std::string_view content,
 std::string WritePolylines(const Skeleton& skeleton, ExportReport* report) {
   using namespace io_internal;
   std::string out;
-  out.reserve(skeleton.NodeCount() * 60 + 16);
+  out.reserve(skeleton.NodeCount() * 80 + skeleton.LinkCount() * 80 + 16);
   std::vector<NodeId> order;  // nodes in order of first appearance
   order.reserve(skeleton.NodeCount());
   std::unordered_map<NodeId, bool> written;

@@ -198,7 +198,7 @@ std::string WriteSkel(const Skeleton& skeleton, ExportReport* report) {
   using io_internal::AppendDouble;
   using io_internal::AppendUint;
   std::string out;
-  out.reserve(64 + skeleton.NodeCount() * 72);
+  out.reserve(64 + skeleton.NodeCount() * 128 + skeleton.LinkCount() * 24);
   out += kHeader;
   out += '\n';
   AppendUint(&out, skeleton.NodeCount());

@@ -207,10 +207,9 @@ StatusOr<ImportResult> ReadSkeleton(std::string_view content, const ImportOption
 }
 
 StatusOr<ImportResult> ReadSkeletonFile(const std::string& path, const ImportOptions& options) {
-  SKL_ASSIGN_OR_RETURN(std::string content, ReadTextFile(path));
-  if (IsBlank(content))
-    return LineError(1, kEmptyFile, "the file " + path + " is empty");
-  return ReadSkeleton(content, options, path);
+  SKL_ASSIGN_OR_RETURN(FileView file, FileView::Open(path));
+  if (IsBlank(file.text())) return LineError(1, kEmptyFile, "the file " + path + " is empty");
+  return ReadSkeleton(file.text(), options, path);
 }
 
 std::string WriteSkeleton(const Skeleton& skeleton, SkeletonFormat format, ExportReport* report,

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <unordered_map>
-#include <unordered_set>
 #include <vector>
 
 #include "io/assembler.h"
@@ -71,13 +70,15 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
 
   // Pass 2: nodes. The first sample of an id wins; repeats are set aside.
   assembler.Reserve(samples.size(), samples.size());
+  std::unordered_map<std::uint64_t, std::uint32_t> first;  // id -> its first sample
+  first.reserve(samples.size());
   std::vector<std::size_t> repeats;
   std::size_t typed = 0;
   std::int64_t typed_line = 0;
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Sample& s = samples[i];
     if (s.type != 0 && typed++ == 0) typed_line = s.line;
-    if (assembler.HasNode(NodeId{s.id})) {
+    if (!first.emplace(s.id, static_cast<std::uint32_t>(i)).second) {
       repeats.push_back(i);
       continue;
     }
@@ -91,82 +92,62 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
     log.Add(repair_kind::kIgnoredFields, "sample types (column 2) are not kept", typed_line,
             std::nullopt, typed);
 
-  // Repeated ids: identical repeats are dropped, differing ones get new ids.
+  // Repeated ids: identical repeats are dropped, differing ones get new ids
+  // above every id of the file.
   std::vector<std::pair<std::uint64_t, std::size_t>> kept_repeats;  // new id, sample index
-  if (!repeats.empty()) {
-    constexpr std::size_t kUnset = static_cast<std::size_t>(-1);
-    std::unordered_map<std::uint64_t, std::size_t> first;
-    for (std::size_t i : repeats) first.emplace(samples[i].id, kUnset);
-    for (std::size_t i = 0; i < samples.size(); ++i) {
-      auto it = first.find(samples[i].id);
-      if (it != first.end() && it->second == kUnset) it->second = i;
+  std::uint64_t fresh = max_id + 1;
+  for (std::size_t i : repeats) {
+    const Sample& s = samples[i];
+    const Sample& f = samples[first.at(s.id)];
+    bool identical = f.type == s.type && f.position == s.position && f.radius == s.radius &&
+                     f.parent == s.parent;
+    const char* message =
+        "repeated sample ids: exact repeats dropped, differing samples kept under new ids";
+    if (identical) {
+      log.Add(repair_kind::kRepeatedIds, message, s.line, NodeId{s.id});
+      continue;
     }
-    std::uint64_t fresh = max_id + 1;
-    for (std::size_t i : repeats) {
-      const Sample& s = samples[i];
-      const Sample& f = samples[first[s.id]];
-      bool identical = f.type == s.type && f.position == s.position && f.radius == s.radius &&
-                       f.parent == s.parent;
-      if (identical) {
-        log.Add(repair_kind::kRepeatedIds,
-                "repeated sample ids: exact repeats dropped, differing samples kept under new ids",
-                s.line, NodeId{s.id});
-        continue;
-      }
-      Node node;
-      node.id = NodeId{fresh};
-      node.position = s.position;
-      node.radius = s.radius;
-      SKL_RETURN_IF_ERROR(assembler.AddNode(node, s.line));
-      log.Add(repair_kind::kRepeatedIds,
-              "repeated sample ids: exact repeats dropped, differing samples kept under new ids",
-              s.line, NodeId{fresh});
-      kept_repeats.emplace_back(fresh, i);
-      ++fresh;
-    }
+    Node node;
+    node.id = NodeId{fresh};
+    node.position = s.position;
+    node.radius = s.radius;
+    SKL_RETURN_IF_ERROR(assembler.AddNode(node, s.line));
+    log.Add(repair_kind::kRepeatedIds, message, s.line, NodeId{fresh});
+    kept_repeats.emplace_back(fresh, i);
+    ++fresh;
   }
 
   // Pass 3: links to parents, roots, order.
   std::size_t roots = 0;
-  std::vector<NodeId> root_examples;
   auto link_to_parent = [&](std::uint64_t child, std::size_t index) {
     const Sample& s = samples[index];
-    bool missing = s.parent >= 0 && !assembler.HasNode(NodeId{static_cast<std::uint64_t>(s.parent)});
-    if (s.parent < 0 || missing) {
-      if (root_examples.size() < Repair::kMaxExamples) root_examples.push_back(NodeId{child});
-      ++roots;
+    auto parent = s.parent >= 0 ? first.find(static_cast<std::uint64_t>(s.parent)) : first.end();
+    if (parent == first.end()) {
+      ++roots;  // a root, or a sample whose parent does not exist
+      log.Add(repair_kind::kSeveralRoots, "several roots (each starts a tree)", 0, NodeId{child},
+              0);
+    } else if (parent->second > index) {
+      log.Add(repair_kind::kUnorderedSamples, "samples listed before their parent, linked", s.line,
+              NodeId{child});
     }
-    if (s.parent >= 0) {
-      assembler.RequestLink(child, static_cast<std::uint64_t>(s.parent), s.line);
-    }
+    if (s.parent >= 0) assembler.RequestLink(child, static_cast<std::uint64_t>(s.parent), s.line);
   };
   {
-    std::unordered_set<std::uint64_t> seen;
-    bool repeated_ids = !repeats.empty();
     std::size_t r = 0;
-    // Ordered files need no set: a parent precedes its child when its id was
-    // already read. Track the ids read so far only as a running set.
-    seen.reserve(samples.size());
     for (std::size_t i = 0; i < samples.size(); ++i) {
-      const Sample& s = samples[i];
-      if (repeated_ids && r < repeats.size() && repeats[r] == i) {
+      if (r < repeats.size() && repeats[r] == i) {
         ++r;
         continue;
       }
-      link_to_parent(s.id, i);
-      if (s.parent >= 0 && s.parent != static_cast<std::int64_t>(s.id) &&
-          !seen.count(static_cast<std::uint64_t>(s.parent)) &&
-          assembler.HasNode(NodeId{static_cast<std::uint64_t>(s.parent)}))
-        log.Add(repair_kind::kUnorderedSamples, "samples listed before their parent, linked",
-                s.line, NodeId{s.id});
-      seen.insert(s.id);
+      link_to_parent(samples[i].id, i);
     }
   }
   for (auto [id, index] : kept_repeats) link_to_parent(id, index);
   if (roots > 1) {
     log.Add(repair_kind::kSeveralRoots, "several roots (each starts a tree)", 0, std::nullopt,
             roots);
-    for (NodeId id : root_examples) log.Add(repair_kind::kSeveralRoots, "", 0, id, 0);
+  } else {
+    log.Drop(repair_kind::kSeveralRoots);
   }
 
   SkeletonAssembler::Options options;
@@ -178,7 +159,7 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
 std::string WriteSwc(const Skeleton& skeleton, ExportReport* report) {
   using namespace io_internal;
   std::string out;
-  out.reserve(64 + skeleton.NodeCount() * 64);
+  out.reserve(64 + skeleton.NodeCount() * 128);
   out += "# SWC written by SkeletonLab: ";
   AppendUint(&out, skeleton.NodeCount());
   out += " samples\n# id type x y z radius parent\n";

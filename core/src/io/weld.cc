@@ -121,7 +121,7 @@ Status CheckWeldTolerance(std::optional<double> tolerance) {
   return Status::Ok();
 }
 
-ImportResult AssembleWelded(const WeldedInput& input, std::optional<double> tolerance,
+StatusOr<ImportResult> AssembleWelded(const WeldedInput& input, std::optional<double> tolerance,
                             SkeletonFormat format, RepairLog* log) {
   const double tol = tolerance ? *tolerance : DefaultWeldTolerance(input.points);
   WeldResult weld = WeldPoints(input.points, tol);

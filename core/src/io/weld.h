@@ -53,7 +53,7 @@ Status CheckWeldTolerance(std::optional<double> tolerance);
 // gives the welded points ids 0.. in order of first occurrence, and links the
 // segments through the assembler (self-links and duplicates reported there).
 // Radii are 0 (NO_RADII).
-ImportResult AssembleWelded(const WeldedInput& input, std::optional<double> tolerance,
+StatusOr<ImportResult> AssembleWelded(const WeldedInput& input, std::optional<double> tolerance,
                             SkeletonFormat format, RepairLog* log);
 
 // For writers: how many of `positions` (in file order) a reload with the
