@@ -8,12 +8,11 @@
 // file back through ReadSkeletonFile (time), checks the result equals the
 // original, and prints the memory the imported skeleton holds: the growth of
 // the resident set across the read divided by the node count (measured after
-// malloc_trim, the file's text being unmapped before the read returns). Targets (SPEC section 7): read under 2 s,
-// under 200 bytes per node. Prints figures; it is not a timed test.
+// malloc_trim, the file's text being unmapped before the read returns). Targets (SPEC section 7):
+// read under 2 s, under 200 bytes per node. Prints figures; it is not a timed test.
 #include <malloc.h>
-#include <unistd.h>
-
 #include <time.h>
+#include <unistd.h>
 
 #include <chrono>
 #include <cstdio>
@@ -65,7 +64,8 @@ Skeleton Generate(std::size_t n, unsigned seed) {
   for (std::size_t i = 0; i < n; ++i) {
     std::size_t parent = i - 1;
     if (i % 64 == 0 && i > 0) parent = rng() % i;  // start a new branch somewhere earlier
-    Vec3 p = i == 0 ? Vec3::Zero() : Vec3(positions[parent] + Vec3(step(rng), step(rng), step(rng)));
+    Vec3 p =
+        i == 0 ? Vec3::Zero() : Vec3(positions[parent] + Vec3(step(rng), step(rng), step(rng)));
     positions.push_back(p);
     NodeId id = s.AddNewNode(p, radius(rng));
     if (i > 0) {
@@ -133,8 +133,8 @@ void Run(const Skeleton& s, SkeletonFormat format, const std::string& dir) {
     std::fprintf(stderr, "parse: %s\n", parsed.status().ToString().c_str());
     std::exit(1);
   }
-  const bool same = result->skeleton == s && result->skeleton.next_id() == s.next_id() &&
-                    parsed->skeleton == s;
+  const bool same =
+      result->skeleton == s && result->skeleton.next_id() == s.next_id() && parsed->skeleton == s;
   const double n = static_cast<double>(s.NodeCount());
   std::printf(
       "%-5s  write text %.3f s wall, %.3f s cpu; file %.3f s  size %.1f MB (%.1f B/node)\n"
@@ -144,9 +144,11 @@ void Run(const Skeleton& s, SkeletonFormat format, const std::string& dir) {
       "       round trip %s; %s\n",
       std::string(skeletonlab::FormatName(format)).c_str(), Seconds(t0, t1), cpu1 - cpu0,
       Seconds(t1, t2), bytes / 1e6, bytes / n, Seconds(t5, t6), cpu6 - cpu5, Seconds(t3, t4),
-      cpu4 - cpu3, Seconds(t5, t6) < 2.0 ? "met" : (cpu6 - cpu5 < 2.0 ? "met in cpu time" : "MISSED"), (rss_after - rss_before) / n,
-      (rss_after - rss_before) / 1e6, (rss_after - rss_before) / n < 200 ? "met" : "MISSED",
-      same ? "exact" : "DIFFERS", result->report.Summary().substr(0, 160).c_str());
+      cpu4 - cpu3,
+      Seconds(t5, t6) < 2.0 ? "met" : (cpu6 - cpu5 < 2.0 ? "met in cpu time" : "MISSED"),
+      (rss_after - rss_before) / n, (rss_after - rss_before) / 1e6,
+      (rss_after - rss_before) / n < 200 ? "met" : "MISSED", same ? "exact" : "DIFFERS",
+      result->report.Summary().substr(0, 160).c_str());
 }
 
 }  // namespace

@@ -2,9 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "skeletonlab/io/file.h"
-#include "skeletonlab/io/skel_format.h"
-#include "skeletonlab/io/swc_format.h"
+#include "skeletonlab/io/skeleton_io.h"
 
 namespace skeletonlab::testing {
 
@@ -14,18 +12,7 @@ std::string TestDataPath(std::string_view relative) {
 
 ImportResult LoadTestSkeleton(std::string_view file_name) {
   std::string path = TestDataPath("skeletons/" + std::string(file_name));
-  StatusOr<std::string> content = ReadTextFile(path);
-  if (!content.ok()) {
-    ADD_FAILURE() << "cannot read " << path << ": " << content.status().ToString();
-    return {};
-  }
-  StatusOr<ImportResult> result = Status::InvalidArgument("no reader for " + path);
-  std::string_view name = file_name;
-  if (name.ends_with(".skel")) {
-    result = ReadSkel(*content);
-  } else if (name.ends_with(".swc")) {
-    result = ReadSwc(*content);
-  }
+  StatusOr<ImportResult> result = ReadSkeletonFile(path);
   if (!result.ok()) {
     ADD_FAILURE() << "cannot import " << path << ": " << result.status().ToString();
     return {};

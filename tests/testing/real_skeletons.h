@@ -21,8 +21,9 @@ namespace skeletonlab::testing {
 // The absolute path of a file under tests/data ("skeletons/cactus.skel").
 std::string TestDataPath(std::string_view relative);
 
-// Reads tests/data/skeletons/<file_name> with the reader its extension names;
-// records a test failure (and returns an empty result) when it cannot.
+// Reads tests/data/skeletons/<file_name> (ReadSkeletonFile: the format from
+// its name and content); records a test failure (and returns an empty result)
+// when it cannot.
 ImportResult LoadTestSkeleton(std::string_view file_name);
 
 // cactus, dino and neuron, in that order.

@@ -144,7 +144,8 @@ class DisjointSets {
   }
   std::size_t CountRoots() {
     std::size_t roots = 0;
-    for (std::size_t i = 0; i < parent_.size(); ++i) roots += Root(static_cast<std::uint32_t>(i)) == i;
+    for (std::size_t i = 0; i < parent_.size(); ++i)
+      roots += Root(static_cast<std::uint32_t>(i)) == i;
     return roots;
   }
 
@@ -287,8 +288,8 @@ StatusOr<ImportResult> SkeletonAssembler::Finish(SkeletonFormat format, const Op
     }
   }
   if (isolated > 0)
-    log_->Add(repair_kind::kIsolatedNodes, "nodes without links (valence 0), kept", 0,
-              std::nullopt, isolated);
+    log_->Add(repair_kind::kIsolatedNodes, "nodes without links (valence 0), kept", 0, std::nullopt,
+              isolated);
   if (zero > 0)
     log_->Add(repair_kind::kZeroRadii, "nodes with a zero radius, kept", 0, std::nullopt, zero);
   if (n == 0) log_->Add(repair_kind::kEmpty, "the file holds no nodes", 0);
@@ -314,10 +315,10 @@ StatusOr<ImportResult> SkeletonAssembler::Finish(SkeletonFormat format, const Op
   PopulatedVector<std::uint32_t>().swap(node_lines_);
   if (next_id_) {
     if (NodeId{*next_id_} < s.next_id()) {
-      log_->Add(repair_kind::kNextIdRaised,
-                "the recorded next id was not above every node id; raised to " +
-                    ToString(s.next_id()),
-                next_id_line_);
+      log_->Add(
+          repair_kind::kNextIdRaised,
+          "the recorded next id was not above every node id; raised to " + ToString(s.next_id()),
+          next_id_line_);
     }
     s.ReserveIdsBelow(NodeId{*next_id_});
   }

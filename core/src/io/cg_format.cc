@@ -34,6 +34,7 @@ struct RawEdge {
 StatusOr<ImportResult> ReadCgImpl(std::string_view content, bool cgr) {
   using namespace io_internal;
   SKL_RETURN_IF_ERROR(CheckNotEmpty(content, cgr ? ".cgr" : ".cg"));
+  content = StripUtf8Bom(content);
   RepairLog log;
   SkeletonAssembler assembler(&log);
   LineReader lines(content);
@@ -102,7 +103,9 @@ StatusOr<ImportResult> ReadCgImpl(std::string_view content, bool cgr) {
       RawEdge e{0, 0, line};
       SKL_RETURN_IF_ERROR(ReadInt(t, line, "a vertex index", &e.a));
       SKL_RETURN_IF_ERROR(ReadInt(t, line, "a vertex index", &e.b));
-      if (!t.AtEnd()) log.Add(repair_kind::kExtraValues, "values after the two indices of e lines, ignored", line);
+      if (!t.AtEnd())
+        log.Add(repair_kind::kExtraValues, "values after the two indices of e lines, ignored",
+                line);
       edges.push_back(e);
     } else {
       return LineError(line, kParseError, "expected a v, e or # line, found " + Quote(trimmed));
@@ -115,16 +118,16 @@ StatusOr<ImportResult> ReadCgImpl(std::string_view content, bool cgr) {
   if (nv && vcount < *nv) {
     if (edges.empty())
       return LineError(last, kTruncated,
-                       "the file ends after " + std::to_string(vcount) + " of the NV:" +
-                           std::to_string(*nv) + " vertices of the header");
+                       "the file ends after " + std::to_string(vcount) +
+                           " of the NV:" + std::to_string(*nv) + " vertices of the header");
     return LineError(header_line, kCountMismatch,
                      "the header announces NV:" + std::to_string(*nv) + " but the file has " +
                          std::to_string(vcount) + " v lines");
   }
   if (ne && ecount < *ne)
     return LineError(last, kTruncated,
-                     "the file ends after " + std::to_string(ecount) + " of the NE:" +
-                         std::to_string(*ne) + " edges of the header");
+                     "the file ends after " + std::to_string(ecount) +
+                         " of the NE:" + std::to_string(*ne) + " edges of the header");
   if (header_line == 0) {
     if (positions.empty() && edges.empty())
       return LineError(last, kEmptyFile, "the .cg file has neither a header nor records");

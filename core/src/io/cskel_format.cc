@@ -55,8 +55,8 @@ Status NextDouble(TokenStream& s, const char* what, const Where& where, double* 
       if (std::isfinite(*out)) return Status::Ok();
       [[fallthrough]];
     case NumberResult::kOutOfRange:
-      return LineError(s.line(), kNonFinite, std::string(what) + " " + Quote(tok) +
-                                                 " is not a finite number");
+      return LineError(s.line(), kNonFinite,
+                       std::string(what) + " " + Quote(tok) + " is not a finite number");
     case NumberResult::kNotANumber:
       break;
   }
@@ -76,6 +76,7 @@ Status NextInt(TokenStream& s, const char* what, const Where& where, std::int64_
 StatusOr<ImportResult> ReadCskel(std::string_view content) {
   using namespace io_internal;
   SKL_RETURN_IF_ERROR(CheckNotEmpty(content, ".cskel"));
+  content = StripUtf8Bom(content);
   RepairLog log;
   SkeletonAssembler assembler(&log);
   TokenStream s(content);
@@ -84,8 +85,7 @@ StatusOr<ImportResult> ReadCskel(std::string_view content) {
   SKL_RETURN_IF_ERROR(NextInt(s, "the vertex count", counts, &nv));
   const std::int64_t count_line = s.line();
   SKL_RETURN_IF_ERROR(NextInt(s, "the edge count", counts, &ne));
-  if (nv < 0 || ne < 0)
-    return LineError(count_line, kParseError, "negative vertex or edge count");
+  if (nv < 0 || ne < 0) return LineError(count_line, kParseError, "negative vertex or edge count");
   // A vertex takes at least 6 bytes ("0 0 0\n"), an edge record at least 12.
   assembler.Reserve(CappedReserve(static_cast<std::uint64_t>(nv), content.size(), 6),
                     CappedReserve(static_cast<std::uint64_t>(ne), content.size(), 12));
@@ -106,7 +106,8 @@ StatusOr<ImportResult> ReadCskel(std::string_view content) {
     const std::int64_t line = s.line();
     SKL_RETURN_IF_ERROR(NextInt(s, "a vertex index", where, &b));
     double f;
-    for (int j = 0; j < 3; ++j) SKL_RETURN_IF_ERROR(NextDouble(s, "a float of an edge record", where, &f));
+    for (int j = 0; j < 3; ++j)
+      SKL_RETURN_IF_ERROR(NextDouble(s, "a float of an edge record", where, &f));
     SKL_RETURN_IF_ERROR(NextInt(s, "the length of an edge record's list", where, &k));
     if (k < 0) return LineError(s.line(), kParseError, "negative list length " + std::to_string(k));
     for (std::int64_t j = 0; j < k; ++j) {
@@ -127,8 +128,8 @@ StatusOr<ImportResult> ReadCskel(std::string_view content) {
                          std::to_string(count_line) + ": " + Quote(extra));
   if (ne > 0)
     log.Add(repair_kind::kIgnoredFields,
-            "the three floats and the index list of each edge record are not kept", 0,
-            std::nullopt, static_cast<std::size_t>(ne));
+            "the three floats and the index list of each edge record are not kept", 0, std::nullopt,
+            static_cast<std::size_t>(ne));
   if (nv > 0)
     log.Add(repair_kind::kNoRadii, "the format has no radii; every radius is 0", 0, std::nullopt,
             static_cast<std::size_t>(nv));

@@ -17,13 +17,12 @@ void AddLostArticulations(const Skeleton& s, ExportReport* report) {
   std::size_t n = 0;
   s.ForEachNode([&](const Node& node) { n += node.articulation; });
   if (n > 0)
-    report->lost.push_back({"articulation flags", n,
-                            "the format has no articulation flags: " + std::to_string(n) +
-                                " were not written"});
+    report->lost.push_back(
+        {"articulation flags", n,
+         "the format has no articulation flags: " + std::to_string(n) + " were not written"});
 }
 
-void AddLostNextId(const Skeleton& s, const std::vector<NodeId>& sorted_ids,
-                   ExportReport* report) {
+void AddLostNextId(const Skeleton& s, const std::vector<NodeId>& sorted_ids, ExportReport* report) {
   std::uint64_t implied = sorted_ids.empty() ? 0 : Value(sorted_ids.back()) + 1;
   if (Value(s.next_id()) > implied)
     report->lost.push_back({"next id", 0,

@@ -21,28 +21,44 @@ bool EndsWith(std::string_view s, std::string_view suffix) {
 
 std::string_view FormatName(SkeletonFormat format) {
   switch (format) {
-    case SkeletonFormat::kSkel: return "skel";
-    case SkeletonFormat::kCg: return "cg";
-    case SkeletonFormat::kCgr: return "cgr";
-    case SkeletonFormat::kCskel: return "cskel";
-    case SkeletonFormat::kPolylines: return "polylines";
-    case SkeletonFormat::kSwc: return "swc";
-    case SkeletonFormat::kObj: return "obj";
-    case SkeletonFormat::kNativeJson: return "json";
+    case SkeletonFormat::kSkel:
+      return "skel";
+    case SkeletonFormat::kCg:
+      return "cg";
+    case SkeletonFormat::kCgr:
+      return "cgr";
+    case SkeletonFormat::kCskel:
+      return "cskel";
+    case SkeletonFormat::kPolylines:
+      return "polylines";
+    case SkeletonFormat::kSwc:
+      return "swc";
+    case SkeletonFormat::kObj:
+      return "obj";
+    case SkeletonFormat::kNativeJson:
+      return "json";
   }
   return "unknown";
 }
 
 std::string_view FormatExtension(SkeletonFormat format) {
   switch (format) {
-    case SkeletonFormat::kSkel: return ".skel";
-    case SkeletonFormat::kCg: return ".cg";
-    case SkeletonFormat::kCgr: return ".cgr";
-    case SkeletonFormat::kCskel: return ".cskel";
-    case SkeletonFormat::kPolylines: return ".polylines.txt";
-    case SkeletonFormat::kSwc: return ".swc";
-    case SkeletonFormat::kObj: return ".obj";
-    case SkeletonFormat::kNativeJson: return ".json";
+    case SkeletonFormat::kSkel:
+      return ".skel";
+    case SkeletonFormat::kCg:
+      return ".cg";
+    case SkeletonFormat::kCgr:
+      return ".cgr";
+    case SkeletonFormat::kCskel:
+      return ".cskel";
+    case SkeletonFormat::kPolylines:
+      return ".polylines.txt";
+    case SkeletonFormat::kSwc:
+      return ".swc";
+    case SkeletonFormat::kObj:
+      return ".obj";
+    case SkeletonFormat::kNativeJson:
+      return ".json";
   }
   return "";
 }

@@ -28,13 +28,19 @@ JsonReader::Type JsonReader::Peek() {
   SkipSpace();
   if (pos_ >= text_.size()) return Type::kEnd;
   switch (text_[pos_]) {
-    case '{': return Type::kObject;
-    case '[': return Type::kArray;
-    case '"': return Type::kString;
+    case '{':
+      return Type::kObject;
+    case '[':
+      return Type::kArray;
+    case '"':
+      return Type::kString;
     case 't':
-    case 'f': return Type::kBool;
-    case 'n': return Type::kNull;
-    default: break;
+    case 'f':
+      return Type::kBool;
+    case 'n':
+      return Type::kNull;
+    default:
+      break;
   }
   char c = text_[pos_];
   if (c == '-' || (c >= '0' && c <= '9')) return Type::kNumber;
@@ -43,7 +49,8 @@ JsonReader::Type JsonReader::Peek() {
 
 Status JsonReader::Expect(char c, const char* what) {
   SkipSpace();
-  if (pos_ >= text_.size()) return Error(std::string("the text ends where ") + what + " was expected");
+  if (pos_ >= text_.size())
+    return Error(std::string("the text ends where ") + what + " was expected");
   if (text_[pos_] != c)
     return Error(std::string("expected ") + what + ", found " + Quote(text_.substr(pos_, 1)));
   ++pos_;
@@ -69,9 +76,9 @@ Status JsonReader::NextMember(bool* has_member, std::string_view* key) {
   first_.back() = false;
   SkipSpace();
   if (pos_ >= text_.size() || text_[pos_] != '"')
-    return Error(pos_ >= text_.size() ? "the text ends inside an object"
-                                      : "expected a member name, found " +
-                                            Quote(text_.substr(pos_, 1)));
+    return Error(pos_ >= text_.size()
+                     ? "the text ends inside an object"
+                     : "expected a member name, found " + Quote(text_.substr(pos_, 1)));
   SKL_RETURN_IF_ERROR(ReadString(key, &key_storage_));
   SKL_RETURN_IF_ERROR(Expect(':', "':'"));
   *has_member = true;
@@ -159,14 +166,30 @@ Status JsonReader::ReadString(std::string_view* out, std::string* storage) {
     if (pos_ >= text_.size()) break;
     char e = text_[pos_++];
     switch (e) {
-      case '"': *storage += '"'; break;
-      case '\\': *storage += '\\'; break;
-      case '/': *storage += '/'; break;
-      case 'b': *storage += '\b'; break;
-      case 'f': *storage += '\f'; break;
-      case 'n': *storage += '\n'; break;
-      case 'r': *storage += '\r'; break;
-      case 't': *storage += '\t'; break;
+      case '"':
+        *storage += '"';
+        break;
+      case '\\':
+        *storage += '\\';
+        break;
+      case '/':
+        *storage += '/';
+        break;
+      case 'b':
+        *storage += '\b';
+        break;
+      case 'f':
+        *storage += '\f';
+        break;
+      case 'n':
+        *storage += '\n';
+        break;
+      case 'r':
+        *storage += '\r';
+        break;
+      case 't':
+        *storage += '\t';
+        break;
       case 'u': {
         auto hex4 = [&](std::uint32_t* v) {
           if (pos_ + 4 > text_.size()) return false;
@@ -185,8 +208,7 @@ Status JsonReader::ReadString(std::string_view* out, std::string* storage) {
           std::uint32_t low;
           if (pos_ + 2 <= text_.size() && text_[pos_] == '\\' && text_[pos_ + 1] == 'u') {
             pos_ += 2;
-            if (!hex4(&low) || low < 0xDC00 || low >= 0xE000)
-              return Error("a bad surrogate pair");
+            if (!hex4(&low) || low < 0xDC00 || low >= 0xE000) return Error("a bad surrogate pair");
             cp = 0x10000 + ((cp - 0xD800) << 10) + (low - 0xDC00);
           } else {
             return Error("a lone surrogate");
@@ -346,7 +368,8 @@ Status JsonReader::SkipValueAt(int depth) {
 
 Status JsonReader::ExpectEnd() {
   SkipSpace();
-  if (pos_ < text_.size()) return Error("unexpected text after the document: " + Quote(text_.substr(pos_, 8)));
+  if (pos_ < text_.size())
+    return Error("unexpected text after the document: " + Quote(text_.substr(pos_, 8)));
   return Status::Ok();
 }
 
@@ -417,13 +440,27 @@ void AppendJsonString(std::string* out, std::string_view s) {
   *out += '"';
   for (char c : s) {
     switch (c) {
-      case '"': *out += "\\\""; break;
-      case '\\': *out += "\\\\"; break;
-      case '\n': *out += "\\n"; break;
-      case '\r': *out += "\\r"; break;
-      case '\t': *out += "\\t"; break;
-      case '\b': *out += "\\b"; break;
-      case '\f': *out += "\\f"; break;
+      case '"':
+        *out += "\\\"";
+        break;
+      case '\\':
+        *out += "\\\\";
+        break;
+      case '\n':
+        *out += "\\n";
+        break;
+      case '\r':
+        *out += "\\r";
+        break;
+      case '\t':
+        *out += "\\t";
+        break;
+      case '\b':
+        *out += "\\b";
+        break;
+      case '\f':
+        *out += "\\f";
+        break;
       default:
         if (static_cast<unsigned char>(c) < 0x20) {
           *out += "\\u00";

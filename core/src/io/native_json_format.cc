@@ -77,8 +77,7 @@ Status ReadNode(JsonReader& json, SkeletonAssembler* out, RepairLog* log) {
     std::string missing;
     for (int i = 0; i < 5; ++i)
       if (!(seen & (1u << i))) missing += std::string(missing.empty() ? "" : ", ") + kNames[i];
-    return io_internal::LineError(line, io_internal::kParseError,
-                                  "a node without " + missing);
+    return io_internal::LineError(line, io_internal::kParseError, "a node without " + missing);
   }
   SKL_RETURN_IF_ERROR(out->AddNode(node, line));
   if (articulation) out->RequestArticulation(Value(node.id), line);
@@ -161,9 +160,10 @@ Status ReadComment(JsonReader& json, DocumentComment* c, RepairLog* log) {
         c->anchor = DocumentComment::Anchor::kBranch;
         c->branch = MakeLink(NodeId{la}, NodeId{lb});
       } else {
-        return json.Error("a comment anchor must be {\"kind\":\"document\"}, "
-                          "{\"kind\":\"node\",\"node\":id} or "
-                          "{\"kind\":\"branch\",\"link\":[a,b]}");
+        return json.Error(
+            "a comment anchor must be {\"kind\":\"document\"}, "
+            "{\"kind\":\"node\",\"node\":id} or "
+            "{\"kind\":\"branch\",\"link\":[a,b]}");
       }
     } else {
       Ignored(log, json);
@@ -177,6 +177,7 @@ Status ReadComment(JsonReader& json, DocumentComment* c, RepairLog* log) {
 StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
   using namespace io_internal;
   SKL_RETURN_IF_ERROR(CheckNotEmpty(content, "native JSON"));
+  content = StripUtf8Bom(content);
   RepairLog log;
   SkeletonAssembler assembler(&log);
   // Every node has an "id" member: their count bounds the nodes (comments have
@@ -202,8 +203,9 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
       SKL_RETURN_IF_ERROR(json.ReadString(&f));
       if (f != kFormatTag)
         return LineError(line, kParseError,
-                         "\"format\" is " + Quote(f) + ", not \"skeletonlab\": not a SkeletonLab "
-                         "document");
+                         "\"format\" is " + Quote(f) +
+                             ", not \"skeletonlab\": not a SkeletonLab "
+                             "document");
       has_format = true;
     } else if (key == "version") {
       json.Peek();
@@ -256,7 +258,8 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
   }
   SKL_RETURN_IF_ERROR(json.ExpectEnd());
   if (!has_format)
-    return LineError(1, kParseError, "no \"format\":\"skeletonlab\" member: not a SkeletonLab document");
+    return LineError(1, kParseError,
+                     "no \"format\":\"skeletonlab\" member: not a SkeletonLab document");
   if (!has_nodes) return LineError(1, kParseError, "the document has no \"nodes\" member");
   SKL_ASSIGN_OR_RETURN(ImportResult result,
                        assembler.Finish(SkeletonFormat::kNativeJson, SkeletonAssembler::Options{}));

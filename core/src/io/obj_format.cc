@@ -24,6 +24,7 @@ StatusOr<ImportResult> ReadObj(std::string_view content, std::optional<double> w
   using namespace io_internal;
   SKL_RETURN_IF_ERROR(CheckWeldTolerance(weld_tolerance));
   SKL_RETURN_IF_ERROR(CheckNotEmpty(content, "OBJ"));
+  content = StripUtf8Bom(content);
   RepairLog log;
   WeldedInput input;
   input.points.reserve(content.size() / 32);
@@ -44,7 +45,8 @@ StatusOr<ImportResult> ReadObj(std::string_view content, std::optional<double> w
       if (!t.AtEnd())
         log.Add(repair_kind::kExtraValues, "values after z on v lines (w, colours), ignored", line,
                 NodeId{input.points.size()});
-      if (input.points.size() >= 0xfffffffeull) return LineError(line, kParseError, "too many vertices");
+      if (input.points.size() >= 0xfffffffeull)
+        return LineError(line, kParseError, "too many vertices");
       input.points.push_back(p);
       input.point_lines.push_back(line);
     } else if (key == "l") {

@@ -16,6 +16,7 @@ StatusOr<ImportResult> ReadPolylines(std::string_view content,
   using namespace io_internal;
   SKL_RETURN_IF_ERROR(CheckWeldTolerance(weld_tolerance));
   SKL_RETURN_IF_ERROR(CheckNotEmpty(content, "polylines"));
+  content = StripUtf8Bom(content);
   RepairLog log;
   WeldedInput input;
   input.points.reserve(content.size() / 24);
@@ -38,8 +39,7 @@ StatusOr<ImportResult> ReadPolylines(std::string_view content,
     if (values % 3 != 0 || values / 3 != n)
       return LineError(line, kCountMismatch,
                        "a polyline of " + std::to_string(n) + " points needs " +
-                           std::to_string(3 * n) + " coordinates, found " +
-                           std::to_string(values));
+                           std::to_string(3 * n) + " coordinates, found " + std::to_string(values));
     if (input.points.size() + n >= 0xffffffffull)
       return LineError(line, kParseError, "too many points");
     for (std::uint64_t k = 0; k < n; ++k) {

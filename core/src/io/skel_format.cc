@@ -39,7 +39,8 @@ bool StartsWithNumber(std::string_view line) {
   io_internal::Tokens t(line);
   std::string_view tok;
   double v;
-  return t.Next(&tok) && io_internal::ParseDouble(tok, &v) != io_internal::NumberResult::kNotANumber;
+  return t.Next(&tok) &&
+         io_internal::ParseDouble(tok, &v) != io_internal::NumberResult::kNotANumber;
 }
 
 // One node record. Neighbours go to the assembler as link requests.
@@ -115,6 +116,7 @@ StatusOr<bool> ReadExtension(std::string_view text, std::int64_t line, SkeletonA
 StatusOr<ImportResult> ReadSkel(std::string_view content) {
   using namespace io_internal;
   SKL_RETURN_IF_ERROR(CheckNotEmpty(content, ".skel"));
+  content = StripUtf8Bom(content);
   RepairLog log;
   SkeletonAssembler assembler(&log);
   LineReader lines(content);
@@ -138,8 +140,7 @@ StatusOr<ImportResult> ReadSkel(std::string_view content) {
                      "expected the header line or the node count, found " + Quote(Trim(text)));
   } else {
     log.Add(repair_kind::kHeaderRepaired,
-            "the header line is not the standard one; accepted as the header: " +
-                Quote(Trim(text)),
+            "the header line is not the standard one; accepted as the header: " + Quote(Trim(text)),
             1);
     if (!lines.Next(&count_text))
       return LineError(lines.LastLineNumber(), kTruncated,

@@ -48,8 +48,8 @@ bool Compatible(SkeletonFormat a, SkeletonFormat b) {
 }
 
 bool LooksLikeSwcLine(const std::vector<std::string_view>& t) {
-  return t.size() == 7 && IsInteger(t[0]) && IsInteger(t[1]) && IsNumber(t[2]) &&
-         IsNumber(t[3]) && IsNumber(t[4]) && IsNumber(t[5]) && IsInteger(t[6]);
+  return t.size() == 7 && IsInteger(t[0]) && IsInteger(t[1]) && IsNumber(t[2]) && IsNumber(t[3]) &&
+         IsNumber(t[4]) && IsNumber(t[5]) && IsInteger(t[6]);
 }
 
 bool LooksLikePolylineLine(const std::vector<std::string_view>& t) {
@@ -62,6 +62,7 @@ bool LooksLikePolylineLine(const std::vector<std::string_view>& t) {
 }  // namespace
 
 std::optional<SkeletonFormat> SniffFormat(std::string_view content) {
+  content = StripUtf8Bom(content);
   std::size_t first = content.find_first_not_of(" \t\r\n\v\f");
   if (first == std::string_view::npos) return std::nullopt;
   if (content[first] == '{') return SkeletonFormat::kNativeJson;
@@ -139,6 +140,7 @@ std::optional<SkeletonFormat> SniffFormat(std::string_view content) {
 // Whether the first data lines of `content` fit the line pattern of a table
 // format (SWC or polylines), which numeric content can fit both of.
 bool FitsTablePattern(std::string_view content, SkeletonFormat format) {
+  content = StripUtf8Bom(content);
   if (format != SkeletonFormat::kSwc && format != SkeletonFormat::kPolylines) return false;
   LineReader reader(content);
   std::string_view line;
@@ -158,14 +160,13 @@ StatusOr<SkeletonFormat> DetectFormat(std::string_view content, std::string_view
   SKL_RETURN_IF_ERROR(CheckNotEmpty(content, "skeleton"));
   std::optional<SkeletonFormat> by_name = FormatFromFileName(file_name);
   std::optional<SkeletonFormat> by_content = SniffFormat(content);
-  if (by_name && (!by_content || Compatible(*by_name, *by_content) ||
-                  FitsTablePattern(content, *by_name)))
+  if (by_name &&
+      (!by_content || Compatible(*by_name, *by_content) || FitsTablePattern(content, *by_name)))
     return *by_name;
   if (by_content) return *by_content;
   return LineError(1, kUnknownFormat,
                    "cannot tell the skeleton format" +
-                       (file_name.empty() ? std::string()
-                                          : " of " + Quote(file_name)) +
+                       (file_name.empty() ? std::string() : " of " + Quote(file_name)) +
                        " from its name or its content; give the format explicitly");
 }
 
@@ -183,23 +184,39 @@ StatusOr<ImportResult> ReadSkeleton(std::string_view content, const ImportOption
   }
   StatusOr<ImportResult> result = Status::Internal("unreachable");
   switch (format) {
-    case SkeletonFormat::kSkel: result = ReadSkel(content); break;
-    case SkeletonFormat::kCg: result = ReadCg(content); break;
-    case SkeletonFormat::kCgr: result = ReadCgr(content); break;
-    case SkeletonFormat::kCskel: result = ReadCskel(content); break;
-    case SkeletonFormat::kPolylines: result = ReadPolylines(content, options.weld_tolerance); break;
-    case SkeletonFormat::kSwc: result = ReadSwc(content); break;
-    case SkeletonFormat::kObj: result = ReadObj(content, options.weld_tolerance); break;
-    case SkeletonFormat::kNativeJson: result = ReadNativeJson(content); break;
+    case SkeletonFormat::kSkel:
+      result = ReadSkel(content);
+      break;
+    case SkeletonFormat::kCg:
+      result = ReadCg(content);
+      break;
+    case SkeletonFormat::kCgr:
+      result = ReadCgr(content);
+      break;
+    case SkeletonFormat::kCskel:
+      result = ReadCskel(content);
+      break;
+    case SkeletonFormat::kPolylines:
+      result = ReadPolylines(content, options.weld_tolerance);
+      break;
+    case SkeletonFormat::kSwc:
+      result = ReadSwc(content);
+      break;
+    case SkeletonFormat::kObj:
+      result = ReadObj(content, options.weld_tolerance);
+      break;
+    case SkeletonFormat::kNativeJson:
+      result = ReadNativeJson(content);
+      break;
   }
   if (!result.ok()) return result;
   std::optional<SkeletonFormat> by_name = FormatFromFileName(file_name);
   if (!options.format && by_name && !Compatible(*by_name, format)) {
     result->report.repairs.push_back(
-        Repair{std::string(repair_kind::kFormatFromContent), 1,
-               "the file name says " + std::string(FormatName(*by_name)) +
-                   " but the content is " + std::string(FormatName(format)) +
-                   "; read as " + std::string(FormatName(format)),
+        Repair{std::string(repair_kind::kFormatFromContent),
+               1,
+               "the file name says " + std::string(FormatName(*by_name)) + " but the content is " +
+                   std::string(FormatName(format)) + "; read as " + std::string(FormatName(format)),
                {1},
                {}});
   }
@@ -216,14 +233,29 @@ std::string WriteSkeleton(const Skeleton& skeleton, SkeletonFormat format, Expor
                           const DocumentExtras* extras) {
   std::string out;
   switch (format) {
-    case SkeletonFormat::kSkel: out = WriteSkel(skeleton, report); break;
-    case SkeletonFormat::kCg: out = WriteCg(skeleton, report); break;
-    case SkeletonFormat::kCgr: out = WriteCgr(skeleton, report); break;
-    case SkeletonFormat::kCskel: out = WriteCskel(skeleton, report); break;
-    case SkeletonFormat::kPolylines: out = WritePolylines(skeleton, report); break;
-    case SkeletonFormat::kSwc: out = WriteSwc(skeleton, report); break;
-    case SkeletonFormat::kObj: out = WriteObj(skeleton, report); break;
-    case SkeletonFormat::kNativeJson: return WriteNativeJson(skeleton, extras, report);
+    case SkeletonFormat::kSkel:
+      out = WriteSkel(skeleton, report);
+      break;
+    case SkeletonFormat::kCg:
+      out = WriteCg(skeleton, report);
+      break;
+    case SkeletonFormat::kCgr:
+      out = WriteCgr(skeleton, report);
+      break;
+    case SkeletonFormat::kCskel:
+      out = WriteCskel(skeleton, report);
+      break;
+    case SkeletonFormat::kPolylines:
+      out = WritePolylines(skeleton, report);
+      break;
+    case SkeletonFormat::kSwc:
+      out = WriteSwc(skeleton, report);
+      break;
+    case SkeletonFormat::kObj:
+      out = WriteObj(skeleton, report);
+      break;
+    case SkeletonFormat::kNativeJson:
+      return WriteNativeJson(skeleton, extras, report);
   }
   if (report != nullptr && extras != nullptr) {
     if (!extras->comments.empty())

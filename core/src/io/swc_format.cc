@@ -43,6 +43,7 @@ Status ReadSample(std::string_view text, std::int64_t line, Sample* s, bool* ext
 StatusOr<ImportResult> ReadSwc(std::string_view content) {
   using namespace io_internal;
   SKL_RETURN_IF_ERROR(CheckNotEmpty(content, "SWC"));
+  content = StripUtf8Bom(content);
   RepairLog log;
   SkeletonAssembler assembler(&log);
 
@@ -66,7 +67,8 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
     samples.push_back(s);
   }
   if (samples.empty())
-    return LineError(lines.LastLineNumber(), kEmptyFile, "the SWC file has comments but no samples");
+    return LineError(lines.LastLineNumber(), kEmptyFile,
+                     "the SWC file has comments but no samples");
 
   // Pass 2: nodes. The first sample of an id wins; repeats are set aside.
   assembler.Reserve(samples.size(), samples.size());
@@ -152,7 +154,8 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
 
   SkeletonAssembler::Options options;
   options.missing_kind = repair_kind::kMissingParents;
-  options.missing_message = "parents that are not samples of the file: links dropped, samples made roots";
+  options.missing_message =
+      "parents that are not samples of the file: links dropped, samples made roots";
   return assembler.Finish(SkeletonFormat::kSwc, options);
 }
 

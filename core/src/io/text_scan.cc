@@ -110,7 +110,8 @@ Status ReadInt(Tokens& tokens, std::int64_t line, std::string_view what, std::in
     case NumberResult::kOk:
       return Status::Ok();
     case NumberResult::kOutOfRange:
-      return LineError(line, kParseError, std::string(what) + " " + Quote(tok) + " is out of range");
+      return LineError(line, kParseError,
+                       std::string(what) + " " + Quote(tok) + " is out of range");
     case NumberResult::kNotANumber:
       break;
   }
@@ -138,7 +139,7 @@ Status ReadRadius(Tokens& tokens, std::int64_t line, double* out) {
 }
 
 Status CheckNotEmpty(std::string_view content, std::string_view format_name) {
-  if (IsBlank(content))
+  if (IsBlank(StripUtf8Bom(content)))
     return LineError(1, kEmptyFile, "the " + std::string(format_name) + " file is empty");
   return Status::Ok();
 }

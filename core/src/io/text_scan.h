@@ -25,12 +25,16 @@ inline constexpr char kEmptyFile[] = "EMPTY_FILE";
 inline constexpr char kDuplicateId[] = "DUPLICATE_ID";
 inline constexpr char kUnknownFormat[] = "UNKNOWN_FORMAT";
 
-inline bool IsSpace(char c) {
-  return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f';
-}
+inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
 // Strips leading and trailing whitespace.
 std::string_view Trim(std::string_view s);
+
+// `text` without a leading UTF-8 byte-order mark (files saved by some editors
+// start with one; it is not part of any format).
+inline std::string_view StripUtf8Bom(std::string_view text) {
+  return text.substr(0, 3) == "\xEF\xBB\xBF" ? text.substr(3) : text;
+}
 
 // True when `text` holds nothing but whitespace and newlines.
 bool IsBlank(std::string_view text);

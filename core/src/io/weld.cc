@@ -51,9 +51,8 @@ WeldResult WeldPoints(std::span<const Vec3> points, double tolerance) {
     seen.reserve(points.size());
     for (std::size_t i = 0; i < points.size(); ++i) {
       const Vec3& p = points[i];
-      auto [it, inserted] =
-          seen.emplace(Key{Bits(p.x()), Bits(p.y()), Bits(p.z())},
-                       static_cast<std::uint32_t>(out.first_of.size()));
+      auto [it, inserted] = seen.emplace(Key{Bits(p.x()), Bits(p.y()), Bits(p.z())},
+                                         static_cast<std::uint32_t>(out.first_of.size()));
       if (inserted) out.first_of.push_back(static_cast<std::uint32_t>(i));
       out.welded_of[i] = it->second;
     }
@@ -113,7 +112,6 @@ WeldResult WeldPoints(std::span<const Vec3> points, double tolerance) {
   return out;
 }
 
-
 Status CheckWeldTolerance(std::optional<double> tolerance) {
   if (tolerance && (!std::isfinite(*tolerance) || *tolerance < 0))
     return Status::InvalidArgument("the weld tolerance must be finite and >= 0")
@@ -122,7 +120,7 @@ Status CheckWeldTolerance(std::optional<double> tolerance) {
 }
 
 StatusOr<ImportResult> AssembleWelded(const WeldedInput& input, std::optional<double> tolerance,
-                            SkeletonFormat format, RepairLog* log) {
+                                      SkeletonFormat format, RepairLog* log) {
   const double tol = tolerance ? *tolerance : DefaultWeldTolerance(input.points);
   WeldResult weld = WeldPoints(input.points, tol);
   SkeletonAssembler assembler(log);
@@ -152,8 +150,8 @@ StatusOr<ImportResult> AssembleWelded(const WeldedInput& input, std::optional<do
   for (const WeldedInput::Segment& seg : input.segments)
     assembler.RequestLink(weld.welded_of[seg.a], weld.welded_of[seg.b], seg.line);
   if (!input.points.empty())
-    log->Add(repair_kind::kNoRadii, "the format has no radii; every radius is 0", 0,
-             std::nullopt, input.points.size() - merged);
+    log->Add(repair_kind::kNoRadii, "the format has no radii; every radius is 0", 0, std::nullopt,
+             input.points.size() - merged);
   SkeletonAssembler::Options options;
   options.has_radii = false;
   return assembler.Finish(format, options);

@@ -34,7 +34,6 @@ double DefaultWeldTolerance(std::span<const Vec3> points);
 // REQUIRES: tolerance finite and >= 0; points finite; points.size() < 2^32.
 WeldResult WeldPoints(std::span<const Vec3> points, double tolerance);
 
-
 // Points and segments read from a format without shared vertices.
 struct WeldedInput {
   struct Segment {
@@ -54,7 +53,7 @@ Status CheckWeldTolerance(std::optional<double> tolerance);
 // segments through the assembler (self-links and duplicates reported there).
 // Radii are 0 (NO_RADII).
 StatusOr<ImportResult> AssembleWelded(const WeldedInput& input, std::optional<double> tolerance,
-                            SkeletonFormat format, RepairLog* log);
+                                      SkeletonFormat format, RepairLog* log);
 
 // For writers: how many of `positions` (in file order) a reload with the
 // default tolerance merges into an earlier one; added to `report` as

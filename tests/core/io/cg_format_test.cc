@@ -2,11 +2,11 @@
 
 #include <gtest/gtest.h>
 
+#include "core/io/io_test_util.h"
 #include "skeletonlab/graph/topology.h"
 #include "skeletonlab/io/file.h"
 #include "testing/real_skeletons.h"
 #include "testing/test_skeletons.h"
-#include "core/io/io_test_util.h"
 
 namespace skeletonlab {
 namespace {
@@ -26,8 +26,8 @@ std::string Quirk(std::string_view name) {
   return text.ok() ? *text : std::string();
 }
 
-const Skeleton kChain4 = Build(
-    {{0, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {2, 2, 0, 0, 0}, {3, 2, 1, 0, 0}}, {{0, 1}, {1, 2}, {2, 3}});
+const Skeleton kChain4 = Build({{0, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {2, 2, 0, 0, 0}, {3, 2, 1, 0, 0}},
+                               {{0, 1}, {1, 2}, {2, 3}});
 
 TEST(ReadCgTest, OneBasedFileGivesIdsInFileOrder) {
   ImportResult r = Cg(Quirk("cg_one_based.cg"));
@@ -92,8 +92,8 @@ TEST(ReadCgTest, DimensionFourMakesTheFourthValueTheRadius) {
 
 TEST(ReadCgTest, CgrVariantCarriesRadii) {
   ImportResult r = MustRead(ReadCgr, Quirk("cgr_radius.cgr"));
-  EXPECT_EQ(r.skeleton, Build({{0, 0, 0, 0, 0.5}, {1, 1, 0, 0, 0.4}, {2, 2, 0, 0, 0.3}},
-                              {{0, 1}, {1, 2}}));
+  EXPECT_EQ(r.skeleton,
+            Build({{0, 0, 0, 0, 0.5}, {1, 1, 0, 0, 0.4}, {2, 2, 0, 0, 0.3}}, {{0, 1}, {1, 2}}));
   EXPECT_EQ(r.report.format, SkeletonFormat::kCgr);
   EXPECT_EQ(r.report.Find(repair_kind::kNoRadii), nullptr);
   ExpectInvalidAt(ReadCgr, "# D:3 NV:2 NE:0\nv 0 0 0 1\nv 1 0 0\n", 3, "PARSE_ERROR");

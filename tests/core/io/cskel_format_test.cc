@@ -21,9 +21,9 @@ TEST(ReadCskelTest, ReadsVerticesAndEdgeRecordsIgnoringFloatsAndLists) {
   ASSERT_OK(text);
   ImportResult r = MustRead(ReadCskel, *text);
   // SPEC section 8: the original loader read garbage coordinates.
-  EXPECT_EQ(r.skeleton, Build({{0, 0, 0, 0, 0}, {1, 1.5, 0, 0, 0}, {2, 3, 0, 0, 0},
-                               {3, 3, 1.25, 0, 0}},
-                              {{0, 1}, {1, 2}, {2, 3}}))
+  EXPECT_EQ(r.skeleton,
+            Build({{0, 0, 0, 0, 0}, {1, 1.5, 0, 0, 0}, {2, 3, 0, 0, 0}, {3, 3, 1.25, 0, 0}},
+                  {{0, 1}, {1, 2}, {2, 3}}))
       << r.report.Summary();
   EXPECT_EQ(r.report.Count(repair_kind::kIgnoredFields), 3u);
   EXPECT_EQ(r.report.Count(repair_kind::kNoRadii), 4u);
@@ -31,8 +31,8 @@ TEST(ReadCskelTest, ReadsVerticesAndEdgeRecordsIgnoringFloatsAndLists) {
 }
 
 TEST(ReadCskelTest, RepairsDanglingSelfAndRepeatedEdges) {
-  ImportResult r = MustRead(ReadCskel,
-                            "2 4\n0 0 0\n1 0 0\n0 1 0 0 0 0\n1 0 0 0 0 0\n1 1 0 0 0 0\n0 5 0 0 0 0\n");
+  ImportResult r = MustRead(
+      ReadCskel, "2 4\n0 0 0\n1 0 0\n0 1 0 0 0 0\n1 0 0 0 0 0\n1 1 0 0 0 0\n0 5 0 0 0 0\n");
   EXPECT_EQ(r.skeleton.LinkCount(), 1u);
   EXPECT_EQ(r.report.Count(repair_kind::kDuplicateLinks), 1u);
   EXPECT_EQ(r.report.Count(repair_kind::kSelfLinks), 1u);

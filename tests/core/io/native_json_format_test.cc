@@ -73,7 +73,8 @@ TEST(NativeJsonRoundTripTest, KeepsNextIdNameAndComments) {
 TEST(ReadNativeJsonTest, AcceptsAnyMemberOrderEscapesAndUnknownMembers) {
   ImportResult r = Json(
       "{\"links\":[[2,1]],\"nodes\":[{\"r\":0.5,\"z\":3,\"y\":2,\"x\":1,\"id\":1,\"color\":[1,2]},"
-      "{\"id\":2,\"x\":-1e2,\"y\":0,\"z\":0,\"r\":0}],\n\"extra\":{\"a\":[true,null,\"\\u00e9\\ud83d\\ude00\"]},"
+      "{\"id\":2,\"x\":-1e2,\"y\":0,\"z\":0,\"r\":0}],\n\"extra\":{\"a\":[true,null,"
+      "\"\\u00e9\\ud83d\\ude00\"]},"
       "\"format\":\"skeletonlab\",\"name\":\"caf\\u00e9\"}");
   EXPECT_EQ(r.skeleton, Build({{1, 1, 2, 3, 0.5}, {2, -100, 0, 0, 0}}, {{1, 2}}));
   EXPECT_EQ(r.extras.name, "caf\xc3\xa9");
@@ -107,24 +108,28 @@ TEST(ReadNativeJsonTest, RefusesMalformedInputWithLineNumbers) {
   JsonInvalid("", 1, "EMPTY_FILE");
   JsonInvalid("{", 1, "PARSE_ERROR");
   JsonInvalid("[1,2]", 1, "PARSE_ERROR");
-  JsonInvalid("{\"nodes\":[]}", 1, "PARSE_ERROR");                        // no format
+  JsonInvalid("{\"nodes\":[]}", 1, "PARSE_ERROR");  // no format
   JsonInvalid("{\"format\":\"geojson\",\"nodes\":[]}", 1, "PARSE_ERROR");
-  JsonInvalid("{\"format\":\"skeletonlab\"}", 1, "PARSE_ERROR");          // no nodes
-  JsonInvalid("{\"format\":\"skeletonlab\",\n\"version\":2,\"nodes\":[]}", 2, "UNSUPPORTED_VERSION");
+  JsonInvalid("{\"format\":\"skeletonlab\"}", 1, "PARSE_ERROR");  // no nodes
+  JsonInvalid("{\"format\":\"skeletonlab\",\n\"version\":2,\"nodes\":[]}", 2,
+              "UNSUPPORTED_VERSION");
   JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0}]}", 3, "PARSE_ERROR");  // no r
   JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":-1}]}", 3, "NEGATIVE_RADIUS");
   JsonInvalid(head + "{\"id\":0,\"x\":1e999,\"y\":0,\"z\":0,\"r\":1}]}", 3, "NON_FINITE");
   JsonInvalid(head + "{\"id\":0,\"x\":NaN,\"y\":0,\"z\":0,\"r\":1}]}", 3, "PARSE_ERROR");
   JsonInvalid(head + "{\"id\":-1,\"x\":0,\"y\":0,\"z\":0,\"r\":1}]}", 3, "PARSE_ERROR");
-  JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1},\n{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1}]}",
+  JsonInvalid(head +
+                  "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1},\n{\"id\":0,\"x\":0,\"y\":0,\"z\":0,"
+                  "\"r\":1}]}",
               4, "DUPLICATE_ID");
-  JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1}\n\n", 5, "PARSE_ERROR");  // truncated
+  JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1}\n\n", 5,
+              "PARSE_ERROR");  // truncated
   JsonInvalid(head + "{\"id\":0,\"x\":01,\"y\":0,\"z\":0,\"r\":1}]}", 3, "PARSE_ERROR");
-  JsonInvalid(head + "]}\n,", 4, "PARSE_ERROR");                             // trailing text
+  JsonInvalid(head + "]}\n,", 4, "PARSE_ERROR");  // trailing text
   JsonInvalid(head + "],\"links\":[[0]]}", 3, "PARSE_ERROR");
-  JsonInvalid(head + "],\"name\":\"a\nb\"}", 3, "PARSE_ERROR");            // raw newline
-  JsonInvalid(head + "],\"name\":\"\\ud800\"}", 3, "PARSE_ERROR");         // lone surrogate
-  JsonInvalid(std::string(200, '[') , 1, "PARSE_ERROR");
+  JsonInvalid(head + "],\"name\":\"a\nb\"}", 3, "PARSE_ERROR");     // raw newline
+  JsonInvalid(head + "],\"name\":\"\\ud800\"}", 3, "PARSE_ERROR");  // lone surrogate
+  JsonInvalid(std::string(200, '['), 1, "PARSE_ERROR");
   JsonInvalid("{\"format\":\"skeletonlab\",\"nodes\":[],\"x\":" + std::string(200, '[') +
                   std::string(200, ']') + "}",
               1, "PARSE_ERROR");  // nesting deeper than the limit

@@ -30,9 +30,10 @@ ImportResult Polylines(std::string_view text, std::optional<double> tolerance = 
 
 TEST(ReadPolylinesTest, OneRecordPerEdgeIsWeldedIntoAGraph) {
   ImportResult r = Polylines(Quirk("polylines_cgal_edges.polylines.txt"));
-  EXPECT_EQ(r.skeleton, Build({{0, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {2, 2, 0, 0, 0}, {3, 3, 0, 0, 0},
-                               {4, 1, 1, 0, 0}},
-                              {{0, 1}, {1, 2}, {2, 3}, {1, 4}}))
+  EXPECT_EQ(
+      r.skeleton,
+      Build({{0, 0, 0, 0, 0}, {1, 1, 0, 0, 0}, {2, 2, 0, 0, 0}, {3, 3, 0, 0, 0}, {4, 1, 1, 0, 0}},
+            {{0, 1}, {1, 2}, {2, 3}, {1, 4}}))
       << r.report.Summary();
   EXPECT_EQ(r.report.Count(repair_kind::kWeldedPoints), 5u);
   EXPECT_EQ(r.report.Count(repair_kind::kDuplicateLinks), 1u);
@@ -113,8 +114,8 @@ TEST(PolylinesRoundTripTest, TopologyAndPositionsSurviveWelding) {
 }
 
 TEST(PolylinesRoundTripTest, CoincidentNodesAreReportedAsLost) {
-  Skeleton s = Build({{0, 0, 0, 0, 1}, {1, 1, 0, 0, 1}, {2, 1, 0, 0, 1}, {3, 2, 0, 0, 1}},
-                     {{0, 1}, {2, 3}});
+  Skeleton s =
+      Build({{0, 0, 0, 0, 1}, {1, 1, 0, 0, 1}, {2, 1, 0, 0, 1}, {3, 2, 0, 0, 1}}, {{0, 1}, {2, 3}});
   ExportReport report;
   ImportResult back = Polylines(WritePolylines(s, &report));
   EXPECT_TRUE(report.Lost("coincident nodes")) << report.Summary();

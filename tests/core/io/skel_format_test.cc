@@ -38,8 +38,8 @@ TEST(ReadSkelTest, ReadsStandardFileWithLinksFromBothEnds) {
                      "1 1 0 0 0.25 2 0 2\n"
                      "2 2 0 0 0.125 1 1\n";
   ImportResult r = MustRead(text);
-  EXPECT_EQ(r.skeleton, Build({{0, 0, 0, 0, 0.5}, {1, 1, 0, 0, 0.25}, {2, 2, 0, 0, 0.125}},
-                              {{0, 1}, {1, 2}}));
+  EXPECT_EQ(r.skeleton,
+            Build({{0, 0, 0, 0, 0.5}, {1, 1, 0, 0, 0.25}, {2, 2, 0, 0, 0.125}}, {{0, 1}, {1, 2}}));
   EXPECT_EQ(r.report.format, SkeletonFormat::kSkel);
   EXPECT_EQ(r.report.nodes, 3u);
   EXPECT_EQ(r.report.links, 2u);
@@ -60,8 +60,8 @@ TEST(ReadSkelTest, AcceptsAndReportsHeaderTypo) {
 }
 
 TEST(ReadSkelTest, AcceptsAnyNonNumericHeaderAndAMissingOne) {
-  EXPECT_EQ(MustRead("whatever tool wrote this\n1\n0 0 0 0 1 0\n").report.Count(
-                repair_kind::kHeaderRepaired),
+  EXPECT_EQ(MustRead("whatever tool wrote this\n1\n0 0 0 0 1 0\n")
+                .report.Count(repair_kind::kHeaderRepaired),
             1u);
   ImportResult no_header = MustRead("2\n0 0 0 0 1 1 1\n1 1 0 0 1 1 0\n");
   EXPECT_EQ(no_header.report.Count(repair_kind::kHeaderRepaired), 1u);
@@ -85,7 +85,8 @@ TEST(ReadSkelTest, KeepsSparseIds) {
 }
 
 TEST(ReadSkelTest, KeepsAndReportsValenceZeroNodes) {
-  std::string text = std::string(kHeader) + "4\n0 0 0 0 1 1 1\n1 1 0 0 1 1 0\n5 9 9 9 1 0\n6 8 8 8 1 0\n";
+  std::string text =
+      std::string(kHeader) + "4\n0 0 0 0 1 1 1\n1 1 0 0 1 1 0\n5 9 9 9 1 0\n6 8 8 8 1 0\n";
   ImportResult r = MustRead(text);
   EXPECT_EQ(r.skeleton.NodeCount(), 4u);
   const Repair* iso = r.report.Find(repair_kind::kIsolatedNodes);
@@ -96,8 +97,9 @@ TEST(ReadSkelTest, KeepsAndReportsValenceZeroNodes) {
 }
 
 TEST(ReadSkelTest, IgnoresTrailingSpacesTabsAndCarriageReturns) {
-  std::string text = "ID Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST \r\n2 \r\n"
-                     "0 0 0 0 1 1 1 \t\r\n1 1 0 0 1 1 0   \r\n\r\n\n";
+  std::string text =
+      "ID Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST \r\n2 \r\n"
+      "0 0 0 0 1 1 1 \t\r\n1 1 0 0 1 1 0   \r\n\r\n\n";
   ImportResult r = MustRead(text);
   EXPECT_EQ(r.skeleton.LinkCount(), 1u);
   EXPECT_TRUE(r.report.repairs.size() == 1) << r.report.Summary();  // only LINKS_LISTED_TWICE
@@ -106,9 +108,9 @@ TEST(ReadSkelTest, IgnoresTrailingSpacesTabsAndCarriageReturns) {
 TEST(ReadSkelTest, RepairsOneSidedDuplicateSelfAndMissingLinks) {
   std::string text = std::string(kHeader) +
                      "4\n"
-                     "0 0 0 0 1 3 1 1 0\n"   // 1 twice (duplicate), 0 (self-link)
-                     "1 1 0 0 1 2 0 9\n"     // 9 does not exist
-                     "2 2 0 0 1 1 1\n"       // 2-1 listed only here (one-sided)
+                     "0 0 0 0 1 3 1 1 0\n"  // 1 twice (duplicate), 0 (self-link)
+                     "1 1 0 0 1 2 0 9\n"    // 9 does not exist
+                     "2 2 0 0 1 1 1\n"      // 2-1 listed only here (one-sided)
                      "3 3 0 0 1 0\n";
   ImportResult r = MustRead(text);
   EXPECT_EQ(r.skeleton, Build({{0, 0, 0, 0, 1}, {1, 1, 0, 0, 1}, {2, 2, 0, 0, 1}, {3, 3, 0, 0, 1}},
@@ -130,16 +132,16 @@ TEST(ReadSkelTest, RefusesMalformedInputWithLineNumbers) {
   ExpectInvalidAt(h + "x\n", 2, "PARSE_ERROR");
   ExpectInvalidAt(h + "-3\n", 2, "PARSE_ERROR");
   ExpectInvalidAt(h + "2 5\n", 2, "PARSE_ERROR");
-  ExpectInvalidAt(h + "2\n0 0 0 0 1 0\n", 3, "TRUNCATED");              // fewer records
+  ExpectInvalidAt(h + "2\n0 0 0 0 1 0\n", 3, "TRUNCATED");                    // fewer records
   ExpectInvalidAt(h + "1\n0 0 0 0 1 0\n1 0 0 0 1 0\n", 4, "COUNT_MISMATCH");  // more records
-  ExpectInvalidAt(h + "1\n0 0 0 0 1 2 1\n", 3, "COUNT_MISMATCH");       // valence > listed
-  ExpectInvalidAt(h + "1\n0 0 0 0 1 0 4\n", 3, "COUNT_MISMATCH");       // valence < listed
+  ExpectInvalidAt(h + "1\n0 0 0 0 1 2 1\n", 3, "COUNT_MISMATCH");             // valence > listed
+  ExpectInvalidAt(h + "1\n0 0 0 0 1 0 4\n", 3, "COUNT_MISMATCH");             // valence < listed
   ExpectInvalidAt(h + "1\n0 nan 0 0 1 0\n", 3, "NON_FINITE");
   ExpectInvalidAt(h + "1\n0 0 inf 0 1 0\n", 3, "NON_FINITE");
   ExpectInvalidAt(h + "1\n0 0 0 1e999 1 0\n", 3, "NON_FINITE");
   ExpectInvalidAt(h + "1\n0 0 0 0 -0.5 0\n", 3, "NEGATIVE_RADIUS");
   ExpectInvalidAt(h + "1\n0 0 0 0 nan 0\n", 3, "NON_FINITE");
-  ExpectInvalidAt(h + "1\n0 0 0\n", 3, "PARSE_ERROR");                  // truncated record
+  ExpectInvalidAt(h + "1\n0 0 0\n", 3, "PARSE_ERROR");  // truncated record
   ExpectInvalidAt(h + "1\n0 0,5 0 0 1 0\n", 3, "PARSE_ERROR");
   ExpectInvalidAt(h + "2\n0 0 0 0 1 0\n\n0 1 1 1 1 0\n", 5, "DUPLICATE_ID");
   ExpectInvalidAt(h + "1\n-4 0 0 0 1 0\n", 3, "PARSE_ERROR");
@@ -160,7 +162,8 @@ TEST(SkelRoundTripTest, KeepsIdsRadiiFlagsAndNextIdOfEveryTestSkeleton) {
     EXPECT_TRUE(report.lost.empty()) << name << ": " << report.Summary();
     EXPECT_EQ(report.nodes, original.NodeCount());
     ImportResult back = MustRead(text);
-    EXPECT_EQ(back.skeleton, original) << name << "\n" << Skeleton::Describe(original, back.skeleton);
+    EXPECT_EQ(back.skeleton, original) << name << "\n"
+                                       << Skeleton::Describe(original, back.skeleton);
     EXPECT_EQ(back.skeleton.next_id(), original.next_id()) << name;
     EXPECT_EQ(back.report.Find(repair_kind::kHeaderRepaired), nullptr) << name;
     // The writer lists each link from both ends and nothing else needs repair.
@@ -214,8 +217,8 @@ TEST(SkelRoundTripTest, KeepsNextIdAboveLargestId) {
 }
 
 TEST(SkelRoundTripTest, NumbersRoundTripExactly) {
-  Skeleton s = Build({{0, 0.1, 1.0 / 3.0, -2.5e-310, 1e-300}, {1, 1e300, -0.0, 123456.789, 0}},
-                     {{0, 1}});
+  Skeleton s =
+      Build({{0, 0.1, 1.0 / 3.0, -2.5e-310, 1e-300}, {1, 1e300, -0.0, 123456.789, 0}}, {{0, 1}});
   EXPECT_EQ(MustRead(WriteSkel(s)).skeleton, s);
 }
 

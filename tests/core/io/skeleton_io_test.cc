@@ -56,7 +56,8 @@ TEST(SniffFormatTest, RealFilesAndAmbiguousContent) {
   for (auto [file, format] : {std::pair{"cactus.skel", SkeletonFormat::kSkel},
                               std::pair{"dino.skel", SkeletonFormat::kSkel},
                               std::pair{"neuron.swc", SkeletonFormat::kSwc}}) {
-    StatusOr<std::string> text = ReadTextFile(testing::TestDataPath(std::string("skeletons/") + file));
+    StatusOr<std::string> text =
+        ReadTextFile(testing::TestDataPath(std::string("skeletons/") + file));
     ASSERT_OK(text);
     EXPECT_EQ(SniffFormat(*text), format) << file;
   }
@@ -72,7 +73,7 @@ TEST(DetectFormatTest, NameDecidesUnlessContentClearlyDisagrees) {
   EXPECT_EQ(*DetectFormat(skel, ""), SkeletonFormat::kSkel);
   EXPECT_EQ(*DetectFormat(skel, "a.json"), SkeletonFormat::kSkel);  // content wins
   std::string cg = WriteSkeleton(testing::MakeChain(3), SkeletonFormat::kCg);
-  EXPECT_EQ(*DetectFormat(cg, "a.cgr"), SkeletonFormat::kCgr);  // same family: the name
+  EXPECT_EQ(*DetectFormat(cg, "a.cgr"), SkeletonFormat::kCgr);           // same family: the name
   EXPECT_EQ(*DetectFormat("garbage\n", "a.swc"), SkeletonFormat::kSwc);  // the reader refuses it
   StatusOr<SkeletonFormat> unknown = DetectFormat("garbage\n", "a.txt");
   EXPECT_CODE(unknown, kInvalidArgument);
@@ -107,7 +108,8 @@ TEST(ReadSkeletonTest, WeldToleranceReachesPolylinesAndObj) {
   StatusOr<ImportResult> p = ReadSkeleton("2 0 0 0 1 0 0\n2 1.25 0 0 2 0 0\n", o, "a.cgal");
   ASSERT_OK(p);
   EXPECT_EQ(p->skeleton.NodeCount(), 3u);
-  StatusOr<ImportResult> obj = ReadSkeleton("v 0 0 0\nv 0.25 0 0\nv 1 0 0\nl 1 3\nl 2 3\n", o, "a.obj");
+  StatusOr<ImportResult> obj =
+      ReadSkeleton("v 0 0 0\nv 0.25 0 0\nv 1 0 0\nl 1 3\nl 2 3\n", o, "a.obj");
   ASSERT_OK(obj);
   EXPECT_EQ(obj->skeleton.NodeCount(), 2u);
   EXPECT_EQ(obj->report.Count(repair_kind::kDuplicateLinks), 1u);
@@ -187,8 +189,8 @@ TEST(QuirkFilesTest, EveryQuirkFileReadsWithDetection) {
     ASSERT_OK(text);
     std::optional<SkeletonFormat> sniffed = SniffFormat(*text);
     ASSERT_TRUE(sniffed.has_value()) << path;
-    SkeletonFormat expected = r->report.format == SkeletonFormat::kCgr ? SkeletonFormat::kCg
-                                                                        : r->report.format;
+    SkeletonFormat expected =
+        r->report.format == SkeletonFormat::kCgr ? SkeletonFormat::kCg : r->report.format;
     EXPECT_EQ(*sniffed, expected) << path;
     ++files;
   }
@@ -213,10 +215,18 @@ TEST(RobustnessTest, RandomMutationsOfEveryFormatNeverCrash) {
         std::uniform_int_distribution<std::size_t> pos(0, text.empty() ? 0 : text.size() - 1);
         std::uniform_int_distribution<std::size_t> ch(0, alphabet.size() - 1);
         switch (rng() % 4) {
-          case 0: if (!text.empty()) text[pos(rng)] = alphabet[ch(rng)]; break;
-          case 1: text.insert(pos(rng), 1, alphabet[ch(rng)]); break;
-          case 2: if (!text.empty()) text.erase(pos(rng), 1 + rng() % 8); break;
-          case 3: text.resize(pos(rng)); break;  // truncation
+          case 0:
+            if (!text.empty()) text[pos(rng)] = alphabet[ch(rng)];
+            break;
+          case 1:
+            text.insert(pos(rng), 1, alphabet[ch(rng)]);
+            break;
+          case 2:
+            if (!text.empty()) text.erase(pos(rng), 1 + rng() % 8);
+            break;
+          case 3:
+            text.resize(pos(rng));
+            break;  // truncation
         }
       }
       StatusOr<ImportResult> r = ReadSkeleton(text, o);
@@ -255,6 +265,65 @@ TEST(RobustnessTest, RandomBytesAreRefusedOrRead) {
     StatusOr<ImportResult> detected = ReadSkeleton(text);
     if (!detected.ok()) EXPECT_CODE(detected, kInvalidArgument);
   }
+}
+
+}  // namespace
+}  // namespace skeletonlab
+
+namespace skeletonlab {
+namespace {
+
+TEST(ReadSkeletonTest, AcceptsAUtf8ByteOrderMark) {
+  const std::string bom = "\xEF\xBB\xBF";
+  for (SkeletonFormat f : kAllSkeletonFormats) {
+    std::string text = bom + WriteSkeleton(testing::MakeChain(3), f);
+    StatusOr<ImportResult> r = ReadSkeleton(text);
+    ASSERT_TRUE(r.ok()) << FormatName(f) << ": " << r.status().ToString();
+    EXPECT_EQ(r->skeleton.NodeCount(), 3u) << FormatName(f);
+    EXPECT_EQ(r->report.format == SkeletonFormat::kCgr ? SkeletonFormat::kCg : r->report.format,
+              f == SkeletonFormat::kCgr ? SkeletonFormat::kCg : f);
+  }
+  StatusOr<ImportResult> only = ReadSkeleton(bom + "\n", {}, "a.skel");
+  EXPECT_EQ(only.status().reason(), "EMPTY_FILE");
+}
+
+TEST(ReportTest, SummariesNameCountsKindsAndLines) {
+  StatusOr<ImportResult> r = ReadSkeleton(
+      "D Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST\n3\n0 0 0 0 1 1 1\n1 1 0 0 1 1 0\n"
+      "2 5 5 5 1 0\n",
+      {}, "x.skel");
+  ASSERT_OK(r);
+  std::string summary = r->report.Summary();
+  EXPECT_NE(summary.find("skel: 3 nodes, 1 link, 2 components"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("HEADER_REPAIRED x1"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("line 1"), std::string::npos) << summary;
+  EXPECT_NE(summary.find("ISOLATED_NODES x1"), std::string::npos) << summary;
+  EXPECT_EQ(r->report.Find(repair_kind::kIsolatedNodes)->nodes, std::vector<NodeId>{NodeId{2}});
+  EXPECT_EQ(r->report.Count("NO_SUCH_KIND"), 0u);
+
+  ExportReport lossless;
+  WriteSkeleton(testing::MakeHuman(), SkeletonFormat::kNativeJson, &lossless);
+  EXPECT_EQ(lossless.Summary(), "json: wrote 17 nodes, 16 links; nothing lost");
+  ExportReport lossy;
+  WriteSkeleton(testing::MakeHuman(), SkeletonFormat::kCg, &lossy);
+  EXPECT_TRUE(lossy.Lost("radii"));
+  EXPECT_TRUE(lossy.Lost("articulation flags"));
+  EXPECT_FALSE(lossy.Lost("node ids"));  // 0..16 already
+  EXPECT_NE(lossy.Summary().find("4 were not written"), std::string::npos) << lossy.Summary();
+}
+
+TEST(ReportTest, ExamplesAreTheSmallestLinesAndNodes) {
+  // 20 isolated nodes listed in decreasing id order: the examples are the 8
+  // smallest ids, sorted.
+  std::string text = "ID Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST\n20\n";
+  for (int id = 19; id >= 0; --id) text += std::to_string(id) + " 0 0 0 1 0\n";
+  StatusOr<ImportResult> r = ReadSkeleton(text, {}, "x.skel");
+  ASSERT_OK(r);
+  const Repair* iso = r->report.Find(repair_kind::kIsolatedNodes);
+  ASSERT_NE(iso, nullptr);
+  EXPECT_EQ(iso->count, 20u);
+  ASSERT_EQ(iso->nodes.size(), Repair::kMaxExamples);
+  for (std::size_t k = 0; k < iso->nodes.size(); ++k) EXPECT_EQ(iso->nodes[k], NodeId{k});
 }
 
 }  // namespace

@@ -37,8 +37,8 @@ TEST(ReadSwcTest, ReadsSamplesWithCommentsKeepingIds) {
       "2 3 1 0 0 0.5 1  # inline comment\n"
       "\n"
       "3 3 2 0 0 0.25 2\n");
-  EXPECT_EQ(r.skeleton, Build({{1, 0, 0, 0, 2}, {2, 1, 0, 0, 0.5}, {3, 2, 0, 0, 0.25}},
-                              {{1, 2}, {2, 3}}));
+  EXPECT_EQ(r.skeleton,
+            Build({{1, 0, 0, 0, 2}, {2, 1, 0, 0, 0.5}, {3, 2, 0, 0, 0.25}}, {{1, 2}, {2, 3}}));
   EXPECT_EQ(r.report.format, SkeletonFormat::kSwc);
   EXPECT_EQ(r.report.components, 1u);
   EXPECT_EQ(r.report.Count(repair_kind::kIgnoredFields), 3u);  // types 1, 3, 3
@@ -70,10 +70,10 @@ TEST(ReadSwcTest, RepeatedIdsExactRepeatDroppedDifferingKeptUnderNewId) {
   ImportResult r = MustRead(
       "1 0 0 0 0 1 -1\n"
       "2 0 1 0 0 1 1\n"
-      "2 0 1 0 0 1 1\n"      // exact repeat: dropped
+      "2 0 1 0 0 1 1\n"  // exact repeat: dropped
       "3 0 2 0 0 1 2\n"
-      "2 0 9 9 9 0.5 3\n"    // differing: kept as node 4 (above every id), parent 3
-      "5 0 3 0 0 1 2\n");    // child of 2: the first sample 2
+      "2 0 9 9 9 0.5 3\n"  // differing: kept as node 4 (above every id), parent 3
+      "5 0 3 0 0 1 2\n");  // child of 2: the first sample 2
   ASSERT_EQ(r.skeleton.NodeCount(), 5u);
   const Repair* rep = r.report.Find(repair_kind::kRepeatedIds);
   ASSERT_NE(rep, nullptr);
@@ -96,8 +96,8 @@ TEST(ReadSwcTest, ZeroRadiiKeptAndNoted) {
 
 TEST(ReadSwcTest, UnorderedSamplesAreLinked) {
   ImportResult r = MustRead("3 0 2 0 0 1 2\n2 0 1 0 0 1 1\n1 0 0 0 0 1 -1\n");
-  EXPECT_EQ(r.skeleton, Build({{1, 0, 0, 0, 1}, {2, 1, 0, 0, 1}, {3, 2, 0, 0, 1}},
-                              {{1, 2}, {2, 3}}));
+  EXPECT_EQ(r.skeleton,
+            Build({{1, 0, 0, 0, 1}, {2, 1, 0, 0, 1}, {3, 2, 0, 0, 1}}, {{1, 2}, {2, 3}}));
   EXPECT_EQ(r.report.Count(repair_kind::kUnorderedSamples), 2u);
 }
 
@@ -116,7 +116,7 @@ TEST(ReadSwcTest, AcceptsIntegralFloatIds) {
 TEST(ReadSwcTest, RefusesMalformedInputWithLineNumbers) {
   ExpectInvalidAt("", 1, "EMPTY_FILE");
   ExpectInvalidAt("# only\n# comments\n", 2, "EMPTY_FILE");
-  ExpectInvalidAt("1 0 0 0 0 1 -1\n2 0 1 0 0 1\n", 2, "PARSE_ERROR");   // six columns
+  ExpectInvalidAt("1 0 0 0 0 1 -1\n2 0 1 0 0 1\n", 2, "PARSE_ERROR");  // six columns
   ExpectInvalidAt("1 0 0 0 0 1 -1\n2 0 nan 0 0 1 1\n", 2, "NON_FINITE");
   ExpectInvalidAt("1 0 0 0 0 -1 -1\n", 1, "NEGATIVE_RADIUS");
   ExpectInvalidAt("1 0 0 0 0 1 -1\n2.5 0 0 0 0 1 1\n", 2, "PARSE_ERROR");

@@ -33,9 +33,9 @@ enum class SkeletonFormat {
 };
 
 inline constexpr SkeletonFormat kAllSkeletonFormats[] = {
-    SkeletonFormat::kSkel,      SkeletonFormat::kCg,  SkeletonFormat::kCgr,
-    SkeletonFormat::kCskel,     SkeletonFormat::kPolylines, SkeletonFormat::kSwc,
-    SkeletonFormat::kObj,       SkeletonFormat::kNativeJson,
+    SkeletonFormat::kSkel,  SkeletonFormat::kCg,         SkeletonFormat::kCgr,
+    SkeletonFormat::kCskel, SkeletonFormat::kPolylines,  SkeletonFormat::kSwc,
+    SkeletonFormat::kObj,   SkeletonFormat::kNativeJson,
 };
 
 // The short name used by the CLI's `--format` and in reports: "skel", "cg",

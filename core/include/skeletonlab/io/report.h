@@ -25,29 +25,30 @@ namespace skeletonlab {
 // Kind tokens of import report items.
 namespace repair_kind {
 // Repairs: something was dropped, added or changed.
-inline constexpr std::string_view kHeaderRepaired = "HEADER_REPAIRED";    // .skel header typo / missing
-inline constexpr std::string_view kDuplicateLinks = "DUPLICATE_LINKS";    // dropped
-inline constexpr std::string_view kSelfLinks = "SELF_LINKS";              // dropped
+inline constexpr std::string_view kHeaderRepaired =
+    "HEADER_REPAIRED";  // .skel header typo / missing
+inline constexpr std::string_view kDuplicateLinks = "DUPLICATE_LINKS";       // dropped
+inline constexpr std::string_view kSelfLinks = "SELF_LINKS";                 // dropped
 inline constexpr std::string_view kMissingNodeLinks = "MISSING_NODE_LINKS";  // dropped
-inline constexpr std::string_view kOneSidedLinks = "ONE_SIDED_LINKS";     // .skel: kept
-inline constexpr std::string_view kWeldedPoints = "WELDED_POINTS";        // merged
-inline constexpr std::string_view kExtraValues = "EXTRA_VALUES";          // ignored
-inline constexpr std::string_view kIgnoredRecords = "IGNORED_RECORDS";    // ignored lines
-inline constexpr std::string_view kRepeatedIds = "REPEATED_IDS";          // SWC
-inline constexpr std::string_view kMissingParents = "MISSING_PARENTS";    // SWC: made roots
+inline constexpr std::string_view kOneSidedLinks = "ONE_SIDED_LINKS";        // .skel: kept
+inline constexpr std::string_view kWeldedPoints = "WELDED_POINTS";           // merged
+inline constexpr std::string_view kExtraValues = "EXTRA_VALUES";             // ignored
+inline constexpr std::string_view kIgnoredRecords = "IGNORED_RECORDS";       // ignored lines
+inline constexpr std::string_view kRepeatedIds = "REPEATED_IDS";             // SWC
+inline constexpr std::string_view kMissingParents = "MISSING_PARENTS";       // SWC: made roots
 inline constexpr std::string_view kArticulationCleared = "ARTICULATION_CLEARED";
-inline constexpr std::string_view kNextIdRaised = "NEXT_ID_RAISED";       // native JSON
-inline constexpr std::string_view kNoRadii = "NO_RADII";                  // radii set to 0
+inline constexpr std::string_view kNextIdRaised = "NEXT_ID_RAISED";  // native JSON
+inline constexpr std::string_view kNoRadii = "NO_RADII";             // radii set to 0
 // Notes: nothing changed.
-inline constexpr std::string_view kIsolatedNodes = "ISOLATED_NODES";      // kept
+inline constexpr std::string_view kIsolatedNodes = "ISOLATED_NODES";  // kept
 inline constexpr std::string_view kLinksListedTwice = "LINKS_LISTED_TWICE";
 inline constexpr std::string_view kIndexBase = "INDEX_BASE";              // .cg
 inline constexpr std::string_view kHeaderDimension = "HEADER_DIMENSION";  // .cg D:4
 inline constexpr std::string_view kZeroRadii = "ZERO_RADII";
-inline constexpr std::string_view kSeveralRoots = "SEVERAL_ROOTS";        // SWC
+inline constexpr std::string_view kSeveralRoots = "SEVERAL_ROOTS";          // SWC
 inline constexpr std::string_view kUnorderedSamples = "UNORDERED_SAMPLES";  // SWC
-inline constexpr std::string_view kIgnoredFields = "IGNORED_FIELDS";      // read, not kept
-inline constexpr std::string_view kEmpty = "EMPTY";                       // no nodes
+inline constexpr std::string_view kIgnoredFields = "IGNORED_FIELDS";        // read, not kept
+inline constexpr std::string_view kEmpty = "EMPTY";                         // no nodes
 inline constexpr std::string_view kFormatFromContent = "FORMAT_FROM_CONTENT";
 }  // namespace repair_kind
 
@@ -63,9 +64,9 @@ struct Repair {
 
 struct ImportReport {
   SkeletonFormat format = SkeletonFormat::kSkel;
-  std::size_t nodes = 0;       // in the imported skeleton
-  std::size_t links = 0;       // in the imported skeleton
-  std::size_t components = 0;  // connected components of the imported skeleton
+  std::size_t nodes = 0;        // in the imported skeleton
+  std::size_t links = 0;        // in the imported skeleton
+  std::size_t components = 0;   // connected components of the imported skeleton
   std::vector<Repair> repairs;  // in order of first occurrence
 
   // The item of that kind, nullptr when absent.
@@ -87,8 +88,8 @@ struct DocumentComment {
   std::string text;
   bool resolved = false;
   Anchor anchor = Anchor::kDocument;
-  NodeId node{};   // the anchor node when anchor == kNode
-  Link branch{};   // any link of the anchor branch when anchor == kBranch
+  NodeId node{};  // the anchor node when anchor == kNode
+  Link branch{};  // any link of the anchor branch when anchor == kBranch
   // Last known position of the anchor (kept when the anchor node is deleted).
   std::optional<Vec3> position;
   std::int64_t time_ms = 0;  // creation time, milliseconds since the Unix epoch (UTC)
@@ -120,15 +121,15 @@ struct ImportResult {
 
 struct ExportReport {
   struct Loss {
-    std::string what;        // "radii", "articulation flags", "node ids", "next id",
-                             // "links closing loops", "comments", ...
-    std::size_t count = 0;   // nodes, links or comments affected
-    std::string message;     // one line for people
+    std::string what;       // "radii", "articulation flags", "node ids", "next id",
+                            // "links closing loops", "comments", ...
+    std::size_t count = 0;  // nodes, links or comments affected
+    std::string message;    // one line for people
   };
 
   SkeletonFormat format = SkeletonFormat::kSkel;
-  std::size_t nodes = 0;  // written
-  std::size_t links = 0;  // written
+  std::size_t nodes = 0;   // written
+  std::size_t links = 0;   // written
   std::vector<Loss> lost;  // empty when the file holds the skeleton in full
 
   bool Lost(std::string_view what) const;
