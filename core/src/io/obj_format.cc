@@ -79,8 +79,6 @@ StatusOr<ImportResult> ReadObj(std::string_view content, std::optional<double> w
               "lines other than v and l (faces, normals, groups, materials), ignored", line);
     }
   }
-  if (input.points.empty())
-    return LineError(lines.LastLineNumber(), kEmptyFile, "the OBJ file has no vertices");
   return AssembleWelded(input, weld_tolerance, SkeletonFormat::kObj, &log);
 }
 

@@ -101,6 +101,10 @@ std::string WritePolylines(const Skeleton& skeleton, ExportReport* report) {
     positions.reserve(order.size());
     for (NodeId id : order) positions.push_back(skeleton.Get(id).position);
     AddLostWelds(positions, report);
+    if (skeleton.empty())
+      report->lost.push_back({"empty skeleton", 0,
+                              "an empty skeleton gives an empty polylines file, which readers "
+                              "refuse as empty"});
   }
   return out;
 }

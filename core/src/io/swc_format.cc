@@ -66,9 +66,6 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
     max_id = std::max(max_id, s.id);
     samples.push_back(s);
   }
-  if (samples.empty())
-    return LineError(lines.LastLineNumber(), kEmptyFile,
-                     "the SWC file has comments but no samples");
 
   // Pass 2: nodes. The first sample of an id wins; repeats are set aside.
   assembler.Reserve(samples.size(), samples.size());

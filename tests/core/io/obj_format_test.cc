@@ -52,7 +52,6 @@ TEST(ReadObjTest, UnusedVerticesAreIsolatedNodes) {
 TEST(ReadObjTest, RefusesMalformedInputWithLineNumbers) {
   auto read = [](std::string_view t) { return ReadObj(t); };
   ExpectInvalidAt(read, "", 1, "EMPTY_FILE");
-  ExpectInvalidAt(read, "# nothing\no empty\n", 2, "EMPTY_FILE");
   ExpectInvalidAt(read, "v 0 0 0\nv 1 0\n", 2, "PARSE_ERROR");
   ExpectInvalidAt(read, "v 0 0 0\nv 1 0 nan\n", 2, "NON_FINITE");
   ExpectInvalidAt(read, "v 0 0 0\nv 1 0 0\nl 1\n", 3, "PARSE_ERROR");

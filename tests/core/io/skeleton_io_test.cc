@@ -328,3 +328,37 @@ TEST(ReportTest, ExamplesAreTheSmallestLinesAndNodes) {
 
 }  // namespace
 }  // namespace skeletonlab
+
+namespace skeletonlab {
+namespace {
+
+TEST(EmptySkeletonTest, WritesAndReadsBackWhereTheFormatCanSayEmpty) {
+  Skeleton empty;
+  empty.ReserveIdsBelow(NodeId{12});
+  for (SkeletonFormat f : kAllSkeletonFormats) {
+    ExportReport report;
+    std::string text = WriteSkeleton(empty, f, &report);
+    EXPECT_EQ(report.nodes, 0u);
+    ImportOptions o;
+    o.format = f;
+    StatusOr<ImportResult> back = ReadSkeleton(text, o);
+    if (f == SkeletonFormat::kPolylines) {
+      EXPECT_TRUE(text.empty());
+      EXPECT_TRUE(report.Lost("empty skeleton"));
+      EXPECT_EQ(back.status().reason(), "EMPTY_FILE");
+      continue;
+    }
+    ASSERT_TRUE(back.ok()) << FormatName(f) << ": " << back.status().ToString() << "\n" << text;
+    EXPECT_TRUE(back->skeleton.empty()) << FormatName(f);
+    EXPECT_EQ(back->report.Count(repair_kind::kEmpty), 1u) << FormatName(f);
+    EXPECT_EQ(back->report.components, 0u);
+    if (FormatIsLossless(f)) {
+      EXPECT_EQ(back->skeleton.next_id(), NodeId{12}) << FormatName(f);
+    } else {
+      EXPECT_TRUE(report.Lost("next id")) << FormatName(f);
+    }
+  }
+}
+
+}  // namespace
+}  // namespace skeletonlab

@@ -115,7 +115,7 @@ TEST(ReadSwcTest, AcceptsIntegralFloatIds) {
 
 TEST(ReadSwcTest, RefusesMalformedInputWithLineNumbers) {
   ExpectInvalidAt("", 1, "EMPTY_FILE");
-  ExpectInvalidAt("# only\n# comments\n", 2, "EMPTY_FILE");
+  ExpectInvalidAt(" \n\t\n", 1, "EMPTY_FILE");
   ExpectInvalidAt("1 0 0 0 0 1 -1\n2 0 1 0 0 1\n", 2, "PARSE_ERROR");  // six columns
   ExpectInvalidAt("1 0 0 0 0 1 -1\n2 0 nan 0 0 1 1\n", 2, "NON_FINITE");
   ExpectInvalidAt("1 0 0 0 0 -1 -1\n", 1, "NEGATIVE_RADIUS");

@@ -9,7 +9,8 @@
 // groups, materials) are ignored and counted (IGNORED_RECORDS); `l` indices
 // that name no vertex (MISSING_NODE_LINKS), repeated segments
 // (DUPLICATE_LINKS) and segments whose ends weld together (SELF_LINKS) are
-// dropped. Vertices no line uses are kept as isolated nodes.
+// dropped. Vertices no line uses are kept as isolated nodes; a file without
+// vertices is an empty skeleton (EMPTY).
 //
 // Errors: INVALID_ARGUMENT with the 1-based line for an empty file, non-numeric
 // or non-finite values, a `v` line with fewer than 3 values, an `l` line with

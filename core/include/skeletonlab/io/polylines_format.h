@@ -32,7 +32,8 @@ StatusOr<ImportResult> ReadPolylines(std::string_view content,
 // One record per branch (rings and loops end where they start), `1 x y z` per
 // isolated node. Loses radii, articulation flags, ids other than 0.. in order
 // of appearance, the next id, and distinct nodes closer than the default weld
-// tolerance (they merge on reload); `report` lists what applies.
+// tolerance (they merge on reload); `report` lists what applies. An empty
+// skeleton gives an empty text (reported: readers refuse empty files).
 std::string WritePolylines(const Skeleton& skeleton, ExportReport* report = nullptr);
 
 }  // namespace skeletonlab

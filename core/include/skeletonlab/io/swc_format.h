@@ -16,6 +16,8 @@
 // values after the seventh column (EXTRA_VALUES) are ignored. The type column is
 // not kept (IGNORED_FIELDS when any sample has a type other than 0).
 //
+// A file of comments only is an empty skeleton (EMPTY).
+//
 // Errors: INVALID_ARGUMENT with the 1-based line for an empty file, fewer than
 // seven values, non-numeric or non-finite values, a negative radius or id.
 #pragma once
