@@ -40,6 +40,12 @@ bool AllNumbers(const std::vector<std::string_view>& toks) {
   return !toks.empty();
 }
 
+// A data line without a trailing `# comment` (SWC allows them).
+std::string_view WithoutComment(std::string_view line) {
+  std::size_t hash = line.find('#');
+  return hash == std::string_view::npos ? line : Trim(line.substr(0, hash));
+}
+
 bool Compatible(SkeletonFormat a, SkeletonFormat b) {
   auto family = [](SkeletonFormat f) {
     return f == SkeletonFormat::kCgr ? SkeletonFormat::kCg : f;
@@ -75,7 +81,7 @@ std::optional<SkeletonFormat> SniffFormat(std::string_view content) {
   while (data.size() < 8 && reader.line_number() < 400 && reader.NextNonBlank(&line)) {
     std::string_view t = Trim(line);
     if (lines.size() < 8) lines.push_back(t);
-    if (t[0] != '#') data.push_back(t);
+    if (t[0] != '#') data.push_back(WithoutComment(t));
   }
   if (lines.empty()) return std::nullopt;
   if (lines[0][0] == '#' && lines[0].find("NV:") != std::string_view::npos)
@@ -148,7 +154,7 @@ bool FitsTablePattern(std::string_view content, SkeletonFormat format) {
   while (checked < 8 && reader.line_number() < 400 && reader.NextNonBlank(&line)) {
     std::string_view t = Trim(line);
     if (t[0] == '#') continue;
-    std::vector<std::string_view> tokens = SplitTokens(t);
+    std::vector<std::string_view> tokens = SplitTokens(WithoutComment(t));
     if (format == SkeletonFormat::kSwc ? !LooksLikeSwcLine(tokens) : !LooksLikePolylineLine(tokens))
       return false;
     ++checked;

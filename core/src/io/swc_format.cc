@@ -121,8 +121,8 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
   auto link_to_parent = [&](std::uint64_t child, std::size_t index) {
     const Sample& s = samples[index];
     auto parent = s.parent >= 0 ? first.find(static_cast<std::uint64_t>(s.parent)) : first.end();
-    if (parent == first.end()) {
-      ++roots;  // a root, or a sample whose parent does not exist
+    if (parent == first.end() || s.parent == static_cast<std::int64_t>(child)) {
+      ++roots;  // a root, a sample whose parent does not exist, or its own parent
       log.Add(repair_kind::kSeveralRoots, "several roots (each starts a tree)", 0, NodeId{child},
               0);
     } else if (parent->second > index) {

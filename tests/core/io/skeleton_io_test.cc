@@ -61,6 +61,8 @@ TEST(SniffFormatTest, RealFilesAndAmbiguousContent) {
     ASSERT_OK(text);
     EXPECT_EQ(SniffFormat(*text), format) << file;
   }
+  EXPECT_EQ(SniffFormat("# header\n1 1 0 0 0 2 -1  # soma\n2 3 1 0 0 0.5 1 # axon\n"),
+            SkeletonFormat::kSwc);
   EXPECT_EQ(SniffFormat("hello world\n"), std::nullopt);
   EXPECT_EQ(SniffFormat("\x01\x02\x03"), std::nullopt);
   EXPECT_EQ(SniffFormat("1 2 3\n4 5 6\n"), std::nullopt);
