@@ -6,4 +6,12 @@ list(APPEND SKELETONLAB_BRANCH_OPS_TESTS
   ${CMAKE_CURRENT_SOURCE_DIR}/../algo/simplify_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/../algo/laplacian_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/../algo/spurious_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/prune_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/remove_branch_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/remove_spurious_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/resample_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/approximate_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/smooth_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/cleanup_clusters_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/golden_test.cc
 )
