@@ -1,3 +1,4 @@
+# Branch-mode operations (SPEC 3.2), pose and transform-all (SPEC 3.3), and the
 # polyline algorithms they share (algo/).
 list(APPEND SKELETONLAB_BRANCH_OPS_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/../algo/polyline.cc
@@ -13,4 +14,6 @@ list(APPEND SKELETONLAB_BRANCH_OPS_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/approximate.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/smooth.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/cleanup_clusters.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/pose.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/transform_all.cc
 )

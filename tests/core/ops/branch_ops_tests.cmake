@@ -13,5 +13,7 @@ list(APPEND SKELETONLAB_BRANCH_OPS_TESTS
   ${CMAKE_CURRENT_SOURCE_DIR}/approximate_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/smooth_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/cleanup_clusters_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/pose_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/transform_all_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/golden_test.cc
 )
