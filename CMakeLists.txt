@@ -28,7 +28,14 @@ target_compile_options(skeletonlab_warnings INTERFACE -Wall -Wextra -Wno-unused-
 
 add_subdirectory(core)
 if(SKELETONLAB_BUILD_SERVER)
+  # Found here so that their imported targets are visible in every folder.
+  find_package(Protobuf REQUIRED)
+  find_package(gRPC CONFIG REQUIRED)
+  find_package(SQLite3 REQUIRED)
+  find_program(SKELETONLAB_GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)
   add_subdirectory(proto)
+  add_subdirectory(server)
+  add_subdirectory(client)
 endif()
 
 if(SKELETONLAB_BUILD_TESTS OR SKELETONLAB_BUILD_BENCHMARKS)

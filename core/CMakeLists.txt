@@ -18,6 +18,7 @@ add_library(skeletonlab_core_base STATIC
   src/edit/edit.cc
   src/edit/connectivity.cc
   src/edit/edit_builder.cc
+  src/edit/diff.cc
 )
 add_library(skeletonlab::core_base ALIAS skeletonlab_core_base)
 target_include_directories(skeletonlab_core_base

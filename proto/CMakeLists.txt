@@ -1,9 +1,6 @@
 # The API: protobuf and gRPC code generated from proto/skeletonlab/v1/*.proto
 # into one C++ library (skeletonlab_proto) and, for the Python client, into the
 # build tree's python/skeletonlab/_proto package.
-find_package(Protobuf REQUIRED)
-find_package(gRPC CONFIG REQUIRED)
-find_program(SKELETONLAB_GRPC_CPP_PLUGIN grpc_cpp_plugin REQUIRED)
 
 set(SKELETONLAB_PROTOS
   skeletonlab/v1/types.proto

@@ -16,6 +16,11 @@ function(skeletonlab_add_test)
 endfunction()
 
 add_subdirectory(core)
+if(SKELETONLAB_BUILD_SERVER)
+  add_subdirectory(server)
+  add_subdirectory(client)
+  add_subdirectory(cli)
+endif()
 
 if(SKELETONLAB_BUILD_BENCHMARKS)
   add_subdirectory(bench)

@@ -54,3 +54,26 @@ TEST(EditBuilderTest, ChangesThatCancelLeaveNoTrace) {
 
 }  // namespace
 }  // namespace skeletonlab
+
+#include "skeletonlab/edit/diff.h"
+
+namespace skeletonlab {
+namespace {
+
+TEST(DiffTest, TurnsOneSkeletonIntoAnother) {
+  using namespace skeletonlab::testing;
+  for (const NamedSkeleton& a : HandMadeSkeletons()) {
+    for (const NamedSkeleton& b : HandMadeSkeletons()) {
+      Skeleton s = a.skeleton;
+      Edit d = Diff(a.skeleton, b.skeleton);
+      Status st = Apply(d, &s);
+      // Articulation flags may be invalid in the middle of nothing: Apply checks
+      // the end state, which is b, a valid skeleton.
+      ASSERT_TRUE(st.ok()) << a.name << " -> " << b.name << ": " << st.ToString();
+      EXPECT_TRUE(s == b.skeleton) << a.name << " -> " << b.name;
+    }
+  }
+}
+
+}  // namespace
+}  // namespace skeletonlab

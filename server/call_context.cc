@@ -1,0 +1,59 @@
+#include "call_context.h"
+
+namespace skeletonlab::server {
+
+bool ValidUserName(std::string_view name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (char c : name) {
+    bool ok = (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+              c == '.' || c == '_' || c == '-' || c == '@';
+    if (!ok) return false;
+  }
+  return true;
+}
+
+StatusOr<std::string> LocalIdentity::UserOf(const grpc::ServerContextBase& context) const {
+  const auto& md = context.client_metadata();
+  auto it = md.find("x-skeletonlab-user");
+  if (it == md.end()) return std::string("local");
+  std::string name(it->second.data(), it->second.size());
+  if (!ValidUserName(name))
+    return Status::InvalidArgument("bad user name in x-skeletonlab-user: use 1-64 of A-Z a-z 0-9 . _ @ -");
+  return name;
+}
+
+grpc::Status Guarded(const char* method, const std::string& user, const std::string& document,
+                     const std::function<grpc::Status()>& body) {
+  auto start = std::chrono::steady_clock::now();
+  grpc::Status st;
+  try {
+    st = body();
+  } catch (const std::exception& e) {
+    Log(LogLevel::kError, "unexpected exception", {{"method", method}, {"error", e.what()}});
+    st = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + e.what());
+  } catch (...) {
+    Log(LogLevel::kError, "unexpected exception", {{"method", method}});
+    st = grpc::Status(grpc::StatusCode::INTERNAL, "internal error");
+  }
+  LogCall(method, user, document, st, start);
+  return st;
+}
+
+void LogCall(const char* method, const std::string& user, const std::string& document,
+             const grpc::Status& st, std::chrono::steady_clock::time_point start) {
+  double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                  .count();
+  char latency[32];
+  std::snprintf(latency, sizeof latency, "%.3f", ms);
+  LogLevel level = st.ok() ? LogLevel::kInfo
+                   : st.error_code() == grpc::StatusCode::INTERNAL ? LogLevel::kError
+                                                                   : LogLevel::kInfo;
+  Log(level, "call",
+      {{"method", method},
+       {"user", user},
+       {"document", document},
+       {"code", std::string(StatusCodeName(static_cast<StatusCode>(st.error_code())))},
+       {"latency_ms", latency}});
+}
+
+}  // namespace skeletonlab::server

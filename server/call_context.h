@@ -1,0 +1,50 @@
+// What every handler needs about its call: who is calling, and the one guard
+// that turns anything unexpected into INTERNAL, logs it, and writes the call's
+// log line (method, user, document, code, latency).
+#pragma once
+
+#include <grpcpp/grpcpp.h>
+
+#include <chrono>
+#include <exception>
+#include <functional>
+#include <string>
+
+#include "log.h"
+#include "skeletonlab/status.h"
+
+namespace skeletonlab::server {
+
+class Authenticator;
+
+// Identifies the caller of a call. Without authentication the server is
+// single-user: the caller is "local", or the name in the x-skeletonlab-user
+// metadata (for trying several users on one machine). With authentication the
+// token decides (see auth.h).
+class Identity {
+ public:
+  virtual ~Identity() = default;
+  // UNAUTHENTICATED when the call carries no valid credentials.
+  virtual StatusOr<std::string> UserOf(const grpc::ServerContextBase& context) const = 0;
+};
+
+// The single-user identity (no authentication file).
+class LocalIdentity final : public Identity {
+ public:
+  StatusOr<std::string> UserOf(const grpc::ServerContextBase& context) const override;
+};
+
+// Validates a user name from metadata: 1-64 characters of [A-Za-z0-9._@-].
+bool ValidUserName(std::string_view name);
+
+// Runs `body` for a call and returns its status; exceptions become INTERNAL
+// (logged). Writes the call's log line with the values `user` and `document`
+// hold when `body` returns (the body fills them in).
+grpc::Status Guarded(const char* method, const std::string& user, const std::string& document,
+                     const std::function<grpc::Status()>& body);
+
+// Logs a finished streaming call.
+void LogCall(const char* method, const std::string& user, const std::string& document,
+             const grpc::Status& status, std::chrono::steady_clock::time_point start);
+
+}  // namespace skeletonlab::server

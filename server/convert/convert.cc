@@ -1,0 +1,158 @@
+#include "convert/convert.h"
+
+#include "skeletonlab/graph/validate.h"
+
+namespace skeletonlab::server {
+
+Vec3 FromProto(const v1::Vec3& v) { return Vec3(v.x(), v.y(), v.z()); }
+
+void ToProto(const Vec3& v, v1::Vec3* out) {
+  out->set_x(v.x());
+  out->set_y(v.y());
+  out->set_z(v.z());
+}
+
+Node FromProto(const v1::Node& n) {
+  Node out;
+  out.id = NodeId{n.id()};
+  out.position = FromProto(n.position());
+  out.radius = n.radius();
+  out.articulation = n.articulation();
+  return out;
+}
+
+void ToProto(const Node& n, v1::Node* out) {
+  out->set_id(Value(n.id));
+  ToProto(n.position, out->mutable_position());
+  out->set_radius(n.radius);
+  out->set_articulation(n.articulation);
+}
+
+void ToProto(const Link& l, v1::Link* out) {
+  out->set_a(Value(l.a));
+  out->set_b(Value(l.b));
+}
+
+StatusOr<Link> FromProto(const v1::Link& l) {
+  if (l.a() == l.b())
+    return Status::InvalidArgument("link " + std::to_string(l.a()) + "-" + std::to_string(l.b()) +
+                                   " joins a node to itself")
+        .WithReason("SELF_LINK")
+        .WithNodes({NodeId{l.a()}});
+  return MakeLink(NodeId{l.a()}, NodeId{l.b()});
+}
+
+void ToProto(const Edit& e, v1::Delta* out) {
+  out->mutable_added_nodes()->Reserve(static_cast<int>(e.added_nodes.size()));
+  for (const Node& n : e.added_nodes) ToProto(n, out->add_added_nodes());
+  for (const Node& n : e.removed_nodes) ToProto(n, out->add_removed_nodes());
+  for (const NodeChange& c : e.changed_nodes) {
+    v1::NodeChange* pc = out->add_changed_nodes();
+    ToProto(c.before, pc->mutable_before());
+    ToProto(c.after, pc->mutable_after());
+  }
+  for (const Link& l : e.added_links) ToProto(l, out->add_added_links());
+  for (const Link& l : e.removed_links) ToProto(l, out->add_removed_links());
+  out->set_next_id(Value(e.next_id));
+}
+
+StatusOr<Edit> FromProto(const v1::Delta& d) {
+  Edit e;
+  for (const v1::Node& n : d.added_nodes()) e.added_nodes.push_back(FromProto(n));
+  for (const v1::Node& n : d.removed_nodes()) e.removed_nodes.push_back(FromProto(n));
+  for (const v1::NodeChange& c : d.changed_nodes())
+    e.changed_nodes.push_back({FromProto(c.before()), FromProto(c.after())});
+  for (const v1::Link& l : d.added_links()) {
+    SKL_ASSIGN_OR_RETURN(Link link, FromProto(l));
+    e.added_links.push_back(link);
+  }
+  for (const v1::Link& l : d.removed_links()) {
+    SKL_ASSIGN_OR_RETURN(Link link, FromProto(l));
+    e.removed_links.push_back(link);
+  }
+  e.next_id = NodeId{d.next_id()};
+  return e;
+}
+
+void ToProto(const Skeleton& s, v1::Skeleton* out) {
+  out->mutable_nodes()->Reserve(static_cast<int>(s.NodeCount()));
+  out->mutable_links()->Reserve(static_cast<int>(s.LinkCount()));
+  s.ForEachNode([&](const Node& n) { ToProto(n, out->add_nodes()); });
+  s.ForEachLink([&](Link l) { ToProto(l, out->add_links()); });
+  out->set_next_id(Value(s.next_id()));
+}
+
+StatusOr<Skeleton> FromProto(const v1::Skeleton& in) {
+  Skeleton s;
+  s.Reserve(static_cast<std::size_t>(in.nodes_size()));
+  for (const v1::Node& n : in.nodes()) {
+    Node node = FromProto(n);
+    node.articulation = false;  // checked below, once links are known
+    Status st = s.AddNode(node);
+    if (!st.ok()) return Status::InvalidArgument(st.message()).WithNodes(st.nodes());
+  }
+  for (const v1::Link& l : in.links()) {
+    Status st = s.AddLink(NodeId{l.a()}, NodeId{l.b()});
+    if (!st.ok()) return Status::InvalidArgument(st.message()).WithNodes(st.nodes());
+  }
+  for (const v1::Node& n : in.nodes()) {
+    if (!n.articulation()) continue;
+    NodeId id{n.id()};
+    if (s.Degree(id) != 2)
+      return Status::InvalidArgument("node " + ToString(id) +
+                                     " is flagged as an articulation but is not a joint")
+          .WithReason("NOT_A_JOINT")
+          .WithNodes({id});
+    Node node = s.Get(id);
+    node.articulation = true;
+    s.SetNode(node);
+  }
+  s.ReserveIdsBelow(NodeId{in.next_id()});
+  return s;
+}
+
+void ToProto(const OpReport& r, std::string_view op, v1::OpReport* out) {
+  out->set_op(std::string(op));
+  out->set_summary(r.summary);
+  for (NodeId n : r.nodes) out->add_nodes(Value(n));
+  for (const Link& l : r.branches) ToProto(l, out->add_branches());
+  for (const auto& [name, value] : r.values) {
+    v1::NamedValue* nv = out->add_values();
+    nv->set_name(name);
+    nv->set_value(value);
+  }
+}
+
+grpc::Status ToGrpc(const Status& s) { return ToGrpc(s, {}); }
+
+grpc::Status ToGrpc(const Status& s, const std::vector<v1::NodeConflict>& conflicts) {
+  if (s.ok()) return grpc::Status::OK;
+  auto code = static_cast<grpc::StatusCode>(static_cast<int>(s.code()));
+  v1::RpcStatus rpc;
+  rpc.set_code(static_cast<int>(s.code()));
+  rpc.set_message(s.message());
+  v1::ErrorInfo info;
+  info.set_reason(s.reason().empty() ? std::string(StatusCodeName(s.code())) : s.reason());
+  info.set_domain("skeletonlab.v1");
+  if (!s.nodes().empty()) {
+    std::string ids;
+    for (NodeId n : s.nodes()) {
+      if (!ids.empty()) ids += ",";
+      ids += ToString(n);
+    }
+    (*info.mutable_metadata())["nodes"] = ids;
+  }
+  if (s.line() > 0) (*info.mutable_metadata())["line"] = std::to_string(s.line());
+  rpc.add_details()->PackFrom(info, "type.googleapis.com");
+  // PackFrom names the type by its full name; ErrorInfo must read as google.rpc's.
+  rpc.mutable_details(0)->set_type_url("type.googleapis.com/google.rpc.ErrorInfo");
+  v1::SkeletonErrorDetail detail;
+  detail.set_reason(info.reason());
+  for (NodeId n : s.nodes()) detail.add_nodes(Value(n));
+  detail.set_line(s.line());
+  for (const v1::NodeConflict& c : conflicts) *detail.add_conflicts() = c;
+  rpc.add_details()->PackFrom(detail);
+  return grpc::Status(code, s.message(), rpc.SerializeAsString());
+}
+
+}  // namespace skeletonlab::server

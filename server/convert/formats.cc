@@ -1,0 +1,84 @@
+#include "convert/formats.h"
+
+#include "convert/convert.h"
+
+namespace skeletonlab::server {
+
+StatusOr<SkeletonFormat> FormatFromProto(v1::SkeletonFormat f) {
+  switch (f) {
+    case v1::SKEL: return SkeletonFormat::kSkel;
+    case v1::CG: return SkeletonFormat::kCg;
+    case v1::CGR: return SkeletonFormat::kCgr;
+    case v1::CSKEL: return SkeletonFormat::kCskel;
+    case v1::POLYLINES: return SkeletonFormat::kPolylines;
+    case v1::SWC: return SkeletonFormat::kSwc;
+    case v1::OBJ: return SkeletonFormat::kObj;
+    case v1::JSON: return SkeletonFormat::kNativeJson;
+    default:
+      return Status::InvalidArgument("unknown skeleton format " + std::to_string(f))
+          .WithReason("UNKNOWN_FORMAT");
+  }
+}
+
+v1::SkeletonFormat FormatToProto(SkeletonFormat f) {
+  switch (f) {
+    case SkeletonFormat::kSkel: return v1::SKEL;
+    case SkeletonFormat::kCg: return v1::CG;
+    case SkeletonFormat::kCgr: return v1::CGR;
+    case SkeletonFormat::kCskel: return v1::CSKEL;
+    case SkeletonFormat::kPolylines: return v1::POLYLINES;
+    case SkeletonFormat::kSwc: return v1::SWC;
+    case SkeletonFormat::kObj: return v1::OBJ;
+    case SkeletonFormat::kNativeJson: return v1::JSON;
+  }
+  return v1::SKELETON_FORMAT_UNSPECIFIED;
+}
+
+void ToProto(const ImportReport& r, v1::ImportReport* out) {
+  out->set_format(FormatToProto(r.format));
+  out->set_nodes(r.nodes);
+  out->set_links(r.links);
+  out->set_components(r.components);
+  for (const Repair& rep : r.repairs) {
+    v1::ImportRepair* p = out->add_repairs();
+    p->set_kind(rep.kind);
+    p->set_count(rep.count);
+    p->set_message(rep.message);
+    for (auto line : rep.lines) p->add_lines(line);
+  }
+}
+
+void ToProto(const ExportReport& r, v1::ExportReport* out) {
+  out->set_format(FormatToProto(r.format));
+  out->set_nodes(r.nodes);
+  out->set_links(r.links);
+  for (const ExportReport::Loss& l : r.lost) out->add_lost(l.what);
+}
+
+DocumentComment CommentToCore(const v1::Comment& c) {
+  DocumentComment d;
+  if (c.id().size() > 1) d.id = std::strtoull(c.id().c_str() + 1, nullptr, 10);
+  d.author = c.author();
+  d.text = c.text();
+  d.resolved = c.resolved();
+  if (c.has_node()) {
+    d.anchor = DocumentComment::Anchor::kNode;
+    d.node = NodeId{c.node()};
+  } else if (c.has_branch()) {
+    d.anchor = DocumentComment::Anchor::kBranch;
+    d.branch = MakeLink(NodeId{c.branch().a()}, NodeId{c.branch().b()});
+  }
+  if (c.has_position()) d.position = FromProto(c.position());
+  d.time_ms = c.create_time_ms();
+  return d;
+}
+
+std::string BaseName(const std::string& path) {
+  std::size_t slash = path.find_last_of('/');
+  std::string name = slash == std::string::npos ? path : path.substr(slash + 1);
+  std::size_t dot = name.find_last_of('.');
+  if (dot != std::string::npos && dot > 0) name = name.substr(0, dot);
+  return name;
+}
+
+}  // namespace skeletonlab::server

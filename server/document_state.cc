@@ -1,0 +1,1057 @@
+#include "document_state.h"
+
+#include <algorithm>
+#include <chrono>
+#include <unordered_set>
+
+#include "commands.h"
+#include "convert/convert.h"
+#include "log.h"
+#include "skeletonlab/edit/diff.h"
+#include "skeletonlab/graph/topology.h"
+#include "store/records.pb.h"
+
+namespace skeletonlab::server {
+
+std::int64_t NowMs() {
+  return std::chrono::duration_cast<std::chrono::milliseconds>(
+             std::chrono::system_clock::now().time_since_epoch())
+      .count();
+}
+
+namespace {
+
+namespace store_pb = ::skeletonlab::store;
+
+std::string Serialize(const google::protobuf::Message& m) { return m.SerializeAsString(); }
+
+std::string DeltaBlob(const Edit& e) {
+  v1::Delta d;
+  ToProto(e, &d);
+  return Serialize(d);
+}
+
+StatusOr<Edit> ParseDelta(const std::string& blob) {
+  v1::Delta d;
+  if (!d.ParseFromString(blob)) return Status(StatusCode::kDataLoss, "a stored delta is unreadable");
+  return FromProto(d);
+}
+
+std::string StepBlob(const HistoryStep& s) {
+  store_pb::StoredStep p;
+  ToProto(s.edit, p.mutable_edit());
+  p.set_revision(s.revision);
+  p.set_op(s.op);
+  p.set_merge_key(s.merge_key);
+  return Serialize(p);
+}
+
+StatusOr<HistoryStep> ParseStep(const std::string& blob) {
+  store_pb::StoredStep p;
+  if (!p.ParseFromString(blob)) return Status(StatusCode::kDataLoss, "a stored undo step is unreadable");
+  HistoryStep s;
+  SKL_ASSIGN_OR_RETURN(s.edit, FromProto(p.edit()));
+  s.revision = p.revision();
+  s.op = p.op();
+  s.merge_key = p.merge_key();
+  return s;
+}
+
+void ToProto(const SelectionStep& s, store_pb::StoredSelectionStep* out) {
+  for (NodeId n : s.added_nodes) out->add_added_nodes(Value(n));
+  for (NodeId n : s.removed_nodes) out->add_removed_nodes(Value(n));
+  for (const Link& l : s.added_branches) server::ToProto(l, out->add_added_branches());
+  for (const Link& l : s.removed_branches) server::ToProto(l, out->add_removed_branches());
+}
+
+SelectionStep FromProto(const store_pb::StoredSelectionStep& p) {
+  SelectionStep s;
+  for (auto n : p.added_nodes()) s.added_nodes.push_back(NodeId{n});
+  for (auto n : p.removed_nodes()) s.removed_nodes.push_back(NodeId{n});
+  for (const auto& l : p.added_branches()) s.added_branches.push_back(MakeLink(NodeId{l.a()}, NodeId{l.b()}));
+  for (const auto& l : p.removed_branches()) s.removed_branches.push_back(MakeLink(NodeId{l.a()}, NodeId{l.b()}));
+  return s;
+}
+
+std::string SelectionBlob(const SelectionData& d) {
+  store_pb::StoredSelection p;
+  for (NodeId n : d.nodes) p.add_nodes(Value(n));
+  for (const Link& l : d.branches) server::ToProto(l, p.add_branches());
+  for (const SelectionStep& s : d.undo) ToProto(s, p.add_undo());
+  for (const SelectionStep& s : d.redo) ToProto(s, p.add_redo());
+  return Serialize(p);
+}
+
+StatusOr<SelectionData> ParseSelection(const std::string& blob) {
+  store_pb::StoredSelection p;
+  if (!p.ParseFromString(blob)) return Status(StatusCode::kDataLoss, "a stored selection is unreadable");
+  SelectionData d;
+  for (auto n : p.nodes()) d.nodes.push_back(NodeId{n});
+  for (const auto& l : p.branches()) d.branches.push_back(MakeLink(NodeId{l.a()}, NodeId{l.b()}));
+  for (const auto& s : p.undo()) d.undo.push_back(FromProto(s));
+  for (const auto& s : p.redo()) d.redo.push_back(FromProto(s));
+  return d;
+}
+
+// A stable colour per user name.
+std::string ColorOf(const std::string& user) {
+  static const char* kPalette[] = {"#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4",
+                                   "#42d4f4", "#f032e6", "#bfef45", "#469990", "#9a6324"};
+  std::size_t h = std::hash<std::string>{}(user);
+  return kPalette[h % (sizeof kPalette / sizeof *kPalette)];
+}
+
+void FillCounts(const Skeleton& s, v1::Document* d) {
+  d->set_nodes(s.NodeCount());
+  d->set_links(s.LinkCount());
+  std::size_t components = CountComponents(s);
+  d->set_components(components);
+  d->set_loops(s.LinkCount() + components - s.NodeCount());
+  d->set_branches(CountBranches(s).total());
+  KindCounts k = CountKinds(s);
+  v1::KindCounts* kc = d->mutable_kinds();
+  kc->set_leaf(k.leaf);
+  kc->set_joint(k.joint);
+  kc->set_branching(k.branching);
+  kc->set_articulation(k.articulation);
+  kc->set_isolated(k.isolated);
+}
+
+std::string JoinOps(const std::vector<std::string>& ops) {
+  std::string out;
+  for (const std::string& o : ops) {
+    if (!out.empty()) out += "+";
+    out += o;
+  }
+  return out;
+}
+
+}  // namespace
+
+DocumentState::DocumentState(ServerShared* shared, std::string id)
+    : shared_(shared), id_(std::move(id)) {}
+
+StatusOr<std::shared_ptr<DocumentState>> DocumentState::Create(ServerShared* shared,
+                                                               std::string id, std::string name,
+                                                               std::string owner,
+                                                               Skeleton skeleton, std::string kind,
+                                                               std::string mesh_id) {
+  if (skeleton.NodeCount() > shared->max_nodes)
+    return Status::ResourceExhausted("the document would have " +
+                                     std::to_string(skeleton.NodeCount()) +
+                                     " nodes; the limit is " + std::to_string(shared->max_nodes))
+        .WithReason("TOO_MANY_NODES");
+  std::shared_ptr<DocumentState> d(new DocumentState(shared, id));
+  std::int64_t now = NowMs();
+  d->row_.id = id;
+  d->row_.name = std::move(name);
+  d->row_.owner = owner;
+  d->row_.create_time_ms = now;
+  d->row_.update_time_ms = now;
+  d->row_.revision = 0;
+  d->row_.mesh = mesh_id;
+  d->row_.nodes = skeleton.NodeCount();
+  d->doc_ = Document(std::move(skeleton), 0);
+  if (!mesh_id.empty()) {
+    SKL_ASSIGN_OR_RETURN(d->mesh_, shared->load_mesh(mesh_id));
+  }
+  RevisionRow first;
+  first.revision = 0;
+  first.author = owner;
+  first.time_ms = now;
+  first.op = kind;
+  first.kind = kind;
+  first.summary = std::to_string(d->doc_.skeleton().NodeCount()) + " nodes, " +
+                  std::to_string(d->doc_.skeleton().LinkCount()) + " links";
+  first.delta = DeltaBlob(Edit{});
+  SKL_RETURN_IF_ERROR(shared->store->CreateDocument(d->row_, first, d->SnapshotBlob()));
+  return d;
+}
+
+StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* shared,
+                                                             const std::string& id) {
+  SKL_ASSIGN_OR_RETURN(LoadedDocument loaded, shared->store->LoadDocument(id));
+  std::shared_ptr<DocumentState> d(new DocumentState(shared, id));
+  d->row_ = loaded.row;
+  store_pb::StoredSnapshot snap;
+  if (!snap.ParseFromString(loaded.snapshot))
+    return Status(StatusCode::kDataLoss, "the snapshot of document " + id + " is unreadable");
+  SKL_ASSIGN_OR_RETURN(Skeleton skeleton, FromProto(snap.skeleton()));
+  // Authorship records: from the snapshot, then from every later revision.
+  std::vector<std::string> users(snap.users().begin(), snap.users().end());
+  std::unordered_map<NodeId, LastChange> node_changes;
+  std::unordered_map<Link, LastChange, LinkHash> link_changes;
+  for (const auto& r : snap.node_changes())
+    if (r.user() < users.size()) node_changes[NodeId{r.node()}] = {users[r.user()], r.revision()};
+  for (const auto& r : snap.link_changes())
+    if (r.user() < users.size())
+      link_changes[MakeLink(NodeId{r.link().a()}, NodeId{r.link().b()})] = {users[r.user()],
+                                                                             r.revision()};
+  for (const RevisionRow& rev : loaded.revisions) {
+    SKL_ASSIGN_OR_RETURN(Edit e, ParseDelta(rev.delta));
+    Status st = Apply(e, &skeleton);
+    if (!st.ok())
+      return Status(StatusCode::kDataLoss, "revision " + std::to_string(rev.revision) +
+                                               " of document " + id +
+                                               " does not apply: " + st.message());
+    LastChange lc{rev.author, rev.revision};
+    for (NodeId n : TouchedNodes(e)) node_changes[n] = lc;
+    for (const Link& l : e.added_links) link_changes[l] = lc;
+    for (const Link& l : e.removed_links) link_changes[l] = lc;
+    d->bytes_since_snapshot_ += rev.delta.size();
+  }
+  d->doc_ = Document(std::move(skeleton), loaded.row.revision);
+  HistoryData data;
+  for (const StoredStack& st : loaded.stacks) {
+    UserHistory& h = data.users[st.user];
+    StackMirror& m = d->mirrors_[st.user];
+    for (const auto& [seq, blob] : st.steps) {
+      SKL_ASSIGN_OR_RETURN(HistoryStep step, ParseStep(blob));
+      h.last_revision = std::max(h.last_revision, step.revision);
+      (st.stack == 0 ? h.undo : h.redo).push_back(std::move(step));
+      (st.stack == 0 ? m.undo : m.redo).push_back(seq);
+      d->next_seq_ = std::max(d->next_seq_, seq + 1);
+    }
+  }
+  for (auto& [n, lc] : node_changes) data.node_changes.emplace_back(n, lc);
+  for (auto& [l, lc] : link_changes) data.link_changes.emplace_back(l, lc);
+  std::sort(data.node_changes.begin(), data.node_changes.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  std::sort(data.link_changes.begin(), data.link_changes.end(),
+            [](const auto& a, const auto& b) { return a.first < b.first; });
+  SKL_RETURN_IF_ERROR(d->doc_.RestoreHistory(std::move(data)));
+  std::map<std::string, SelectionData, std::less<>> selections;
+  for (const auto& [user, blob] : loaded.selections) {
+    SKL_ASSIGN_OR_RETURN(selections[user], ParseSelection(blob));
+  }
+  SKL_RETURN_IF_ERROR(d->doc_.RestoreSelections(selections));
+  for (const auto& [cid, blob] : loaded.comments) {
+    v1::Comment c;
+    if (!c.ParseFromString(blob)) return Status(StatusCode::kDataLoss, "a stored comment is unreadable");
+    if (cid.size() > 1) d->next_comment_ = std::max<std::uint64_t>(d->next_comment_, std::strtoull(cid.c_str() + 1, nullptr, 10) + 1);
+    d->comments_[cid] = std::move(c);
+  }
+  for (const auto& [user, role] : loaded.shares) d->shares_[user] = role;
+  if (!d->row_.mesh.empty()) {
+    auto mesh = shared->load_mesh(d->row_.mesh);
+    if (mesh.ok()) {
+      d->mesh_ = *mesh;
+    } else {
+      Log(LogLevel::kWarning, "attached mesh unavailable",
+          {{"document", id}, {"mesh", d->row_.mesh}, {"error", mesh.status().ToString()}});
+    }
+  }
+  return d;
+}
+
+std::string DocumentState::owner() const {
+  std::shared_lock lock(state_mu_);
+  return row_.owner;
+}
+
+std::string DocumentState::RoleOf(const std::string& user) const {
+  std::shared_lock lock(state_mu_);
+  if (user == row_.owner) return "owner";
+  auto it = shares_.find(user);
+  return it == shares_.end() ? std::string() : it->second;
+}
+
+std::uint64_t DocumentState::revision() const {
+  std::shared_lock lock(state_mu_);
+  return doc_.revision();
+}
+
+void DocumentState::DescribeLocked(const std::string& user, v1::Document* out) const {
+  out->set_id(id_);
+  out->set_name(row_.name);
+  out->set_revision(doc_.revision());
+  FillCounts(doc_.skeleton(), out);
+  out->set_mesh(mesh_ ? mesh_->id : row_.mesh);
+  out->set_owner(row_.owner);
+  out->set_create_time_ms(row_.create_time_ms);
+  out->set_update_time_ms(row_.update_time_ms);
+  if (user == row_.owner) {
+    out->set_role("owner");
+  } else if (auto it = shares_.find(user); it != shares_.end()) {
+    out->set_role(it->second);
+  }
+}
+
+v1::Document DocumentState::Describe(const std::string& user) const {
+  std::shared_lock lock(state_mu_);
+  v1::Document d;
+  DescribeLocked(user, &d);
+  return d;
+}
+
+std::string DocumentState::SnapshotBlob() const {
+  store_pb::StoredSnapshot snap;
+  ToProto(doc_.skeleton(), snap.mutable_skeleton());
+  HistoryData data = doc_.ExportHistory();
+  std::map<std::string, std::uint32_t> user_index;
+  auto index_of = [&](const std::string& u) {
+    auto [it, inserted] = user_index.emplace(u, static_cast<std::uint32_t>(user_index.size()));
+    if (inserted) snap.add_users(u);
+    return it->second;
+  };
+  for (const auto& [n, lc] : data.node_changes) {
+    auto* r = snap.add_node_changes();
+    r->set_node(Value(n));
+    r->set_user(index_of(lc.user));
+    r->set_revision(lc.revision);
+  }
+  for (const auto& [l, lc] : data.link_changes) {
+    auto* r = snap.add_link_changes();
+    server::ToProto(l, r->mutable_link());
+    r->set_user(index_of(lc.user));
+    r->set_revision(lc.revision);
+  }
+  return Serialize(snap);
+}
+
+DocumentState::StackBefore DocumentState::Before(const std::deque<HistoryStep>& s) {
+  StackBefore b;
+  b.size = s.size();
+  if (!s.empty()) b.top = s.back().revision;
+  if (s.size() >= 2) b.second = s[s.size() - 2].revision;
+  return b;
+}
+
+void DocumentState::SyncStack(const std::string& user, int stack, const StackBefore& before,
+                              const std::deque<HistoryStep>& after,
+                              std::vector<StackChange>* out) {
+  StackMirror& m = mirrors_[user];
+  std::deque<std::uint64_t>& seqs = stack == 0 ? m.undo : m.redo;
+  auto put_top = [&](std::uint64_t seq) {
+    out->push_back({StackChange::Kind::kPut, user, stack, seq, StepBlob(after.back())});
+  };
+  std::size_t a = after.size();
+  if (a == 0) {
+    if (before.size > 0) out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
+    seqs.clear();
+    return;
+  }
+  std::uint64_t top = after.back().revision;
+  std::uint64_t second = a >= 2 ? after[a - 2].revision : 0;
+  if (a == before.size && top == before.top) return;  // unchanged
+  if (a + 1 == before.size && top == before.second) {  // popped
+    out->push_back({StackChange::Kind::kDelete, user, stack, seqs.back(), {}});
+    seqs.pop_back();
+    return;
+  }
+  if (a == before.size && second == before.second && !seqs.empty()) {  // top replaced (merge)
+    put_top(seqs.back());
+    return;
+  }
+  // Pushed, possibly with the oldest step dropped to keep the depth.
+  if (a == before.size && !seqs.empty()) {
+    out->push_back({StackChange::Kind::kDelete, user, stack, seqs.front(), {}});
+    seqs.pop_front();
+  }
+  std::uint64_t seq = next_seq_++;
+  seqs.push_back(seq);
+  put_top(seq);
+  // Anything else (should not happen) is repaired by rewriting the whole stack.
+  if (seqs.size() != a) {
+    out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
+    seqs.clear();
+    for (const HistoryStep& s : after) {
+      std::uint64_t q = next_seq_++;
+      seqs.push_back(q);
+      out->push_back({StackChange::Kind::kPut, user, stack, q, StepBlob(s)});
+    }
+  }
+}
+
+EventPtr DocumentState::ChangeEvent(std::uint64_t revision, const std::string& author,
+                                    std::int64_t time_ms, const std::string& op,
+                                    const Edit& edit) const {
+  auto e = std::make_shared<v1::WatchEvent>();
+  v1::Change* c = e->mutable_change();
+  c->set_revision(revision);
+  c->set_author(author);
+  c->set_time_ms(time_ms);
+  c->set_op(op);
+  ToProto(edit, c->mutable_delta());
+  return e;
+}
+
+Status DocumentState::Persist(const std::string& user, const Edit& edit, const std::string& op,
+                              const std::string& kind, const StackBefore& undo_before,
+                              const StackBefore& redo_before, const std::string& request_id,
+                              const std::string& response) {
+  CommitRecord rec;
+  rec.document = id_;
+  std::int64_t now = NowMs();
+  EventPtr event;
+  {
+    std::shared_lock lock(state_mu_);
+    rec.revision.revision = doc_.revision();
+    rec.nodes = doc_.skeleton().NodeCount();
+    const UserHistory* h = doc_.History(user);
+    static const std::deque<HistoryStep> kEmpty;
+    SyncStack(user, 0, undo_before, h ? h->undo : kEmpty, &rec.stack_changes);
+    SyncStack(user, 1, redo_before, h ? h->redo : kEmpty, &rec.stack_changes);
+  }
+  rec.revision.author = user;
+  rec.revision.time_ms = now;
+  rec.revision.op = op;
+  rec.revision.kind = kind;
+  rec.revision.summary = Summary(edit);
+  rec.revision.delta = DeltaBlob(edit);
+  rec.update_time_ms = now;
+  if (!request_id.empty()) {
+    rec.request_user = user;
+    rec.request_id = request_id;
+    rec.request_response = response;
+  }
+  bytes_since_snapshot_ += rec.revision.delta.size();
+  if (bytes_since_snapshot_ > std::max<std::uint64_t>(shared_->snapshot_bytes,
+                                                     64 * doc_.skeleton().NodeCount())) {
+    std::shared_lock lock(state_mu_);
+    rec.snapshot = SnapshotBlob();
+    bytes_since_snapshot_ = 0;
+  }
+  Status st = shared_->store->Commit(rec);
+  if (!st.ok()) {
+    Log(LogLevel::kError, "commit not durable", {{"document", id_}, {"error", st.ToString()}});
+    return Status::Unavailable("the edit could not be stored (" + st.message() +
+                               "); it was not acknowledged");
+  }
+  event = ChangeEvent(rec.revision.revision, user, now, op, edit);
+  {
+    std::unique_lock lock(state_mu_);
+    row_.revision = rec.revision.revision;
+    row_.update_time_ms = now;
+    row_.nodes = rec.nodes;
+    recent_.push_back(event);
+    while (recent_.size() > shared_->retained_changes) recent_.pop_front();
+    if (!request_id.empty()) {
+      recent_requests_[{user, request_id}] = response;
+      request_order_.emplace_back(user, request_id);
+      while (request_order_.size() > 1000) {
+        recent_requests_.erase(request_order_.front());
+        request_order_.pop_front();
+      }
+    }
+    // Comments anchored to a node follow it, and keep its last position when it goes.
+    if (!comments_.empty()) {
+      std::unordered_map<NodeId, Vec3> moved;
+      for (const Node& n : edit.removed_nodes) moved[n.id] = n.position;
+      for (const NodeChange& c : edit.changed_nodes) moved[c.after.id] = c.after.position;
+      for (auto& [cid, c] : comments_) {
+        if (!c.has_node()) continue;
+        auto it = moved.find(NodeId{c.node()});
+        if (it == moved.end()) continue;
+        ToProto(it->second, c.mutable_position());
+        shared_->store->PutComment(id_, cid, c.SerializeAsString()).ok();
+      }
+    }
+  }
+  hub_.Publish(event);
+  return Status::Ok();
+}
+
+StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
+    const std::string& user, const v1::ApplyCommandsRequest& request, const LongCall* call) {
+  std::lock_guard seq(command_mu_);
+  const std::string& rid = request.request_id();
+  if (!rid.empty()) {
+    std::string stored;
+    {
+      std::shared_lock lock(state_mu_);
+      auto it = recent_requests_.find({user, rid});
+      if (it != recent_requests_.end()) stored = it->second;
+    }
+    if (stored.empty()) {
+      SKL_ASSIGN_OR_RETURN(auto found, shared_->store->FindRequest(id_, user, rid));
+      if (found) stored = *found;
+    }
+    if (!stored.empty()) {
+      v1::ApplyCommandsResponse r;
+      if (r.ParseFromString(stored)) return r;
+    }
+  }
+  if (request.commands_size() == 0)
+    return Status::InvalidArgument("the batch has no commands").WithReason("EMPTY_BATCH");
+  if (static_cast<std::size_t>(request.commands_size()) > shared_->max_batch)
+    return Status::ResourceExhausted("the batch has " + std::to_string(request.commands_size()) +
+                                     " commands; the limit is " +
+                                     std::to_string(shared_->max_batch))
+        .WithReason("BATCH_TOO_LARGE");
+  CommandEnv env;
+  env.surface = mesh_ ? mesh_->surface.get() : nullptr;
+  env.clipboard = shared_->clipboards->Get(user);
+  auto copied = std::make_shared<std::optional<ops::Clipboard>>();
+  std::vector<BatchCommand> commands;
+  std::vector<std::string> names;
+  for (int i = 0; i < request.commands_size(); ++i) {
+    StatusOr<BoundCommand> b = BindCommand(request.commands(i), env, copied);
+    if (!b.ok()) return CommandError(static_cast<std::size_t>(i), b.status());
+    names.push_back(b->op);
+    commands.push_back(std::move(b->run));
+  }
+  if (call && call->progress) {
+    for (std::size_t i = 0; i < commands.size(); ++i) {
+      BatchCommand inner = std::move(commands[i]);
+      std::string stage = names[i];
+      std::size_t n = commands.size();
+      commands[i] = [inner = std::move(inner), stage, i, n, call](const Skeleton& s) {
+        v1::Progress p;
+        p.set_stage(stage);
+        p.set_fraction(static_cast<double>(i) / static_cast<double>(n));
+        p.set_message("command " + std::to_string(i + 1) + " of " + std::to_string(n));
+        call->progress(p);
+        if (call->cancelled && call->cancelled())
+          return StatusOr<OpResult>(Status::Cancelled("cancelled by the client"));
+        return inner(s);
+      };
+    }
+  }
+  std::string op = JoinOps(names);
+  StackBefore undo_before, redo_before;
+  StatusOr<BatchCommit> result = Status::Internal("not run");
+  {
+    std::unique_lock lock(state_mu_);
+    if (request.has_expected_revision())
+      SKL_RETURN_IF_ERROR(doc_.CheckRevision(request.expected_revision()));
+    if (const UserHistory* h = doc_.History(user)) {
+      undo_before = Before(h->undo);
+      redo_before = Before(h->redo);
+    }
+    bool cancellable = call && call->cancelled;
+    bool may_grow = std::any_of(names.begin(), names.end(), [](const std::string& n) {
+      return n == "resample" || n == "paste";
+    });
+    if ((cancellable || may_grow) && !request.validate_only()) {
+      // Two phases: compute the batch's effect, then commit it only if the
+      // client is still there and the document stays within its node limit.
+      result = doc_.CommitBatch(user, commands, op, request.merge_key(), /*validate_only=*/true);
+      if (result.ok() && cancellable && call->cancelled())
+        return Status::Cancelled("cancelled by the client; nothing was committed");
+      if (result.ok()) {
+        std::size_t after = doc_.skeleton().NodeCount() + result->edit.added_nodes.size() -
+                            result->edit.removed_nodes.size();
+        if (after > shared_->max_nodes)
+          return Status::ResourceExhausted("the batch would leave " + std::to_string(after) +
+                                           " nodes; the limit is " +
+                                           std::to_string(shared_->max_nodes))
+              .WithReason("TOO_MANY_NODES");
+        StatusOr<std::uint64_t> rev = doc_.Commit(user, result->edit, op, request.merge_key());
+        if (!rev.ok()) return std::move(rev).status();
+        result->revision = *rev;
+        result->committed = true;
+      }
+    } else {
+      if (!request.validate_only() &&
+          doc_.skeleton().NodeCount() + commands.size() > shared_->max_nodes &&
+          std::any_of(names.begin(), names.end(), [](const std::string& n) {
+            return n == "add-node" || n == "midpoint";
+          }))
+        return Status::ResourceExhausted("the document is at its limit of " +
+                                         std::to_string(shared_->max_nodes) + " nodes")
+            .WithReason("TOO_MANY_NODES");
+      result = doc_.CommitBatch(user, commands, op, request.merge_key(), request.validate_only());
+    }
+  }
+  if (!result.ok()) return std::move(result).status();
+  v1::ApplyCommandsResponse response;
+  response.set_revision(result->revision);
+  ToProto(result->edit, response.mutable_delta());
+  for (std::size_t i = 0; i < result->reports.size(); ++i)
+    ToProto(result->reports[i], names[i], response.add_reports());
+  response.set_committed(result->committed);
+  if (!result->committed) return response;
+  if (copied->has_value()) {
+    shared_->clipboards->Put(user, **copied);
+  }
+  SKL_RETURN_IF_ERROR(Persist(user, result->edit, op, "edit", undo_before, redo_before, rid,
+                              rid.empty() ? std::string() : response.SerializeAsString()));
+  return response;
+}
+
+StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool undo,
+                                                   std::optional<std::uint64_t> expected,
+                                                   std::vector<v1::NodeConflict>* conflicts) {
+  std::lock_guard seq(command_mu_);
+  StackBefore undo_before, redo_before;
+  StatusOr<Committed> c = Status::Internal("not run");
+  std::uint64_t step_revision = 0;
+  {
+    std::unique_lock lock(state_mu_);
+    if (expected) SKL_RETURN_IF_ERROR(doc_.CheckRevision(*expected));
+    if (const UserHistory* h = doc_.History(user)) {
+      undo_before = Before(h->undo);
+      redo_before = Before(h->redo);
+      const auto& from = undo ? h->undo : h->redo;
+      if (!from.empty()) step_revision = from.back().revision;
+    }
+    c = undo ? doc_.Undo(user) : doc_.Redo(user);
+    if (!c.ok() && conflicts) {
+      for (const Conflict& k : undo ? doc_.UndoConflicts(user) : doc_.RedoConflicts(user)) {
+        for (NodeId n : k.nodes) {
+          v1::NodeConflict nc;
+          nc.set_node(Value(n));
+          if (k.last_change) {
+            nc.set_user(k.last_change->user);
+            nc.set_revision(k.last_change->revision);
+          }
+          conflicts->push_back(nc);
+        }
+      }
+    }
+  }
+  if (!c.ok()) return std::move(c).status();
+  SKL_RETURN_IF_ERROR(Persist(user, c->edit, undo ? "undo" : "redo", undo ? "undo" : "redo",
+                              undo_before, redo_before, {}, {}));
+  v1::UndoResponse r;
+  r.set_revision(c->revision);
+  ToProto(c->edit, r.mutable_delta());
+  r.set_step_revision(step_revision);
+  r.set_op(c->op);
+  return r;
+}
+
+StatusOr<Skeleton> DocumentState::SkeletonAt(std::uint64_t revision) const {
+  std::uint64_t current;
+  {
+    std::shared_lock lock(state_mu_);
+    current = doc_.revision();
+    if (revision == 0 || revision == current) return doc_.skeleton();
+  }
+  if (revision > current)
+    return Status::NotFound("document " + id_ + " has no revision " + std::to_string(revision) +
+                            " (it is at " + std::to_string(current) + ")");
+  SKL_ASSIGN_OR_RETURN(auto snap, shared_->store->SnapshotAtOrBefore(id_, revision));
+  store_pb::StoredSnapshot stored;
+  if (!stored.ParseFromString(snap.second)) return Status(StatusCode::kDataLoss, "a snapshot is unreadable");
+  SKL_ASSIGN_OR_RETURN(Skeleton s, FromProto(stored.skeleton()));
+  SKL_ASSIGN_OR_RETURN(auto revs, shared_->store->Revisions(id_, snap.first + 1, revision));
+  for (const RevisionRow& r : revs) {
+    SKL_ASSIGN_OR_RETURN(Edit e, ParseDelta(r.delta));
+    Status st = Apply(e, &s);
+    if (!st.ok()) return Status(StatusCode::kDataLoss, "revision " + std::to_string(r.revision) + " does not apply");
+  }
+  return s;
+}
+
+StatusOr<v1::RestoreRevisionResponse> DocumentState::Restore(const std::string& user,
+                                                             std::uint64_t revision) {
+  std::lock_guard seq(command_mu_);
+  Skeleton target;
+  {
+    std::uint64_t current = this->revision();
+    if (revision > current)
+      return Status::NotFound("document " + id_ + " has no revision " + std::to_string(revision));
+    if (revision == current) {
+      std::shared_lock lock(state_mu_);
+      target = doc_.skeleton();
+    } else {
+      SKL_ASSIGN_OR_RETURN(auto snap, shared_->store->SnapshotAtOrBefore(id_, revision));
+      store_pb::StoredSnapshot stored;
+      if (!stored.ParseFromString(snap.second)) return Status(StatusCode::kDataLoss, "a snapshot is unreadable");
+      SKL_ASSIGN_OR_RETURN(target, FromProto(stored.skeleton()));
+      SKL_ASSIGN_OR_RETURN(auto revs, shared_->store->Revisions(id_, snap.first + 1, revision));
+      for (const RevisionRow& r : revs) {
+        SKL_ASSIGN_OR_RETURN(Edit e, ParseDelta(r.delta));
+        SKL_RETURN_IF_ERROR(Apply(e, &target));
+      }
+    }
+  }
+  StackBefore undo_before, redo_before;
+  Edit edit;
+  std::uint64_t new_revision;
+  {
+    std::unique_lock lock(state_mu_);
+    if (const UserHistory* h = doc_.History(user)) {
+      undo_before = Before(h->undo);
+      redo_before = Before(h->redo);
+    }
+    edit = Diff(doc_.skeleton(), target);
+    edit.next_id = NodeId{0};  // ids never go back; the current next id stays
+    SKL_ASSIGN_OR_RETURN(new_revision, doc_.Commit(user, edit, "restore"));
+  }
+  SKL_RETURN_IF_ERROR(Persist(user, edit, "restore", "restore", undo_before, redo_before, {}, {}));
+  v1::RestoreRevisionResponse r;
+  r.set_revision(new_revision);
+  ToProto(edit, r.mutable_delta());
+  return r;
+}
+
+Status DocumentState::Rename(const std::string& name) {
+  std::lock_guard seq(command_mu_);
+  std::int64_t now = NowMs();
+  SKL_RETURN_IF_ERROR(shared_->store->RenameDocument(id_, name, now));
+  std::unique_lock lock(state_mu_);
+  row_.name = name;
+  row_.update_time_ms = now;
+  return Status::Ok();
+}
+
+StatusOr<v1::Mesh> DocumentState::AttachMesh(const std::string& mesh_id) {
+  std::lock_guard seq(command_mu_);
+  std::shared_ptr<const LiveMesh> mesh;
+  if (!mesh_id.empty()) {
+    SKL_ASSIGN_OR_RETURN(mesh, shared_->load_mesh(mesh_id));
+  }
+  SKL_RETURN_IF_ERROR(shared_->store->SetDocumentMesh(id_, mesh_id));
+  std::unique_lock lock(state_mu_);
+  mesh_ = mesh;
+  row_.mesh = mesh_id;
+  return mesh ? mesh->info : v1::Mesh();
+}
+
+Status DocumentState::Share(const std::string& user, const std::string& role) {
+  std::lock_guard seq(command_mu_);
+  SKL_RETURN_IF_ERROR(shared_->store->PutShare(id_, user, role));
+  std::unique_lock lock(state_mu_);
+  if (role.empty()) {
+    shares_.erase(user);
+  } else {
+    shares_[user] = role;
+  }
+  return Status::Ok();
+}
+
+std::shared_ptr<const LiveMesh> DocumentState::mesh() const {
+  std::shared_lock lock(state_mu_);
+  return mesh_;
+}
+
+StatusOr<v1::GetDocumentResponse> DocumentState::Get(std::uint64_t revision, bool with_skeleton,
+                                                     const std::string& user) const {
+  v1::GetDocumentResponse r;
+  {
+    std::shared_lock lock(state_mu_);
+    if (revision == 0 || revision == doc_.revision()) {
+      DescribeLocked(user, r.mutable_document());
+      r.set_revision(doc_.revision());
+      if (with_skeleton) ToProto(doc_.skeleton(), r.mutable_skeleton());
+      return r;
+    }
+    DescribeLocked(user, r.mutable_document());
+  }
+  SKL_ASSIGN_OR_RETURN(Skeleton s, SkeletonAt(revision));
+  r.set_revision(revision);
+  r.mutable_document()->set_revision(revision);
+  FillCounts(s, r.mutable_document());
+  if (with_skeleton) ToProto(s, r.mutable_skeleton());
+  return r;
+}
+
+StatusOr<v1::ListRevisionsResponse> DocumentState::ListRevisions(
+    const v1::ListRevisionsRequest& req) const {
+  std::uint64_t top = revision();
+  if (!req.page_token().empty()) {
+    char* end = nullptr;
+    top = std::strtoull(req.page_token().c_str(), &end, 10);
+    if (end == nullptr || *end != '\0')
+      return Status::InvalidArgument("bad page token").WithReason("BAD_PAGE_TOKEN");
+  }
+  std::uint32_t size = req.page_size() == 0 ? 50 : std::min<std::uint32_t>(req.page_size(), 1000);
+  std::uint64_t from = top + 1 > size ? top + 1 - size : 0;
+  SKL_ASSIGN_OR_RETURN(auto rows, shared_->store->Revisions(id_, from, top));
+  v1::ListRevisionsResponse out;
+  for (auto it = rows.rbegin(); it != rows.rend(); ++it) {
+    v1::Revision* r = out.add_revisions();
+    r->set_revision(it->revision);
+    r->set_author(it->author);
+    r->set_time_ms(it->time_ms);
+    r->set_op(it->op);
+    r->set_kind(it->kind);
+    r->set_summary(it->summary);
+    if (req.include_deltas()) r->mutable_delta()->ParseFromString(it->delta);
+  }
+  if (from > 0) out.set_next_page_token(std::to_string(from - 1));
+  return out;
+}
+
+v1::Selection DocumentState::SelectionOf(const std::string& user) const {
+  v1::Selection s;
+  s.set_document(id_);
+  s.set_user(user);
+  if (const Selection* sel = doc_.FindSelection(user)) {
+    for (NodeId n : sel->SortedNodes()) s.add_nodes(Value(n));
+    for (const Link& l : sel->SortedBranches()) ToProto(l, s.add_branches());
+  }
+  return s;
+}
+
+StatusOr<v1::Selection> DocumentState::SetSelection(const std::string& user,
+                                                    const v1::SetSelectionRequest& r) {
+  SelectionRequest req;
+  switch (r.mode()) {
+    case v1::SetSelectionRequest::ADD: req.mode = SelectMode::kAdd; break;
+    case v1::SetSelectionRequest::REMOVE: req.mode = SelectMode::kRemove; break;
+    case v1::SetSelectionRequest::TOGGLE: req.mode = SelectMode::kToggle; break;
+    default: req.mode = SelectMode::kReplace; break;
+  }
+  int targets = (r.nodes_size() > 0) + (r.branches_size() > 0) +
+                (r.kind() != v1::NODE_KIND_UNSPECIFIED) + r.all() + r.all_branches() + r.none();
+  if (targets > 1)
+    return Status::InvalidArgument(
+               "a selection request names one target: nodes, branches, a kind, all, "
+               "all branches or none")
+        .WithReason("SEVERAL_TARGETS");
+  if (r.none() || targets == 0) {
+    req.target = SelectTarget::kNone;
+  } else if (r.nodes_size() > 0) {
+    req.target = SelectTarget::kNodes;
+    for (auto n : r.nodes()) req.nodes.push_back(NodeId{n});
+  } else if (r.branches_size() > 0) {
+    req.target = r.branch_nodes() ? SelectTarget::kBranchNodes : SelectTarget::kBranches;
+    for (const auto& l : r.branches()) {
+      SKL_ASSIGN_OR_RETURN(Link link, FromProto(l));
+      req.branches.push_back(link);
+    }
+  } else if (r.kind() != v1::NODE_KIND_UNSPECIFIED) {
+    req.target = SelectTarget::kKind;
+    switch (r.kind()) {
+      case v1::NODE_KIND_LEAF: req.kind = SelectKind::kLeaf; break;
+      case v1::NODE_KIND_JOINT: req.kind = SelectKind::kJoint; break;
+      case v1::NODE_KIND_BRANCHING: req.kind = SelectKind::kBranching; break;
+      case v1::NODE_KIND_ARTICULATION: req.kind = SelectKind::kArticulation; break;
+      case v1::NODE_KIND_ISOLATED: req.kind = SelectKind::kIsolated; break;
+      default: return Status::InvalidArgument("unknown node kind").WithReason("BAD_KIND");
+    }
+  } else if (r.all()) {
+    req.target = SelectTarget::kAllNodes;
+  } else {
+    req.target = SelectTarget::kAllBranches;
+  }
+  v1::Selection out;
+  std::string blob;
+  {
+    std::lock_guard seq(command_mu_);
+    {
+      std::unique_lock lock(state_mu_);
+      SKL_RETURN_IF_ERROR(doc_.Select(user, req).status());
+      out = SelectionOf(user);
+      blob = SelectionBlob(doc_.FindSelection(user)->ToData());
+    }
+    SKL_RETURN_IF_ERROR(shared_->store->PutSelection(id_, user, blob));
+  }
+  PublishPresence();
+  return out;
+}
+
+StatusOr<v1::Selection> DocumentState::SelectionHistory(const std::string& user, int direction) {
+  v1::Selection out;
+  if (direction == 0) {
+    std::shared_lock lock(state_mu_);
+    return SelectionOf(user);
+  }
+  std::string blob;
+  {
+    std::lock_guard seq(command_mu_);
+    {
+      std::unique_lock lock(state_mu_);
+      SKL_RETURN_IF_ERROR(
+          (direction < 0 ? doc_.UndoSelection(user) : doc_.RedoSelection(user)).status());
+      out = SelectionOf(user);
+      blob = SelectionBlob(doc_.FindSelection(user)->ToData());
+    }
+    SKL_RETURN_IF_ERROR(shared_->store->PutSelection(id_, user, blob));
+  }
+  PublishPresence();
+  return out;
+}
+
+v1::PresenceUpdate DocumentState::Presence() const {
+  v1::PresenceUpdate p;
+  std::map<std::string, std::uint32_t> sessions;
+  for (const std::string& u : hub_.Users()) ++sessions[u];
+  std::shared_lock lock(state_mu_);
+  for (const auto& [user, n] : sessions) {
+    v1::Presence* pr = p.add_presence();
+    pr->set_user(user);
+    pr->set_color(ColorOf(user));
+    pr->set_sessions(n);
+    if (const Selection* sel = doc_.FindSelection(user)) {
+      for (NodeId id : sel->SortedNodes()) pr->add_selected_nodes(Value(id));
+      for (const Link& l : sel->SortedBranches()) ToProto(l, pr->add_selected_branches());
+    }
+  }
+  return p;
+}
+
+void DocumentState::PublishPresence() {
+  auto e = std::make_shared<v1::WatchEvent>();
+  *e->mutable_presence() = Presence();
+  hub_.Publish(e);
+}
+
+void DocumentState::PublishComment(v1::CommentEvent::Kind kind, const v1::Comment& c,
+                                   const std::string& user) {
+  auto e = std::make_shared<v1::WatchEvent>();
+  e->mutable_comment()->set_kind(kind);
+  *e->mutable_comment()->mutable_comment() = c;
+  e->mutable_comment()->set_user(user);
+  hub_.Publish(e);
+}
+
+StatusOr<v1::Comment> DocumentState::AddComment(const std::string& user,
+                                                const v1::AddCommentRequest& r) {
+  if (r.text().empty())
+    return Status::InvalidArgument("a comment needs text").WithReason("EMPTY_TEXT");
+  if (r.text().size() > 10000)
+    return Status::InvalidArgument("a comment holds at most 10000 characters").WithReason("TOO_LONG");
+  v1::Comment c;
+  {
+    std::lock_guard seq(command_mu_);
+    {
+      std::unique_lock lock(state_mu_);
+      const Skeleton& s = doc_.skeleton();
+      if (r.has_node()) {
+        const Node* n = s.Find(NodeId{r.node()});
+        if (n == nullptr)
+          return Status::NotFound("unknown node " + std::to_string(r.node()))
+              .WithReason("UNKNOWN_NODE")
+              .WithNodes({NodeId{r.node()}});
+        c.set_node(r.node());
+        ToProto(n->position, c.mutable_position());
+      } else if (r.has_branch()) {
+        NodeId a{r.branch().a()}, b{r.branch().b()};
+        if (!s.HasLink(a, b))
+          return Status::NotFound("no branch " + std::to_string(r.branch().a()) + "-" +
+                                  std::to_string(r.branch().b()))
+              .WithReason("UNKNOWN_BRANCH")
+              .WithNodes({a, b});
+        ToProto(MakeLink(a, b), c.mutable_branch());
+        ToProto(0.5 * (s.Get(a).position + s.Get(b).position), c.mutable_position());
+      }
+      c.set_id("c" + std::to_string(next_comment_++));
+      c.set_author(user);
+      c.set_text(r.text());
+      std::int64_t now = NowMs();
+      c.set_create_time_ms(now);
+      c.set_update_time_ms(now);
+      c.set_revision(doc_.revision());
+      comments_[c.id()] = c;
+    }
+    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), c.SerializeAsString()));
+  }
+  PublishComment(v1::CommentEvent::ADDED, c, user);
+  return c;
+}
+
+StatusOr<v1::Comment> DocumentState::EditComment(const std::string& user,
+                                                 const std::string& comment,
+                                                 std::optional<std::string> text,
+                                                 std::optional<bool> resolved) {
+  v1::Comment c;
+  v1::CommentEvent::Kind kind = v1::CommentEvent::EDITED;
+  {
+    std::lock_guard seq(command_mu_);
+    {
+      std::unique_lock lock(state_mu_);
+      auto it = comments_.find(comment);
+      if (it == comments_.end())
+        return Status::NotFound("no comment " + comment).WithReason("UNKNOWN_COMMENT");
+      if (text) {
+        if (it->second.author() != user)
+          return Status::PermissionDenied("only " + it->second.author() +
+                                          " can edit the text of comment " + comment);
+        if (text->empty())
+          return Status::InvalidArgument("a comment needs text").WithReason("EMPTY_TEXT");
+        it->second.set_text(*text);
+      }
+      if (resolved) {
+        it->second.set_resolved(*resolved);
+        kind = *resolved ? v1::CommentEvent::RESOLVED : v1::CommentEvent::REOPENED;
+      }
+      it->second.set_update_time_ms(NowMs());
+      it->second.set_revision(doc_.revision());
+      c = it->second;
+    }
+    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), c.SerializeAsString()));
+  }
+  PublishComment(kind, c, user);
+  return c;
+}
+
+Status DocumentState::DeleteComment(const std::string& user, const std::string& comment) {
+  v1::Comment c;
+  {
+    std::lock_guard seq(command_mu_);
+    {
+      std::unique_lock lock(state_mu_);
+      auto it = comments_.find(comment);
+      if (it == comments_.end())
+        return Status::NotFound("no comment " + comment).WithReason("UNKNOWN_COMMENT");
+      if (it->second.author() != user && user != row_.owner)
+        return Status::PermissionDenied("only " + it->second.author() +
+                                        " or the document's owner can delete comment " + comment);
+      c = it->second;
+      comments_.erase(it);
+    }
+    SKL_RETURN_IF_ERROR(shared_->store->DeleteComment(id_, comment));
+  }
+  PublishComment(v1::CommentEvent::DELETED, c, user);
+  return Status::Ok();
+}
+
+std::vector<v1::Comment> DocumentState::Comments(bool include_resolved) const {
+  std::shared_lock lock(state_mu_);
+  std::vector<v1::Comment> out;
+  for (const auto& [id, c] : comments_)
+    if (include_resolved || !c.resolved()) out.push_back(c);
+  std::sort(out.begin(), out.end(), [](const v1::Comment& a, const v1::Comment& b) {
+    return a.create_time_ms() < b.create_time_ms() ||
+           (a.create_time_ms() == b.create_time_ms() && a.id() < b.id());
+  });
+  return out;
+}
+
+EventPtr DocumentState::SnapshotEvent(v1::Snapshot::Reason reason, bool include_skeleton) const {
+  auto e = std::make_shared<v1::WatchEvent>();
+  v1::Snapshot* s = e->mutable_snapshot();
+  s->set_reason(reason);
+  {
+    std::shared_lock lock(state_mu_);
+    DescribeLocked("", s->mutable_document());
+    s->set_revision(doc_.revision());
+    if (include_skeleton) ToProto(doc_.skeleton(), s->mutable_skeleton());
+    for (const auto& [id, c] : comments_) *s->add_comments() = c;
+  }
+  *s->mutable_presence() = Presence().presence();
+  return e;
+}
+
+std::shared_ptr<Watcher> DocumentState::Watch(const std::string& user,
+                                              std::uint64_t from_revision,
+                                              bool include_skeleton, std::function<void()> wake,
+                                              std::vector<EventPtr>* first) {
+  std::shared_ptr<Watcher> w = hub_.Add(user, shared_->watch_queue, std::move(wake));
+  bool resumed = false;
+  if (from_revision > 0) {
+    std::shared_lock lock(state_mu_);
+    std::uint64_t current = doc_.revision();
+    if (from_revision == current) {
+      resumed = true;
+    } else if (from_revision < current && !recent_.empty() &&
+               recent_.front()->change().revision() <= from_revision + 1) {
+      for (const EventPtr& e : recent_)
+        if (e->change().revision() > from_revision) first->push_back(e);
+      resumed = true;
+    }
+  }
+  if (!resumed) first->push_back(SnapshotEvent(v1::Snapshot::INITIAL, include_skeleton));
+  PublishPresence();
+  return w;
+}
+
+void DocumentState::Unwatch(const std::shared_ptr<Watcher>& w) {
+  hub_.Remove(w);
+  PublishPresence();
+}
+
+void DocumentState::Heartbeat() {
+  if (hub_.size() == 0) return;
+  auto e = std::make_shared<v1::WatchEvent>();
+  e->mutable_heartbeat()->set_revision(revision());
+  e->mutable_heartbeat()->set_time_ms(NowMs());
+  hub_.Publish(e);
+}
+
+}  // namespace skeletonlab::server

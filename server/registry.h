@@ -1,0 +1,59 @@
+// The document registry: every document by id, loaded lazily from the store on
+// first use and kept in memory; access decisions; the mesh cache.
+//
+// Thread-safety: all methods are thread-safe. mu_ guards only the maps; no
+// document work happens under it.
+#pragma once
+
+#include <map>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "document_state.h"
+
+namespace skeletonlab::server {
+
+enum class Access { kRead, kComment, kEdit, kOwn };
+
+class Registry {
+ public:
+  // `enforce_access` false: single-user mode, everyone may do everything.
+  Registry(ServerShared shared, bool enforce_access);
+
+  ServerShared* shared() { return &shared_; }
+
+  // The document, loaded if needed, when `user` may do `access` on it.
+  // NOT_FOUND when it does not exist or the user may not see it (strangers
+  // cannot learn that it exists); PERMISSION_DENIED when they may see it but
+  // not do this.
+  StatusOr<std::shared_ptr<DocumentState>> Get(const std::string& id, const std::string& user,
+                                               Access access);
+  // Creates a document owned by `owner` with a fresh id.
+  StatusOr<std::shared_ptr<DocumentState>> Create(const std::string& name,
+                                                  const std::string& owner, Skeleton skeleton,
+                                                  const std::string& kind,
+                                                  const std::string& mesh_id = {});
+  Status Delete(const std::string& id, const std::string& user);
+  // The documents `user` can see, ordered by id.
+  StatusOr<std::vector<v1::Document>> List(const std::string& user);
+  // Every loaded document (heartbeats, shutdown).
+  std::vector<std::shared_ptr<DocumentState>> Loaded();
+
+  // A stored mesh with its spatial index, built once and cached.
+  StatusOr<std::shared_ptr<const LiveMesh>> LoadMesh(const std::string& mesh_id);
+
+ private:
+  std::string NewId();
+
+  ServerShared shared_;
+  const bool enforce_access_;
+  std::mutex mu_;
+  std::map<std::string, std::shared_ptr<DocumentState>> loaded_;
+  std::map<std::string, std::shared_ptr<std::mutex>> loading_;  // one loader per id
+  std::mutex mesh_mu_;
+  std::map<std::string, std::shared_ptr<const LiveMesh>> meshes_;
+};
+
+}  // namespace skeletonlab::server

@@ -1,0 +1,127 @@
+// CollaborationService: selections, presence and review comments.
+#include "convert/convert.h"
+#include "services/services.h"
+
+namespace skeletonlab::server {
+namespace {
+
+using grpc::CallbackServerContext;
+using grpc::ServerUnaryReactor;
+
+class CollaborationServiceImpl final : public v1::CollaborationService::CallbackService {
+ public:
+  explicit CollaborationServiceImpl(ServiceEnv* env) : env_(env) {}
+
+  ServerUnaryReactor* SetSelection(CallbackServerContext* ctx, const v1::SetSelectionRequest* req,
+                                   v1::Selection* resp) override {
+    return RunUnary(ctx, *env_, "SetSelection", req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kRead);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      auto r = (*doc)->SetSelection(user, *req);
+      if (!r.ok()) return ToGrpc(r.status());
+      *resp = std::move(r).value();
+      return grpc::Status::OK;
+    });
+  }
+  ServerUnaryReactor* UndoSelection(CallbackServerContext* ctx,
+                                    const v1::SelectionHistoryRequest* req,
+                                    v1::Selection* resp) override {
+    return History(ctx, req, resp, -1, "UndoSelection");
+  }
+  ServerUnaryReactor* RedoSelection(CallbackServerContext* ctx,
+                                    const v1::SelectionHistoryRequest* req,
+                                    v1::Selection* resp) override {
+    return History(ctx, req, resp, +1, "RedoSelection");
+  }
+  ServerUnaryReactor* GetSelection(CallbackServerContext* ctx,
+                                   const v1::SelectionHistoryRequest* req,
+                                   v1::Selection* resp) override {
+    return History(ctx, req, resp, 0, "GetSelection");
+  }
+
+  ServerUnaryReactor* ListPresence(CallbackServerContext* ctx, const v1::ListPresenceRequest* req,
+                                   v1::PresenceUpdate* resp) override {
+    return RunUnary(ctx, *env_, "ListPresence", req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kRead);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      *resp = (*doc)->Presence();
+      return grpc::Status::OK;
+    });
+  }
+
+  ServerUnaryReactor* AddComment(CallbackServerContext* ctx, const v1::AddCommentRequest* req,
+                                 v1::Comment* resp) override {
+    return RunUnary(ctx, *env_, "AddComment", req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kComment);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      auto r = (*doc)->AddComment(user, *req);
+      if (!r.ok()) return ToGrpc(r.status());
+      *resp = std::move(r).value();
+      return grpc::Status::OK;
+    });
+  }
+  ServerUnaryReactor* EditComment(CallbackServerContext* ctx, const v1::EditCommentRequest* req,
+                                  v1::Comment* resp) override {
+    return RunUnary(ctx, *env_, "EditComment", req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kComment);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      auto r = (*doc)->EditComment(user, req->comment(), req->text(), std::nullopt);
+      if (!r.ok()) return ToGrpc(r.status());
+      *resp = std::move(r).value();
+      return grpc::Status::OK;
+    });
+  }
+  ServerUnaryReactor* ResolveComment(CallbackServerContext* ctx,
+                                     const v1::ResolveCommentRequest* req,
+                                     v1::Comment* resp) override {
+    return RunUnary(ctx, *env_, "ResolveComment", req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kComment);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      auto r = (*doc)->EditComment(user, req->comment(), std::nullopt, req->resolved());
+      if (!r.ok()) return ToGrpc(r.status());
+      *resp = std::move(r).value();
+      return grpc::Status::OK;
+    });
+  }
+  ServerUnaryReactor* DeleteComment(CallbackServerContext* ctx,
+                                    const v1::DeleteCommentRequest* req,
+                                    v1::DeleteCommentResponse*) override {
+    return RunUnary(ctx, *env_, "DeleteComment", req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kComment);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      return ToGrpc((*doc)->DeleteComment(user, req->comment()));
+    });
+  }
+  ServerUnaryReactor* ListComments(CallbackServerContext* ctx, const v1::ListCommentsRequest* req,
+                                   v1::ListCommentsResponse* resp) override {
+    return RunUnary(ctx, *env_, "ListComments", req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kRead);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      for (v1::Comment& c : (*doc)->Comments(req->include_resolved())) *resp->add_comments() = c;
+      return grpc::Status::OK;
+    });
+  }
+
+ private:
+  ServerUnaryReactor* History(CallbackServerContext* ctx, const v1::SelectionHistoryRequest* req,
+                              v1::Selection* resp, int direction, const char* method) {
+    return RunUnary(ctx, *env_, method, req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kRead);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      auto r = (*doc)->SelectionHistory(user, direction);
+      if (!r.ok()) return ToGrpc(r.status());
+      *resp = std::move(r).value();
+      return grpc::Status::OK;
+    });
+  }
+
+  ServiceEnv* env_;
+};
+
+}  // namespace
+
+std::unique_ptr<grpc::Service> MakeCollaborationService(ServiceEnv* env) {
+  return std::make_unique<CollaborationServiceImpl>(env);
+}
+
+}  // namespace skeletonlab::server

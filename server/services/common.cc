@@ -1,0 +1,48 @@
+#include <map>
+#include <mutex>
+
+#include "convert/convert.h"
+#include "services/services.h"
+
+namespace skeletonlab::server {
+
+grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
+                                   const char* method, const std::string& document,
+                                   const std::function<grpc::Status(const std::string&)>& body) {
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+  std::string user;
+  grpc::Status st = Guarded(method, user, document, [&]() -> grpc::Status {
+    if (env.shutting_down && env.shutting_down->load())
+      return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+    StatusOr<std::string> u = env.identity->UserOf(*ctx);
+    if (!u.ok()) return ToGrpc(u.status());
+    user = *u;
+    return body(user);
+  });
+  reactor->Finish(st);
+  return reactor;
+}
+
+namespace {
+std::mutex g_long_mu;
+std::map<std::string, std::size_t> g_long_calls;
+}  // namespace
+
+StatusOr<std::unique_ptr<LongCallSlot>> LongCallSlot::Acquire(const std::string& user,
+                                                              std::size_t limit) {
+  std::lock_guard lock(g_long_mu);
+  std::size_t& n = g_long_calls[user];
+  if (n >= limit)
+    return Status::ResourceExhausted(user + " already runs " + std::to_string(n) +
+                                     " long operations; the limit is " + std::to_string(limit))
+        .WithReason("TOO_MANY_LONG_CALLS");
+  ++n;
+  return std::unique_ptr<LongCallSlot>(new LongCallSlot(user));
+}
+
+LongCallSlot::~LongCallSlot() {
+  std::lock_guard lock(g_long_mu);
+  if (--g_long_calls[user_] == 0) g_long_calls.erase(user_);
+}
+
+}  // namespace skeletonlab::server

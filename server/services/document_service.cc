@@ -1,0 +1,380 @@
+// DocumentService: documents, import and export, and the change feed.
+#include <deque>
+
+#include "convert/convert.h"
+#include "convert/formats.h"
+#include "services/services.h"
+
+namespace skeletonlab::server {
+namespace {
+
+using grpc::CallbackServerContext;
+using grpc::ServerUnaryReactor;
+
+class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
+ public:
+  explicit DocumentServiceImpl(ServiceEnv* env) : env_(env) {}
+
+  ServerUnaryReactor* CreateDocument(CallbackServerContext* ctx,
+                                     const v1::CreateDocumentRequest* req,
+                                     v1::Document* resp) override {
+    return RunUnary(ctx, *env_, "CreateDocument", "", [&](const std::string& user) {
+      StatusOr<Skeleton> s = FromProto(req->skeleton());
+      if (!s.ok()) return ToGrpc(s.status());
+      auto doc = env_->registry->Create(req->name(), user, std::move(s).value(), "create");
+      if (!doc.ok()) return ToGrpc(doc.status());
+      *resp = (*doc)->Describe(user);
+      return grpc::Status::OK;
+    });
+  }
+
+  ServerUnaryReactor* GetDocument(CallbackServerContext* ctx, const v1::GetDocumentRequest* req,
+                                  v1::GetDocumentResponse* resp) override {
+    return RunUnary(ctx, *env_, "GetDocument", req->id(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->id(), user, Access::kRead);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      auto r = (*doc)->Get(req->revision(), req->view() == v1::FULL, user);
+      if (!r.ok()) return ToGrpc(r.status());
+      *resp = std::move(r).value();
+      return grpc::Status::OK;
+    });
+  }
+
+  ServerUnaryReactor* ListDocuments(CallbackServerContext* ctx,
+                                    const v1::ListDocumentsRequest* req,
+                                    v1::ListDocumentsResponse* resp) override {
+    return RunUnary(ctx, *env_, "ListDocuments", "", [&](const std::string& user) {
+      auto docs = env_->registry->List(user);
+      if (!docs.ok()) return ToGrpc(docs.status());
+      std::size_t size = req->page_size() == 0 ? 100 : std::min<std::size_t>(req->page_size(), 1000);
+      std::size_t count = 0;
+      for (const v1::Document& d : *docs) {
+        if (!req->page_token().empty() && d.id() <= req->page_token()) continue;
+        if (count == size) {
+          resp->set_next_page_token(resp->documents(resp->documents_size() - 1).id());
+          break;
+        }
+        *resp->add_documents() = d;
+        ++count;
+      }
+      return grpc::Status::OK;
+    });
+  }
+
+  ServerUnaryReactor* RenameDocument(CallbackServerContext* ctx,
+                                     const v1::RenameDocumentRequest* req,
+                                     v1::Document* resp) override {
+    return RunUnary(ctx, *env_, "RenameDocument", req->id(), [&](const std::string& user) {
+      if (req->name().empty() || req->name().size() > 256)
+        return ToGrpc(Status::InvalidArgument("a name has 1 to 256 characters").WithReason("BAD_NAME"));
+      auto doc = env_->registry->Get(req->id(), user, Access::kEdit);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      Status st = (*doc)->Rename(req->name());
+      if (!st.ok()) return ToGrpc(st);
+      *resp = (*doc)->Describe(user);
+      return grpc::Status::OK;
+    });
+  }
+
+  ServerUnaryReactor* DeleteDocument(CallbackServerContext* ctx,
+                                     const v1::DeleteDocumentRequest* req,
+                                     v1::DeleteDocumentResponse*) override {
+    return RunUnary(ctx, *env_, "DeleteDocument", req->id(), [&](const std::string& user) {
+      return ToGrpc(env_->registry->Delete(req->id(), user));
+    });
+  }
+
+  grpc::ServerReadReactor<v1::ImportDocumentRequest>* ImportDocument(
+      CallbackServerContext* ctx, v1::ImportDocumentResponse* resp) override {
+    return new ImportReactor(ctx, env_, resp);
+  }
+
+  grpc::ServerWriteReactor<v1::ExportDocumentResponse>* ExportDocument(
+      CallbackServerContext* ctx, const v1::ExportDocumentRequest* req) override {
+    return new ExportReactor(ctx, env_, req);
+  }
+
+  grpc::ServerWriteReactor<v1::WatchEvent>* Watch(CallbackServerContext* ctx,
+                                                  const v1::WatchRequest* req) override {
+    return new WatchReactor(ctx, env_, req);
+  }
+
+ private:
+  class ImportReactor final : public grpc::ServerReadReactor<v1::ImportDocumentRequest> {
+   public:
+    ImportReactor(CallbackServerContext* ctx, ServiceEnv* env, v1::ImportDocumentResponse* resp)
+        : ctx_(ctx), env_(env), resp_(resp), start_(std::chrono::steady_clock::now()) {
+      StatusOr<std::string> u = env_->identity->UserOf(*ctx);
+      if (!u.ok()) {
+        Done(ToGrpc(u.status()));
+        return;
+      }
+      user_ = *u;
+      StartRead(&req_);
+    }
+    void OnReadDone(bool ok) override {
+      if (!ok) {
+        Done(Process());
+        return;
+      }
+      if (req_.has_header()) header_ = req_.header();
+      if (data_.size() + req_.chunk().size() > env_->limits.max_import_bytes) {
+        Done(ToGrpc(Status::ResourceExhausted("the file is larger than the import limit of " +
+                                              std::to_string(env_->limits.max_import_bytes) +
+                                              " bytes")
+                        .WithReason("FILE_TOO_LARGE")));
+        return;
+      }
+      data_.append(req_.chunk());
+      StartRead(&req_);
+    }
+    void OnDone() override { delete this; }
+    void OnCancel() override {}
+
+   private:
+    grpc::Status Process() {
+      std::string doc_id;
+      return Guarded("ImportDocument", user_, doc_id, [&]() -> grpc::Status {
+        ImportOptions options;
+        if (header_.format() != v1::SKELETON_FORMAT_UNSPECIFIED) {
+          StatusOr<SkeletonFormat> f = FormatFromProto(header_.format());
+          if (!f.ok()) return ToGrpc(f.status());
+          options.format = *f;
+        }
+        if (header_.has_weld_tolerance()) options.weld_tolerance = header_.weld_tolerance();
+        StatusOr<ImportResult> result = ReadSkeleton(data_, options, header_.file_name());
+        if (!result.ok()) return ToGrpc(result.status());
+        std::string name = header_.name();
+        if (name.empty()) name = result->extras.name;
+        if (name.empty()) name = BaseName(header_.file_name());
+        auto doc = env_->registry->Create(name, user_, std::move(result->skeleton), "import");
+        if (!doc.ok()) return ToGrpc(doc.status());
+        doc_id = (*doc)->id();
+        for (const DocumentComment& c : result->extras.comments) {
+          v1::AddCommentRequest add;
+          add.set_document(doc_id);
+          add.set_text(c.text);
+          if (c.anchor == DocumentComment::Anchor::kNode) add.set_node(Value(c.node));
+          if (c.anchor == DocumentComment::Anchor::kBranch) ToProto(c.branch, add.mutable_branch());
+          (*doc)->AddComment(c.author.empty() ? user_ : c.author, add).status().ok();
+        }
+        *resp_->mutable_document() = (*doc)->Describe(user_);
+        ToProto(result->report, resp_->mutable_report());
+        return grpc::Status::OK;
+      });
+    }
+    void Done(const grpc::Status& st) { Finish(st); }
+
+    CallbackServerContext* ctx_;
+    ServiceEnv* env_;
+    v1::ImportDocumentResponse* resp_;
+    std::chrono::steady_clock::time_point start_;
+    std::string user_;
+    v1::ImportDocumentRequest req_;
+    v1::ImportHeader header_;
+    std::string data_;
+  };
+
+  class ExportReactor final : public grpc::ServerWriteReactor<v1::ExportDocumentResponse> {
+   public:
+    ExportReactor(CallbackServerContext* ctx, ServiceEnv* env, const v1::ExportDocumentRequest* req)
+        : env_(env) {
+      std::string user;
+      grpc::Status st = Guarded("ExportDocument", user, req->id(), [&]() -> grpc::Status {
+        StatusOr<std::string> u = env_->identity->UserOf(*ctx);
+        if (!u.ok()) return ToGrpc(u.status());
+        user = *u;
+        auto doc = env_->registry->Get(req->id(), user, Access::kRead);
+        if (!doc.ok()) return ToGrpc(doc.status());
+        StatusOr<SkeletonFormat> format = FormatFromProto(
+            req->format() == v1::SKELETON_FORMAT_UNSPECIFIED ? v1::JSON : req->format());
+        if (!format.ok()) return ToGrpc(format.status());
+        StatusOr<Skeleton> s = (*doc)->SkeletonAt(req->revision());
+        if (!s.ok()) return ToGrpc(s.status());
+        DocumentExtras extras;
+        extras.name = (*doc)->Describe(user).name();
+        for (const v1::Comment& c : (*doc)->Comments(true)) extras.comments.push_back(CommentToCore(c));
+        ExportReport report;
+        data_ = WriteSkeleton(*s, *format, &report, &extras);
+        v1::ExportReport* r = first_.mutable_report();
+        ToProto(report, r);
+        r->set_revision(req->revision() == 0 ? (*doc)->revision() : req->revision());
+        r->set_size(data_.size());
+        return grpc::Status::OK;
+      });
+      if (!st.ok()) {
+        Finish(st);
+        return;
+      }
+      WriteNext();
+    }
+    void OnWriteDone(bool ok) override {
+      if (!ok) {
+        Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the client went away"));
+        return;
+      }
+      WriteNext();
+    }
+    void OnDone() override { delete this; }
+
+   private:
+    void WriteNext() {
+      if (sent_first_ && offset_ >= data_.size()) {
+        Finish(grpc::Status::OK);
+        return;
+      }
+      std::size_t n = std::min(env_->limits.chunk_bytes, data_.size() - offset_);
+      if (!sent_first_) {
+        msg_ = first_;
+        sent_first_ = true;
+      } else {
+        msg_.Clear();
+      }
+      msg_.set_chunk(data_.substr(offset_, n));
+      offset_ += n;
+      StartWrite(&msg_);
+    }
+    ServiceEnv* env_;
+    std::string data_;
+    std::size_t offset_ = 0;
+    bool sent_first_ = false;
+    v1::ExportDocumentResponse first_, msg_;
+  };
+
+  // The change feed of one client (see DocumentState::Watch).
+  class WatchReactor final : public grpc::ServerWriteReactor<v1::WatchEvent> {
+   public:
+    WatchReactor(CallbackServerContext* ctx, ServiceEnv* env, const v1::WatchRequest* req)
+        : env_(env), start_(std::chrono::steady_clock::now()), doc_id_(req->id()) {
+      target_ = std::make_shared<Target>();
+      std::vector<EventPtr> first;
+      grpc::Status st = [&]() -> grpc::Status {
+        StatusOr<std::string> u = env_->identity->UserOf(*ctx);
+        if (!u.ok()) return ToGrpc(u.status());
+        user_ = *u;
+        auto doc = env_->registry->Get(req->id(), user_, Access::kRead);
+        if (!doc.ok()) return ToGrpc(doc.status());
+        doc_ = *doc;
+        if (doc_->watchers() >= env_->limits.max_watchers_per_document)
+          return ToGrpc(Status::ResourceExhausted(
+                            "document " + doc_id_ + " already has " +
+                            std::to_string(doc_->watchers()) + " watchers; the limit is " +
+                            std::to_string(env_->limits.max_watchers_per_document))
+                            .WithReason("TOO_MANY_WATCHERS"));
+        include_skeleton_ = !req->has_include_skeleton() || req->include_skeleton();
+        std::shared_ptr<Target> target = target_;
+        watcher_ = doc_->Watch(user_, req->from_revision(), include_skeleton_, [target] {
+          std::lock_guard lock(target->mu);
+          if (target->reactor) target->reactor->TryWrite();
+        }, &first);
+        return grpc::Status::OK;
+      }();
+      if (!st.ok()) {
+        LogCall("Watch", user_, doc_id_, st, start_);
+        Finish(st);
+        return;
+      }
+      pending_.assign(first.begin(), first.end());
+      {
+        std::lock_guard lock(target_->mu);
+        target_->reactor = this;
+      }
+      TryWrite();
+    }
+
+    void OnWriteDone(bool ok) override {
+      {
+        std::lock_guard lock(mu_);
+        writing_ = false;
+        if (!ok) {
+          Stop(grpc::Status(grpc::StatusCode::CANCELLED, "the watcher went away"));
+          return;
+        }
+        const v1::WatchEvent& e = *current_;
+        if (e.has_change()) last_revision_ = e.change().revision();
+        if (e.has_snapshot()) last_revision_ = e.snapshot().revision();
+        current_.reset();
+      }
+      TryWrite();
+    }
+
+    void OnCancel() override {
+      std::lock_guard lock(mu_);
+      Stop(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled"));
+    }
+
+    void OnDone() override {
+      {
+        std::lock_guard lock(target_->mu);
+        target_->reactor = nullptr;
+      }
+      if (doc_ && watcher_) doc_->Unwatch(watcher_);
+      delete this;
+    }
+
+    // Starts the next write when none is in flight.
+    void TryWrite() {
+      std::lock_guard lock(mu_);
+      if (writing_ || finished_) return;
+      if (env_->shutting_down && env_->shutting_down->load()) {
+        Stop(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+        return;
+      }
+      for (;;) {
+        EventPtr next;
+        if (!pending_.empty()) {
+          next = pending_.front();
+          pending_.pop_front();
+        } else {
+          bool resync = false;
+          next = watcher_->Pop(&resync);
+          if (resync) next = doc_->SnapshotEvent(v1::Snapshot::RESYNC, include_skeleton_);
+        }
+        if (!next) return;
+        // A change already contained in what was sent is skipped.
+        if (next->has_change() && next->change().revision() <= last_revision_) continue;
+        current_ = next;
+        writing_ = true;
+        StartWrite(current_.get());
+        return;
+      }
+    }
+
+   private:
+    struct Target {
+      std::mutex mu;
+      WatchReactor* reactor = nullptr;
+    };
+    // REQUIRES: mu_ held.
+    void Stop(const grpc::Status& st) {
+      if (finished_) return;
+      finished_ = true;
+      LogCall("Watch", user_, doc_id_, st, start_);
+      Finish(st);
+    }
+
+    ServiceEnv* env_;
+    std::chrono::steady_clock::time_point start_;
+    std::string doc_id_, user_;
+    std::shared_ptr<DocumentState> doc_;
+    std::shared_ptr<Watcher> watcher_;
+    std::shared_ptr<Target> target_;
+    bool include_skeleton_ = true;
+    std::mutex mu_;
+    std::deque<EventPtr> pending_;
+    EventPtr current_;
+    bool writing_ = false;
+    bool finished_ = false;
+    std::uint64_t last_revision_ = 0;
+  };
+
+  ServiceEnv* env_;
+};
+
+}  // namespace
+
+std::unique_ptr<grpc::Service> MakeDocumentService(ServiceEnv* env) {
+  return std::make_unique<DocumentServiceImpl>(env);
+}
+
+}  // namespace skeletonlab::server

@@ -1,0 +1,160 @@
+// EditService: batches of commands, undo and redo, the quality check, and
+// extraction.
+#include "convert/convert.h"
+#include "mesh_commands.h"
+#include "services/services.h"
+#include "services/streaming_job.h"
+
+namespace skeletonlab::server {
+namespace {
+
+using grpc::CallbackServerContext;
+using grpc::ServerUnaryReactor;
+
+grpc::Status StatusWithConflicts(const Status& st, const std::vector<v1::NodeConflict>& c) {
+  return ToGrpc(st, c);
+}
+
+class EditServiceImpl final : public v1::EditService::CallbackService {
+ public:
+  explicit EditServiceImpl(ServiceEnv* env) : env_(env) {}
+
+  ServerUnaryReactor* ApplyCommands(CallbackServerContext* ctx,
+                                    const v1::ApplyCommandsRequest* req,
+                                    v1::ApplyCommandsResponse* resp) override {
+    return RunUnary(ctx, *env_, "ApplyCommands", req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user,
+                                     req->validate_only() ? Access::kRead : Access::kEdit);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      auto r = (*doc)->ApplyCommands(user, *req);
+      if (!r.ok()) return ToGrpc(r.status());
+      *resp = std::move(r).value();
+      return grpc::Status::OK;
+    });
+  }
+
+  grpc::ServerWriteReactor<v1::ApplyCommandsEvent>* ApplyCommandsWithProgress(
+      CallbackServerContext* ctx, const v1::ApplyCommandsRequest* req) override {
+    StatusOr<std::string> u = env_->identity->UserOf(*ctx);
+    std::string user = u.ok() ? *u : std::string();
+    v1::ApplyCommandsRequest request = *req;
+    ServiceEnv* env = env_;
+    Status identity = u.status();
+    return new StreamingJob<v1::ApplyCommandsEvent>(
+        "ApplyCommandsWithProgress", user, req->document(),
+        [env, user, request, identity](const auto& emit, const std::atomic<bool>& cancelled) {
+          if (!identity.ok()) return ToGrpc(identity);
+          auto slot = LongCallSlot::Acquire(user, env->limits.max_long_calls_per_user);
+          if (!slot.ok()) return ToGrpc(slot.status());
+          auto doc = env->registry->Get(request.document(), user,
+                                        request.validate_only() ? Access::kRead : Access::kEdit);
+          if (!doc.ok()) return ToGrpc(doc.status());
+          LongCall call;
+          call.cancelled = [&cancelled] { return cancelled.load(); };
+          call.progress = [&emit](const v1::Progress& p) {
+            v1::ApplyCommandsEvent e;
+            *e.mutable_progress() = p;
+            emit(std::move(e));
+          };
+          auto r = (*doc)->ApplyCommands(user, request, &call);
+          if (!r.ok()) return ToGrpc(r.status());
+          v1::ApplyCommandsEvent e;
+          *e.mutable_result() = std::move(r).value();
+          emit(std::move(e));
+          return grpc::Status::OK;
+        });
+  }
+
+  ServerUnaryReactor* Undo(CallbackServerContext* ctx, const v1::UndoRequest* req,
+                           v1::UndoResponse* resp) override {
+    return UndoRedo(ctx, req, resp, true);
+  }
+  ServerUnaryReactor* Redo(CallbackServerContext* ctx, const v1::UndoRequest* req,
+                           v1::UndoResponse* resp) override {
+    return UndoRedo(ctx, req, resp, false);
+  }
+
+  ServerUnaryReactor* CheckDocument(CallbackServerContext* ctx,
+                                    const v1::CheckDocumentRequest* req,
+                                    v1::CheckReport* resp) override {
+    return RunUnary(ctx, *env_, "CheckDocument", req->document(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kRead);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      StatusOr<Skeleton> s = (*doc)->SkeletonAt(req->revision());
+      if (!s.ok()) return ToGrpc(s.status());
+      std::shared_ptr<const LiveMesh> mesh = (*doc)->mesh();
+      StatusOr<v1::CheckReport> r = RunCheck(*s, mesh ? mesh->surface.get() : nullptr);
+      if (!r.ok()) return ToGrpc(r.status());
+      *resp = std::move(r).value();
+      resp->set_revision(req->revision() == 0 ? (*doc)->revision() : req->revision());
+      return grpc::Status::OK;
+    });
+  }
+
+  grpc::ServerWriteReactor<v1::ExtractSkeletonEvent>* ExtractSkeleton(
+      CallbackServerContext* ctx, const v1::ExtractSkeletonRequest* req) override {
+    StatusOr<std::string> u = env_->identity->UserOf(*ctx);
+    std::string user = u.ok() ? *u : std::string();
+    Status identity = u.status();
+    v1::ExtractSkeletonRequest request = *req;
+    ServiceEnv* env = env_;
+    return new StreamingJob<v1::ExtractSkeletonEvent>(
+        "ExtractSkeleton", user, "",
+        [env, user, request, identity](const auto& emit, const std::atomic<bool>& cancelled) {
+          if (!identity.ok()) return ToGrpc(identity);
+          auto slot = LongCallSlot::Acquire(user, env->limits.max_long_calls_per_user);
+          if (!slot.ok()) return ToGrpc(slot.status());
+          auto mesh = env->registry->LoadMesh(request.mesh());
+          if (!mesh.ok()) return ToGrpc(mesh.status());
+          auto progress = [&emit](const v1::Progress& p) {
+            v1::ExtractSkeletonEvent e;
+            *e.mutable_progress() = p;
+            emit(std::move(e));
+          };
+          StatusOr<Skeleton> s = RunExtract(**mesh, request.params(), progress,
+                                            [&cancelled] { return cancelled.load(); });
+          if (!s.ok()) return ToGrpc(s.status());
+          if (cancelled) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled; nothing was created");
+          std::string name = request.name().empty() ? (*mesh)->info.name() : request.name();
+          std::size_t nodes = s->NodeCount(), links = s->LinkCount();
+          auto doc = env->registry->Create(name, user, std::move(s).value(), "extract",
+                                           request.mesh());
+          if (!doc.ok()) return ToGrpc(doc.status());
+          v1::ExtractSkeletonEvent e;
+          v1::ImportDocumentResponse* r = e.mutable_result();
+          *r->mutable_document() = (*doc)->Describe(user);
+          r->mutable_report()->set_nodes(nodes);
+          r->mutable_report()->set_links(links);
+          r->mutable_report()->set_components(r->document().components());
+          emit(std::move(e));
+          return grpc::Status::OK;
+        });
+  }
+
+ private:
+  ServerUnaryReactor* UndoRedo(CallbackServerContext* ctx, const v1::UndoRequest* req,
+                               v1::UndoResponse* resp, bool undo) {
+    return RunUnary(ctx, *env_, undo ? "Undo" : "Redo", req->document(),
+                    [&](const std::string& user) {
+                      auto doc = env_->registry->Get(req->document(), user, Access::kEdit);
+                      if (!doc.ok()) return ToGrpc(doc.status());
+                      std::optional<std::uint64_t> expected;
+                      if (req->has_expected_revision()) expected = req->expected_revision();
+                      std::vector<v1::NodeConflict> conflicts;
+                      auto r = (*doc)->UndoRedo(user, undo, expected, &conflicts);
+                      if (!r.ok()) return StatusWithConflicts(r.status(), conflicts);
+                      *resp = std::move(r).value();
+                      return grpc::Status::OK;
+                    });
+  }
+
+  ServiceEnv* env_;
+};
+
+}  // namespace
+
+std::unique_ptr<grpc::Service> MakeEditService(ServiceEnv* env) {
+  return std::make_unique<EditServiceImpl>(env);
+}
+
+}  // namespace skeletonlab::server

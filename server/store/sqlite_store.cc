@@ -1,0 +1,611 @@
+// The embedded store on SQLite (WAL mode). One connection guarded by a mutex;
+// prepared statements are cached. Every Commit is one transaction.
+#include <fcntl.h>
+#include <sqlite3.h>
+#include <sys/file.h>
+#include <sys/stat.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <filesystem>
+#include <map>
+#include <mutex>
+
+#include "store/store.h"
+
+namespace skeletonlab::server {
+namespace {
+
+constexpr int kSchemaVersion = 1;
+
+const char* kSchema = R"sql(
+CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE IF NOT EXISTS documents(
+  id TEXT PRIMARY KEY, name TEXT NOT NULL, owner TEXT NOT NULL,
+  create_time INTEGER NOT NULL, update_time INTEGER NOT NULL,
+  revision INTEGER NOT NULL, mesh TEXT NOT NULL DEFAULT '', nodes INTEGER NOT NULL DEFAULT 0);
+CREATE TABLE IF NOT EXISTS revisions(
+  doc TEXT NOT NULL, revision INTEGER NOT NULL, author TEXT NOT NULL, time INTEGER NOT NULL,
+  op TEXT NOT NULL, kind TEXT NOT NULL, summary TEXT NOT NULL, delta BLOB NOT NULL,
+  PRIMARY KEY(doc, revision)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS snapshots(
+  doc TEXT NOT NULL, revision INTEGER NOT NULL, skeleton BLOB NOT NULL,
+  PRIMARY KEY(doc, revision)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS stacks(
+  doc TEXT NOT NULL, user TEXT NOT NULL, stack INTEGER NOT NULL, seq INTEGER NOT NULL,
+  step BLOB NOT NULL, PRIMARY KEY(doc, user, stack, seq)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS selections(
+  doc TEXT NOT NULL, user TEXT NOT NULL, state BLOB NOT NULL,
+  PRIMARY KEY(doc, user)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS comments(
+  doc TEXT NOT NULL, id TEXT NOT NULL, data BLOB NOT NULL,
+  PRIMARY KEY(doc, id)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS shares(
+  doc TEXT NOT NULL, user TEXT NOT NULL, role TEXT NOT NULL,
+  PRIMARY KEY(doc, user)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS requests(
+  doc TEXT NOT NULL, user TEXT NOT NULL, request_id TEXT NOT NULL, revision INTEGER NOT NULL,
+  response BLOB NOT NULL, PRIMARY KEY(doc, user, request_id)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS clipboards(user TEXT PRIMARY KEY, data BLOB NOT NULL);
+CREATE TABLE IF NOT EXISTS meshes(
+  id TEXT PRIMARY KEY, name TEXT NOT NULL, info BLOB NOT NULL, data BLOB NOT NULL);
+)sql";
+
+// How many request ids are kept per document for idempotent retries.
+constexpr int kRequestsKept = 1000;
+
+class Stmt {
+ public:
+  Stmt() = default;
+  Stmt(sqlite3* db, const char* sql) {
+    if (sqlite3_prepare_v2(db, sql, -1, &s_, nullptr) != SQLITE_OK) s_ = nullptr;
+  }
+  ~Stmt() { sqlite3_finalize(s_); }
+  Stmt(const Stmt&) = delete;
+  Stmt& operator=(const Stmt&) = delete;
+  sqlite3_stmt* get() { return s_; }
+  void Reset() {
+    sqlite3_reset(s_);
+    sqlite3_clear_bindings(s_);
+  }
+  void Bind(int i, const std::string& v) {
+    sqlite3_bind_blob(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+  }
+  void BindText(int i, const std::string& v) {
+    sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
+  }
+  void Bind(int i, std::int64_t v) { sqlite3_bind_int64(s_, i, v); }
+  std::string Blob(int c) {
+    const void* p = sqlite3_column_blob(s_, c);
+    int n = sqlite3_column_bytes(s_, c);
+    return p ? std::string(static_cast<const char*>(p), n) : std::string();
+  }
+  std::string Text(int c) {
+    const unsigned char* p = sqlite3_column_text(s_, c);
+    int n = sqlite3_column_bytes(s_, c);
+    return p ? std::string(reinterpret_cast<const char*>(p), n) : std::string();
+  }
+  std::int64_t Int(int c) { return sqlite3_column_int64(s_, c); }
+
+ private:
+  sqlite3_stmt* s_ = nullptr;
+};
+
+class SqliteStore final : public Store {
+ public:
+  SqliteStore(sqlite3* db, int lock_fd) : db_(db), lock_fd_(lock_fd) {}
+  ~SqliteStore() override {
+    statements_.clear();
+    sqlite3_close(db_);
+    if (lock_fd_ >= 0) close(lock_fd_);
+  }
+
+  Status CreateDocument(const DocumentRow& row, const RevisionRow& first,
+                        const std::string& snapshot) override {
+    std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(Exec("BEGIN IMMEDIATE"));
+    Status st = [&]() -> Status {
+      Stmt& d = S("INSERT INTO documents(id,name,owner,create_time,update_time,revision,mesh,"
+                  "nodes) VALUES(?,?,?,?,?,?,?,?)");
+      d.BindText(1, row.id);
+      d.BindText(2, row.name);
+      d.BindText(3, row.owner);
+      d.Bind(4, row.create_time_ms);
+      d.Bind(5, row.update_time_ms);
+      d.Bind(6, static_cast<std::int64_t>(row.revision));
+      d.BindText(7, row.mesh);
+      d.Bind(8, static_cast<std::int64_t>(row.nodes));
+      SKL_RETURN_IF_ERROR(Done(d));
+      SKL_RETURN_IF_ERROR(InsertRevision(row.id, first));
+      return InsertSnapshot(row.id, row.revision, snapshot);
+    }();
+    return Finish(st);
+  }
+
+  StatusOr<std::vector<DocumentRow>> ListDocuments() override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("SELECT id,name,owner,create_time,update_time,revision,mesh,nodes FROM documents "
+                "ORDER BY id");
+    std::vector<DocumentRow> out;
+    int rc;
+    while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) out.push_back(ReadDoc(q));
+    q.Reset();
+    if (rc != SQLITE_DONE) return Error("listing documents");
+    return out;
+  }
+
+  StatusOr<LoadedDocument> LoadDocument(const std::string& id) override {
+    std::lock_guard lock(mu_);
+    LoadedDocument out;
+    {
+      Stmt& q = S("SELECT id,name,owner,create_time,update_time,revision,mesh,nodes FROM documents "
+                  "WHERE id=?");
+      q.BindText(1, id);
+      int rc = sqlite3_step(q.get());
+      if (rc == SQLITE_ROW) out.row = ReadDoc(q);
+      q.Reset();
+      if (rc == SQLITE_DONE) return Status::NotFound("no document " + id);
+      if (rc != SQLITE_ROW) return Error("reading document " + id);
+    }
+    {
+      Stmt& q = S("SELECT revision, skeleton FROM snapshots WHERE doc=? ORDER BY revision DESC "
+                  "LIMIT 1");
+      q.BindText(1, id);
+      int rc = sqlite3_step(q.get());
+      if (rc == SQLITE_ROW) {
+        out.snapshot_revision = static_cast<std::uint64_t>(q.Int(0));
+        out.snapshot = q.Blob(1);
+      }
+      q.Reset();
+      if (rc != SQLITE_ROW) return Status(StatusCode::kDataLoss, "document " + id + " has no snapshot");
+    }
+    SKL_ASSIGN_OR_RETURN(out.revisions,
+                         RevisionsLocked(id, out.snapshot_revision + 1, out.row.revision));
+    {
+      Stmt& q = S("SELECT user, stack, seq, step FROM stacks WHERE doc=? ORDER BY user, stack, seq");
+      q.BindText(1, id);
+      int rc;
+      while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) {
+        std::string user = q.Text(0);
+        int stack = static_cast<int>(q.Int(1));
+        if (out.stacks.empty() || out.stacks.back().user != user || out.stacks.back().stack != stack)
+          out.stacks.push_back({user, stack, {}});
+        out.stacks.back().steps.emplace_back(static_cast<std::uint64_t>(q.Int(2)), q.Blob(3));
+      }
+      q.Reset();
+      if (rc != SQLITE_DONE) return Error("reading undo stacks");
+    }
+    SKL_RETURN_IF_ERROR(Pairs("SELECT user, state FROM selections WHERE doc=?", id, &out.selections));
+    SKL_RETURN_IF_ERROR(Pairs("SELECT id, data FROM comments WHERE doc=? ORDER BY id", id,
+                              &out.comments));
+    SKL_RETURN_IF_ERROR(Pairs("SELECT user, role FROM shares WHERE doc=?", id, &out.shares));
+    return out;
+  }
+
+  Status RenameDocument(const std::string& id, const std::string& name,
+                        std::int64_t time_ms) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("UPDATE documents SET name=?, update_time=? WHERE id=?");
+    q.BindText(1, name);
+    q.Bind(2, time_ms);
+    q.BindText(3, id);
+    return Done(q);
+  }
+
+  Status SetDocumentMesh(const std::string& id, const std::string& mesh) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("UPDATE documents SET mesh=? WHERE id=?");
+    q.BindText(1, mesh);
+    q.BindText(2, id);
+    return Done(q);
+  }
+
+  Status DeleteDocument(const std::string& id) override {
+    std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(Exec("BEGIN IMMEDIATE"));
+    Status st = Status::Ok();
+    for (const char* table : {"documents", "revisions", "snapshots", "stacks", "selections",
+                              "comments", "shares", "requests"}) {
+      std::string sql = std::string("DELETE FROM ") + table +
+                        (std::string(table) == "documents" ? " WHERE id=?" : " WHERE doc=?");
+      Stmt q(db_, sql.c_str());
+      q.BindText(1, id);
+      st = Done(q);
+      if (!st.ok()) break;
+    }
+    return Finish(st);
+  }
+
+  Status Commit(const CommitRecord& r) override {
+    std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(Exec("BEGIN IMMEDIATE"));
+    Status st = [&]() -> Status {
+      SKL_RETURN_IF_ERROR(InsertRevision(r.document, r.revision));
+      Stmt& d = S("UPDATE documents SET revision=?, update_time=?, nodes=? WHERE id=?");
+      d.Bind(1, static_cast<std::int64_t>(r.revision.revision));
+      d.Bind(2, r.update_time_ms);
+      d.Bind(3, static_cast<std::int64_t>(r.nodes));
+      d.BindText(4, r.document);
+      SKL_RETURN_IF_ERROR(Done(d));
+      for (const StackChange& c : r.stack_changes) SKL_RETURN_IF_ERROR(ApplyStack(r.document, c));
+      for (const auto& [user, blob] : r.selections)
+        SKL_RETURN_IF_ERROR(PutSelectionLocked(r.document, user, blob));
+      if (!r.request_id.empty()) {
+        Stmt& q = S("INSERT OR REPLACE INTO requests(doc,user,request_id,revision,response) "
+                    "VALUES(?,?,?,?,?)");
+        q.BindText(1, r.document);
+        q.BindText(2, r.request_user);
+        q.BindText(3, r.request_id);
+        q.Bind(4, static_cast<std::int64_t>(r.revision.revision));
+        q.Bind(5, r.request_response);
+        SKL_RETURN_IF_ERROR(Done(q));
+        Stmt& trim = S("DELETE FROM requests WHERE doc=? AND revision < ?");
+        trim.BindText(1, r.document);
+        trim.Bind(2, static_cast<std::int64_t>(r.revision.revision) - kRequestsKept);
+        SKL_RETURN_IF_ERROR(Done(trim));
+      }
+      if (r.snapshot) SKL_RETURN_IF_ERROR(InsertSnapshot(r.document, r.revision.revision, *r.snapshot));
+      return Status::Ok();
+    }();
+    return Finish(st);
+  }
+
+  StatusOr<std::vector<RevisionRow>> Revisions(const std::string& doc, std::uint64_t from,
+                                               std::uint64_t to) override {
+    std::lock_guard lock(mu_);
+    return RevisionsLocked(doc, from, to);
+  }
+
+  StatusOr<std::pair<std::uint64_t, std::string>> SnapshotAtOrBefore(
+      const std::string& doc, std::uint64_t revision) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("SELECT revision, skeleton FROM snapshots WHERE doc=? AND revision<=? "
+                "ORDER BY revision DESC LIMIT 1");
+    q.BindText(1, doc);
+    q.Bind(2, static_cast<std::int64_t>(revision));
+    int rc = sqlite3_step(q.get());
+    std::pair<std::uint64_t, std::string> out;
+    if (rc == SQLITE_ROW) out = {static_cast<std::uint64_t>(q.Int(0)), q.Blob(1)};
+    q.Reset();
+    if (rc == SQLITE_DONE) return Status::NotFound("no snapshot of " + doc);
+    if (rc != SQLITE_ROW) return Error("reading snapshot");
+    return out;
+  }
+
+  StatusOr<std::optional<std::string>> FindRequest(const std::string& doc,
+                                                   const std::string& user,
+                                                   const std::string& request_id) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("SELECT response FROM requests WHERE doc=? AND user=? AND request_id=?");
+    q.BindText(1, doc);
+    q.BindText(2, user);
+    q.BindText(3, request_id);
+    int rc = sqlite3_step(q.get());
+    std::optional<std::string> out;
+    if (rc == SQLITE_ROW) out = q.Blob(0);
+    q.Reset();
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return Error("reading request");
+    return out;
+  }
+
+  Status PutSelection(const std::string& doc, const std::string& user,
+                      const std::string& blob) override {
+    std::lock_guard lock(mu_);
+    return PutSelectionLocked(doc, user, blob);
+  }
+
+  Status PutComment(const std::string& doc, const std::string& id,
+                    const std::string& blob) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("INSERT OR REPLACE INTO comments(doc,id,data) VALUES(?,?,?)");
+    q.BindText(1, doc);
+    q.BindText(2, id);
+    q.Bind(3, blob);
+    return Done(q);
+  }
+
+  Status DeleteComment(const std::string& doc, const std::string& id) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("DELETE FROM comments WHERE doc=? AND id=?");
+    q.BindText(1, doc);
+    q.BindText(2, id);
+    return Done(q);
+  }
+
+  Status PutShare(const std::string& doc, const std::string& user,
+                  const std::string& role) override {
+    std::lock_guard lock(mu_);
+    if (role.empty()) {
+      Stmt& q = S("DELETE FROM shares WHERE doc=? AND user=?");
+      q.BindText(1, doc);
+      q.BindText(2, user);
+      return Done(q);
+    }
+    Stmt& q = S("INSERT OR REPLACE INTO shares(doc,user,role) VALUES(?,?,?)");
+    q.BindText(1, doc);
+    q.BindText(2, user);
+    q.BindText(3, role);
+    return Done(q);
+  }
+
+  Status PutClipboard(const std::string& user, const std::string& blob) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("INSERT OR REPLACE INTO clipboards(user,data) VALUES(?,?)");
+    q.BindText(1, user);
+    q.Bind(2, blob);
+    return Done(q);
+  }
+
+  StatusOr<std::optional<std::string>> GetClipboard(const std::string& user) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("SELECT data FROM clipboards WHERE user=?");
+    q.BindText(1, user);
+    int rc = sqlite3_step(q.get());
+    std::optional<std::string> out;
+    if (rc == SQLITE_ROW) out = q.Blob(0);
+    q.Reset();
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return Error("reading clipboard");
+    return out;
+  }
+
+  Status PutMesh(const MeshRow& m) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("INSERT OR IGNORE INTO meshes(id,name,info,data) VALUES(?,?,?,?)");
+    q.BindText(1, m.id);
+    q.BindText(2, m.name);
+    q.Bind(3, m.info);
+    q.Bind(4, m.data);
+    return Done(q);
+  }
+
+  StatusOr<MeshRow> GetMesh(const std::string& id, bool with_data) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = with_data ? S("SELECT id,name,info,data FROM meshes WHERE id=?")
+                        : S("SELECT id,name,info,x'' FROM meshes WHERE id=?");
+    q.BindText(1, id);
+    int rc = sqlite3_step(q.get());
+    MeshRow m;
+    if (rc == SQLITE_ROW) m = {q.Text(0), q.Text(1), q.Blob(2), q.Blob(3)};
+    q.Reset();
+    if (rc == SQLITE_DONE) return Status::NotFound("no mesh " + id);
+    if (rc != SQLITE_ROW) return Error("reading mesh");
+    return m;
+  }
+
+  Status Init() {
+    SKL_RETURN_IF_ERROR(Exec("PRAGMA journal_mode=WAL"));
+    SKL_RETURN_IF_ERROR(Exec(kSchema));
+    Stmt q(db_, "SELECT value FROM meta WHERE key='schema_version'");
+    int rc = sqlite3_step(q.get());
+    if (rc == SQLITE_ROW) {
+      int version = std::atoi(q.Text(0).c_str());
+      if (version > kSchemaVersion)
+        return Status::FailedPrecondition(
+            "the store was written by a newer SkeletonLab (schema " + std::to_string(version) +
+            ", this server knows " + std::to_string(kSchemaVersion) + "); refusing to open it");
+      if (version < 1) return Status(StatusCode::kDataLoss, "the store has a bad schema version");
+    } else if (rc == SQLITE_DONE) {
+      SKL_RETURN_IF_ERROR(Exec("INSERT INTO meta(key,value) VALUES('schema_version','" +
+                               std::to_string(kSchemaVersion) + "')"));
+    } else {
+      return Error("reading the schema version");
+    }
+    return Status::Ok();
+  }
+
+  Status QuickCheck() {
+    Stmt q(db_, "PRAGMA quick_check");
+    if (q.get() == nullptr) return Error("checking the store");
+    int rc = sqlite3_step(q.get());
+    if (rc != SQLITE_ROW) return Error("checking the store");
+    std::string verdict = q.Text(0);
+    if (verdict != "ok") return Status(StatusCode::kDataLoss, "the store is corrupt: " + verdict);
+    return Status::Ok();
+  }
+
+  Status Exec(const std::string& sql) {
+    char* err = nullptr;
+    int rc = sqlite3_exec(db_, sql.c_str(), nullptr, nullptr, &err);
+    if (rc == SQLITE_OK) return Status::Ok();
+    std::string msg = err ? err : sqlite3_errstr(rc);
+    sqlite3_free(err);
+    return Classify(rc, msg);
+  }
+
+ private:
+  static Status Classify(int rc, const std::string& msg) {
+    int primary = rc & 0xff;
+    if (primary == SQLITE_CORRUPT || primary == SQLITE_NOTADB)
+      return Status(StatusCode::kDataLoss, "the store is corrupt: " + msg);
+    if (primary == SQLITE_FULL)
+      return Status::ResourceExhausted("the store's disk is full: " + msg);
+    return Status::Internal("store: " + msg);
+  }
+  Status Error(const std::string& what) { return Classify(sqlite3_errcode(db_), what + ": " + sqlite3_errmsg(db_)); }
+
+  Stmt& S(const char* sql) {
+    auto it = statements_.find(sql);
+    if (it == statements_.end())
+      it = statements_.emplace(sql, std::make_unique<Stmt>(db_, sql)).first;
+    return *it->second;
+  }
+
+  Status Done(Stmt& q) {
+    if (q.get() == nullptr) return Error("preparing a statement");
+    int rc = sqlite3_step(q.get());
+    q.Reset();
+    if (rc != SQLITE_DONE && rc != SQLITE_ROW) return Error("writing");
+    return Status::Ok();
+  }
+
+  Status Finish(const Status& st) {
+    if (!st.ok()) {
+      Exec("ROLLBACK").ok();
+      return st;
+    }
+    return Exec("COMMIT");
+  }
+
+  DocumentRow ReadDoc(Stmt& q) {
+    DocumentRow r;
+    r.id = q.Text(0);
+    r.name = q.Text(1);
+    r.owner = q.Text(2);
+    r.create_time_ms = q.Int(3);
+    r.update_time_ms = q.Int(4);
+    r.revision = static_cast<std::uint64_t>(q.Int(5));
+    r.mesh = q.Text(6);
+    r.nodes = static_cast<std::uint64_t>(q.Int(7));
+    return r;
+  }
+
+  Status InsertRevision(const std::string& doc, const RevisionRow& r) {
+    Stmt& q = S("INSERT INTO revisions(doc,revision,author,time,op,kind,summary,delta) "
+                "VALUES(?,?,?,?,?,?,?,?)");
+    q.BindText(1, doc);
+    q.Bind(2, static_cast<std::int64_t>(r.revision));
+    q.BindText(3, r.author);
+    q.Bind(4, r.time_ms);
+    q.BindText(5, r.op);
+    q.BindText(6, r.kind);
+    q.BindText(7, r.summary);
+    q.Bind(8, r.delta);
+    return Done(q);
+  }
+
+  Status InsertSnapshot(const std::string& doc, std::uint64_t revision, const std::string& blob) {
+    Stmt& q = S("INSERT OR REPLACE INTO snapshots(doc,revision,skeleton) VALUES(?,?,?)");
+    q.BindText(1, doc);
+    q.Bind(2, static_cast<std::int64_t>(revision));
+    q.Bind(3, blob);
+    return Done(q);
+  }
+
+  Status ApplyStack(const std::string& doc, const StackChange& c) {
+    switch (c.kind) {
+      case StackChange::Kind::kPut: {
+        Stmt& q = S("INSERT OR REPLACE INTO stacks(doc,user,stack,seq,step) VALUES(?,?,?,?,?)");
+        q.BindText(1, doc);
+        q.BindText(2, c.user);
+        q.Bind(3, c.stack);
+        q.Bind(4, static_cast<std::int64_t>(c.seq));
+        q.Bind(5, c.step);
+        return Done(q);
+      }
+      case StackChange::Kind::kDelete: {
+        Stmt& q = S("DELETE FROM stacks WHERE doc=? AND user=? AND stack=? AND seq=?");
+        q.BindText(1, doc);
+        q.BindText(2, c.user);
+        q.Bind(3, c.stack);
+        q.Bind(4, static_cast<std::int64_t>(c.seq));
+        return Done(q);
+      }
+      case StackChange::Kind::kClear: {
+        Stmt& q = S("DELETE FROM stacks WHERE doc=? AND user=? AND stack=?");
+        q.BindText(1, doc);
+        q.BindText(2, c.user);
+        q.Bind(3, c.stack);
+        return Done(q);
+      }
+    }
+    return Status::Internal("bad stack change");
+  }
+
+  Status PutSelectionLocked(const std::string& doc, const std::string& user,
+                            const std::string& blob) {
+    Stmt& q = S("INSERT OR REPLACE INTO selections(doc,user,state) VALUES(?,?,?)");
+    q.BindText(1, doc);
+    q.BindText(2, user);
+    q.Bind(3, blob);
+    return Done(q);
+  }
+
+  StatusOr<std::vector<RevisionRow>> RevisionsLocked(const std::string& doc, std::uint64_t from,
+                                                     std::uint64_t to) {
+    std::vector<RevisionRow> out;
+    if (from > to) return out;
+    Stmt& q = S("SELECT revision,author,time,op,kind,summary,delta FROM revisions "
+                "WHERE doc=? AND revision>=? AND revision<=? ORDER BY revision");
+    q.BindText(1, doc);
+    q.Bind(2, static_cast<std::int64_t>(from));
+    q.Bind(3, static_cast<std::int64_t>(to));
+    int rc;
+    while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) {
+      RevisionRow r;
+      r.revision = static_cast<std::uint64_t>(q.Int(0));
+      r.author = q.Text(1);
+      r.time_ms = q.Int(2);
+      r.op = q.Text(3);
+      r.kind = q.Text(4);
+      r.summary = q.Text(5);
+      r.delta = q.Blob(6);
+      out.push_back(std::move(r));
+    }
+    q.Reset();
+    if (rc != SQLITE_DONE) return Error("reading revisions");
+    return out;
+  }
+
+  Status Pairs(const char* sql, const std::string& id,
+               std::vector<std::pair<std::string, std::string>>* out) {
+    Stmt& q = S(sql);
+    q.BindText(1, id);
+    int rc;
+    while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) out->emplace_back(q.Text(0), q.Blob(1));
+    q.Reset();
+    if (rc != SQLITE_DONE) return Error("reading");
+    return Status::Ok();
+  }
+
+  std::mutex mu_;
+  sqlite3* db_;
+  int lock_fd_;
+  std::map<std::string, std::unique_ptr<Stmt>> statements_;
+};
+
+}  // namespace
+
+StatusOr<std::unique_ptr<Store>> OpenSqliteStore(const std::string& data_dir, SyncMode sync) {
+  std::error_code ec;
+  std::filesystem::create_directories(data_dir, ec);
+  if (ec)
+    return Status::FailedPrecondition("cannot create the data directory " + data_dir + ": " +
+                                      ec.message());
+  std::string lock_path = data_dir + "/LOCK";
+  int fd = open(lock_path.c_str(), O_RDWR | O_CREAT | O_CLOEXEC, 0644);
+  if (fd < 0)
+    return Status::FailedPrecondition("cannot open " + lock_path + ": " + std::strerror(errno));
+  if (flock(fd, LOCK_EX | LOCK_NB) != 0) {
+    close(fd);
+    return Status::FailedPrecondition("another skeletonlab-server is using the data directory " +
+                                      data_dir + " (it holds " + lock_path + ")");
+  }
+  std::string path = data_dir + "/skeletonlab.db";
+  sqlite3* db = nullptr;
+  int rc = sqlite3_open_v2(path.c_str(), &db,
+                           SQLITE_OPEN_READWRITE | SQLITE_OPEN_CREATE | SQLITE_OPEN_NOMUTEX,
+                           nullptr);
+  if (rc != SQLITE_OK) {
+    std::string msg = db ? sqlite3_errmsg(db) : sqlite3_errstr(rc);
+    sqlite3_close(db);
+    close(fd);
+    return Status::FailedPrecondition("cannot open the store " + path + ": " + msg);
+  }
+  sqlite3_busy_timeout(db, 5000);
+  auto store = std::make_unique<SqliteStore>(db, fd);
+  // A file that is not a database, or a damaged one, fails here: refuse it.
+  Status st = store->QuickCheck();
+  if (st.ok()) st = store->Init();
+  if (st.ok())
+    st = store->Exec(sync == SyncMode::kFull ? "PRAGMA synchronous=FULL"
+                                             : "PRAGMA synchronous=NORMAL");
+  if (!st.ok()) {
+    if (st.code() == StatusCode::kInternal)
+      st = Status(StatusCode::kDataLoss, "the store " + path + " is unreadable: " + st.message());
+    return Status(st.code(), st.message() + " (the store was left untouched)");
+  }
+  return std::unique_ptr<Store>(std::move(store));
+}
+
+}  // namespace skeletonlab::server

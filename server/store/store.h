@@ -1,0 +1,147 @@
+// The store: where the server keeps documents, their revisions, everyone's undo
+// history, selections, comments, clipboards and meshes.
+//
+// An interface (DESIGN section 7): SQLite is the embedded default; a networked
+// store can stand behind the same calls. Blobs are serialized protobuf messages
+// (server/store/records.proto) so every store keeps the same format.
+//
+// Thread-safety: implementations are safe to call from several threads; calls
+// for one document are issued in order by the document's command sequence.
+#pragma once
+
+#include <cstdint>
+#include <memory>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "skeletonlab/status.h"
+
+namespace skeletonlab::server {
+
+struct DocumentRow {
+  std::string id;
+  std::string name;
+  std::string owner;
+  std::int64_t create_time_ms = 0;
+  std::int64_t update_time_ms = 0;
+  std::uint64_t revision = 0;
+  std::string mesh;  // attached mesh id, empty when none
+  std::uint64_t nodes = 0;  // node count at `revision` (for listings)
+};
+
+struct RevisionRow {
+  std::uint64_t revision = 0;
+  std::string author;
+  std::int64_t time_ms = 0;
+  std::string op;    // "move", "remove+link", "undo", ...
+  std::string kind;  // "edit", "undo", "redo", "restore", "import", "create"
+  std::string summary;
+  std::string delta;  // serialized skeletonlab.v1.Delta
+};
+
+// One change to a user's undo or redo stack. Stacks are ordered by seq.
+struct StackChange {
+  enum class Kind { kPut, kDelete, kClear };
+  Kind kind = Kind::kPut;
+  std::string user;
+  int stack = 0;           // 0 undo, 1 redo
+  std::uint64_t seq = 0;   // kPut, kDelete
+  std::string step;        // kPut: serialized StoredStep
+};
+
+// Everything one committed revision writes, in one transaction.
+struct CommitRecord {
+  std::string document;
+  RevisionRow revision;
+  std::int64_t update_time_ms = 0;
+  std::uint64_t nodes = 0;  // node count after the revision
+  std::vector<StackChange> stack_changes;
+  // Selections changed by the commit (deleted nodes leave them): user -> blob.
+  std::vector<std::pair<std::string, std::string>> selections;
+  // The idempotency record of the request, when it had a request id.
+  std::string request_user, request_id, request_response;
+  // A full snapshot at this revision (serialized skeletonlab.v1.Skeleton), when due.
+  std::optional<std::string> snapshot;
+};
+
+struct StoredStack {
+  std::string user;
+  int stack = 0;
+  std::vector<std::pair<std::uint64_t, std::string>> steps;  // (seq, blob) by seq
+};
+
+// A document as stored: the latest snapshot, the revisions after it, the stacks.
+struct LoadedDocument {
+  DocumentRow row;
+  std::uint64_t snapshot_revision = 0;
+  std::string snapshot;               // serialized skeletonlab.v1.Skeleton
+  std::vector<RevisionRow> revisions;  // after the snapshot, in order
+  std::vector<StoredStack> stacks;
+  std::vector<std::pair<std::string, std::string>> selections;  // user -> blob
+  std::vector<std::pair<std::string, std::string>> comments;    // id -> blob
+  std::vector<std::pair<std::string, std::string>> shares;      // user -> role
+};
+
+struct MeshRow {
+  std::string id;
+  std::string name;
+  std::string info;  // serialized skeletonlab.v1.Mesh
+  std::string data;  // the file's bytes
+};
+
+class Store {
+ public:
+  virtual ~Store() = default;
+
+  virtual Status CreateDocument(const DocumentRow& row, const RevisionRow& first,
+                                const std::string& snapshot) = 0;
+  virtual StatusOr<std::vector<DocumentRow>> ListDocuments() = 0;
+  // NOT_FOUND when absent.
+  virtual StatusOr<LoadedDocument> LoadDocument(const std::string& id) = 0;
+  virtual Status RenameDocument(const std::string& id, const std::string& name,
+                                std::int64_t time_ms) = 0;
+  virtual Status SetDocumentMesh(const std::string& id, const std::string& mesh) = 0;
+  virtual Status DeleteDocument(const std::string& id) = 0;
+
+  // Appends a revision and everything that goes with it atomically; returns
+  // after the transaction committed (durably, as the store's sync mode says).
+  virtual Status Commit(const CommitRecord& record) = 0;
+  // Revisions in [from, to], oldest first.
+  virtual StatusOr<std::vector<RevisionRow>> Revisions(const std::string& doc,
+                                                       std::uint64_t from,
+                                                       std::uint64_t to) = 0;
+  // The latest snapshot at or before `revision`: (its revision, blob).
+  virtual StatusOr<std::pair<std::uint64_t, std::string>> SnapshotAtOrBefore(
+      const std::string& doc, std::uint64_t revision) = 0;
+  // The stored response of an earlier request, if any.
+  virtual StatusOr<std::optional<std::string>> FindRequest(const std::string& doc,
+                                                           const std::string& user,
+                                                           const std::string& request_id) = 0;
+
+  virtual Status PutSelection(const std::string& doc, const std::string& user,
+                              const std::string& blob) = 0;
+  virtual Status PutComment(const std::string& doc, const std::string& id,
+                            const std::string& blob) = 0;
+  virtual Status DeleteComment(const std::string& doc, const std::string& id) = 0;
+  virtual Status PutShare(const std::string& doc, const std::string& user,
+                          const std::string& role) = 0;  // empty role revokes
+
+  virtual Status PutClipboard(const std::string& user, const std::string& blob) = 0;
+  virtual StatusOr<std::optional<std::string>> GetClipboard(const std::string& user) = 0;
+
+  // Content-addressed: putting an existing id is a no-op.
+  virtual Status PutMesh(const MeshRow& mesh) = 0;
+  // NOT_FOUND when absent. `with_data` false skips the file bytes.
+  virtual StatusOr<MeshRow> GetMesh(const std::string& id, bool with_data) = 0;
+};
+
+enum class SyncMode { kNormal, kFull };
+
+// Opens (creating when absent) the SQLite store under `data_dir` in WAL mode.
+// Takes an exclusive lock on the directory: FAILED_PRECONDITION when another
+// server holds it. A corrupt store, or one written by a newer version, is
+// refused (DATA_LOSS / FAILED_PRECONDITION), never reset.
+StatusOr<std::unique_ptr<Store>> OpenSqliteStore(const std::string& data_dir, SyncMode sync);
+
+}  // namespace skeletonlab::server
