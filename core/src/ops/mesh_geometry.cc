@@ -81,12 +81,6 @@ std::vector<Vec3> VerticesAndMidpoints(const SectionCurve& curve) {
   return out;
 }
 
-std::vector<Vec3> SegmentMidpoints(const SectionCurve& curve) {
-  std::vector<Vec3> out;
-  ForEachSegment(curve, [&](const Vec3& a, const Vec3& b) { out.push_back(0.5 * (a + b)); });
-  return out;
-}
-
 bool AreaCentroid(const SectionCurve& curve, const Vec3& n, Vec3* centroid, double* area) {
   if (!curve.closed || curve.points.size() < 3) return false;
   // Fan triangles from the first point; signed areas along n.

@@ -34,9 +34,6 @@ const SectionCurve* ClosestCurve(const std::vector<SectionCurve>& curves, const 
 // of the paper).
 std::vector<Vec3> VerticesAndMidpoints(const SectionCurve& curve);
 
-// The midpoints of the curve's segments (closing segment included when closed).
-std::vector<Vec3> SegmentMidpoints(const SectionCurve& curve);
-
 // Area centroid and area of a closed curve projected on the plane with unit
 // normal n. False for an open curve or a zero area.
 bool AreaCentroid(const SectionCurve& curve, const Vec3& n, Vec3* centroid, double* area);

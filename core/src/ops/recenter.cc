@@ -21,7 +21,6 @@ namespace {
 using mesh_internal::ClosestCurve;
 using mesh_internal::PlaneBasis;
 using mesh_internal::PlaneNormals;
-using mesh_internal::SegmentMidpoints;
 using mesh_internal::VerticesAndMidpoints;
 
 struct Answer {
@@ -172,11 +171,21 @@ class Recenterer {
   std::optional<Answer> CuttingPlane(const Vec3& origin, const Vec3& n) const {
     std::optional<SectionCurve> curve = NearestSection(origin, n);
     if (!curve) return std::nullopt;
-    std::vector<Vec3> mids = SegmentMidpoints(*curve);
-    if (mids.empty()) return std::nullopt;
-    Vec3 c = Vec3::Zero();
-    for (const Vec3& m : mids) c += m;
-    return Answer{c / static_cast<double>(mids.size()), 0};
+    // Midpoints weighted by their segment's length, so that the result does
+    // not depend on where the mesh's edges happen to cross the plane.
+    const std::vector<Vec3>& pts = curve->points;
+    Vec3 sum = Vec3::Zero();
+    double total = 0;
+    const std::size_t segments = curve->closed ? pts.size() : pts.size() - 1;
+    for (std::size_t i = 0; i < segments; ++i) {
+      const Vec3& a = pts[i];
+      const Vec3& b = pts[(i + 1) % pts.size()];
+      double length = (b - a).norm();
+      sum += length * 0.5 * (a + b);
+      total += length;
+    }
+    if (!(total > 0)) return std::nullopt;
+    return Answer{sum / total, 0};
   }
 
   // Tangent planes of the surface at the z-score-filtered section points.

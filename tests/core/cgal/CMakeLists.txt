@@ -5,5 +5,9 @@ if(TARGET skeletonlab_core_cgal)
     SOURCES
       surface_query_test.cc
       extract_test.cc
-    LIBS skeletonlab::core_cgal)
+      mesh_ops_test.cc
+    LIBS skeletonlab::core_cgal skeletonlab::core_ops)
+  if(TARGET skeletonlab_testing_real)
+    target_link_libraries(core_cgal_tests PRIVATE skeletonlab_testing_real)
+  endif()
 endif()

@@ -23,7 +23,9 @@
 //                  (Thierry et al.'s spherical quadric error metric), its centre
 //                  kept in the node's plane; radius = the sphere's radius.
 //   CUTTING_PLANE  centroid of the midpoints of the nearest section
-//                  component's segments; radius = distance to the surface.
+//                  component's segments, each weighted by its segment's length
+//                  (so the mesh's tessellation does not bias it); radius =
+//                  distance to the surface.
 // A branching node's centre is the centroid of the centres found on the planes
 // of its incident branches (its radius their mean, or the distance to the
 // surface for the section methods); SQEM fits one sphere to the tangent
