@@ -242,8 +242,10 @@ TEST(EndToEndTest, ConcurrentWritersAndWatchersConverge) {
 TEST(EndToEndTest, StalledWatcherGetsResyncAndWritersKeepTheirSpeed) {
   TempDir dir;
   ServerProcess p(dir.path() + "/data", {"--watch-queue", "16"});
-  std::string id = Create(p.channel().get(), 100);
-  // A watcher that reads its snapshot and then nothing for a while.
+  constexpr int kNodes = 2000;
+  std::string id = Create(p.channel().get(), kNodes);
+  // A watcher that reads its snapshot and then nothing for a while. Each change
+  // moves every node, so the unread changes exceed what the transport buffers.
   auto ctx = As("slow");
   auto stub = v1::DocumentService::NewStub(p.channel());
   v1::WatchRequest wr;
@@ -253,12 +255,20 @@ TEST(EndToEndTest, StalledWatcherGetsResyncAndWritersKeepTheirSpeed) {
   ASSERT_TRUE(reader->Read(&e));
   ASSERT_TRUE(e.has_snapshot());
   auto edits = v1::EditService::NewStub(p.channel());
+  v1::ApplyCommandsRequest all;
+  all.set_document(id);
+  auto* m = all.add_commands()->mutable_move();
+  for (int i = 0; i < kNodes; ++i) m->add_nodes(i);
+  m->mutable_translation()->set_z(0.1);
   auto time_edits = [&](int n) {
     auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < n; ++i) EXPECT_TRUE(MoveNode(edits.get(), id, "w", i % 100, 0.1).ok());
+    for (int i = 0; i < n; ++i) {
+      v1::ApplyCommandsResponse resp;
+      EXPECT_TRUE(edits->ApplyCommands(As("w").get(), all, &resp).ok());
+    }
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / n;
   };
-  double with_stalled = time_edits(300);
+  double with_stalled = time_edits(150);
   // Now read: after the queue overflowed the watcher must see a RESYNC snapshot
   // at a revision near the latest, and be current afterwards.
   bool resynced = false;
@@ -267,13 +277,13 @@ TEST(EndToEndTest, StalledWatcherGetsResyncAndWritersKeepTheirSpeed) {
     if (e.has_snapshot() && e.snapshot().reason() == v1::Snapshot::RESYNC) resynced = true;
     if (e.has_snapshot()) revision = e.snapshot().revision();
     if (e.has_change()) revision = e.change().revision();
-    if (revision >= 300) break;
+    if (revision >= 150) break;
   }
   EXPECT_TRUE(resynced);
-  EXPECT_EQ(revision, 300u);
+  EXPECT_EQ(revision, 150u);
   ctx->TryCancel();
   reader->Finish();
-  double without = time_edits(300);
+  double without = time_edits(150);
   // Printed, not asserted: timing is the benchmarks' business.
   std::printf("per-edit time with a stalled watcher %.1f us, without %.1f us\n",
               with_stalled * 1e6, without * 1e6);

@@ -179,9 +179,13 @@ TEST_F(ProtocolTest, BatchIsAtomicAndOneUndoStep) {
   EXPECT_EQ(resp.reports_size(), 2);
   EXPECT_EQ(Fetch(id).nodes_size(), 5);
   // A failing last command leaves nothing.
-  auto* bad = req.add_commands()->mutable_move();
+  v1::ApplyCommandsRequest failing;
+  failing.set_document(id);
+  *failing.add_commands() = req.commands(0);
+  *failing.add_commands() = req.commands(0);
+  auto* bad = failing.add_commands()->mutable_move();
   bad->add_nodes(77);
-  grpc::Status st = server_.edits()->ApplyCommands(As("alice").get(), req, &resp);
+  grpc::Status st = server_.edits()->ApplyCommands(As("alice").get(), failing, &resp);
   EXPECT_EQ(st.error_code(), grpc::StatusCode::NOT_FOUND);
   EXPECT_NE(st.error_message().find("command 2"), std::string::npos);
   EXPECT_EQ(Fetch(id).nodes_size(), 5);
@@ -436,6 +440,107 @@ TEST_F(ProtocolTest, CopyAndPasteAcrossDocuments) {
   // Bob has copied nothing.
   EXPECT_EQ(server_.edits()->ApplyCommands(As("bob").get(), paste, &resp).error_code(),
             grpc::StatusCode::FAILED_PRECONDITION);
+}
+
+}  // namespace
+}  // namespace skeletonlab::testing
+
+namespace skeletonlab::testing {
+namespace {
+
+// A closed cube [0, 4]^3 as OFF text.
+std::string CubeOff() {
+  return "OFF\n8 6 0\n"
+         "0 0 0\n4 0 0\n4 4 0\n0 4 0\n0 0 4\n4 0 4\n4 4 4\n0 4 4\n"
+         "4 0 3 2 1\n4 4 5 6 7\n4 0 1 5 4\n4 1 2 6 5\n4 2 3 7 6\n4 3 0 4 7\n";
+}
+
+TEST(MeshProtocolTest, UploadAttachFixExternalCheckAndDownload) {
+  TestServer server;
+  grpc::ClientContext uctx;
+  v1::Mesh mesh;
+  auto writer = server.meshes()->UploadMesh(&uctx, &mesh);
+  v1::UploadMeshRequest up;
+  up.mutable_header()->set_file_name("cube.off");
+  up.set_chunk(CubeOff());
+  ASSERT_TRUE(writer->Write(up));
+  writer->WritesDone();
+  grpc::Status st = writer->Finish();
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  EXPECT_EQ(mesh.faces(), 12u);  // quads triangulated
+  EXPECT_TRUE(mesh.closed());
+  EXPECT_FALSE(mesh.id().empty());
+
+  // A chain from inside the cube to outside it.
+  v1::CreateDocumentRequest cr;
+  v1::Skeleton* s = cr.mutable_skeleton();
+  for (int i = 0; i < 4; ++i) {
+    v1::Node* n = s->add_nodes();
+    n->set_id(i);
+    n->mutable_position()->set_x(1 + 1.5 * i);  // 1, 2.5, 4, 5.5
+    n->mutable_position()->set_y(2);
+    n->mutable_position()->set_z(2);
+    n->set_radius(0.1);
+    if (i > 0) {
+      v1::Link* l = s->add_links();
+      l->set_a(i - 1);
+      l->set_b(i);
+    }
+  }
+  v1::Document doc;
+  ASSERT_TRUE(server.documents()->CreateDocument(As("alice").get(), cr, &doc).ok());
+
+  // Without a mesh, mesh operations are refused.
+  v1::ApplyCommandsRequest fix;
+  fix.set_document(doc.id());
+  fix.add_commands()->mutable_fix_external();
+  v1::ApplyCommandsResponse resp;
+  st = server.edits()->ApplyCommands(As("alice").get(), fix, &resp);
+  EXPECT_EQ(st.error_code(), grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_EQ(DetailOf(st).reason(), "NO_MESH");
+
+  v1::AttachMeshRequest at;
+  at.set_document(doc.id());
+  at.set_mesh(mesh.id());
+  v1::Mesh attached;
+  ASSERT_TRUE(server.meshes()->AttachMesh(As("alice").get(), at, &attached).ok());
+
+  v1::CheckDocumentRequest check;
+  check.set_document(doc.id());
+  v1::CheckReport report;
+  ASSERT_TRUE(server.edits()->CheckDocument(As("alice").get(), check, &report).ok());
+  EXPECT_TRUE(report.has_mesh());
+  EXPECT_EQ(report.nodes_outside(), 2u);  // x = 4 (on the surface) and 5.5
+
+  st = server.edits()->ApplyCommands(As("alice").get(), fix, &resp);
+  ASSERT_TRUE(st.ok()) << st.error_message();
+  ASSERT_TRUE(server.edits()->CheckDocument(As("alice").get(), check, &report).ok());
+  EXPECT_EQ(report.nodes_outside(), 0u);
+
+  grpc::ClientContext dctx;
+  v1::GetMeshRequest dl;
+  dl.set_document(doc.id());
+  auto reader = server.meshes()->DownloadMesh(&dctx, dl);
+  v1::MeshChunk chunk;
+  std::size_t floats = 0, indices = 0;
+  while (reader->Read(&chunk)) {
+    floats += chunk.vertices_size();
+    indices += chunk.faces_size();
+  }
+  ASSERT_TRUE(reader->Finish().ok());
+  EXPECT_EQ(floats, 8u * 3);
+  EXPECT_EQ(indices, 12u * 3);
+
+  // A garbage mesh is refused with INVALID_ARGUMENT.
+  grpc::ClientContext bctx;
+  v1::Mesh bad;
+  auto bw = server.meshes()->UploadMesh(&bctx, &bad);
+  v1::UploadMeshRequest garbage;
+  garbage.mutable_header()->set_file_name("broken.off");
+  garbage.set_chunk("OFF\n3 1 0\n0 0 0\n1 0 0\n");
+  bw->Write(garbage);
+  bw->WritesDone();
+  EXPECT_EQ(bw->Finish().error_code(), grpc::StatusCode::INVALID_ARGUMENT);
 }
 
 }  // namespace
