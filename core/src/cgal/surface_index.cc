@@ -150,6 +150,7 @@ class AabbSurfaceQuery final : public SurfaceQuery {
     std::unordered_map<std::uint64_t, std::uint32_t> point_of_edge;
     std::vector<Vec3> points;
     std::vector<std::array<std::uint32_t, 2>> segments;
+    std::vector<std::uint32_t> segment_face;  // index into normals_
     auto crossing = [&](std::uint32_t a, std::uint32_t b, double da, double db) {
       if (a > b) {
         std::swap(a, b);
@@ -167,7 +168,8 @@ class AabbSurfaceQuery final : public SurfaceQuery {
       return it->second;
     };
     for (Primitive::Id id : candidates) {
-      const Face& f = mesh_.faces[face_of_[static_cast<std::size_t>(id - triangles_.cbegin())]];
+      const std::size_t tri = static_cast<std::size_t>(id - triangles_.cbegin());
+      const Face& f = mesh_.faces[face_of_[tri]];
       double d[3];
       bool positive[3];
       for (int k = 0; k < 3; ++k) {
@@ -182,6 +184,7 @@ class AabbSurfaceQuery final : public SurfaceQuery {
         if (positive[k] != positive[l]) ends[m++] = crossing(f[k], f[l], d[k], d[l]);
       }
       segments.push_back({ends[0], ends[1]});
+      segment_face.push_back(static_cast<std::uint32_t>(tri));
     }
 
     // Chain segments into polylines: open chains from points with one
@@ -198,14 +201,19 @@ class AabbSurfaceQuery final : public SurfaceQuery {
       out.push_back(points[start]);
       std::uint32_t current = start;
       std::uint32_t s = first_segment;
+      Vec3 closing_normal = Vec3::Zero();
       while (true) {
         used[s] = true;
         std::uint32_t next = segments[s][0] == current ? segments[s][1] : segments[s][0];
         if (next == start) {
           curve.closed = true;
+          closing_normal = normals_[segment_face[s]];
           break;
         }
-        if ((points[next] - out.back()).norm() > length_tolerance_) out.push_back(points[next]);
+        if ((points[next] - out.back()).norm() > length_tolerance_) {
+          out.push_back(points[next]);
+          curve.normals.push_back(normals_[segment_face[s]]);
+        }
         current = next;
         std::uint32_t following = UINT32_MAX;
         for (std::uint32_t c : at[current])
@@ -216,8 +224,16 @@ class AabbSurfaceQuery final : public SurfaceQuery {
         if (following == UINT32_MAX) break;
         s = following;
       }
-      if (curve.closed && out.size() > 1 && (out.back() - out.front()).norm() <= length_tolerance_)
-        out.pop_back();
+      if (curve.closed) {
+        // The last segment found its way back to the start: it is the closing
+        // one (its end, equal to the start, is dropped), or a closing segment
+        // is still to be added.
+        if (out.size() > 1 && (out.back() - out.front()).norm() <= length_tolerance_) {
+          out.pop_back();
+        } else {
+          curve.normals.push_back(closing_normal);
+        }
+      }
       if (out.size() >= 2) curves.push_back(std::move(curve));
     };
     for (std::uint32_t p = 0; p < points.size(); ++p)

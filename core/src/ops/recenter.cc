@@ -188,19 +188,37 @@ class Recenterer {
     return Answer{sum / total, 0};
   }
 
-  // Tangent planes of the surface at the z-score-filtered section points.
+  // Tangent planes of the surface at the z-score-filtered section points:
+  // the faces' normals when the section carries them, else the closest
+  // surface point's.
   void SqemPlanes(const Vec3& origin, const Vec3& n, std::vector<algo::OrientedPlane>* out) const {
     std::optional<SectionCurve> curve = NearestSection(origin, n);
     if (!curve) return;
-    std::vector<Vec3> points = VerticesAndMidpoints(*curve);
-    std::vector<double> distances;
-    distances.reserve(points.size());
-    for (const Vec3& q : points) distances.push_back((q - origin).norm());
-    for (std::size_t i : algo::ZScoreInliers(distances, p_.z_score_limit)) {
-      SurfacePoint c = surface_.Closest(points[i]);
-      if (c.normal.squaredNorm() == 0) continue;
-      out->push_back({c.point, c.normal});
+    const std::vector<Vec3>& v = curve->points;
+    const std::size_t segments = curve->closed ? v.size() : v.size() - 1;
+    std::vector<algo::OrientedPlane> planes;  // vertices, then segment midpoints
+    std::vector<double> distances;            // of those points to the node
+    if (curve->normals.size() == segments) {
+      const std::vector<Vec3>& sn = curve->normals;
+      for (std::size_t i = 0; i < v.size(); ++i) {
+        Vec3 normal = Vec3::Zero();
+        if (i < segments) normal += sn[i];
+        if (i > 0 || curve->closed) normal += sn[(i + segments - 1) % segments];
+        planes.push_back({v[i], normal.normalized()});
+      }
+      for (std::size_t i = 0; i < segments; ++i)
+        planes.push_back({0.5 * (v[i] + v[(i + 1) % v.size()]), sn[i]});
+      for (const algo::OrientedPlane& pl : planes) distances.push_back((pl.point - origin).norm());
+    } else {
+      for (const Vec3& q : VerticesAndMidpoints(*curve)) {
+        SurfacePoint c = surface_.Closest(q);
+        planes.push_back({c.point, c.normal});
+        distances.push_back((q - origin).norm());
+      }
     }
+    for (std::size_t i : algo::ZScoreInliers(distances, p_.z_score_limit))
+      if (planes[i].normal.allFinite() && planes[i].normal.squaredNorm() > 0.5)
+        out->push_back(planes[i]);
   }
 
   std::optional<Answer> Sqem(const Vec3& origin, const std::vector<Vec3>& normals,

@@ -100,6 +100,13 @@ TEST(SurfaceQueryTest, TubeSectionsAreCircles) {
     EXPECT_LE(r, 1.0 + 1e-12);
     EXPECT_GE(r, std::cos(std::numbers::pi / 96) - 1e-12);
   }
+  // Each segment carries its face's outward normal.
+  ASSERT_EQ(s[0].normals.size(), s[0].points.size());
+  for (std::size_t i = 0; i < s[0].points.size(); ++i) {
+    Vec3 mid = 0.5 * (s[0].points[i] + s[0].points[(i + 1) % s[0].points.size()]);
+    Vec3 radial = Vec3(mid.x(), mid.y(), 0).normalized();
+    EXPECT_GT(s[0].normals[i].dot(radial), std::cos(std::numbers::pi / 48)) << i;
+  }
   // A plane along the axis cuts the tube and both caps: one closed curve.
   s = q->Section(Vec3(0, 0, 5), Vec3(1, 0, 0));
   ASSERT_EQ(s.size(), 1u);
@@ -204,6 +211,7 @@ TEST(SurfaceQueryTest, OpenMeshIsNotClosed) {
   std::vector<SectionCurve> s = q->Section(Vec3(0.5, 0.5, 0.5), Vec3(1, 0, 0));
   ASSERT_EQ(s.size(), 1u);
   EXPECT_FALSE(s[0].closed);
+  EXPECT_EQ(s[0].normals.size(), s[0].points.size() - 1);
   EXPECT_NEAR(q->Closest(Vec3(0.5, 0.5, 0.5)).distance, 0.5, 1e-12);
 }
 

@@ -10,8 +10,9 @@
 //   CastRay   every crossing of the ray, sorted; a crossing through a shared
 //             edge or vertex is reported once.
 //   Section   the plane's intersection as connected polylines, closed where
-//             the mesh is closed; built from exact edge crossings so that
-//             neighbouring faces agree on every point.
+//             the mesh is closed, with the normal of the face each segment
+//             lies in; built from exact edge crossings so that neighbouring
+//             faces agree on every point.
 //
 // The mesh is copied and, when it is closed, its faces are oriented outward
 // first (OrientOutward), so normals point out whatever the file's order.

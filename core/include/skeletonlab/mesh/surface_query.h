@@ -21,7 +21,7 @@ struct SurfacePoint {
 };
 
 struct RayHit {
-  double t = 0;                // distance along the unit direction, > 0
+  double t = 0;  // distance along the unit direction, > 0
   Vec3 point = Vec3::Zero();
   Vec3 normal = Vec3::Zero();  // unit outward normal at the hit
   std::int64_t face = -1;
@@ -31,6 +31,11 @@ struct RayHit {
 struct SectionCurve {
   std::vector<Vec3> points;
   bool closed = false;  // the last point joins the first
+  // Optional: the surface's outward unit normal along each segment (points[i]
+  // to points[i + 1], then the closing segment), so points.size() - 1 entries
+  // for an open curve and points.size() for a closed one; empty when the
+  // implementation does not provide them (then ask Closest()).
+  std::vector<Vec3> normals;
 };
 
 class SurfaceQuery {

@@ -20,8 +20,10 @@
 //                  points' distances to the node (points beyond
 //                  `z_score_limit` dropped); the sphere best fitting the
 //                  tangent planes of the surface at the remaining points
-//                  (Thierry et al.'s spherical quadric error metric), its centre
-//                  kept in the node's plane; radius = the sphere's radius.
+//                  (Thierry et al.'s spherical quadric error metric; the
+//                  planes of the faces the section crosses, or of the closest
+//                  surface points when the section carries no normals), its
+//                  centre kept in the node's plane; radius = the sphere's.
 //   CUTTING_PLANE  centroid of the midpoints of the nearest section
 //                  component's segments, each weighted by its segment's length
 //                  (so the mesh's tessellation does not bias it); radius =
@@ -61,8 +63,9 @@
 // nodes with no answer, with figures "recentred", "no_answer", "protected",
 // "mean_shift" and "max_shift" (model units).
 // Cost: per node and pass, `rays` ray casts (ITERATIVE) or one plane section
-// (and for SQEM one closest-point query per kept point), per plane of the
-// node; O(k) nodes touched for k given. The mesh's index is used, never built.
+// (and for SQEM, without section normals, one closest-point query per point),
+// per plane of the node; O(k) nodes touched for k given. The mesh's index is
+// used, never built.
 #pragma once
 
 #include <vector>
