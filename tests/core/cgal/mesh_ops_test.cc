@@ -15,6 +15,7 @@
 #include "skeletonlab/ops/check.h"
 #include "skeletonlab/ops/estimate_radii.h"
 #include "skeletonlab/ops/fix_external.h"
+#include "skeletonlab/ops/move.h"
 #include "skeletonlab/ops/recenter.h"
 #include "testing/test_util.h"
 #ifdef SKELETONLAB_HAVE_REAL_SKELETONS
@@ -109,6 +110,39 @@ TEST(MeshOpsOnMeshesTest, EveryOperationValidatesAndUndoesOnARealMesh) {
         EXPECT_LT(r->report.nodes.size(), s.NodeCount() / 2);
       }
     }
+}
+
+TEST(MeshOpsOnMeshesTest, MoveWithKeepInsideOnARealMesh) {
+  Loaded m = Load("cactus.off");
+  ASSERT_TRUE(m.surface);
+  StatusOr<ExtractResult> x = ExtractSkeleton(m.mesh, ExtractParams{});
+  ASSERT_OK(x);
+  const Skeleton& s = x->skeleton;
+  // A node well inside (its ball is its distance to the surface) moves by a
+  // third of its radius and stays inside; by twice its radius along the
+  // closest point's direction, it would leave.
+  NodeId deepest{0};
+  double depth = -1;
+  s.ForEachNode([&](const Node& n) {
+    if (m.surface->IsInside(n.position) && n.radius > depth) {
+      depth = n.radius;
+      deepest = n.id;
+    }
+  });
+  ASSERT_GT(depth, 0);
+  const Vec3 out =
+      (m.surface->Closest(s.Get(deepest).position).point - s.Get(deepest).position).normalized();
+  ops::MoveParams p;
+  p.nodes = {deepest};
+  p.keep_inside = true;
+  p.translation = depth / 3 * out;
+  StatusOr<OpResult> r = ops::Move(s, p, m.surface.get());
+  ASSERT_OK(r);
+  EXPECT_TRUE(ApplyValidateUndo(s, r->edit));
+  p.translation = 2 * depth * out;
+  Status refused = ops::Move(s, p, m.surface.get()).status();
+  EXPECT_EQ(refused.reason(), "WOULD_LEAVE_MESH");
+  EXPECT_EQ(refused.nodes(), std::vector<NodeId>{deepest});
 }
 
 // A gently curved tube of radius 0.5 around a known axis, and a chain along
