@@ -8,6 +8,7 @@
 #include <unordered_set>
 
 #include "ops/mesh_geometry.h"
+#include "skeletonlab/algo/spurious.h"
 
 namespace skeletonlab::ops {
 namespace {
@@ -158,10 +159,17 @@ StatusOr<CheckReport> Check(const Skeleton& s, const CheckParams& p,
         ++r.branches.ring;
         break;
     }
-    if (b.kind == BranchKind::kLeafEnding || b.kind == BranchKind::kInternal) {
+    // The candidates of remove-spurious: internal branches, and leaf-ending
+    // ones with a branching end (a chain between two leaves is a whole
+    // component).
+    const bool candidate =
+        b.kind == BranchKind::kInternal || (b.kind == BranchKind::kLeafEnding &&
+                                            (s.Degree(b.front()) >= 3 || s.Degree(b.back()) >= 3));
+    if (candidate) {
       const Node& x = s.Get(b.front());
       const Node& y = s.Get(b.back());
-      if ((x.position - y.position).norm() < p.spurious_scale * (x.radius + y.radius))
+      algo::BranchEnds ends{x.position, x.radius, y.position, y.radius, 0.0};
+      if (algo::EndBallsIntersect(ends, p.spurious_scale))
         r.spurious_branches.push_back(b.Reference());
     }
   }

@@ -63,6 +63,12 @@ TEST(CheckTest, SpuriousCandidatesAndLeafBalls) {
   // 0; 3 is clear of its branching end 2.
   EXPECT_EQ(r->intersecting_leaves, (std::vector<NodeId>{NodeId{0}, NodeId{10}, NodeId{22}}));
 
+  // A whole component that is one short chain is not a candidate.
+  StatusOr<CheckReport> pair =
+      Check(Build({{0, 0, 0, 0, 1}, {1, 0.5, 0, 0, 1}}, {{0, 1}}), CheckParams{}, nullptr);
+  ASSERT_OK(pair);
+  EXPECT_TRUE(pair->spurious_branches.empty());
+
   CheckParams strict;
   strict.spurious_scale = 0.5;  // 0.5 < 0.5 x 0.7: no longer a candidate
   r = Check(s, strict, nullptr);

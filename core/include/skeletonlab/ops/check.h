@@ -2,10 +2,11 @@
 // without the document's mesh.
 //
 // Without a mesh: counts of nodes per kind and of branches per kind,
-// components, loops, total length; spurious candidates (leaf-ending and
-// internal branches whose end balls intersect: distance between the ends <
-// spurious_scale x the sum of their radii, as remove-spurious; looping
-// branches and rings have one end and are not candidates); leaves whose ball
+// components, loops, total length; spurious candidates (the branches
+// remove-spurious would take: internal branches and leaf-ending branches with
+// a branching end whose end balls intersect, distance between the ends <
+// spurious_scale x the sum of their radii; looping branches, rings and chains
+// between two leaves are not candidates); leaves whose ball
 // intersects the ball of a node that is not on the leaf's own branch (its
 // branching end counts as another node; the paper's quad-layout requirement,
 // 3.1); zero and non-finite radii; duplicate positions (nodes closer than
