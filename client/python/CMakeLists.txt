@@ -1,0 +1,55 @@
+# The Python package skeletonlab: the hand-written modules are copied next to
+# the generated stubs (skeletonlab._proto.v1, see proto/CMakeLists.txt) in the
+# build tree's python/ folder, so PYTHONPATH=BUILD/python works without
+# installing; `cmake --install BUILD --component python` installs the package
+# into /usr/bin/python3's site-packages.
+if(NOT SKELETONLAB_BUILD_PYTHON)
+  return()
+endif()
+
+set(SKELETONLAB_PYTHON_MODULES
+  skeletonlab/__init__.py
+  skeletonlab/client.py
+  skeletonlab/document.py
+  skeletonlab/errors.py
+  skeletonlab/model.py
+  skeletonlab/operations.py
+  skeletonlab/replica.py
+)
+
+set(_copied)
+foreach(m ${SKELETONLAB_PYTHON_MODULES})
+  set(out ${SKELETONLAB_PYTHON_DIR}/${m})
+  add_custom_command(
+    OUTPUT ${out}
+    COMMAND ${CMAKE_COMMAND} -E copy_if_different ${CMAKE_CURRENT_SOURCE_DIR}/${m} ${out}
+    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${m}
+    COMMENT "python ${m}"
+    VERBATIM)
+  list(APPEND _copied ${out})
+endforeach()
+add_custom_target(skeletonlab_python ALL DEPENDS ${_copied})
+add_dependencies(skeletonlab_python skeletonlab_python_stubs)
+
+# Where `cmake --install` puts the package: the first site-packages directory
+# of the distribution's interpreter (the one that has python3-grpcio).
+find_program(SKELETONLAB_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SKELETONLAB_PYTHON3 AND NOT SKELETONLAB_PYTHON_INSTALL_DIR)
+  execute_process(
+    COMMAND ${SKELETONLAB_PYTHON3} -c "import site; print(site.getsitepackages()[0])"
+    OUTPUT_VARIABLE _site OUTPUT_STRIP_TRAILING_WHITESPACE
+    RESULT_VARIABLE _site_rc)
+  if(_site_rc EQUAL 0 AND _site)
+    set(SKELETONLAB_PYTHON_INSTALL_DIR ${_site} CACHE PATH
+        "Where the skeletonlab Python package is installed")
+  endif()
+endif()
+if(SKELETONLAB_PYTHON_INSTALL_DIR)
+  install(DIRECTORY ${SKELETONLAB_PYTHON_DIR}/skeletonlab
+          DESTINATION ${SKELETONLAB_PYTHON_INSTALL_DIR}
+          COMPONENT python
+          FILES_MATCHING PATTERN "*.py"
+          PATTERN "__pycache__" EXCLUDE)
+else()
+  message(STATUS "skeletonlab Python package: no /usr/bin/python3, not installable")
+endif()

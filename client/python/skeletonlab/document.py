@@ -1,0 +1,577 @@
+"""Document: one skeleton document on the server, its replica and its operations.
+
+A :class:`Document` is a handle: every method is a call to the server, and
+``doc.nodes`` / ``doc.links`` read a local replica that the change feed keeps
+current (see :mod:`skeletonlab.replica`).  After an operation that committed,
+the method waits (up to ``doc.sync_timeout`` seconds) until the replica holds
+the new revision, so a script reads its own writes.
+"""
+
+import os
+import tempfile
+import threading
+from typing import Iterable, List, Optional
+
+import grpc
+
+from skeletonlab import errors
+from skeletonlab._proto.v1 import collaboration_pb2
+from skeletonlab._proto.v1 import documents_pb2
+from skeletonlab._proto.v1 import editing_pb2
+from skeletonlab._proto.v1 import history_pb2
+from skeletonlab._proto.v1 import meshes_pb2
+from skeletonlab._proto.v1 import types_pb2
+from skeletonlab.errors import bad_parameter
+from skeletonlab.model import (CheckReport, Comment, Delta, DocumentInfo, ExportReport,
+                               ImportReport, Mesh, OpResult, Presence,
+                               RestoreResult, Revision, Selection, SkeletonState,
+                               UndoResult, enum_value, event_from_proto, format_name,
+                               format_value, link_to_proto, node_ids, read_revision,
+                               skeleton_from_proto)
+from skeletonlab.operations import Operations
+from skeletonlab.replica import Replica
+
+__all__ = ["Document", "Batch", "Watch"]
+
+_APPLY_OPTIONS = ("expected_revision", "request_id", "validate_only", "merge_key",
+                  "progress", "timeout")
+
+
+def _check_options(options):
+    unknown = set(options) - set(_APPLY_OPTIONS)
+    if unknown:
+        raise bad_parameter(f"unknown parameter(s) {', '.join(sorted(unknown))}")
+
+
+class Document(Operations):
+    """A skeleton document on the server.
+
+    Get one from :meth:`Client.open`, :meth:`Client.create`,
+    :meth:`Client.import_file` or :meth:`Client.extract`.
+
+    Attributes:
+        id: the document's server-given id.
+        import_report: the ImportReport when the document came from an import
+            or an extraction, else None.
+        sync_timeout: seconds an operation waits for the replica to show its
+            result (default 10; 0 disables the wait).
+
+    Reads that take a ``revision`` (info, skeleton, check, export) read the
+    current revision for None. The API spells "current" as 0, so revision 0
+    itself cannot be read once the document has moved on: asking for it
+    raises InvalidArgument (``restore(0)`` brings it back as a new revision).
+    """
+
+    def __init__(self, client, info: DocumentInfo, import_report: Optional[ImportReport] = None):
+        self._client = client
+        self.id = info.id
+        self._info = info
+        self._known_revision = info.revision
+        self.import_report = import_report
+        self.sync_timeout = 10.0
+        self._replica: Optional[Replica] = None
+        self._replica_lock = threading.Lock()
+        self._batches = threading.local()
+
+    def __repr__(self) -> str:
+        return f"<skeletonlab.Document {self.id} {self.name!r} revision {self.revision}>"
+
+    def __enter__(self) -> "Document":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Stops the replica's feed (the document stays on the server)."""
+        with self._replica_lock:
+            replica, self._replica = self._replica, None
+        if replica is not None:
+            replica.close()
+        self._client._forget(self)
+
+    # ------------------------------------------------------------ state
+
+    @property
+    def name(self) -> str:
+        """The document's name (as of the last metadata read)."""
+        return self._info.name
+
+    @property
+    def revision(self) -> int:
+        """The revision the replica reflects (the latest known revision when
+        the replica is not running)."""
+        replica = self._replica
+        if replica is not None and replica.revision is not None:
+            return max(replica.revision, 0)
+        return self._known_revision
+
+    @property
+    def nodes(self):
+        """The replica's nodes: a read-only mapping id -> Node at one revision."""
+        return self.live().state().nodes
+
+    @property
+    def links(self):
+        """The replica's links: a read-only set of (a, b) with a < b."""
+        return self.live().state().links
+
+    def snapshot(self) -> SkeletonState:
+        """The replica's nodes, links and revision, consistent with each other."""
+        return self.live().state()
+
+    def live(self, timeout: float = 30.0) -> Replica:
+        """Starts the replica if needed (waiting for its first snapshot) and
+        returns it."""
+        with self._replica_lock:
+            replica = self._replica
+            if replica is None:
+                replica = Replica(self._client._documents, self.id, self._client._metadata)
+                self._replica = replica
+                self._client._track(self)
+                replica.start()
+        if not replica.wait(0, timeout):
+            raise errors.DeadlineExceeded(
+                f"no snapshot of document {self.id} within {timeout} s", reason="NO_SNAPSHOT")
+        return replica
+
+    def sync(self, revision: Optional[int] = None, timeout: float = 30.0) -> int:
+        """Waits until the replica reflects `revision` (default: the server's
+        current revision) and returns the replica's revision.
+
+        Raises DeadlineExceeded when it does not within `timeout` seconds.
+        """
+        replica = self.live(timeout)
+        if revision is None:
+            revision = self.info().revision
+        if not replica.wait(revision, timeout):
+            raise errors.DeadlineExceeded(
+                f"the replica of {self.id} is at revision {replica.revision}, not {revision}, "
+                f"after {timeout} s", reason="REPLICA_BEHIND")
+        return replica.revision
+
+    def info(self, revision: Optional[int] = None) -> DocumentInfo:
+        """The document's metadata (counts, mesh, owner, role) at the current
+        or a past revision."""
+        req = documents_pb2.GetDocumentRequest(id=self.id, revision=read_revision(revision),
+                                               view=documents_pb2.BASIC)
+        resp = self._client._call(self._client._documents.GetDocument, req)
+        info = DocumentInfo.from_proto(resp.document)
+        if revision is None:
+            self._info = info
+            self._seen(info.revision)
+        return info
+
+    def skeleton(self, revision: Optional[int] = None) -> SkeletonState:
+        """The skeleton read from the server (not the replica), at the
+        current or a past revision."""
+        req = documents_pb2.GetDocumentRequest(id=self.id, revision=read_revision(revision),
+                                               view=documents_pb2.FULL)
+        resp = self._client._call(self._client._documents.GetDocument, req)
+        return skeleton_from_proto(resp.skeleton, resp.revision)
+
+    def _seen(self, revision: int) -> None:
+        if revision > self._known_revision:
+            self._known_revision = revision
+
+    def _after_commit(self, revision: int) -> None:
+        self._seen(revision)
+        replica = self._replica
+        if replica is not None and self.sync_timeout:
+            try:
+                replica.wait(revision, self.sync_timeout)
+            except errors.Error:
+                pass  # the edit is committed; the replica's error shows on the next read
+
+    # ------------------------------------------------------------ editing
+
+    def _submit(self, command, options):
+        stack = getattr(self._batches, "stack", None)
+        if stack:
+            return stack[-1]._submit(command, options)
+        return self._apply([command], options)
+
+    def _apply(self, commands, options) -> OpResult:
+        _check_options(options)
+        req = editing_pb2.ApplyCommandsRequest(document=self.id)
+        req.commands.extend(commands)
+        if options.get("expected_revision") is not None:
+            req.expected_revision = int(options["expected_revision"])
+        if options.get("request_id"):
+            req.request_id = str(options["request_id"])
+        req.validate_only = bool(options.get("validate_only", False))
+        if options.get("merge_key"):
+            req.merge_key = str(options["merge_key"])
+        progress = options.get("progress")
+        timeout = options.get("timeout")
+        edits = self._client._edits
+        if progress is None:
+            resp = self._client._call(edits.ApplyCommands, req, timeout=timeout)
+        else:
+            resp = self._client._stream_to_result(
+                edits.ApplyCommandsWithProgress(req, metadata=self._client._metadata,
+                                                timeout=timeout), progress)
+        result = OpResult.from_proto(resp)
+        if result.committed:
+            self._after_commit(result.revision)
+        return result
+
+    def apply(self, commands: Iterable[dict], **options) -> OpResult:
+        """Applies a list of operations as one batch (one revision, one undo
+        step), each a dict ``{"op": "resample", "all": True, "count": 8}``
+        (operation names as in the SPEC or as method names).
+
+        Options: ``expected_revision`` (Aborted if the document moved on),
+        ``request_id`` (a retry returns the first result), ``validate_only``
+        (compute the delta without committing), ``merge_key`` (consecutive
+        batches with the same key are one undo step), ``progress`` (a callable
+        receiving Progress; raise from it to cancel), ``timeout`` (seconds).
+        """
+        with self.batch(**options) as batch:
+            for entry in commands:
+                params = dict(entry)
+                op = params.pop("op", None)
+                if op is None:
+                    raise bad_parameter(f"a recipe entry needs an 'op': {entry!r}")
+                batch.command(op, **params)
+        return batch.result
+
+    def batch(self, **options) -> "Batch":
+        """A context manager collecting operations into one batch: one
+        revision and one undo step, all or nothing.
+
+        Inside ``with doc.batch() as b:``, call operations on ``b`` or on
+        ``doc`` itself (from the same thread); they return None and are
+        committed when the block ends without an exception (an exception
+        discards them). ``b.result`` then holds the OpResult. Takes the
+        options of :meth:`apply`.
+        """
+        _check_options(options)
+        return Batch(self, options)
+
+    def undo(self, expected_revision: Optional[int] = None) -> UndoResult:
+        """Reverts the caller's latest step as a new revision.
+
+        FailedPrecondition NOTHING_TO_UNDO, or UNDO_CONFLICT when another user
+        changed a node the step touched (``err.conflicts`` says who, when).
+        """
+        return self._undo_redo(self._client._edits.Undo, expected_revision)
+
+    def redo(self, expected_revision: Optional[int] = None) -> UndoResult:
+        """Re-applies the caller's latest undone step (NOTHING_TO_REDO,
+        REDO_CONFLICT); a new edit clears the redo steps."""
+        return self._undo_redo(self._client._edits.Redo, expected_revision)
+
+    def _undo_redo(self, method, expected_revision) -> UndoResult:
+        req = editing_pb2.UndoRequest(document=self.id)
+        if expected_revision is not None:
+            req.expected_revision = int(expected_revision)
+        result = UndoResult.from_proto(self._client._call(method, req))
+        self._after_commit(result.revision)
+        return result
+
+    def check(self, revision: Optional[int] = None) -> CheckReport:
+        """The quality report (read-only; uses the attached mesh when there is one)."""
+        req = editing_pb2.CheckDocumentRequest(document=self.id, revision=read_revision(revision))
+        return CheckReport.from_proto(self._client._call(self._client._edits.CheckDocument, req))
+
+    # ------------------------------------------------------------ history
+
+    def history(self, limit: Optional[int] = None, include_deltas: bool = False) -> List[Revision]:
+        """Committed revisions, newest first (at most `limit`)."""
+        out: List[Revision] = []
+        token = ""
+        while limit is None or len(out) < limit:
+            size = 1000 if limit is None else min(1000, limit - len(out))
+            req = history_pb2.ListRevisionsRequest(document=self.id, page_size=size,
+                                                   page_token=token,
+                                                   include_deltas=include_deltas)
+            resp = self._client._call(self._client._history.ListRevisions, req)
+            out.extend(Revision.from_proto(r, include_deltas) for r in resp.revisions)
+            token = resp.next_page_token
+            if not token or not resp.revisions:
+                break
+        return out
+
+    def restore(self, revision: int) -> RestoreResult:
+        """Makes a past revision's skeleton current as a new revision (one
+        undo step of the caller); history is never rewritten."""
+        req = history_pb2.RestoreRevisionRequest(document=self.id, revision=int(revision))
+        resp = self._client._call(self._client._history.RestoreRevision, req)
+        self._after_commit(resp.revision)
+        return RestoreResult(resp.revision, Delta.from_proto(resp.delta))
+
+    # ------------------------------------------------------------ selection
+
+    def select(self, nodes=None, branches=None, *, mode: str = "replace",
+               branch_nodes: bool = False, kind: Optional[str] = None, all: bool = False,
+               all_branches: bool = False, none: bool = False) -> Selection:
+        """Changes the caller's selection (one selection step, seen by others
+        as presence). Exactly one target: `nodes`, `branches` (to the branch
+        selection, or with `branch_nodes` every node of them), `kind` ("leaf",
+        "joint", "branching", "articulation", "isolated"), `all` nodes,
+        `all_branches`, or `none`. `mode`: "replace", "add", "remove", "toggle".
+        """
+        req = collaboration_pb2.SetSelectionRequest(document=self.id)
+        req.mode = enum_value(collaboration_pb2.SetSelectionRequest.Mode, mode, "mode")
+        req.nodes.extend(node_ids(nodes))
+        for b in branches or ():
+            link_to_proto(b, req.branches.add())
+        req.branch_nodes = bool(branch_nodes)
+        if kind is not None:
+            key = "NODE_KIND_" + str(kind).strip().upper()
+            if key not in types_pb2.NodeKind.keys() or key.endswith("UNSPECIFIED"):
+                raise bad_parameter("kind is one of leaf, joint, branching, articulation, "
+                                    f"isolated; got {kind!r}")
+            req.kind = types_pb2.NodeKind.Value(key)
+        req.all = bool(all)
+        req.all_branches = bool(all_branches)
+        req.none = bool(none)
+        return Selection.from_proto(
+            self._client._call(self._client._collaboration.SetSelection, req))
+
+    def selection(self) -> Selection:
+        """The caller's current selection."""
+        return self._selection_call(self._client._collaboration.GetSelection)
+
+    def undo_selection(self) -> Selection:
+        """Undoes the caller's last selection change (FailedPrecondition NOTHING_TO_UNDO)."""
+        return self._selection_call(self._client._collaboration.UndoSelection)
+
+    def redo_selection(self) -> Selection:
+        """Redoes the caller's last undone selection change (NOTHING_TO_REDO)."""
+        return self._selection_call(self._client._collaboration.RedoSelection)
+
+    def _selection_call(self, method) -> Selection:
+        req = collaboration_pb2.SelectionHistoryRequest(document=self.id)
+        return Selection.from_proto(self._client._call(method, req))
+
+    def presence(self) -> List[Presence]:
+        """Who has the document open (watching) and their selections."""
+        req = collaboration_pb2.ListPresenceRequest(document=self.id)
+        resp = self._client._call(self._client._collaboration.ListPresence, req)
+        return [Presence.from_proto(p) for p in resp.presence]
+
+    # ------------------------------------------------------------ comments
+
+    def comment(self, text: str, node: Optional[int] = None, branch=None) -> Comment:
+        """Adds a review comment on a node, a branch, or (neither) the document."""
+        req = collaboration_pb2.AddCommentRequest(document=self.id, text=text)
+        if node is not None and branch is not None:
+            raise bad_parameter("a comment is anchored to a node or a branch, not both")
+        if node is not None:
+            req.node = node_ids([node])[0]
+        if branch is not None:
+            link_to_proto(branch, req.branch)
+        return Comment.from_proto(self._client._call(self._client._collaboration.AddComment, req))
+
+    def comments(self, include_resolved: bool = False) -> List[Comment]:
+        """The document's comments (open ones, or all with include_resolved)."""
+        req = collaboration_pb2.ListCommentsRequest(document=self.id,
+                                                    include_resolved=include_resolved)
+        resp = self._client._call(self._client._collaboration.ListComments, req)
+        return [Comment.from_proto(c) for c in resp.comments]
+
+    def edit_comment(self, comment, text: str) -> Comment:
+        """Replaces a comment's text (PermissionDenied for another user's comment)."""
+        req = collaboration_pb2.EditCommentRequest(document=self.id, comment=_comment_id(comment),
+                                                   text=text)
+        return Comment.from_proto(
+            self._client._call(self._client._collaboration.EditComment, req))
+
+    def resolve_comment(self, comment, resolved: bool = True) -> Comment:
+        """Resolves (or with resolved=False re-opens) a comment."""
+        req = collaboration_pb2.ResolveCommentRequest(document=self.id,
+                                                      comment=_comment_id(comment),
+                                                      resolved=resolved)
+        return Comment.from_proto(
+            self._client._call(self._client._collaboration.ResolveComment, req))
+
+    def delete_comment(self, comment) -> None:
+        """Deletes a comment."""
+        req = collaboration_pb2.DeleteCommentRequest(document=self.id,
+                                                     comment=_comment_id(comment))
+        self._client._call(self._client._collaboration.DeleteComment, req)
+
+    # ------------------------------------------------------------ feed
+
+    def watch(self, from_revision: int = 0, include_skeleton: bool = True,
+              heartbeats: bool = False) -> "Watch":
+        """The change feed as an iterator of events: a SnapshotEvent first
+        (or, from a retained `from_revision`, the missed ChangeEvents), then
+        every ChangeEvent, PresenceEvent and CommentEvent in order
+        (HeartbeatEvents too with `heartbeats`). Use it as a context manager
+        or call ``close()`` to stop; the caller appears in the presence while
+        it is open."""
+        req = documents_pb2.WatchRequest(id=self.id, from_revision=int(from_revision),
+                                         include_skeleton=bool(include_skeleton))
+        call = self._client._documents.Watch(req, metadata=self._client._metadata)
+        return Watch(call, heartbeats)
+
+    # ------------------------------------------------------------ files
+
+    def export(self, path, format: Optional[str] = None,
+               revision: Optional[int] = None) -> ExportReport:
+        """Writes the document (current or a past revision) to `path`;
+        `format` defaults from the file name's extension. The file is replaced
+        only once the whole export has arrived."""
+        path = os.fspath(path)
+        fmt = format_value(format, path, required=True)
+        directory = os.path.dirname(os.path.abspath(path))
+        fd, tmp = tempfile.mkstemp(prefix=".skeletonlab-export-", dir=directory)
+        try:
+            with os.fdopen(fd, "wb") as out:
+                report = self._export(fmt, revision, out.write)
+            os.replace(tmp, path)
+        except BaseException:
+            if os.path.exists(tmp):
+                os.unlink(tmp)
+            raise
+        return ExportReport(path, *report)
+
+    def export_bytes(self, format: str = "json", revision: Optional[int] = None):
+        """The export as bytes: returns (data, ExportReport)."""
+        chunks = []
+        report = self._export(format_value(format, required=True), revision, chunks.append)
+        return b"".join(chunks), ExportReport(None, *report)
+
+    def _export(self, fmt, revision, write):
+        req = documents_pb2.ExportDocumentRequest(id=self.id, format=fmt,
+                                                  revision=read_revision(revision))
+        call = self._client._documents.ExportDocument(req, metadata=self._client._metadata)
+        first = None
+        size = 0
+        try:
+            for msg in call:
+                if first is None:
+                    first = msg.report
+                if msg.chunk:
+                    write(msg.chunk)
+                    size += len(msg.chunk)
+        except grpc.RpcError as e:
+            raise errors.from_rpc_error(e) from None
+        if first is None:
+            raise errors.Internal("the export ended without a report", reason="EMPTY_EXPORT")
+        return (format_name(first.format), first.nodes, first.links, list(first.lost),
+                first.revision, size)
+
+    # ------------------------------------------------------------ mesh
+
+    def attach_mesh(self, mesh) -> Mesh:
+        """Attaches a mesh (a Mesh, a mesh id, or a path to upload first),
+        replacing any; returns its description."""
+        mesh_id = self._client._mesh_id(mesh)
+        req = meshes_pb2.AttachMeshRequest(document=self.id, mesh=mesh_id)
+        result = Mesh.from_proto(self._client._call(self._client._meshes.AttachMesh, req))
+        self._info = self.info()
+        return result
+
+    def detach_mesh(self) -> None:
+        """Detaches the document's mesh."""
+        req = meshes_pb2.AttachMeshRequest(document=self.id, mesh="")
+        self._client._call(self._client._meshes.AttachMesh, req)
+        self._info = self.info()
+
+    def mesh(self) -> Optional[Mesh]:
+        """The attached mesh's description, or None."""
+        info = self.info()
+        if not info.mesh:
+            return None
+        return self._client.mesh(info.mesh)
+
+    # ------------------------------------------------------------ the document
+
+    def rename(self, name: str) -> DocumentInfo:
+        """Renames the document (not a revision)."""
+        req = documents_pb2.RenameDocumentRequest(id=self.id, name=name)
+        self._info = DocumentInfo.from_proto(
+            self._client._call(self._client._documents.RenameDocument, req))
+        return self._info
+
+    def delete(self) -> None:
+        """Deletes the document with its history and comments (owner only)."""
+        self.close()
+        self._client.delete(self.id)
+
+
+def _comment_id(comment) -> str:
+    return comment.id if isinstance(comment, Comment) else str(comment)
+
+
+class Batch(Operations):
+    """Operations collected for one atomic commit (see :meth:`Document.batch`).
+
+    Attributes:
+        result: the OpResult once the block has ended (None before, or when
+            the batch was empty or discarded).
+    """
+
+    def __init__(self, document: Document, options: dict):
+        self._doc = document
+        self._options = options
+        self._commands = []
+        self.result: Optional[OpResult] = None
+
+    def __len__(self) -> int:
+        return len(self._commands)
+
+    def __enter__(self) -> "Batch":
+        stack = getattr(self._doc._batches, "stack", None)
+        if stack is None:
+            stack = self._doc._batches.stack = []
+        stack.append(self)
+        return self
+
+    def __exit__(self, exc_type, exc, tb) -> bool:
+        stack = self._doc._batches.stack
+        stack.remove(self)
+        if exc_type is not None:
+            self._commands.clear()
+            return False
+        if stack:  # nested: the outer batch commits everything
+            stack[-1]._commands.extend(self._commands)
+            self._commands.clear()
+            return False
+        if self._commands:
+            commands, self._commands = self._commands, []
+            self.result = self._doc._apply(commands, self._options)
+        return False
+
+    def _submit(self, command, options):
+        if options:
+            raise bad_parameter(
+                "inside a batch, pass expected_revision, request_id, ... to doc.batch(...)")
+        self._commands.append(command)
+        return None
+
+
+class Watch:
+    """An open change feed (see :meth:`Document.watch`): iterate for events."""
+
+    def __init__(self, call, heartbeats: bool):
+        self._call = call
+        self._heartbeats = heartbeats
+        self._closed = False
+
+    def __iter__(self):
+        try:
+            for msg in self._call:
+                event = event_from_proto(msg)
+                if event is None or (event.kind == "heartbeat" and not self._heartbeats):
+                    continue
+                yield event
+        except grpc.RpcError as e:
+            if self._closed and e.code() == grpc.StatusCode.CANCELLED:
+                return
+            raise errors.from_rpc_error(e) from None
+
+    def __enter__(self) -> "Watch":
+        return self
+
+    def __exit__(self, *exc) -> None:
+        self.close()
+
+    def close(self) -> None:
+        """Ends the feed; an iteration in progress stops."""
+        self._closed = True
+        self._call.cancel()

@@ -1,0 +1,888 @@
+"""Plain Python values for what the server sends and takes.
+
+Nodes, links, deltas, reports, comments, revisions, meshes and watch events
+as immutable named tuples and data classes, with the conversions from and to
+the generated protobuf messages (which stay private to the package).
+
+Units: positions and radii are in model units (the unit of the imported file
+or mesh), angles in radians, times in milliseconds since the Unix epoch (UTC)
+in fields named ``*_ms``.  Node ids are ints; a link or a branch reference is
+a tuple ``(a, b)`` with ``a < b``.
+"""
+
+import collections.abc
+import dataclasses
+import datetime
+import math
+import os
+import types as _types
+from typing import (Dict, Iterable, List, Mapping, NamedTuple, Optional,
+                    Sequence, Tuple, Union)
+
+from skeletonlab._proto.v1 import documents_pb2
+from skeletonlab._proto.v1 import types_pb2
+from skeletonlab.errors import bad_parameter
+
+__all__ = [
+    "Vec3", "Node", "AxisAngle", "Quaternion", "Delta", "Report", "OpResult",
+    "UndoResult", "RestoreResult", "Kinds", "DocumentInfo", "ImportRepair",
+    "ImportReport", "ExportReport", "Mesh", "MeshData", "CheckReport",
+    "Selection", "Presence", "Comment", "Revision", "Progress",
+    "SkeletonState", "LinkSet", "SnapshotEvent", "ChangeEvent",
+    "PresenceEvent", "CommentEvent", "HeartbeatEvent", "FORMATS",
+]
+
+Link = Tuple[int, int]
+
+
+class Vec3(NamedTuple):
+    """A point or direction in model space."""
+
+    x: float
+    y: float
+    z: float
+
+
+class Node(NamedTuple):
+    """A skeleton node: stable id, position, ball radius (>= 0) and the
+    articulation flag (only ever set on joints)."""
+
+    id: int
+    position: Vec3
+    radius: float
+    articulation: bool = False
+
+
+class AxisAngle(NamedTuple):
+    """A rotation by ``angle`` radians (counter-clockwise) about ``axis``
+    (any non-zero length)."""
+
+    axis: Tuple[float, float, float]
+    angle: float
+
+
+class Quaternion(NamedTuple):
+    """A rotation as a unit quaternion (w, x, y, z)."""
+
+    w: float
+    x: float
+    y: float
+    z: float
+
+
+def _time(ms: int) -> datetime.datetime:
+    return datetime.datetime.fromtimestamp(ms / 1000.0, tz=datetime.timezone.utc)
+
+
+# ---------------------------------------------------------------- conversions
+
+def vec3_from_proto(v) -> Vec3:
+    return Vec3(v.x, v.y, v.z)
+
+
+def vec3_to_proto(value, out=None, what="a vector"):
+    """Fills (or makes) a types_pb2.Vec3 from any 3-sequence of numbers."""
+    try:
+        x, y, z = (float(c) for c in value)
+    except (TypeError, ValueError):
+        raise bad_parameter(f"{what} needs 3 numbers (x, y, z), got {value!r}") from None
+    out = out if out is not None else types_pb2.Vec3()
+    out.x, out.y, out.z = x, y, z
+    return out
+
+
+def node_from_proto(n) -> Node:
+    return Node(n.id, Vec3(n.position.x, n.position.y, n.position.z), n.radius,
+                n.articulation)
+
+
+def node_to_proto(node, out) -> None:
+    """Fills a types_pb2.Node from a Node, a tuple (id, position, radius
+    [, articulation]) or a mapping with those keys."""
+    if isinstance(node, Mapping):
+        node = Node(node["id"], node["position"], node.get("radius", 0.0),
+                    node.get("articulation", False))
+    try:
+        nid, position, radius, *rest = node
+    except (TypeError, ValueError):
+        raise bad_parameter(
+            f"a node is (id, (x, y, z), radius[, articulation]), got {node!r}") from None
+    out.id = _node_id(nid)
+    vec3_to_proto(position, out.position, "a node position")
+    out.radius = float(radius)
+    out.articulation = bool(rest[0]) if rest else False
+
+
+def _node_id(value) -> int:
+    """An int node id from an int-like value (ints, numpy integers)."""
+    if isinstance(value, (bool, str, bytes, float)):
+        raise bad_parameter(f"a node id is a non-negative integer, got {value!r}")
+    try:
+        as_int = int(value)
+    except (TypeError, ValueError):
+        raise bad_parameter(f"a node id is a non-negative integer, got {value!r}") from None
+    if as_int != value or as_int < 0:
+        raise bad_parameter(f"a node id is a non-negative integer, got {value!r}")
+    return as_int
+
+
+def node_id(value) -> int:
+    """Checks and returns one node id."""
+    return _node_id(value)
+
+
+def node_ids(values, what="nodes") -> List[int]:
+    """A list of node ids from an int or an iterable of ints."""
+    if values is None:
+        return []
+    if isinstance(values, (str, bytes)):
+        raise bad_parameter(f"{what} is a list of node ids, got {values!r}")
+    if not isinstance(values, collections.abc.Iterable):
+        values = [values]
+    return [_node_id(v) for v in values]
+
+
+def link_of(value, what="a branch") -> Link:
+    """Normalizes a link or branch reference: (a, b), [a, b] or "a-b"."""
+    if isinstance(value, str):
+        parts = value.replace(" ", "").split("-")
+        if len(parts) != 2 or not all(p.isdigit() for p in parts):
+            raise bad_parameter(f"{what} is written A-B, got {value!r}")
+        value = [int(p) for p in parts]
+    try:
+        a, b = value
+    except (TypeError, ValueError):
+        raise bad_parameter(f"{what} is a pair of node ids (a, b), got {value!r}") from None
+    a, b = _node_id(a), _node_id(b)
+    return (a, b) if a <= b else (b, a)
+
+
+def link_to_proto(value, out, what="a branch") -> None:
+    out.a, out.b = link_of(value, what)
+
+
+def link_from_proto(link) -> Link:
+    return (link.a, link.b) if link.a <= link.b else (link.b, link.a)
+
+
+def rotation_to_proto(value, out) -> None:
+    """Fills a types_pb2.Rotation from an AxisAngle, a Quaternion, a pair
+    (axis, angle), a 4-sequence (w, x, y, z) or a mapping
+    {"axis": ..., "angle": ...} / {"quaternion": (w, x, y, z)}."""
+    if isinstance(value, Mapping):
+        if "quaternion" in value:
+            value = Quaternion(*value["quaternion"])
+        elif "axis" in value:
+            value = AxisAngle(value["axis"], value.get("angle", 0.0))
+        else:
+            raise bad_parameter(f"a rotation needs 'axis' and 'angle' or 'quaternion', got {value!r}")
+    if isinstance(value, Quaternion):
+        q = out.quaternion
+        q.w, q.x, q.y, q.z = (float(c) for c in value)
+        return
+    if isinstance(value, Sequence) and len(value) == 2:
+        axis, angle = value
+        vec3_to_proto(axis, out.axis_angle.axis, "a rotation axis")
+        try:
+            out.axis_angle.angle = float(angle)
+        except (TypeError, ValueError):
+            raise bad_parameter(f"a rotation angle is a number (radians), got {angle!r}") from None
+        return
+    if isinstance(value, Sequence) and len(value) == 4:
+        q = out.quaternion
+        try:
+            q.w, q.x, q.y, q.z = (float(c) for c in value)
+        except (TypeError, ValueError):
+            raise bad_parameter(f"a quaternion is 4 numbers (w, x, y, z), got {value!r}") from None
+        return
+    raise bad_parameter(
+        f"a rotation is (axis, angle), (w, x, y, z), AxisAngle or Quaternion, got {value!r}")
+
+
+def enum_value(enum_wrapper, name, what: str, default=None) -> int:
+    """An enum number from a case-insensitive name ("transfer",
+    "MERGE_MIDPOINT", "merge-midpoint") or the number itself."""
+    if name is None:
+        return default if default is not None else 0
+    if isinstance(name, int) and not isinstance(name, bool):
+        if name in enum_wrapper.values():
+            return name
+    elif isinstance(name, str):
+        key = name.strip().upper().replace("-", "_").replace(" ", "_")
+        if key in enum_wrapper.keys() and not key.endswith("UNSPECIFIED"):
+            return enum_wrapper.Value(key)
+    choices = ", ".join(k.lower() for k in enum_wrapper.keys() if not k.endswith("UNSPECIFIED"))
+    raise bad_parameter(f"{what} is one of {choices}; got {name!r}")
+
+
+# ---------------------------------------------------------------- formats
+
+#: Skeleton file formats by name (SPEC section 5).
+FORMATS = {
+    "skel": documents_pb2.SKEL, "cg": documents_pb2.CG, "cgr": documents_pb2.CGR,
+    "cskel": documents_pb2.CSKEL, "polylines": documents_pb2.POLYLINES,
+    "swc": documents_pb2.SWC, "obj": documents_pb2.OBJ, "json": documents_pb2.JSON,
+}
+_FORMAT_NAMES = {v: k for k, v in FORMATS.items()}
+
+
+def read_revision(revision) -> int:
+    """The API's revision field for a read: None is the current revision.
+
+    The API uses 0 for "current", so revision 0 itself cannot be read once
+    the document has moved on; asking for it is refused here rather than
+    answered with the current revision.
+    """
+    if revision is None:
+        return 0
+    if isinstance(revision, bool) or not isinstance(revision, int) or revision < 0:
+        raise bad_parameter(f"a revision is a non-negative integer, got {revision!r}")
+    if revision == 0:
+        raise bad_parameter("revision 0 cannot be read through the API (0 stands for the "
+                            "current revision); use restore(0) to bring it back")
+    return revision
+
+
+def format_value(name, path: Optional[str] = None, required: bool = False) -> int:
+    """The SkeletonFormat number for a format name, or (name None) for a file
+    name's extension. 0 (unspecified: the server detects it) when neither
+    says, unless `required`."""
+    if name is not None:
+        key = str(name).lower().lstrip(".")
+        if key in FORMATS:
+            return FORMATS[key]
+        raise bad_parameter(f"unknown skeleton format {name!r}; one of {', '.join(FORMATS)}")
+    if path is not None:
+        lower = os.path.basename(str(path)).lower()
+        if lower.endswith((".polylines.txt", ".polylines", ".cgal")):
+            return documents_pb2.POLYLINES
+        ext = os.path.splitext(lower)[1].lstrip(".")
+        if ext in FORMATS:
+            return FORMATS[ext]
+    if required:
+        raise bad_parameter(
+            f"the extension of {path!r} names no skeleton format; give format= "
+            f"(one of {', '.join(FORMATS)})")
+    return documents_pb2.SKELETON_FORMAT_UNSPECIFIED
+
+
+def format_name(value: int) -> str:
+    """The lower-case format name of a SkeletonFormat number ("" if unset)."""
+    return _FORMAT_NAMES.get(value, "")
+
+
+# ---------------------------------------------------------------- results
+
+class Delta:
+    """The effect of one revision: the resulting values of every added,
+    removed and changed node and link. Converted from the server's message
+    on first access (large deltas cost nothing until read).
+
+    Attributes:
+        added_nodes: list of Node.
+        removed_nodes: list of Node (their values before removal).
+        changed_nodes: list of (before, after) Node pairs.
+        added_links, removed_links: lists of (a, b) with a < b.
+        next_id: the document's next node id after the delta (0 = unchanged).
+    """
+
+    __slots__ = ("_proto", "_cache")
+
+    def __init__(self, proto=None):
+        self._proto = proto if proto is not None else types_pb2.Delta()
+        self._cache = {}
+
+    @classmethod
+    def from_proto(cls, d) -> "Delta":
+        return cls(d)
+
+    def _get(self, name, make):
+        value = self._cache.get(name)
+        if value is None:
+            value = self._cache[name] = make()
+        return value
+
+    @property
+    def added_nodes(self) -> List[Node]:
+        return self._get("an", lambda: [node_from_proto(n) for n in self._proto.added_nodes])
+
+    @property
+    def removed_nodes(self) -> List[Node]:
+        return self._get("rn", lambda: [node_from_proto(n) for n in self._proto.removed_nodes])
+
+    @property
+    def changed_nodes(self) -> List[Tuple[Node, Node]]:
+        return self._get("cn", lambda: [(node_from_proto(c.before), node_from_proto(c.after))
+                                        for c in self._proto.changed_nodes])
+
+    @property
+    def added_links(self) -> List[Link]:
+        return self._get("al", lambda: [link_from_proto(l) for l in self._proto.added_links])
+
+    @property
+    def removed_links(self) -> List[Link]:
+        return self._get("rl", lambda: [link_from_proto(l) for l in self._proto.removed_links])
+
+    @property
+    def next_id(self) -> int:
+        return self._proto.next_id
+
+    @property
+    def added(self) -> List[int]:
+        """Ids of the added nodes."""
+        return [n.id for n in self._proto.added_nodes]
+
+    @property
+    def removed(self) -> List[int]:
+        """Ids of the removed nodes."""
+        return [n.id for n in self._proto.removed_nodes]
+
+    @property
+    def changed(self) -> List[int]:
+        """Ids of the changed nodes."""
+        return [c.after.id for c in self._proto.changed_nodes]
+
+    @property
+    def empty(self) -> bool:
+        """True when the delta changes nothing."""
+        p = self._proto
+        return not (p.added_nodes or p.removed_nodes or p.changed_nodes or p.added_links
+                    or p.removed_links)
+
+    def __eq__(self, other) -> bool:
+        if not isinstance(other, Delta):
+            return NotImplemented
+        return self._proto == other._proto
+
+    def __repr__(self) -> str:
+        p = self._proto
+        return (f"Delta(+{len(p.added_nodes)} -{len(p.removed_nodes)} ~{len(p.changed_nodes)} "
+                f"nodes, +{len(p.added_links)} -{len(p.removed_links)} links)")
+
+
+@dataclasses.dataclass(frozen=True)
+class Report:
+    """What an operation reports besides its delta.
+
+    Attributes:
+        op: the operation's name ("remove-spurious").
+        summary: one line for people.
+        nodes: node ids the report is about (e.g. nodes recenter left alone).
+        branches: branch references the report is about (removed branches).
+        values: named figures ({"removed_branches": 3.0}).
+    """
+
+    op: str
+    summary: str
+    nodes: List[int]
+    branches: List[Link]
+    values: Dict[str, float]
+
+    @classmethod
+    def from_proto(cls, r) -> "Report":
+        return cls(r.op, r.summary, list(r.nodes), [link_from_proto(l) for l in r.branches],
+                   {v.name: v.value for v in r.values})
+
+
+@dataclasses.dataclass(frozen=True)
+class OpResult:
+    """The result of an operation or a batch.
+
+    Attributes:
+        revision: the new revision (the current one when nothing was
+            committed).
+        committed: False for validate_only and for an empty delta.
+        delta: the (composed) Delta.
+        reports: one Report per command, in order.
+    """
+
+    revision: int
+    committed: bool
+    delta: Delta
+    reports: List[Report]
+
+    @property
+    def report(self) -> Optional[Report]:
+        """The report of the last (for a single operation: the) command."""
+        return self.reports[-1] if self.reports else None
+
+    @property
+    def added(self) -> List[int]:
+        """Ids of the nodes the operation added."""
+        return self.delta.added
+
+    @property
+    def removed(self) -> List[int]:
+        """Ids of the nodes the operation removed."""
+        return self.delta.removed
+
+    @property
+    def changed(self) -> List[int]:
+        """Ids of the nodes the operation changed."""
+        return self.delta.changed
+
+    @classmethod
+    def from_proto(cls, r) -> "OpResult":
+        return cls(r.revision, r.committed, Delta.from_proto(r.delta),
+                   [Report.from_proto(x) for x in r.reports])
+
+
+@dataclasses.dataclass(frozen=True)
+class UndoResult:
+    """The result of an undo or redo.
+
+    Attributes:
+        revision: the new revision.
+        delta: the inverse (undo) or re-applied (redo) effect.
+        step_revision: the revision whose step was undone or redone.
+        op: the step's operation name.
+    """
+
+    revision: int
+    delta: Delta
+    step_revision: int
+    op: str
+
+    @classmethod
+    def from_proto(cls, r) -> "UndoResult":
+        return cls(r.revision, Delta.from_proto(r.delta), r.step_revision, r.op)
+
+
+@dataclasses.dataclass(frozen=True)
+class RestoreResult:
+    """The result of restoring a past revision: the new revision and its delta."""
+
+    revision: int
+    delta: Delta
+
+
+@dataclasses.dataclass(frozen=True)
+class Kinds:
+    """Node counts per kind (articulations are joints too)."""
+
+    leaf: int = 0
+    joint: int = 0
+    branching: int = 0
+    articulation: int = 0
+    isolated: int = 0
+
+    @classmethod
+    def from_proto(cls, k) -> "Kinds":
+        return cls(k.leaf, k.joint, k.branching, k.articulation, k.isolated)
+
+
+@dataclasses.dataclass(frozen=True)
+class DocumentInfo:
+    """A document's metadata at one revision (counts, mesh, owner, role)."""
+
+    id: str
+    name: str
+    revision: int
+    nodes: int
+    links: int
+    components: int
+    branches: int
+    loops: int
+    kinds: Kinds
+    mesh: Optional[str]
+    owner: str
+    role: str
+    create_time_ms: int
+    update_time_ms: int
+
+    @classmethod
+    def from_proto(cls, d) -> "DocumentInfo":
+        return cls(d.id, d.name, d.revision, d.nodes, d.links, d.components, d.branches,
+                   d.loops, Kinds.from_proto(d.kinds), d.mesh or None, d.owner, d.role,
+                   d.create_time_ms, d.update_time_ms)
+
+
+@dataclasses.dataclass(frozen=True)
+class ImportRepair:
+    """One repair or drop an import made (kind is a token such as
+    "DUPLICATE_LINK"; lines are some of the 1-based lines concerned)."""
+
+    kind: str
+    count: int
+    message: str
+    lines: List[int]
+
+
+@dataclasses.dataclass(frozen=True)
+class ImportReport:
+    """What an import (or extraction) read: format, counts, repairs."""
+
+    format: str
+    nodes: int
+    links: int
+    components: int
+    repairs: List[ImportRepair]
+
+    @classmethod
+    def from_proto(cls, r) -> "ImportReport":
+        return cls(format_name(r.format), r.nodes, r.links, r.components,
+                   [ImportRepair(x.kind, x.count, x.message, list(x.lines)) for x in r.repairs])
+
+
+@dataclasses.dataclass(frozen=True)
+class ExportReport:
+    """What an export wrote.
+
+    Attributes:
+        path: the file written (None for export_bytes).
+        format: the format's name.
+        nodes, links: counts written.
+        lost: what the format cannot hold ("radii", "articulation flags", ...).
+        revision: the revision exported.
+        size: bytes written.
+    """
+
+    path: Optional[str]
+    format: str
+    nodes: int
+    links: int
+    lost: List[str]
+    revision: int
+    size: int
+
+
+@dataclasses.dataclass(frozen=True)
+class Mesh:
+    """A stored mesh's description (id = content hash, stable)."""
+
+    id: str
+    name: str
+    vertices: int
+    faces: int
+    components: int
+    closed: bool
+    manifold: bool
+    bounds_min: Vec3
+    bounds_max: Vec3
+
+    @classmethod
+    def from_proto(cls, m) -> "Mesh":
+        return cls(m.id, m.name, m.vertices, m.faces, m.components, m.closed, m.manifold,
+                   vec3_from_proto(m.bounds_min), vec3_from_proto(m.bounds_max))
+
+
+@dataclasses.dataclass(frozen=True)
+class MeshData:
+    """A mesh's arrays: vertices as (x, y, z) and faces as vertex index triples."""
+
+    mesh: Mesh
+    vertices: List[Tuple[float, float, float]]
+    faces: List[Tuple[int, int, int]]
+
+
+@dataclasses.dataclass(frozen=True)
+class CheckReport:
+    """The quality report (SPEC 3.4); field names as in the API.
+
+    Mesh-based figures (nodes_outside, centeredness) are meaningful only
+    when has_mesh is true; centeredness is -1 without a mesh.
+    """
+
+    revision: int
+    nodes: int
+    links: int
+    kinds: Kinds
+    leaf_ending_branches: int
+    internal_branches: int
+    looping_branches: int
+    ring_branches: int
+    components: int
+    loops: int
+    has_mesh: bool
+    nodes_outside: int
+    outside_nodes: List[int]
+    spurious_candidates: int
+    spurious_branches: List[Link]
+    intersecting_leaf_balls: int
+    intersecting_leaves: List[int]
+    zero_radii: int
+    non_finite_radii: int
+    duplicate_positions: int
+    total_length: float
+    centeredness: float
+
+    @classmethod
+    def from_proto(cls, r) -> "CheckReport":
+        return cls(r.revision, r.nodes, r.links, Kinds.from_proto(r.kinds),
+                   r.leaf_ending_branches, r.internal_branches, r.looping_branches,
+                   r.ring_branches, r.components, r.loops, r.has_mesh, r.nodes_outside,
+                   list(r.outside_nodes), r.spurious_candidates,
+                   [link_from_proto(l) for l in r.spurious_branches],
+                   r.intersecting_leaf_balls, list(r.intersecting_leaves), r.zero_radii,
+                   r.non_finite_radii, r.duplicate_positions, r.total_length, r.centeredness)
+
+    def to_dict(self) -> dict:
+        """The report as plain JSON-ready values."""
+        return dataclasses.asdict(self)
+
+
+@dataclasses.dataclass(frozen=True)
+class Selection:
+    """A user's selection on a document: node ids and branch references."""
+
+    user: str
+    nodes: List[int]
+    branches: List[Link]
+
+    @classmethod
+    def from_proto(cls, s) -> "Selection":
+        return cls(s.user, list(s.nodes), [link_from_proto(l) for l in s.branches])
+
+
+@dataclasses.dataclass(frozen=True)
+class Presence:
+    """A user who has the document open, their selection and colour."""
+
+    user: str
+    selected_nodes: List[int]
+    selected_branches: List[Link]
+    color: str
+    sessions: int
+
+    @classmethod
+    def from_proto(cls, p) -> "Presence":
+        return cls(p.user, list(p.selected_nodes),
+                   [link_from_proto(l) for l in p.selected_branches], p.color, p.sessions)
+
+
+@dataclasses.dataclass(frozen=True)
+class Comment:
+    """A review comment, anchored to a node, a branch or (neither) the
+    document. ``position`` is the anchor's position when the comment was made
+    or last anchored (kept when the node is deleted)."""
+
+    id: str
+    author: str
+    text: str
+    resolved: bool
+    node: Optional[int]
+    branch: Optional[Link]
+    position: Optional[Vec3]
+    create_time_ms: int
+    update_time_ms: int
+    revision: int
+
+    @classmethod
+    def from_proto(cls, c) -> "Comment":
+        return cls(c.id, c.author, c.text, c.resolved,
+                   c.node if c.HasField("node") else None,
+                   link_from_proto(c.branch) if c.HasField("branch") else None,
+                   vec3_from_proto(c.position) if c.HasField("position") else None,
+                   c.create_time_ms, c.update_time_ms, c.revision)
+
+
+@dataclasses.dataclass(frozen=True)
+class Revision:
+    """One committed revision in the history.
+
+    Attributes:
+        kind: "edit", "undo", "redo", "restore", "import" or "create".
+        op: operation names of the batch joined by "+".
+        summary: "+1 node, -2 links".
+        delta: the Delta, when asked for (include_deltas), else None.
+    """
+
+    revision: int
+    author: str
+    time_ms: int
+    op: str
+    kind: str
+    summary: str
+    delta: Optional[Delta]
+
+    @property
+    def time(self) -> datetime.datetime:
+        """The commit time (UTC)."""
+        return _time(self.time_ms)
+
+    @classmethod
+    def from_proto(cls, r, with_delta: bool) -> "Revision":
+        return cls(r.revision, r.author, r.time_ms, r.op, r.kind, r.summary,
+                   Delta.from_proto(r.delta) if with_delta else None)
+
+
+@dataclasses.dataclass(frozen=True)
+class Progress:
+    """A progress step of a long operation (fraction in [0, 1], -1 unknown)."""
+
+    stage: str
+    fraction: float
+    message: str
+
+    @classmethod
+    def from_proto(cls, p) -> "Progress":
+        return cls(p.stage, p.fraction, p.message)
+
+
+class LinkSet(collections.abc.Set):
+    """A read-only set of links (a, b), a < b."""
+
+    __slots__ = ("_links",)
+
+    def __init__(self, links=()):
+        self._links = links if isinstance(links, (set, frozenset)) else set(links)
+
+    def __contains__(self, link) -> bool:
+        try:
+            a, b = link
+        except (TypeError, ValueError):
+            return False
+        return ((a, b) if a <= b else (b, a)) in self._links
+
+    def __iter__(self):
+        return iter(self._links)
+
+    def __len__(self) -> int:
+        return len(self._links)
+
+    def __repr__(self) -> str:
+        return f"LinkSet({sorted(self._links)!r})"
+
+    def neighbors(self, node: int) -> List[int]:
+        """The nodes linked to `node` (a scan: O(links))."""
+        return sorted(b if a == node else a for a, b in self._links if node in (a, b))
+
+
+@dataclasses.dataclass(frozen=True)
+class SkeletonState:
+    """A whole skeleton at one revision: nodes (id -> Node, read-only),
+    links (a LinkSet) and the next node id."""
+
+    revision: int
+    nodes: Mapping[int, Node]
+    links: LinkSet
+    next_id: int
+
+    def same_as(self, other: "SkeletonState", tolerance: float = 0.0) -> bool:
+        """True when both hold the same nodes (values within `tolerance`)
+        and links; revisions are not compared."""
+        if self.nodes.keys() != other.nodes.keys() or set(self.links) != set(other.links):
+            return False
+        for nid, a in self.nodes.items():
+            b = other.nodes[nid]
+            if a.articulation != b.articulation or not _close(a.radius, b.radius, tolerance):
+                return False
+            if not all(_close(p, q, tolerance) for p, q in zip(a.position, b.position)):
+                return False
+        return True
+
+
+def _close(a: float, b: float, tolerance: float) -> bool:
+    return a == b or abs(a - b) <= tolerance or (math.isnan(a) and math.isnan(b))
+
+
+def skeleton_from_proto(s, revision: int) -> SkeletonState:
+    nodes = {n.id: node_from_proto(n) for n in s.nodes}
+    links = {link_from_proto(l) for l in s.links}
+    return SkeletonState(revision, _freeze(nodes), LinkSet(links), s.next_id)
+
+
+def _freeze(d: dict) -> Mapping:
+    return _types.MappingProxyType(d)
+
+
+# ---------------------------------------------------------------- watch events
+
+@dataclasses.dataclass(frozen=True)
+class SnapshotEvent:
+    """The whole document: the first event of a feed, or a resync.
+
+    Attributes:
+        reason: "initial" or "resync" (the watcher fell behind).
+        skeleton: a SkeletonState, or None when include_skeleton was false.
+    """
+
+    kind = "snapshot"
+    reason: str
+    revision: int
+    document: DocumentInfo
+    skeleton: Optional[SkeletonState]
+    comments: List[Comment]
+    presence: List[Presence]
+
+
+@dataclasses.dataclass(frozen=True)
+class ChangeEvent:
+    """A committed revision: who, when, which operation, and its delta."""
+
+    kind = "change"
+    revision: int
+    author: str
+    time_ms: int
+    op: str
+    delta: Delta
+
+    @property
+    def time(self) -> datetime.datetime:
+        """The commit time (UTC)."""
+        return _time(self.time_ms)
+
+
+@dataclasses.dataclass(frozen=True)
+class PresenceEvent:
+    """Who has the document open and their selections (sent whole)."""
+
+    kind = "presence"
+    presence: List[Presence]
+
+
+@dataclasses.dataclass(frozen=True)
+class CommentEvent:
+    """A comment was added, edited, resolved, reopened or deleted
+    (``action`` is "added", "edited", "resolved", "reopened" or "deleted")."""
+
+    kind = "comment"
+    action: str
+    comment: Comment
+    user: str
+
+
+@dataclasses.dataclass(frozen=True)
+class HeartbeatEvent:
+    """Nothing happened for a while; ``revision`` is current."""
+
+    kind = "heartbeat"
+    revision: int
+    time_ms: int
+
+
+def event_from_proto(e):
+    """A typed event from a documents_pb2.WatchEvent (None for an empty one)."""
+    which = e.WhichOneof("event")
+    if which == "snapshot":
+        s = e.snapshot
+        reason = documents_pb2.Snapshot.Reason.Name(s.reason).lower()
+        skeleton = skeleton_from_proto(s.skeleton, s.revision) if s.HasField("skeleton") else None
+        return SnapshotEvent(reason, s.revision, DocumentInfo.from_proto(s.document), skeleton,
+                             [Comment.from_proto(c) for c in s.comments],
+                             [Presence.from_proto(p) for p in s.presence])
+    if which == "change":
+        c = e.change
+        return ChangeEvent(c.revision, c.author, c.time_ms, c.op, Delta.from_proto(c.delta))
+    if which == "presence":
+        return PresenceEvent([Presence.from_proto(p) for p in e.presence.presence])
+    if which == "comment":
+        c = e.comment
+        action = documents_pb2.CommentEvent.Kind.Name(c.kind).lower()
+        return CommentEvent(action, Comment.from_proto(c.comment), c.user)
+    if which == "heartbeat":
+        return HeartbeatEvent(e.heartbeat.revision, e.heartbeat.time_ms)
+    return None
+
+
+def build_skeleton(nodes: Union[None, Mapping, Iterable], links: Optional[Iterable],
+                   next_id: Optional[int], out) -> None:
+    """Fills a types_pb2.Skeleton from Python values (see Client.create)."""
+    if nodes is not None:
+        items = nodes.values() if isinstance(nodes, Mapping) else nodes
+        for node in items:
+            node_to_proto(node, out.nodes.add())
+    for link in links or ():
+        link_to_proto(link, out.links.add(), "a link")
+    if next_id is not None:
+        out.next_id = _node_id(next_id)
