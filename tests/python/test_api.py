@@ -420,7 +420,8 @@ def test_progress_variant_of_apply(star):
     events = []
     r = star.resample(all=True, count=6, progress=events.append)
     assert r.committed and r.revision == 1
-    assert all(isinstance(e, skeletonlab.Progress) for e in events)
+    assert events and all(isinstance(e, skeletonlab.Progress) for e in events)
+    assert all(-1 <= e.fraction <= 1 and e.stage for e in events)
     expect_replica_matches_server(star)
 
 

@@ -181,7 +181,7 @@ def test_recenter_with_progress(client, box_path):
         r = mesh_op(lambda: doc.recenter(method="iterative", rays=8, iterations=2,
                                          progress=events.append))
         assert r.committed
-        assert all(isinstance(e, skeletonlab.Progress) for e in events)
+        assert events and all(isinstance(e, skeletonlab.Progress) for e in events)
 
 
 def test_align_to_mesh(client, box_path):

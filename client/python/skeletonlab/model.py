@@ -77,6 +77,7 @@ def _time(ms: int) -> datetime.datetime:
 # ---------------------------------------------------------------- conversions
 
 def vec3_from_proto(v) -> Vec3:
+    """A Vec3 from a types_pb2.Vec3."""
     return Vec3(v.x, v.y, v.z)
 
 
@@ -92,6 +93,7 @@ def vec3_to_proto(value, out=None, what="a vector"):
 
 
 def node_from_proto(n) -> Node:
+    """A Node from a types_pb2.Node."""
     return Node(n.id, Vec3(n.position.x, n.position.y, n.position.z), n.radius,
                 n.articulation)
 
@@ -162,6 +164,7 @@ def link_to_proto(value, out, what="a branch") -> None:
 
 
 def link_from_proto(link) -> Link:
+    """A link (a, b), a <= b, from a types_pb2.Link."""
     return (link.a, link.b) if link.a <= link.b else (link.b, link.a)
 
 
@@ -294,6 +297,7 @@ class Delta:
 
     @classmethod
     def from_proto(cls, d) -> "Delta":
+        """Converts the API message (private to the package)."""
         return cls(d)
 
     def _get(self, name, make):
@@ -304,27 +308,33 @@ class Delta:
 
     @property
     def added_nodes(self) -> List[Node]:
+        """The added nodes (list of Node)."""
         return self._get("an", lambda: [node_from_proto(n) for n in self._proto.added_nodes])
 
     @property
     def removed_nodes(self) -> List[Node]:
+        """The removed nodes, with their values before removal."""
         return self._get("rn", lambda: [node_from_proto(n) for n in self._proto.removed_nodes])
 
     @property
     def changed_nodes(self) -> List[Tuple[Node, Node]]:
+        """The changed nodes as (before, after) pairs."""
         return self._get("cn", lambda: [(node_from_proto(c.before), node_from_proto(c.after))
                                         for c in self._proto.changed_nodes])
 
     @property
     def added_links(self) -> List[Link]:
+        """The added links (a, b), a < b."""
         return self._get("al", lambda: [link_from_proto(l) for l in self._proto.added_links])
 
     @property
     def removed_links(self) -> List[Link]:
+        """The removed links (a, b), a < b."""
         return self._get("rl", lambda: [link_from_proto(l) for l in self._proto.removed_links])
 
     @property
     def next_id(self) -> int:
+        """The next node id after the delta (0 = unchanged)."""
         return self._proto.next_id
 
     @property
@@ -380,6 +390,7 @@ class Report:
 
     @classmethod
     def from_proto(cls, r) -> "Report":
+        """Converts the API message (private to the package)."""
         return cls(r.op, r.summary, list(r.nodes), [link_from_proto(l) for l in r.branches],
                    {v.name: v.value for v in r.values})
 
@@ -423,6 +434,7 @@ class OpResult:
 
     @classmethod
     def from_proto(cls, r) -> "OpResult":
+        """Converts the API message (private to the package)."""
         return cls(r.revision, r.committed, Delta.from_proto(r.delta),
                    [Report.from_proto(x) for x in r.reports])
 
@@ -445,6 +457,7 @@ class UndoResult:
 
     @classmethod
     def from_proto(cls, r) -> "UndoResult":
+        """Converts the API message (private to the package)."""
         return cls(r.revision, Delta.from_proto(r.delta), r.step_revision, r.op)
 
 
@@ -468,6 +481,7 @@ class Kinds:
 
     @classmethod
     def from_proto(cls, k) -> "Kinds":
+        """Converts the API message (private to the package)."""
         return cls(k.leaf, k.joint, k.branching, k.articulation, k.isolated)
 
 
@@ -492,6 +506,7 @@ class DocumentInfo:
 
     @classmethod
     def from_proto(cls, d) -> "DocumentInfo":
+        """Converts the API message (private to the package)."""
         return cls(d.id, d.name, d.revision, d.nodes, d.links, d.components, d.branches,
                    d.loops, Kinds.from_proto(d.kinds), d.mesh or None, d.owner, d.role,
                    d.create_time_ms, d.update_time_ms)
@@ -520,6 +535,7 @@ class ImportReport:
 
     @classmethod
     def from_proto(cls, r) -> "ImportReport":
+        """Converts the API message (private to the package)."""
         return cls(format_name(r.format), r.nodes, r.links, r.components,
                    [ImportRepair(x.kind, x.count, x.message, list(x.lines)) for x in r.repairs])
 
@@ -562,6 +578,7 @@ class Mesh:
 
     @classmethod
     def from_proto(cls, m) -> "Mesh":
+        """Converts the API message (private to the package)."""
         return cls(m.id, m.name, m.vertices, m.faces, m.components, m.closed, m.manifold,
                    vec3_from_proto(m.bounds_min), vec3_from_proto(m.bounds_max))
 
@@ -608,6 +625,7 @@ class CheckReport:
 
     @classmethod
     def from_proto(cls, r) -> "CheckReport":
+        """Converts the API message (private to the package)."""
         return cls(r.revision, r.nodes, r.links, Kinds.from_proto(r.kinds),
                    r.leaf_ending_branches, r.internal_branches, r.looping_branches,
                    r.ring_branches, r.components, r.loops, r.has_mesh, r.nodes_outside,
@@ -631,6 +649,7 @@ class Selection:
 
     @classmethod
     def from_proto(cls, s) -> "Selection":
+        """Converts the API message (private to the package)."""
         return cls(s.user, list(s.nodes), [link_from_proto(l) for l in s.branches])
 
 
@@ -646,6 +665,7 @@ class Presence:
 
     @classmethod
     def from_proto(cls, p) -> "Presence":
+        """Converts the API message (private to the package)."""
         return cls(p.user, list(p.selected_nodes),
                    [link_from_proto(l) for l in p.selected_branches], p.color, p.sessions)
 
@@ -669,6 +689,7 @@ class Comment:
 
     @classmethod
     def from_proto(cls, c) -> "Comment":
+        """Converts the API message (private to the package)."""
         return cls(c.id, c.author, c.text, c.resolved,
                    c.node if c.HasField("node") else None,
                    link_from_proto(c.branch) if c.HasField("branch") else None,
@@ -702,6 +723,7 @@ class Revision:
 
     @classmethod
     def from_proto(cls, r, with_delta: bool) -> "Revision":
+        """Converts the API message (private to the package)."""
         return cls(r.revision, r.author, r.time_ms, r.op, r.kind, r.summary,
                    Delta.from_proto(r.delta) if with_delta else None)
 
@@ -716,6 +738,7 @@ class Progress:
 
     @classmethod
     def from_proto(cls, p) -> "Progress":
+        """Converts the API message (private to the package)."""
         return cls(p.stage, p.fraction, p.message)
 
 
@@ -777,6 +800,7 @@ def _close(a: float, b: float, tolerance: float) -> bool:
 
 
 def skeleton_from_proto(s, revision: int) -> SkeletonState:
+    """A SkeletonState from a types_pb2.Skeleton."""
     nodes = {n.id: node_from_proto(n) for n in s.nodes}
     links = {link_from_proto(l) for l in s.links}
     return SkeletonState(revision, _freeze(nodes), LinkSet(links), s.next_id)
