@@ -1,0 +1,511 @@
+#include "output.h"
+
+#include <algorithm>
+#include <cctype>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <sstream>
+
+#include "args.h"
+
+namespace skeletonlab::cli {
+
+std::string FormatTime(std::int64_t ms) {
+  std::time_t secs = static_cast<std::time_t>(ms / 1000);
+  std::tm tm{};
+  gmtime_r(&secs, &tm);
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", tm.tm_year + 1900,
+                tm.tm_mon + 1, tm.tm_mday, tm.tm_hour, tm.tm_min, tm.tm_sec,
+                static_cast<int>(((ms % 1000) + 1000) % 1000));
+  return buf;
+}
+
+namespace {
+
+struct FormatEntry {
+  const char* name;
+  v1::SkeletonFormat format;
+};
+const FormatEntry kFormats[] = {
+    {"skel", v1::SKEL}, {"cg", v1::CG},   {"cgr", v1::CGR},   {"cskel", v1::CSKEL},
+    {"polylines", v1::POLYLINES}, {"swc", v1::SWC}, {"obj", v1::OBJ}, {"json", v1::JSON},
+};
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+Json IdsJson(const std::vector<std::uint64_t>& ids) {
+  Json a = Json::array();
+  for (std::uint64_t id : ids) a.push_back(id);
+  return a;
+}
+
+template <typename R>
+Json IdsJson(const R& ids) {
+  Json a = Json::array();
+  for (std::uint64_t id : ids) a.push_back(id);
+  return a;
+}
+
+template <typename R>
+Json LinksJson(const R& links) {
+  Json a = Json::array();
+  for (const v1::Link& l : links) a.push_back(LinkJson(l));
+  return a;
+}
+
+Json Vec3Json(const v1::Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
+
+std::string Plural(std::size_t n, const char* one, const char* many) {
+  return std::to_string(n) + " " + (n == 1 ? one : many);
+}
+
+}  // namespace
+
+const std::vector<std::string>& FormatNames() {
+  static const std::vector<std::string> kNames = [] {
+    std::vector<std::string> v;
+    for (const FormatEntry& f : kFormats) v.push_back(f.name);
+    return v;
+  }();
+  return kNames;
+}
+
+std::string FormatName(v1::SkeletonFormat f) {
+  for (const FormatEntry& e : kFormats)
+    if (e.format == f) return e.name;
+  return "unknown";
+}
+
+v1::SkeletonFormat ParseFormat(const std::string& name) {
+  return kFormats[ParseChoice(name, FormatNames(), "--format")].format;
+}
+
+v1::SkeletonFormat FormatFromPath(const std::string& path) {
+  std::string p;
+  for (char c : path) p += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (EndsWith(p, ".polylines.txt") || EndsWith(p, ".polylines") || EndsWith(p, ".cgal"))
+    return v1::POLYLINES;
+  if (EndsWith(p, ".skel")) return v1::SKEL;
+  if (EndsWith(p, ".cgr")) return v1::CGR;
+  if (EndsWith(p, ".cg")) return v1::CG;
+  if (EndsWith(p, ".cskel")) return v1::CSKEL;
+  if (EndsWith(p, ".swc")) return v1::SWC;
+  if (EndsWith(p, ".obj")) return v1::OBJ;
+  if (EndsWith(p, ".json")) return v1::JSON;
+  return v1::SKELETON_FORMAT_UNSPECIFIED;
+}
+
+Json LinkJson(const v1::Link& l) { return Json::array({l.a(), l.b()}); }
+
+Json NodeJson(const v1::Node& n) {
+  return Json{{"id", n.id()},
+              {"x", n.position().x()},
+              {"y", n.position().y()},
+              {"z", n.position().z()},
+              {"radius", n.radius()},
+              {"articulation", n.articulation()}};
+}
+
+void AddDeltaJson(const v1::Delta& d, Json* out) {
+  Json added = Json::array(), removed = Json::array(), changed = Json::array();
+  for (const v1::Node& n : d.added_nodes()) added.push_back(n.id());
+  for (const v1::Node& n : d.removed_nodes()) removed.push_back(n.id());
+  for (const v1::NodeChange& c : d.changed_nodes()) changed.push_back(c.after().id());
+  (*out)["added"] = std::move(added);
+  (*out)["removed"] = std::move(removed);
+  (*out)["changed"] = std::move(changed);
+  (*out)["added_links"] = LinksJson(d.added_links());
+  (*out)["removed_links"] = LinksJson(d.removed_links());
+}
+
+Json ReportJson(const v1::OpReport& r) {
+  Json values = Json::object();
+  for (const v1::NamedValue& v : r.values()) values[v.name()] = v.value();
+  return Json{{"op", r.op()},
+              {"summary", r.summary()},
+              {"nodes", IdsJson(r.nodes())},
+              {"branches", LinksJson(r.branches())},
+              {"values", std::move(values)}};
+}
+
+Json KindsJson(const v1::KindCounts& k) {
+  return Json{{"leaf", k.leaf()},
+              {"joint", k.joint()},
+              {"branching", k.branching()},
+              {"articulation", k.articulation()},
+              {"isolated", k.isolated()}};
+}
+
+Json DocumentJson(const v1::Document& d) {
+  Json j{{"id", d.id()},
+         {"name", d.name()},
+         {"revision", d.revision()},
+         {"nodes", d.nodes()},
+         {"links", d.links()},
+         {"components", d.components()},
+         {"branches", d.branches()},
+         {"loops", d.loops()},
+         {"kinds", KindsJson(d.kinds())}};
+  j["mesh"] = d.mesh().empty() ? Json(nullptr) : Json(d.mesh());
+  j["owner"] = d.owner();
+  j["role"] = d.role();
+  Json shares = Json::array();
+#if SKELETONLAB_API_HAS_SHARE
+  for (const v1::DocumentShare& sh : d.shares())
+    shares.push_back(Json{{"user", sh.user()}, {"role", sh.role()}});
+#endif
+  j["shares"] = std::move(shares);
+  j["created"] = d.create_time_ms() ? Json(FormatTime(d.create_time_ms())) : Json(nullptr);
+  j["updated"] = d.update_time_ms() ? Json(FormatTime(d.update_time_ms())) : Json(nullptr);
+  return j;
+}
+
+Json ImportJson(const v1::ImportDocumentResponse& r) {
+  const v1::Document& d = r.document();
+  Json repairs = Json::array();
+  for (const v1::ImportRepair& rep : r.report().repairs()) {
+    Json lines = Json::array();
+    for (std::int64_t l : rep.lines()) lines.push_back(l);
+    repairs.push_back(Json{{"kind", rep.kind()},
+                           {"count", rep.count()},
+                           {"message", rep.message()},
+                           {"lines", std::move(lines)}});
+  }
+  Json report{{"format", r.report().format() == v1::SKELETON_FORMAT_UNSPECIFIED
+                             ? Json(nullptr)
+                             : Json(FormatName(r.report().format()))},
+              {"nodes", r.report().nodes()},
+              {"links", r.report().links()},
+              {"components", r.report().components()},
+              {"repairs", std::move(repairs)}};
+  Json j{{"document", d.id()},
+         {"name", d.name()},
+         {"revision", d.revision()},
+         {"nodes", d.nodes()},
+         {"links", d.links()},
+         {"components", d.components()},
+         {"report", std::move(report)}};
+  j["mesh"] = d.mesh().empty() ? Json(nullptr) : Json(d.mesh());
+  return j;
+}
+
+Json CheckJson(const v1::CheckReport& r) {
+  Json j{{"revision", r.revision()},
+         {"nodes", r.nodes()},
+         {"links", r.links()},
+         {"kinds", KindsJson(r.kinds())},
+         {"branches",
+          Json{{"leaf_ending", r.leaf_ending_branches()},
+               {"internal", r.internal_branches()},
+               {"looping", r.looping_branches()},
+               {"ring", r.ring_branches()}}},
+         {"leaf_ending_branches", r.leaf_ending_branches()},
+         {"internal_branches", r.internal_branches()},
+         {"looping_branches", r.looping_branches()},
+         {"ring_branches", r.ring_branches()},
+         {"components", r.components()},
+         {"loops", r.loops()},
+         {"has_mesh", r.has_mesh()}};
+  // Without a mesh the server cannot tell which nodes are outside.
+  j["nodes_outside"] = r.has_mesh() ? Json(r.nodes_outside()) : Json(nullptr);
+  j["outside_nodes"] = IdsJson(r.outside_nodes());
+  j["spurious_candidates"] = r.spurious_candidates();
+  j["spurious_branches"] = LinksJson(r.spurious_branches());
+  j["intersecting_leaf_balls"] = r.intersecting_leaf_balls();
+  j["intersecting_leaves"] = IdsJson(r.intersecting_leaves());
+  j["zero_radii"] = r.zero_radii();
+  j["non_finite_radii"] = r.non_finite_radii();
+  j["duplicate_positions"] = r.duplicate_positions();
+  j["total_length"] = r.total_length();
+  j["centeredness"] = r.has_mesh() && r.centeredness() >= 0 ? Json(r.centeredness()) : Json(nullptr);
+  return j;
+}
+
+Json MeshJson(const v1::Mesh& m) {
+  return Json{{"mesh", m.id()},
+              {"name", m.name()},
+              {"vertices", m.vertices()},
+              {"faces", m.faces()},
+              {"closed", m.closed()},
+              {"manifold", m.manifold()},
+              {"components", m.components()},
+              {"bounds_min", Vec3Json(m.bounds_min())},
+              {"bounds_max", Vec3Json(m.bounds_max())}};
+}
+
+Json CommentJson(const v1::Comment& c) {
+  Json j{{"id", c.id()}, {"author", c.author()}, {"text", c.text()}, {"resolved", c.resolved()}};
+  j["node"] = c.has_node() ? Json(c.node()) : Json(nullptr);
+  bool branch = c.has_branch() && (c.branch().a() != 0 || c.branch().b() != 0);
+  j["branch"] = branch ? LinkJson(c.branch()) : Json(nullptr);
+  j["position"] = Vec3Json(c.position());
+  j["revision"] = c.revision();
+  j["created"] = FormatTime(c.create_time_ms());
+  j["updated"] = FormatTime(c.update_time_ms());
+  return j;
+}
+
+Json PresenceJson(const v1::Presence& p) {
+  return Json{{"user", p.user()},
+              {"selected_nodes", IdsJson(p.selected_nodes())},
+              {"selected_branches", LinksJson(p.selected_branches())},
+              {"color", p.color()},
+              {"sessions", p.sessions()}};
+}
+
+Json SelectionJson(const v1::Selection& s) {
+  return Json{{"document", s.document()},
+              {"user", s.user()},
+              {"nodes", IdsJson(s.nodes())},
+              {"branches", LinksJson(s.branches())}};
+}
+
+Json RevisionJson(const v1::Revision& r) {
+  return Json{{"revision", r.revision()},
+              {"author", r.author()},
+              {"time", FormatTime(r.time_ms())},
+              {"time_ms", r.time_ms()},
+              {"op", r.op()},
+              {"kind", r.kind()},
+              {"summary", r.summary()}};
+}
+
+namespace {
+const char* CommentKind(v1::CommentEvent::Kind k) {
+  switch (k) {
+    case v1::CommentEvent::ADDED: return "ADDED";
+    case v1::CommentEvent::EDITED: return "EDITED";
+    case v1::CommentEvent::RESOLVED: return "RESOLVED";
+    case v1::CommentEvent::REOPENED: return "REOPENED";
+    case v1::CommentEvent::DELETED: return "DELETED";
+    default: return "UNSPECIFIED";
+  }
+}
+}  // namespace
+
+Json WatchEventJson(const v1::WatchEvent& e) {
+  switch (e.event_case()) {
+    case v1::WatchEvent::kSnapshot: {
+      const v1::Snapshot& s = e.snapshot();
+      Json j{{"event", "snapshot"},
+             {"reason", s.reason() == v1::Snapshot::RESYNC ? "RESYNC" : "INITIAL"},
+             {"document", s.document().id()},
+             {"revision", s.revision()},
+             {"nodes", s.document().nodes()},
+             {"links", s.document().links()},
+             {"comments", s.comments_size()}};
+      Json presence = Json::array();
+      for (const v1::Presence& p : s.presence()) presence.push_back(PresenceJson(p));
+      j["presence"] = std::move(presence);
+      if (s.has_skeleton() && (s.skeleton().nodes_size() > 0 || s.skeleton().next_id() > 0)) {
+        Json nodes = Json::array();
+        for (const v1::Node& n : s.skeleton().nodes()) nodes.push_back(NodeJson(n));
+        j["skeleton"] = Json{{"nodes", std::move(nodes)},
+                             {"links", LinksJson(s.skeleton().links())},
+                             {"next_id", s.skeleton().next_id()}};
+      }
+      return j;
+    }
+    case v1::WatchEvent::kChange: {
+      const v1::Change& c = e.change();
+      Json j{{"event", "change"},
+             {"revision", c.revision()},
+             {"author", c.author()},
+             {"time", FormatTime(c.time_ms())},
+             {"op", c.op()}};
+      AddDeltaJson(c.delta(), &j);
+      return j;
+    }
+    case v1::WatchEvent::kPresence: {
+      Json presence = Json::array();
+      for (const v1::Presence& p : e.presence().presence()) presence.push_back(PresenceJson(p));
+      return Json{{"event", "presence"}, {"presence", std::move(presence)}};
+    }
+    case v1::WatchEvent::kComment:
+      return Json{{"event", "comment"},
+                  {"kind", CommentKind(e.comment().kind())},
+                  {"user", e.comment().user()},
+                  {"comment", CommentJson(e.comment().comment())}};
+    case v1::WatchEvent::kHeartbeat:
+      return Json{{"event", "heartbeat"},
+                  {"revision", e.heartbeat().revision()},
+                  {"time", FormatTime(e.heartbeat().time_ms())}};
+    default:
+      return Json{{"event", "unknown"}};
+  }
+}
+
+Json ErrorJson(const client::Error& e) {
+  Json conflicts = Json::array();
+  for (const client::NodeConflictInfo& c : e.conflicts)
+    conflicts.push_back(Json{{"node", c.node}, {"user", c.user}, {"revision", c.revision}});
+  Json err{{"code", e.CodeName()},
+           {"message", e.message},
+           {"reason", e.reason.empty() ? Json(nullptr) : Json(e.reason)},
+           {"nodes", IdsJson(e.nodes)},
+           {"line", e.line > 0 ? Json(e.line) : Json(nullptr)},
+           {"conflicts", std::move(conflicts)}};
+  return Json{{"error", std::move(err)}};
+}
+
+std::string IdList(const std::vector<std::uint64_t>& ids, std::size_t max) {
+  std::string out;
+  for (std::size_t i = 0; i < ids.size() && i < max; ++i) {
+    if (i) out += ", ";
+    out += std::to_string(ids[i]);
+  }
+  if (ids.size() > max) out += ", ... (" + std::to_string(ids.size() - max) + " more)";
+  return out;
+}
+
+std::string DeltaSummary(const v1::Delta& d) {
+  std::vector<std::uint64_t> added, removed, changed;
+  for (const v1::Node& n : d.added_nodes()) added.push_back(n.id());
+  for (const v1::Node& n : d.removed_nodes()) removed.push_back(n.id());
+  for (const v1::NodeChange& c : d.changed_nodes()) changed.push_back(c.after().id());
+  std::vector<std::string> parts;
+  if (!added.empty()) parts.push_back("added " + Plural(added.size(), "node", "nodes") + " (" + IdList(added) + ")");
+  if (!removed.empty())
+    parts.push_back("removed " + Plural(removed.size(), "node", "nodes") + " (" + IdList(removed) + ")");
+  if (!changed.empty())
+    parts.push_back("changed " + Plural(changed.size(), "node", "nodes") + " (" + IdList(changed) + ")");
+  if (d.added_links_size() || d.removed_links_size())
+    parts.push_back("links +" + std::to_string(d.added_links_size()) + " -" +
+                    std::to_string(d.removed_links_size()));
+  if (parts.empty()) return "no change";
+  std::string out;
+  for (const std::string& p : parts) out += (out.empty() ? "" : "; ") + p;
+  return out;
+}
+
+std::string WatchEventLine(const v1::WatchEvent& e) {
+  switch (e.event_case()) {
+    case v1::WatchEvent::kSnapshot: {
+      const v1::Snapshot& s = e.snapshot();
+      return std::string(s.reason() == v1::Snapshot::RESYNC ? "resync" : "snapshot") +
+             "  revision " + std::to_string(s.revision()) + ": " +
+             Plural(s.document().nodes(), "node", "nodes") + ", " +
+             Plural(s.document().links(), "link", "links") + ", " +
+             Plural(s.comments_size(), "comment", "comments");
+    }
+    case v1::WatchEvent::kChange: {
+      const v1::Change& c = e.change();
+      return "change    revision " + std::to_string(c.revision()) + " by " + c.author() + " (" +
+             c.op() + "): " + DeltaSummary(c.delta());
+    }
+    case v1::WatchEvent::kPresence: {
+      std::string users;
+      for (const v1::Presence& p : e.presence().presence()) {
+        users += (users.empty() ? "" : ", ") + p.user();
+        if (p.selected_nodes_size() || p.selected_branches_size())
+          users += " (" + Plural(p.selected_nodes_size(), "node", "nodes") + ", " +
+                   Plural(p.selected_branches_size(), "branch", "branches") + " selected)";
+      }
+      return "presence  " + (users.empty() ? std::string("nobody") : users);
+    }
+    case v1::WatchEvent::kComment:
+      return std::string("comment   ") + CommentKind(e.comment().kind()) + " by " +
+             e.comment().user() + ": " + e.comment().comment().id() + " \"" +
+             e.comment().comment().text() + "\"";
+    case v1::WatchEvent::kHeartbeat:
+      return "heartbeat revision " + std::to_string(e.heartbeat().revision());
+    default:
+      return "unknown event";
+  }
+}
+
+void PrintTable(std::ostream& out, const std::vector<std::string>& headers,
+                const std::vector<std::vector<std::string>>& rows) {
+  std::vector<std::size_t> width(headers.size());
+  for (std::size_t i = 0; i < headers.size(); ++i) width[i] = headers[i].size();
+  for (const auto& r : rows)
+    for (std::size_t i = 0; i < r.size() && i < width.size(); ++i)
+      width[i] = std::max(width[i], r[i].size());
+  auto line = [&](const std::vector<std::string>& cells) {
+    std::string s;
+    for (std::size_t i = 0; i < cells.size() && i < width.size(); ++i) {
+      s += cells[i];
+      if (i + 1 < cells.size()) s += std::string(width[i] + 2 - cells[i].size(), ' ');
+    }
+    out << s << "\n";
+  };
+  line(headers);
+  for (const auto& r : rows) line(r);
+}
+
+std::string FormatNumber(double v) {
+  if (!std::isfinite(v)) return std::isnan(v) ? "nan" : (v > 0 ? "inf" : "-inf");
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.6g", v);
+  return buf;
+}
+
+std::string ErrorText(const client::Error& e, const std::string& address) {
+  std::ostringstream out;
+  out << "error: " << e.CodeName() << ": " << e.message << "\n";
+  if (!e.reason.empty() && e.reason != e.CodeName()) out << "  reason: " << e.reason << "\n";
+  if (!e.nodes.empty())
+    out << "  " << (e.nodes.size() == 1 ? "node: " : "nodes: ") << IdList(e.nodes, 50) << "\n";
+  if (e.line > 0) out << "  line: " << e.line << "\n";
+  for (const client::NodeConflictInfo& c : e.conflicts)
+    out << "  node " << c.node << " was changed by " << c.user << " at revision " << c.revision
+        << "\n";
+  std::string hint;
+  const std::string& r = e.reason;
+  switch (e.code) {
+    case grpc::StatusCode::UNAVAILABLE:
+      hint = "is skeletonlab-server running at " + address +
+             "? Start it, or point --server (or $SKELETONLAB_SERVER) at it";
+      break;
+    case grpc::StatusCode::DEADLINE_EXCEEDED:
+      hint = "the server did not answer in time: raise --timeout SECONDS";
+      break;
+    case grpc::StatusCode::UNAUTHENTICATED:
+      hint = "pass a valid --token (or set $SKELETONLAB_TOKEN)";
+      break;
+    case grpc::StatusCode::PERMISSION_DENIED:
+      hint = "ask the document's owner to share it with you (as editor to edit)";
+      break;
+    case grpc::StatusCode::ABORTED:
+      hint = "the document moved on: read it again (skeletonlab info DOC) and retry with the new "
+             "--expect-revision";
+      break;
+    case grpc::StatusCode::UNIMPLEMENTED:
+      hint = "this server does not offer that yet; update skeletonlab-server";
+      break;
+    default:
+      break;
+  }
+  if (r == "UNKNOWN_NODE" || (e.code == grpc::StatusCode::NOT_FOUND && !e.nodes.empty()))
+    hint = "check the node ids: `skeletonlab export DOC - --format json` lists the nodes";
+  else if (r == "UNKNOWN_DOCUMENT" || r == "NO_DOCUMENT")
+    hint = "`skeletonlab list` shows the documents you can see";
+  else if (r == "UNKNOWN_BRANCH" || r == "NO_BRANCH" || r == "NOT_LINKED")
+    hint = "a branch or link is named by two linked node ids A-B";
+  else if (r == "WOULD_SPLIT")
+    hint = "the edit would split the skeleton; for a branching node try "
+           "`--policy transfer --to NEIGHBOUR`, or remove a leaf-ending branch instead";
+  else if (r == "NO_MESH")
+    hint = "attach a mesh first: skeletonlab mesh attach DOC MESHFILE";
+  else if (r == "MESH_NOT_CLOSED" || r == "MESH_NOT_MANIFOLD")
+    hint = "this needs a closed, manifold mesh; repair the mesh and upload it again";
+  else if (r == "NOTHING_TO_UNDO")
+    hint = "you have no step left to undo on this document (undo is per user)";
+  else if (r == "NOTHING_TO_REDO")
+    hint = "there is nothing to redo: a new edit clears your redo steps";
+  else if (r == "UNDO_CONFLICT" || r == "REDO_CONFLICT")
+    hint = "someone changed those nodes since; restore an older revision (skeletonlab log, "
+           "skeletonlab restore) or edit them directly";
+  else if (r == "NOT_A_JOINT")
+    hint = "this needs joints (nodes with exactly two links)";
+  else if (r == "CLIPBOARD_EMPTY")
+    hint = "copy something first: skeletonlab apply DOC copy --nodes IDS --source ID";
+  if (!hint.empty()) out << "hint: " << hint << "\n";
+  return out.str();
+}
+
+}  // namespace skeletonlab::cli
