@@ -26,7 +26,10 @@ void PrintJson(Context& ctx, const Json& j) { *ctx.out << j.dump(2) << std::endl
 // with --json). Cancellation by Ctrl-C gives exit status 130.
 int Refused(Context& ctx, const Error& e) {
   if (e.code == grpc::StatusCode::CANCELLED && ctx.cancel && ctx.cancel->cancelled()) {
-    *ctx.err << "cancelled; nothing was committed\n";
+    *ctx.err << (ctx.cancel_commits_nothing
+                     ? "cancelled; nothing was committed\n"
+                     : "cancelled; the server may have completed the call before it heard "
+                       "(check with skeletonlab log DOC)\n");
     return kExitCancelled;
   }
   if (ctx.json) PrintJson(ctx, ErrorJson(e));
@@ -499,6 +502,7 @@ int RunExtract(Context& ctx, const ParsedArgs& a) {
       [&](double v) { p->set_medially_centered_speed_tradeoff(v); });
   if (a.Has("no-medially-centered")) p->set_is_medially_centered(false);
   ProgressPrinter progress(ctx);
+  ctx.cancel_commits_nothing = true;  // cancelling the extraction creates nothing
   auto r = ctx.client->ExtractSkeleton(req, [&](const v1::Progress& pr) { progress(pr); },
                                        ctx.Call());
   progress.Done();
@@ -535,6 +539,7 @@ void SetBatchOptions(const ParsedArgs& a, v1::ApplyCommandsRequest* req) {
 
 int SendBatch(Context& ctx, const v1::ApplyCommandsRequest& req, bool long_running, bool single) {
   ProgressPrinter progress(ctx);
+  ctx.cancel_commits_nothing = long_running;
   Result<v1::ApplyCommandsResponse> r =
       long_running ? ctx.client->ApplyCommandsWithProgress(
                          req, [&](const v1::Progress& p) { progress(p); }, ctx.Call())

@@ -26,6 +26,9 @@ struct Context {
   std::ostream* out = nullptr;
   std::ostream* err = nullptr;
   bool err_is_tty = false;
+  // Set while a call runs whose cancellation is guaranteed to commit nothing
+  // (the progress streams); other calls may have taken effect when cancelled.
+  bool cancel_commits_nothing = false;
 
   client::CallOptions Call() const {
     client::CallOptions c;
