@@ -347,6 +347,49 @@ TEST_F(ClientTest, HistoryCollaborationAndComments) {
   EXPECT_EQ(c.GetDocument(get).error().code, grpc::StatusCode::NOT_FOUND);
 }
 
+TEST_F(ClientTest, UploadAttachAndDownloadAMesh) {
+  Client c(Connect());
+  // A closed tetrahedron.
+  const std::string off =
+      "OFF\n4 4 0\n0 0 0\n1 0 0\n0 1 0\n0 0 1\n3 0 2 1\n3 0 1 3\n3 0 3 2\n3 1 2 3\n";
+  v1::MeshHeader h;
+  h.set_file_name("tetra.off");
+  auto m = c.UploadMesh(h, off);
+  ASSERT_TRUE(m.ok()) << m.error().ToString();
+  EXPECT_EQ(m->vertices(), 4u);
+  EXPECT_EQ(m->faces(), 4u);
+  EXPECT_TRUE(m->closed());
+  // Content-addressed: the same bytes, the same id.
+  EXPECT_EQ(c.UploadMesh(h, off)->id(), m->id());
+
+  std::string doc = NewChain(c, 3);
+  v1::AttachMeshRequest attach;
+  attach.set_document(doc);
+  attach.set_mesh(m->id());
+  ASSERT_TRUE(c.AttachMesh(attach).ok());
+  v1::GetMeshRequest by_doc;
+  by_doc.set_document(doc);
+  auto got = c.GetMesh(by_doc);
+  ASSERT_TRUE(got.ok());
+  EXPECT_EQ(got->id(), m->id());
+
+  v1::GetMeshRequest get;
+  get.set_mesh(m->id());
+  auto data = c.DownloadMesh(get);
+  ASSERT_TRUE(data.ok()) << data.error().ToString();
+  EXPECT_EQ(data->mesh.id(), m->id());
+  ASSERT_EQ(data->vertices.size(), 12u);
+  ASSERT_EQ(data->faces.size(), 12u);
+  for (std::uint32_t f : data->faces) EXPECT_LT(f, 4u);
+  float sum = 0;
+  for (float v : data->vertices) sum += v;
+  EXPECT_FLOAT_EQ(sum, 3.0f);
+
+  v1::GetMeshRequest unknown;
+  unknown.set_mesh("0123456789abcdef");
+  EXPECT_EQ(c.DownloadMesh(unknown).error().code, grpc::StatusCode::NOT_FOUND);
+}
+
 TEST(ConnectionTest, TlsNeedsBothCertificateAndKey) {
   ConnectionOptions o;
   o.tls.cert_file = "/nonexistent/cert.pem";
