@@ -54,9 +54,8 @@ Replica::Stats Replica::stats() const {
 
 bool Replica::WaitForRevision(std::uint64_t revision, std::chrono::milliseconds timeout) const {
   std::unique_lock lock(mu_);
-  return cv_.wait_for(lock, timeout, [&] {
-    return finished_ || (state_.data().has_snapshot && state_.data().revision >= revision);
-  }) && state_.data().has_snapshot && state_.data().revision >= revision;
+  auto reached = [&] { return delivered_synced_ && delivered_revision_ >= revision; };
+  return cv_.wait_for(lock, timeout, [&] { return finished_ || reached(); }) && reached();
 }
 
 ReplicaData Replica::Copy() const {
@@ -150,7 +149,6 @@ void Replica::Run() {
             break;
         }
       }
-      cv_.notify_all();
       if (outcome == ReplicaState::Outcome::kApplied) quick_resubscribes = 0;
       if (just_connected) {
         backoff = options_.initial_backoff;
@@ -162,6 +160,12 @@ void Replica::Run() {
         events.insert(events.begin(), std::move(c));
       }
       Deliver(events);
+      {
+        std::lock_guard lock(mu_);
+        delivered_revision_ = state_.data().revision;
+        delivered_synced_ = state_.data().has_snapshot;
+      }
+      cv_.notify_all();
       if (outcome == ReplicaState::Outcome::kGap ||
           outcome == ReplicaState::Outcome::kInconsistent) {
         resubscribe = true;

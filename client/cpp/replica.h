@@ -84,7 +84,8 @@ class Replica {
   Stats stats() const;
 
   // Waits until the replica holds a snapshot and its revision is at least
-  // `revision`. False on timeout or when the replica stopped.
+  // `revision`, and the events up to there have been delivered (on_event
+  // called, queued). False on timeout or when the replica stopped.
   bool WaitForRevision(std::uint64_t revision, std::chrono::milliseconds timeout) const;
 
   // Calls f(const ReplicaData&) under the replica's lock: keep it short.
@@ -118,6 +119,10 @@ class Replica {
   bool finished_ = false;
   std::optional<Error> error_;
   Stats stats_;
+  // The revision whose events have been delivered (0 and false before the
+  // first snapshot's).
+  std::uint64_t delivered_revision_ = 0;
+  bool delivered_synced_ = false;
   WatchStream* stream_ = nullptr;  // the open stream, for Stop()
 
   std::mutex queue_mu_;
