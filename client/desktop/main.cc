@@ -1,0 +1,246 @@
+// skeletonlab-desktop: the Qt5 editor of SkeletonLab documents.
+#include <QAction>
+#include <QApplication>
+#include <QDir>
+#include <QFileInfo>
+#include <QSurfaceFormat>
+#include <QTimer>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <string>
+
+#include "client/desktop/view/dialogs.h"
+#include "client/desktop/view/main_window.h"
+
+namespace {
+
+const char kUsage[] = R"(usage: skeletonlab-desktop [options]
+
+The SkeletonLab desktop editor: renders a document of a skeletonlab-server and
+sends your edits to it.
+
+options:
+  --server ADDR        host:port or unix:PATH (default $SKELETONLAB_SERVER, else
+                       127.0.0.1:50051)
+  --token T            access token (default $SKELETONLAB_TOKEN)
+  --user NAME          act as NAME on a server without authentication
+  --tls                use TLS (with --tls-ca, --tls-cert, --tls-key PEM files)
+  --tls-ca FILE, --tls-cert FILE, --tls-key FILE
+  --document ID        open this document (otherwise the open dialog is shown)
+  --screenshot FILE    render the document once at the fit view, write the
+                       picture as PNG and exit
+  --window-screenshot FILE
+                       the same, of the whole window
+  --view NAME          with a screenshot: front, side or top (default front)
+  --balls              show the nodes' balls
+  --no-mesh            hide the mesh
+  --wireframe          draw the mesh as a wireframe
+  --measure-fps SECONDS
+                       render continuously (orbiting) for SECONDS, print the
+                       frame rate and exit
+  --size WxH           window size (default 1280x820)
+  --samples N          multisampling (default 4; 0 disables)
+  --shortcuts          print the shortcut table (Markdown) and exit
+  --help               this text
+)";
+
+struct Args {
+  skeletonlab::client::ConnectionOptions connection;
+  QString document, screenshot, window_screenshot, view = QStringLiteral("front");
+  bool balls = false, no_mesh = false, wireframe = false, shortcuts = false;
+  double measure_seconds = 0;
+  int width = 1280, height = 820, samples = 4;
+};
+
+int ParseArgs(int argc, char** argv, Args* a) {
+  a->connection = skeletonlab::client::ConnectionOptions::FromEnvironment();
+  for (int i = 1; i < argc; ++i) {
+    std::string arg = argv[i];
+    auto value = [&](const char* name) -> const char* {
+      std::string prefix = std::string(name) + "=";
+      if (arg.rfind(prefix, 0) == 0) return argv[i] + prefix.size();
+      if (arg == name && i + 1 < argc) return argv[++i];
+      return nullptr;
+    };
+    auto is = [&](const char* name) {
+      return arg == name || arg.rfind(std::string(name) + "=", 0) == 0;
+    };
+    const char* v = nullptr;
+    if (arg == "--help" || arg == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (is("--server")) {
+      if (!(v = value("--server"))) return 2;
+      a->connection.address = v;
+    } else if (is("--token")) {
+      if (!(v = value("--token"))) return 2;
+      a->connection.token = v;
+    } else if (is("--user")) {
+      if (!(v = value("--user"))) return 2;
+      a->connection.user = v;
+    } else if (arg == "--tls") {
+      a->connection.tls.enabled = true;
+    } else if (is("--tls-ca")) {
+      if (!(v = value("--tls-ca"))) return 2;
+      a->connection.tls.enabled = true;
+      a->connection.tls.ca_file = v;
+    } else if (is("--tls-cert")) {
+      if (!(v = value("--tls-cert"))) return 2;
+      a->connection.tls.enabled = true;
+      a->connection.tls.cert_file = v;
+    } else if (is("--tls-key")) {
+      if (!(v = value("--tls-key"))) return 2;
+      a->connection.tls.enabled = true;
+      a->connection.tls.key_file = v;
+    } else if (is("--document")) {
+      if (!(v = value("--document"))) return 2;
+      a->document = QString::fromLocal8Bit(v);
+    } else if (is("--screenshot")) {
+      if (!(v = value("--screenshot"))) return 2;
+      a->screenshot = QString::fromLocal8Bit(v);
+    } else if (is("--window-screenshot")) {
+      if (!(v = value("--window-screenshot"))) return 2;
+      a->window_screenshot = QString::fromLocal8Bit(v);
+    } else if (is("--view")) {
+      if (!(v = value("--view"))) return 2;
+      a->view = QString::fromLocal8Bit(v);
+      if (a->view != "front" && a->view != "side" && a->view != "top") return 2;
+    } else if (arg == "--balls") {
+      a->balls = true;
+    } else if (arg == "--no-mesh") {
+      a->no_mesh = true;
+    } else if (arg == "--wireframe") {
+      a->wireframe = true;
+    } else if (arg == "--shortcuts") {
+      a->shortcuts = true;
+    } else if (is("--measure-fps")) {
+      if (!(v = value("--measure-fps"))) return 2;
+      a->measure_seconds = std::atof(v);
+      if (a->measure_seconds <= 0) return 2;
+    } else if (is("--size")) {
+      if (!(v = value("--size")) || std::sscanf(v, "%dx%d", &a->width, &a->height) != 2 ||
+          a->width < 100 || a->height < 100)
+        return 2;
+    } else if (is("--samples")) {
+      if (!(v = value("--samples"))) return 2;
+      a->samples = std::atoi(v);
+    } else {
+      std::fprintf(stderr, "skeletonlab-desktop: unknown option %s\n", arg.c_str());
+      return 2;
+    }
+  }
+  return -1;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  using namespace skeletonlab::desktop;
+  Args args;
+  int parsed = ParseArgs(argc, argv, &args);
+  if (parsed == 0) return 0;
+  if (parsed == 2) {
+    std::fputs(kUsage, stderr);
+    return 2;
+  }
+  QSurfaceFormat format;
+  format.setDepthBufferSize(24);
+  format.setSamples(std::max(0, args.samples));
+  QSurfaceFormat::setDefaultFormat(format);
+  QApplication app(argc, argv);
+  QApplication::setApplicationName(QStringLiteral("skeletonlab-desktop"));
+  if (args.shortcuts) {
+    std::fputs(ShortcutTableMarkdown().toStdString().c_str(), stdout);
+    return 0;
+  }
+  const bool batch =
+      !args.screenshot.isEmpty() || !args.window_screenshot.isEmpty() || args.measure_seconds > 0;
+  if (batch && args.document.isEmpty()) {
+    std::fputs("skeletonlab-desktop: --screenshot and --measure-fps need --document ID\n", stderr);
+    return 2;
+  }
+
+  MainWindow window(args.connection);
+  window.resize(args.width, args.height);
+  Renderer::Options o = window.viewport()->options();
+  o.show_balls = args.balls;
+  o.show_mesh = !args.no_mesh;
+  o.mesh_wireframe = args.wireframe;
+  window.viewport()->SetOptions(o);
+  if (QAction* a = window.action(QStringLiteral("view.balls"))) a->setChecked(o.show_balls);
+  if (QAction* a = window.action(QStringLiteral("view.mesh"))) a->setChecked(o.show_mesh);
+  if (QAction* a = window.action(QStringLiteral("view.wireframe"))) a->setChecked(o.mesh_wireframe);
+  window.show();
+  if (!window.Connect()) {
+    if (batch) {
+      std::fprintf(stderr, "skeletonlab-desktop: %s\n",
+                   window.messages()->last_error().toStdString().c_str());
+      return 1;
+    }
+  } else if (!args.document.isEmpty()) {
+    window.OpenDocument(args.document);
+  } else if (!batch) {
+    QTimer::singleShot(0, &window, [&window] { window.Trigger(QStringLiteral("file.open")); });
+  }
+  if (!batch) return app.exec();
+
+  int exit_code = 1;
+  QObject::connect(window.model(), &DocumentModel::failed, &app, [&](const QString& m) {
+    std::fprintf(stderr, "skeletonlab-desktop: %s\n", m.toStdString().c_str());
+    app.exit(1);
+  });
+  auto run = [&] {
+    Viewport* v = window.viewport();
+    if (!v->gl_ready()) {
+      std::fprintf(stderr, "skeletonlab-desktop: no usable OpenGL: %s\n",
+                   v->gl_error().toStdString().c_str());
+      app.exit(1);
+      return;
+    }
+    Camera::Preset preset = args.view == "side"  ? Camera::Preset::kSide
+                            : args.view == "top" ? Camera::Preset::kTop
+                                                 : Camera::Preset::kFront;
+    v->SetPreset(preset);
+    // Two turns of the event loop let the layout settle before grabbing.
+    QTimer::singleShot(200, &app, [&] {
+      Viewport* v = window.viewport();
+      if (args.measure_seconds > 0) {
+        v->StartMeasuring();
+        QTimer::singleShot(int(args.measure_seconds * 1000), &app, [&] {
+          std::uint64_t frames = 0;
+          double fps = window.viewport()->StopMeasuring(&frames);
+          const DocumentMirror& m = window.model()->mirror();
+          std::printf(
+              "fps %.1f (%llu frames in %.1f s) nodes %zu links %zu mesh_faces %zu size %dx%d "
+              "renderer \"%s\"\n",
+              fps, static_cast<unsigned long long>(frames), args.measure_seconds, m.node_count(),
+              m.link_count(), window.model()->mesh() ? window.model()->mesh()->face_count() : 0,
+              window.viewport()->width(), window.viewport()->height(),
+              window.viewport()->gl_renderer_name().toStdString().c_str());
+          std::fflush(stdout);
+          exit_code = 0;
+          app.exit(0);
+        });
+        return;
+      }
+      bool ok = true;
+      if (!args.screenshot.isEmpty()) ok &= v->Grab().save(args.screenshot, "PNG");
+      if (!args.window_screenshot.isEmpty())
+        ok &= window.grab().save(args.window_screenshot, "PNG");
+      if (!ok) std::fputs("skeletonlab-desktop: cannot write the picture\n", stderr);
+      exit_code = ok ? 0 : 1;
+      app.exit(exit_code);
+    });
+  };
+  if (window.IsReady())
+    QTimer::singleShot(0, &app, run);
+  else
+    QObject::connect(&window, &MainWindow::ready, &app, run);
+  QTimer::singleShot(120000, &app, [&] {
+    std::fputs("skeletonlab-desktop: the document did not load within 120 s\n", stderr);
+    app.exit(1);
+  });
+  int rc = app.exec();
+  return rc != 0 ? rc : exit_code;
+}

@@ -1,0 +1,204 @@
+#include "client/desktop/tools/commander.h"
+
+#include "client/desktop/model/error_text.h"
+
+namespace skeletonlab::desktop {
+
+Commander::Commander(Session* session, DocumentModel* model, QObject* parent)
+    : QObject(parent), session_(session), model_(model) {}
+
+void Commander::Report(const client::Error& e, const QString& label) {
+  emit error(ReadableError(e, label), e.nodes);
+}
+
+void Commander::Apply(std::vector<v1::Command> commands, const QString& label, ApplyOptions options,
+                      ApplyDone done) {
+  if (model_->document().isEmpty()) return;
+  v1::ApplyCommandsRequest req;
+  req.set_document(model_->document().toStdString());
+  for (v1::Command& c : commands) *req.add_commands() = std::move(c);
+  req.set_merge_key(options.merge_key);
+  req.set_validate_only(options.validate_only);
+  ++in_flight_;
+  session_->Edit<v1::ApplyCommandsResponse>(
+      [req](client::Client& c) { return c.ApplyCommands(req); }, this,
+      [this, label, options, done](client::Result<v1::ApplyCommandsResponse> r) {
+        --in_flight_;
+        if (!r.ok() && !options.quiet) Report(r.error(), label);
+        if (r.ok() && !options.validate_only && !options.quiet) {
+          QString summary;
+          for (const v1::OpReport& rep : r->reports())
+            if (!rep.summary().empty()) summary = QString::fromStdString(rep.summary());
+          emit info(summary.isEmpty()
+                        ? QStringLiteral("%1: revision %2").arg(label).arg(r->revision())
+                        : QStringLiteral("%1: %2").arg(label, summary));
+        }
+        if (done) done(r);
+        emit answered();
+      });
+}
+
+Job* Commander::ApplyLong(std::vector<v1::Command> commands, const QString& label, ApplyDone done) {
+  if (model_->document().isEmpty()) return nullptr;
+  v1::ApplyCommandsRequest req;
+  req.set_document(model_->document().toStdString());
+  for (v1::Command& c : commands) *req.add_commands() = std::move(c);
+  ++in_flight_;
+  return session_->Long<v1::ApplyCommandsResponse>(
+      label,
+      [req](client::Client& c, Job* job) {
+        client::CallOptions call;
+        call.cancel = job->token();
+        return c.ApplyCommandsWithProgress(
+            req,
+            [job](const v1::Progress& p) {
+              job->ReportProgress(p.fraction(), QString::fromStdString(p.stage()));
+            },
+            call);
+      },
+      this,
+      [this, label, done](client::Result<v1::ApplyCommandsResponse> r) {
+        --in_flight_;
+        if (!r.ok()) {
+          if (r.error().code == grpc::StatusCode::CANCELLED)
+            emit info(QStringLiteral("%1 cancelled; nothing was changed").arg(label));
+          else
+            Report(r.error(), label);
+        } else {
+          QString summary;
+          for (const v1::OpReport& rep : r->reports())
+            if (!rep.summary().empty()) summary = QString::fromStdString(rep.summary());
+          emit info(QStringLiteral("%1: %2").arg(
+              label,
+              summary.isEmpty() ? QStringLiteral("revision %1").arg(r->revision()) : summary));
+        }
+        if (done) done(r);
+        emit answered();
+      });
+}
+
+void Commander::Undo() {
+  if (model_->document().isEmpty()) return;
+  v1::UndoRequest req;
+  req.set_document(model_->document().toStdString());
+  ++in_flight_;
+  session_->Edit<v1::UndoResponse>([req](client::Client& c) { return c.Undo(req); }, this,
+                                   [this](client::Result<v1::UndoResponse> r) {
+                                     --in_flight_;
+                                     if (!r.ok())
+                                       Report(r.error(), QStringLiteral("Undo"));
+                                     else
+                                       emit info(QStringLiteral("Undid %1 (revision %2)")
+                                                     .arg(QString::fromStdString(r->op()))
+                                                     .arg(r->step_revision()));
+                                     emit answered();
+                                   });
+}
+
+void Commander::Redo() {
+  if (model_->document().isEmpty()) return;
+  v1::UndoRequest req;
+  req.set_document(model_->document().toStdString());
+  ++in_flight_;
+  session_->Edit<v1::UndoResponse>([req](client::Client& c) { return c.Redo(req); }, this,
+                                   [this](client::Result<v1::UndoResponse> r) {
+                                     --in_flight_;
+                                     if (!r.ok())
+                                       Report(r.error(), QStringLiteral("Redo"));
+                                     else
+                                       emit info(QStringLiteral("Redid %1 (revision %2)")
+                                                     .arg(QString::fromStdString(r->op()))
+                                                     .arg(r->step_revision()));
+                                     emit answered();
+                                   });
+}
+
+void Commander::SelectionCall(std::function<client::Result<v1::Selection>(client::Client&)> call,
+                              const QString& label) {
+  if (model_->document().isEmpty()) return;
+  model_->BeginSelectionRequest();
+  ++in_flight_;
+  session_->Edit<v1::Selection>(std::move(call), this,
+                                [this, label](client::Result<v1::Selection> r) {
+                                  --in_flight_;
+                                  model_->EndSelectionRequest();
+                                  if (!r.ok())
+                                    Report(r.error(), label);
+                                  else
+                                    model_->SetOwnSelection(*r);
+                                  emit answered();
+                                });
+}
+
+void Commander::Select(v1::SetSelectionRequest request) {
+  request.set_document(model_->document().toStdString());
+  SelectionCall([request](client::Client& c) { return c.SetSelection(request); },
+                QStringLiteral("Select"));
+}
+
+void Commander::SelectNodes(std::vector<std::uint64_t> nodes, v1::SetSelectionRequest::Mode mode) {
+  v1::SetSelectionRequest req;
+  if (nodes.empty() && mode == v1::SetSelectionRequest::REPLACE) {
+    SelectNone();
+    return;
+  }
+  if (nodes.empty()) return;
+  req.set_mode(mode);
+  for (std::uint64_t n : nodes) req.add_nodes(n);
+  Select(std::move(req));
+}
+
+void Commander::SelectBranches(std::vector<LinkPair> branches, v1::SetSelectionRequest::Mode mode) {
+  if (branches.empty() && mode == v1::SetSelectionRequest::REPLACE) {
+    SelectNone();
+    return;
+  }
+  if (branches.empty()) return;
+  v1::SetSelectionRequest req;
+  req.set_mode(mode);
+  for (const LinkPair& l : branches) {
+    v1::Link* link = req.add_branches();
+    link->set_a(l.first);
+    link->set_b(l.second);
+  }
+  Select(std::move(req));
+}
+
+void Commander::SelectNone() {
+  v1::SetSelectionRequest req;
+  req.set_none(true);
+  Select(std::move(req));
+}
+
+void Commander::SelectAll(bool branches) {
+  v1::SetSelectionRequest req;
+  req.set_mode(v1::SetSelectionRequest::REPLACE);
+  if (branches)
+    req.set_all_branches(true);
+  else
+    req.set_all(true);
+  Select(std::move(req));
+}
+
+void Commander::UndoSelection() {
+  v1::SelectionHistoryRequest req;
+  req.set_document(model_->document().toStdString());
+  SelectionCall([req](client::Client& c) { return c.UndoSelection(req); },
+                QStringLiteral("Undo selection"));
+}
+
+void Commander::RedoSelection() {
+  v1::SelectionHistoryRequest req;
+  req.set_document(model_->document().toStdString());
+  SelectionCall([req](client::Client& c) { return c.RedoSelection(req); },
+                QStringLiteral("Redo selection"));
+}
+
+void Commander::FetchSelection() {
+  v1::SelectionHistoryRequest req;
+  req.set_document(model_->document().toStdString());
+  SelectionCall([req](client::Client& c) { return c.GetSelection(req); },
+                QStringLiteral("Reading the selection"));
+}
+
+}  // namespace skeletonlab::desktop

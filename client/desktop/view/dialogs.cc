@@ -1,0 +1,620 @@
+#include "client/desktop/view/dialogs.h"
+
+#include <QCheckBox>
+#include <QComboBox>
+#include <QDateTime>
+#include <QDialogButtonBox>
+#include <QDoubleSpinBox>
+#include <QFormLayout>
+#include <QHBoxLayout>
+#include <QHeaderView>
+#include <QKeySequence>
+#include <QLabel>
+#include <QLineEdit>
+#include <QListWidget>
+#include <QPushButton>
+#include <QRadioButton>
+#include <QSlider>
+#include <QSpinBox>
+#include <QStackedWidget>
+#include <QTableWidget>
+#include <QTextBrowser>
+#include <QVBoxLayout>
+
+#include "client/desktop/model/error_text.h"
+#include "client/desktop/tools/operations.h"
+
+namespace skeletonlab::desktop {
+
+// ---------------------------------------------------------------- connection
+
+ConnectionDialog::ConnectionDialog(const client::ConnectionOptions& current, QWidget* parent)
+    : QDialog(parent), base_(current) {
+  setWindowTitle(QStringLiteral("Connect to a SkeletonLab server"));
+  setObjectName(QStringLiteral("dialog.connect"));
+  auto* form = new QFormLayout;
+  address_ = new QLineEdit(QString::fromStdString(current.address));
+  address_->setPlaceholderText(QStringLiteral("host:port or unix:PATH"));
+  user_ = new QLineEdit(QString::fromStdString(current.user));
+  user_->setPlaceholderText(QStringLiteral("a name, on a server without authentication"));
+  token_ = new QLineEdit(QString::fromStdString(current.token));
+  token_->setEchoMode(QLineEdit::Password);
+  token_->setPlaceholderText(QStringLiteral("sent as authorization: Bearer TOKEN"));
+  tls_ = new QCheckBox(QStringLiteral("Use TLS"));
+  tls_->setChecked(current.tls.enabled);
+  ca_ = new QLineEdit(QString::fromStdString(current.tls.ca_file));
+  ca_->setPlaceholderText(QStringLiteral("CA file (PEM); empty: the system's"));
+  cert_ = new QLineEdit(QString::fromStdString(current.tls.cert_file));
+  cert_->setPlaceholderText(QStringLiteral("client certificate (PEM), optional"));
+  key_ = new QLineEdit(QString::fromStdString(current.tls.key_file));
+  key_->setPlaceholderText(QStringLiteral("client key (PEM), optional"));
+  form->addRow(QStringLiteral("Server"), address_);
+  form->addRow(QStringLiteral("User"), user_);
+  form->addRow(QStringLiteral("Token"), token_);
+  form->addRow(QString(), tls_);
+  form->addRow(QStringLiteral("CA file"), ca_);
+  form->addRow(QStringLiteral("Certificate"), cert_);
+  form->addRow(QStringLiteral("Key"), key_);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  buttons->button(QDialogButtonBox::Ok)->setText(QStringLiteral("Connect"));
+  connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  auto* layout = new QVBoxLayout(this);
+  layout->addLayout(form);
+  layout->addWidget(buttons);
+}
+
+client::ConnectionOptions ConnectionDialog::options() const {
+  client::ConnectionOptions o = base_;
+  o.address = address_->text().trimmed().toStdString();
+  o.user = user_->text().trimmed().toStdString();
+  o.token = token_->text().trimmed().toStdString();
+  o.tls.enabled = tls_->isChecked();
+  o.tls.ca_file = ca_->text().trimmed().toStdString();
+  o.tls.cert_file = cert_->text().trimmed().toStdString();
+  o.tls.key_file = key_->text().trimmed().toStdString();
+  return o;
+}
+
+// ---------------------------------------------------------------- open
+
+OpenDocumentDialog::OpenDocumentDialog(Session* session, QWidget* parent)
+    : QDialog(parent), session_(session) {
+  setWindowTitle(QStringLiteral("Open a document"));
+  setObjectName(QStringLiteral("dialog.open"));
+  resize(640, 380);
+  table_ = new QTableWidget(0, 6);
+  table_->setHorizontalHeaderLabels({QStringLiteral("Id"), QStringLiteral("Name"),
+                                     QStringLiteral("Revision"), QStringLiteral("Nodes"),
+                                     QStringLiteral("Mesh"), QStringLiteral("Owner")});
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setSelectionBehavior(QAbstractItemView::SelectRows);
+  table_->setSelectionMode(QAbstractItemView::SingleSelection);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->hide();
+  status_ = new QLabel(QStringLiteral("Loading..."));
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Open | QDialogButtonBox::Cancel);
+  auto* refresh = buttons->addButton(QStringLiteral("Refresh"), QDialogButtonBox::ResetRole);
+  connect(refresh, &QPushButton::clicked, this, &OpenDocumentDialog::Refresh);
+  auto accept_row = [this] {
+    int row = table_->currentRow();
+    if (row < 0) return;
+    chosen_ = table_->item(row, 0)->text();
+    accept();
+  };
+  connect(buttons, &QDialogButtonBox::accepted, this, accept_row);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  connect(table_, &QTableWidget::cellDoubleClicked, this, accept_row);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(table_);
+  layout->addWidget(status_);
+  layout->addWidget(buttons);
+  Refresh();
+}
+
+void OpenDocumentDialog::Refresh() {
+  status_->setText(QStringLiteral("Loading..."));
+  session_->Read<std::vector<v1::Document>>(
+      [](client::Client& c) { return c.ListAllDocuments(); }, this,
+      [this](client::Result<std::vector<v1::Document>> r) {
+        if (!r.ok()) {
+          status_->setText(ReadableError(r.error(), QStringLiteral("Listing documents")));
+          return;
+        }
+        table_->setRowCount(int(r->size()));
+        int row = 0;
+        for (const v1::Document& d : *r) {
+          QStringList cells = {QString::fromStdString(d.id()),
+                               QString::fromStdString(d.name()),
+                               QString::number(d.revision()),
+                               QString::number(d.nodes()),
+                               d.mesh().empty() ? QStringLiteral("-") : QStringLiteral("yes"),
+                               QString::fromStdString(d.owner())};
+          for (int c = 0; c < cells.size(); ++c)
+            table_->setItem(row, c, new QTableWidgetItem(cells[c]));
+          ++row;
+        }
+        table_->resizeColumnsToContents();
+        if (row > 0) table_->selectRow(0);
+        status_->setText(QStringLiteral("%1 document(s)").arg(row));
+      });
+}
+
+// ---------------------------------------------------------------- parameters
+
+ParameterDialog::ParameterDialog(const QString& title, const QString& explanation, QWidget* parent)
+    : QDialog(parent) {
+  setWindowTitle(title);
+  auto* layout = new QVBoxLayout(this);
+  if (!explanation.isEmpty()) {
+    auto* label = new QLabel(explanation);
+    label->setWordWrap(true);
+    label->setMaximumWidth(460);
+    layout->addWidget(label);
+  }
+  form_ = new QFormLayout;
+  layout->addLayout(form_);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
+  buttons->button(QDialogButtonBox::Ok)->setText(QStringLiteral("Apply"));
+  connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  layout->addWidget(buttons);
+}
+
+namespace {
+QDoubleSpinBox* MakeDouble(double value, double min, double max, int decimals) {
+  auto* s = new QDoubleSpinBox;
+  s->setRange(min, max);
+  s->setDecimals(decimals);
+  s->setValue(value);
+  s->setSingleStep(std::max(std::abs(value) * 0.1, std::pow(10.0, -decimals)));
+  s->setMinimumWidth(110);
+  return s;
+}
+}  // namespace
+
+void ParameterDialog::AddDouble(const QString& key, const QString& label, double value, double min,
+                                double max, int decimals, const QString& tip) {
+  auto* s = MakeDouble(value, min, max, decimals);
+  s->setToolTip(tip);
+  doubles_[key] = s;
+  form_->addRow(label, s);
+}
+
+void ParameterDialog::AddOptionalDouble(const QString& key, const QString& label, double value,
+                                        double min, double max, const QString& default_text,
+                                        int decimals) {
+  auto* s = MakeDouble(value, min, max, decimals);
+  auto* d = new QCheckBox(default_text);
+  d->setChecked(true);
+  s->setEnabled(false);
+  connect(d, &QCheckBox::toggled, s, [s](bool on) { s->setEnabled(!on); });
+  auto* row = new QHBoxLayout;
+  row->addWidget(s);
+  row->addWidget(d);
+  doubles_[key] = s;
+  defaults_[key] = d;
+  form_->addRow(label, row);
+}
+
+void ParameterDialog::AddInt(const QString& key, const QString& label, int value, int min,
+                             int max) {
+  auto* s = new QSpinBox;
+  s->setRange(min, max);
+  s->setValue(value);
+  ints_[key] = s;
+  form_->addRow(label, s);
+}
+
+void ParameterDialog::AddOptionalInt(const QString& key, const QString& label, int value, int min,
+                                     int max, const QString& default_text) {
+  auto* s = new QSpinBox;
+  s->setRange(min, max);
+  s->setValue(value);
+  auto* d = new QCheckBox(default_text);
+  d->setChecked(true);
+  s->setEnabled(false);
+  connect(d, &QCheckBox::toggled, s, [s](bool on) { s->setEnabled(!on); });
+  auto* row = new QHBoxLayout;
+  row->addWidget(s);
+  row->addWidget(d);
+  ints_[key] = s;
+  defaults_[key] = d;
+  form_->addRow(label, row);
+}
+
+void ParameterDialog::AddBool(const QString& key, const QString& label, bool value) {
+  auto* c = new QCheckBox(label);
+  c->setChecked(value);
+  bools_[key] = c;
+  form_->addRow(QString(), c);
+}
+
+void ParameterDialog::AddChoice(const QString& key, const QString& label,
+                                const QStringList& choices, int current) {
+  auto* c = new QComboBox;
+  c->addItems(choices);
+  c->setCurrentIndex(current);
+  choices_[key] = c;
+  form_->addRow(label, c);
+}
+
+void ParameterDialog::AddVector(const QString& key, const QString& label, QVector3D value) {
+  auto* row = new QHBoxLayout;
+  std::array<QDoubleSpinBox*, 3> boxes{};
+  for (int k = 0; k < 3; ++k) {
+    boxes[k] = MakeDouble(value[k], -1e9, 1e9, 5);
+    boxes[k]->setMinimumWidth(90);
+    row->addWidget(boxes[k]);
+  }
+  vectors_[key] = boxes;
+  form_->addRow(label, row);
+}
+
+void ParameterDialog::AddNote(const QString& text) {
+  auto* l = new QLabel(text);
+  l->setWordWrap(true);
+  l->setStyleSheet(QStringLiteral("color: #555;"));
+  form_->addRow(l);
+}
+
+double ParameterDialog::Double(const QString& key) const { return doubles_.value(key)->value(); }
+
+std::optional<double> ParameterDialog::OptionalDouble(const QString& key) const {
+  if (defaults_.contains(key) && defaults_.value(key)->isChecked()) return std::nullopt;
+  return doubles_.value(key)->value();
+}
+
+int ParameterDialog::Int(const QString& key) const { return ints_.value(key)->value(); }
+
+std::optional<int> ParameterDialog::OptionalInt(const QString& key) const {
+  if (defaults_.contains(key) && defaults_.value(key)->isChecked()) return std::nullopt;
+  return ints_.value(key)->value();
+}
+
+bool ParameterDialog::Bool(const QString& key) const { return bools_.value(key)->isChecked(); }
+int ParameterDialog::Choice(const QString& key) const {
+  return choices_.value(key)->currentIndex();
+}
+
+QVector3D ParameterDialog::Vector(const QString& key) const {
+  const auto& b = vectors_[key];
+  return QVector3D(b[0]->value(), b[1]->value(), b[2]->value());
+}
+
+void ParameterDialog::SetDouble(const QString& key, double v) {
+  if (defaults_.contains(key)) defaults_.value(key)->setChecked(false);
+  doubles_.value(key)->setValue(v);
+}
+void ParameterDialog::SetInt(const QString& key, int v) {
+  if (defaults_.contains(key)) defaults_.value(key)->setChecked(false);
+  ints_.value(key)->setValue(v);
+}
+void ParameterDialog::SetBool(const QString& key, bool v) { bools_.value(key)->setChecked(v); }
+void ParameterDialog::SetChoice(const QString& key, int index) {
+  choices_.value(key)->setCurrentIndex(index);
+}
+
+// ---------------------------------------------------------------- remove branching
+
+RemoveBranchingDialog::RemoveBranchingDialog(std::uint64_t node,
+                                             const std::vector<std::uint64_t>& neighbours,
+                                             const DocumentMirror& mirror, Preview preview,
+                                             QWidget* parent)
+    : QDialog(parent), node_(node), neighbours_(neighbours), preview_(std::move(preview)) {
+  setWindowTitle(QStringLiteral("Remove branching node %1").arg(node));
+  setObjectName(QStringLiteral("dialog.remove-branching"));
+  pages_ = new QStackedWidget;
+
+  // Step 1: the choice.
+  auto* p1 = new QWidget;
+  auto* l1 = new QVBoxLayout(p1);
+  auto* intro = new QLabel(
+      QStringLiteral("<b>Step 1 of 3.</b> Node %1 is a branching node with %2 links. When it is "
+                     "removed, its links need somewhere to go. Choose:")
+          .arg(node)
+          .arg(neighbours.size()));
+  intro->setWordWrap(true);
+  l1->addWidget(intro);
+  detach_ = new QRadioButton(QStringLiteral("Detach: delete its links"));
+  auto* detach_text = new QLabel(
+      QStringLiteral("Every leaf-ending branch hanging from node %1 is removed whole; the other "
+                     "branches lose this end and become leaf-ending. Refused if the rest would "
+                     "fall apart into separate pieces.")
+          .arg(node));
+  detach_text->setWordWrap(true);
+  detach_text->setIndent(24);
+  transfer_ = new QRadioButton(QStringLiteral("Transfer: give its links to one neighbour"));
+  auto* transfer_text =
+      new QLabel(QStringLiteral("Every link of node %1 moves to the neighbour you pick next; "
+                                "nothing else is removed and the skeleton stays connected.")
+                     .arg(node));
+  transfer_text->setWordWrap(true);
+  transfer_text->setIndent(24);
+  transfer_->setChecked(true);
+  l1->addWidget(transfer_);
+  l1->addWidget(transfer_text);
+  l1->addWidget(detach_);
+  l1->addWidget(detach_text);
+  l1->addStretch();
+  pages_->addWidget(p1);
+
+  // Step 2: the neighbour.
+  auto* p2 = new QWidget;
+  auto* l2 = new QVBoxLayout(p2);
+  auto* pick_text = new QLabel(
+      QStringLiteral("<b>Step 2 of 3.</b> Which neighbour receives the links of node %1? Pick "
+                     "one in the list, or click it in the view (it is highlighted).")
+          .arg(node));
+  pick_text->setWordWrap(true);
+  l2->addWidget(pick_text);
+  list_ = new QListWidget;
+  for (std::uint64_t n : neighbours) {
+    QString kind = QString::fromLatin1(KindName(mirror.Kind(n)));
+    auto* item = new QListWidgetItem(
+        QStringLiteral("node %1 (%2, %3 links)").arg(n).arg(kind).arg(mirror.Neighbors(n).size()));
+    item->setData(Qt::UserRole, QVariant::fromValue<qulonglong>(n));
+    list_->addItem(item);
+  }
+  l2->addWidget(list_);
+  auto* pick = new QPushButton(QStringLiteral("Pick in the view"));
+  connect(pick, &QPushButton::clicked, this, &RemoveBranchingDialog::pickInView);
+  l2->addWidget(pick);
+  connect(list_, &QListWidget::currentRowChanged, this, [this](int row) {
+    if (row >= 0 && row < int(neighbours_.size())) emit neighbourChanged(neighbours_[row]);
+  });
+  pages_->addWidget(p2);
+
+  // Step 3: what will happen.
+  auto* p3 = new QWidget;
+  auto* l3 = new QVBoxLayout(p3);
+  auto* confirm =
+      new QLabel(QStringLiteral("<b>Step 3 of 3.</b> This is what the server will do:"));
+  l3->addWidget(confirm);
+  summary_ = new QLabel;
+  summary_->setWordWrap(true);
+  summary_->setMinimumHeight(60);
+  l3->addWidget(summary_);
+  l3->addStretch();
+  pages_->addWidget(p3);
+
+  back_ = new QPushButton(QStringLiteral("Back"));
+  next_ = new QPushButton(QStringLiteral("Next"));
+  next_->setDefault(true);
+  auto* cancel = new QPushButton(QStringLiteral("Cancel"));
+  connect(back_, &QPushButton::clicked, this,
+          [this] { Go(step_ == 2 && !transfer() ? 0 : step_ - 1); });
+  connect(next_, &QPushButton::clicked, this, [this] {
+    if (step_ == 2) {
+      accept();
+      return;
+    }
+    if (step_ == 1 && list_->currentRow() < 0) return;
+    Go(step_ == 0 && !transfer() ? 2 : step_ + 1);
+  });
+  connect(cancel, &QPushButton::clicked, this, &QDialog::reject);
+  auto* buttons = new QHBoxLayout;
+  buttons->addStretch();
+  buttons->addWidget(back_);
+  buttons->addWidget(next_);
+  buttons->addWidget(cancel);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(pages_);
+  layout->addLayout(buttons);
+  resize(480, 300);
+  Go(0);
+}
+
+bool RemoveBranchingDialog::transfer() const { return transfer_->isChecked(); }
+
+std::optional<std::uint64_t> RemoveBranchingDialog::transfer_to() const {
+  if (!transfer()) return std::nullopt;
+  int row = list_->currentRow();
+  if (row < 0 || row >= int(neighbours_.size())) return std::nullopt;
+  return neighbours_[row];
+}
+
+void RemoveBranchingDialog::ChooseNeighbour(std::uint64_t id) {
+  for (std::size_t i = 0; i < neighbours_.size(); ++i)
+    if (neighbours_[i] == id) list_->setCurrentRow(int(i));
+}
+
+void RemoveBranchingDialog::Go(int step) {
+  step_ = std::clamp(step, 0, 2);
+  pages_->setCurrentIndex(step_);
+  back_->setEnabled(step_ > 0);
+  next_->setText(step_ == 2 ? QStringLiteral("Remove") : QStringLiteral("Next"));
+  if (step_ == 1 && list_->currentRow() < 0 && !neighbours_.empty()) list_->setCurrentRow(0);
+  if (step_ == 2) UpdatePreview();
+}
+
+void RemoveBranchingDialog::UpdatePreview() {
+  summary_->setText(QStringLiteral("Asking the server..."));
+  next_->setEnabled(false);
+  std::optional<std::uint64_t> to = transfer_to();
+  QPointer<RemoveBranchingDialog> self(this);
+  preview_(to, [self, to](bool ok, QString text) {
+    if (!self) return;
+    QString head = to ? QStringLiteral("Node %1 is removed and its links move to node %2.")
+                            .arg(self->node_)
+                            .arg(*to)
+                      : QStringLiteral("Node %1 is removed with its links.").arg(self->node_);
+    self->summary_->setText(ok ? head + QStringLiteral(" ") + text : text);
+    self->next_->setEnabled(ok);
+  });
+}
+
+// ---------------------------------------------------------------- slide
+
+SlideDialog::SlideDialog(std::uint64_t node, std::uint64_t low, std::uint64_t high, double t,
+                         QWidget* parent)
+    : QDialog(parent) {
+  setWindowTitle(QStringLiteral("Slide node %1").arg(node));
+  setObjectName(QStringLiteral("dialog.slide"));
+  auto* layout = new QVBoxLayout(this);
+  auto* text = new QLabel(QStringLiteral("Drag to move joint %1 along the segment between node "
+                                         "%2 (t = 0) and node %3 (t = 1). The whole slide is "
+                                         "one undo step.")
+                              .arg(node)
+                              .arg(low)
+                              .arg(high));
+  text->setWordWrap(true);
+  layout->addWidget(text);
+  auto* row = new QHBoxLayout;
+  row->addWidget(new QLabel(QString::number(low)));
+  slider_ = new QSlider(Qt::Horizontal);
+  slider_->setRange(0, 1000);
+  slider_->setValue(int(std::round(std::clamp(t, 0.0, 1.0) * 1000)));
+  row->addWidget(slider_, 1);
+  row->addWidget(new QLabel(QString::number(high)));
+  layout->addLayout(row);
+  value_ = new QLabel;
+  layout->addWidget(value_);
+  auto show = [this] { value_->setText(QStringLiteral("t = %1").arg(this->t(), 0, 'f', 3)); };
+  show();
+  connect(slider_, &QSlider::valueChanged, this, [this, show] {
+    show();
+    emit slid(this->t());
+  });
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::accept);
+  layout->addWidget(buttons);
+}
+
+double SlideDialog::t() const { return slider_->value() / 1000.0; }
+void SlideDialog::SetT(double t) { slider_->setValue(int(std::round(t * 1000))); }
+
+// ---------------------------------------------------------------- check
+
+CheckDialog::CheckDialog(const v1::CheckReport& r, QWidget* parent) : QDialog(parent) {
+  setWindowTitle(QStringLiteral("Quality report (revision %1)").arg(r.revision()));
+  setObjectName(QStringLiteral("dialog.check"));
+  auto* layout = new QVBoxLayout(this);
+  auto* text = new QTextBrowser;
+  QString html = QStringLiteral("<table cellspacing=4>");
+  auto row = [&](const QString& k, const QString& v) {
+    html += QStringLiteral("<tr><td>%1</td><td align=right><b>%2</b></td></tr>").arg(k, v);
+  };
+  auto num = [](std::uint64_t v) { return QString::number(v); };
+  row(QStringLiteral("Nodes"), num(r.nodes()));
+  row(QStringLiteral("Links"), num(r.links()));
+  row(QStringLiteral("Leaves / joints / branching / articulations / isolated"),
+      QStringLiteral("%1 / %2 / %3 / %4 / %5")
+          .arg(r.kinds().leaf())
+          .arg(r.kinds().joint())
+          .arg(r.kinds().branching())
+          .arg(r.kinds().articulation())
+          .arg(r.kinds().isolated()));
+  row(QStringLiteral("Branches: leaf-ending / internal / looping / ring"),
+      QStringLiteral("%1 / %2 / %3 / %4")
+          .arg(r.leaf_ending_branches())
+          .arg(r.internal_branches())
+          .arg(r.looping_branches())
+          .arg(r.ring_branches()));
+  row(QStringLiteral("Components"), num(r.components()));
+  row(QStringLiteral("Loops"), num(r.loops()));
+  row(QStringLiteral("Nodes outside the mesh"),
+      r.has_mesh() ? num(r.nodes_outside()) : QStringLiteral("no mesh"));
+  row(QStringLiteral("Spurious candidates (end balls intersect)"), num(r.spurious_candidates()));
+  row(QStringLiteral("Leaf balls intersecting other balls"), num(r.intersecting_leaf_balls()));
+  row(QStringLiteral("Zero radii / non-finite radii"),
+      QStringLiteral("%1 / %2").arg(r.zero_radii()).arg(r.non_finite_radii()));
+  row(QStringLiteral("Duplicate positions"), num(r.duplicate_positions()));
+  row(QStringLiteral("Total length"), QString::number(r.total_length(), 'g', 6));
+  row(QStringLiteral("Centeredness (mean offset / radius)"),
+      r.centeredness() < 0 ? QStringLiteral("no mesh") : QString::number(r.centeredness(), 'g', 4));
+  html += QStringLiteral("</table>");
+  text->setHtml(html);
+  layout->addWidget(text);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close);
+  std::vector<std::uint64_t> outside(r.outside_nodes().begin(), r.outside_nodes().end());
+  std::vector<LinkPair> spurious;
+  for (const v1::Link& l : r.spurious_branches()) spurious.push_back({l.a(), l.b()});
+  if (!outside.empty()) {
+    auto* b =
+        buttons->addButton(QStringLiteral("Select nodes outside"), QDialogButtonBox::ActionRole);
+    connect(b, &QPushButton::clicked, this, [this, outside] { emit selectNodes(outside); });
+  }
+  if (!spurious.empty()) {
+    auto* b = buttons->addButton(QStringLiteral("Select spurious branches"),
+                                 QDialogButtonBox::ActionRole);
+    connect(b, &QPushButton::clicked, this, [this, spurious] { emit selectBranches(spurious); });
+  }
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  layout->addWidget(buttons);
+  resize(520, 440);
+}
+
+// ---------------------------------------------------------------- shortcuts
+
+namespace {
+struct Gesture {
+  const char* what;
+  const char* how;
+};
+const Gesture kGestures[] = {
+    {"Select a node (node mode) or branch (branch mode)",
+     "left click; Shift+click adds, Ctrl+click toggles"},
+    {"Rubber-band selection", "left drag on empty space; Shift adds, Ctrl removes"},
+    {"Orbit", "right drag (or Alt + left drag)"},
+    {"Pan", "middle drag (or Shift + right drag)"},
+    {"Zoom", "mouse wheel, towards the cursor"},
+    {"Move / rotate the selection", "W or E, then drag an arrow, the centre square or a ring"},
+};
+}  // namespace
+
+QString ShortcutTableMarkdown() {
+  QString md = QStringLiteral("| action | key | menu | what it does |\n|---|---|---|---|\n");
+  for (const ActionSpec& a : ActionCatalog()) {
+    if (!*a.shortcut) continue;
+    QString label = QString::fromUtf8(a.label);
+    label.remove(QStringLiteral("..."));
+    QString key = QKeySequence(QString::fromUtf8(a.shortcut)).toString(QKeySequence::NativeText);
+    key.replace(QStringLiteral("|"), QStringLiteral("\\|"));
+    md += QStringLiteral("| %1 | `%2` | %3 | %4 |\n")
+              .arg(label, key, QString::fromUtf8(a.menu), QString::fromUtf8(a.tip));
+  }
+  md += QStringLiteral("\n| gesture | mouse |\n|---|---|\n");
+  for (const Gesture& g : kGestures)
+    md += QStringLiteral("| %1 | %2 |\n").arg(QString::fromUtf8(g.what), QString::fromUtf8(g.how));
+  return md;
+}
+
+ShortcutsDialog::ShortcutsDialog(QWidget* parent) : QDialog(parent) {
+  setWindowTitle(QStringLiteral("Shortcuts and gestures"));
+  setObjectName(QStringLiteral("dialog.shortcuts"));
+  auto* table = new QTableWidget(0, 3);
+  table->setHorizontalHeaderLabels(
+      {QStringLiteral("Key"), QStringLiteral("Action"), QStringLiteral("What it does")});
+  table->verticalHeader()->hide();
+  table->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  auto add = [&](const QString& key, const QString& action, const QString& tip) {
+    int row = table->rowCount();
+    table->insertRow(row);
+    table->setItem(row, 0, new QTableWidgetItem(key));
+    table->setItem(row, 1, new QTableWidgetItem(action));
+    table->setItem(row, 2, new QTableWidgetItem(tip));
+  };
+  for (const Gesture& g : kGestures)
+    add(QString::fromUtf8(g.how), QString::fromUtf8(g.what), QString());
+  for (const ActionSpec& a : ActionCatalog()) {
+    if (!*a.shortcut) continue;
+    QString label = QString::fromUtf8(a.label);
+    label.remove(QStringLiteral("..."));
+    QString scope = a.scope == ActionScope::kNodeMode     ? QStringLiteral(" (node mode)")
+                    : a.scope == ActionScope::kBranchMode ? QStringLiteral(" (branch mode)")
+                                                          : QString();
+    add(QKeySequence(QString::fromUtf8(a.shortcut)).toString(QKeySequence::NativeText),
+        label + scope, QString::fromUtf8(a.tip));
+  }
+  table->resizeColumnsToContents();
+  table->horizontalHeader()->setStretchLastSection(true);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(table);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  layout->addWidget(buttons);
+  resize(760, 560);
+}
+
+}  // namespace skeletonlab::desktop

@@ -1,0 +1,528 @@
+#include "client/desktop/view/renderer.h"
+
+#include <QOpenGLContext>
+#include <algorithm>
+
+#include "client/desktop/model/document_model.h"
+
+namespace skeletonlab::desktop {
+
+namespace {
+
+#ifndef GL_PROGRAM_POINT_SIZE
+#define GL_PROGRAM_POINT_SIZE 0x8642
+#endif
+#ifndef GL_POINT_SPRITE
+#define GL_POINT_SPRITE 0x8861
+#endif
+
+// Attribute locations shared by the programs that read the node buffer.
+constexpr GLuint kPos = 0, kRadius = 1, kKind = 2, kMoving = 3, kCorner = 4, kNormal = 5;
+
+const char* kNodeVertex = R"(#version 330
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in float a_radius;
+layout(location = 2) in float a_kind;
+layout(location = 3) in float a_moving;
+uniform mat4 u_view_projection;
+uniform mat4 u_preview;
+uniform float u_point_size;
+uniform vec3 u_colors[5];
+uniform int u_uniform_color;
+uniform vec4 u_color;
+out vec4 v_color;
+void main() {
+  if (a_kind < -0.5) {
+    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+    gl_PointSize = 1.0;
+    v_color = vec4(0.0);
+    return;
+  }
+  vec4 p = vec4(a_pos, 1.0);
+  if (a_moving > 0.5) p = u_preview * p;
+  gl_Position = u_view_projection * p;
+  gl_PointSize = u_point_size;
+  v_color = u_uniform_color != 0 ? u_color : vec4(u_colors[int(a_kind + 0.5)], 1.0);
+}
+)";
+
+// Point sprites: a shaded sphere, or (u_ring) a ring for selections.
+const char* kNodeFragment = R"(#version 330
+in vec4 v_color;
+uniform int u_ring;
+out vec4 frag_color;
+void main() {
+  vec2 c = gl_PointCoord * 2.0 - 1.0;
+  float r2 = dot(c, c);
+  if (r2 > 1.0) discard;
+  if (u_ring != 0) {
+    if (r2 < 0.42) discard;
+    frag_color = v_color;
+    return;
+  }
+  vec3 n = vec3(c.x, -c.y, sqrt(1.0 - r2));
+  float d = max(dot(n, normalize(vec3(-0.35, 0.45, 0.82))), 0.0);
+  vec3 rgb = v_color.rgb * (0.42 + 0.58 * d) + vec3(0.28) * pow(d, 20.0);
+  // A dark rim keeps neighbouring nodes apart.
+  rgb *= mix(1.0, 0.55, smoothstep(0.72, 1.0, r2));
+  frag_color = vec4(rgb, 1.0);
+}
+)";
+
+const char* kLineFragment = R"(#version 330
+in vec4 v_color;
+out vec4 frag_color;
+void main() { frag_color = v_color; }
+)";
+
+const char* kBallVertex = R"(#version 330
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in float a_radius;
+layout(location = 2) in float a_kind;
+layout(location = 3) in float a_moving;
+layout(location = 4) in vec2 a_corner;
+uniform mat4 u_view;
+uniform mat4 u_projection;
+uniform mat4 u_preview;
+uniform vec3 u_colors[5];
+out vec2 v_uv;
+out vec3 v_color;
+void main() {
+  if (a_kind < -0.5 || a_radius <= 0.0) {
+    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+    v_uv = vec2(2.0);
+    v_color = vec3(0.0);
+    return;
+  }
+  vec4 p = vec4(a_pos, 1.0);
+  if (a_moving > 0.5) p = u_preview * p;
+  vec4 c = u_view * p;
+  c.xy += a_corner * a_radius;
+  gl_Position = u_projection * c;
+  v_uv = a_corner;
+  v_color = u_colors[int(a_kind + 0.5)];
+}
+)";
+
+const char* kBallFragment = R"(#version 330
+in vec2 v_uv;
+in vec3 v_color;
+uniform float u_alpha;
+out vec4 frag_color;
+void main() {
+  float r2 = dot(v_uv, v_uv);
+  if (r2 > 1.0) discard;
+  float z = sqrt(1.0 - r2);
+  float d = max(dot(vec3(v_uv.x, v_uv.y, z), normalize(vec3(-0.35, 0.45, 0.82))), 0.0);
+  vec3 rgb = mix(vec3(0.85), v_color, 0.55) * (0.55 + 0.45 * d);
+  // Stronger at the silhouette, like a glass sphere.
+  float a = u_alpha * (0.55 + 0.9 * (1.0 - z));
+  frag_color = vec4(rgb, clamp(a, 0.0, 1.0));
+}
+)";
+
+const char* kMeshVertex = R"(#version 330
+layout(location = 0) in vec3 a_pos;
+layout(location = 5) in vec3 a_normal;
+uniform mat4 u_view_projection;
+uniform mat4 u_view;
+out vec3 v_normal;
+void main() {
+  gl_Position = u_view_projection * vec4(a_pos, 1.0);
+  v_normal = mat3(u_view) * a_normal;
+}
+)";
+
+const char* kMeshFragment = R"(#version 330
+in vec3 v_normal;
+uniform vec4 u_color;
+uniform int u_lit;
+out vec4 frag_color;
+void main() {
+  if (u_lit == 0) {
+    frag_color = u_color;
+    return;
+  }
+  vec3 n = normalize(v_normal);
+  float d = abs(n.z);
+  vec3 rgb = u_color.rgb * (0.45 + 0.55 * d);
+  frag_color = vec4(rgb, u_color.a * (1.15 - 0.5 * d));
+}
+)";
+
+std::unique_ptr<QOpenGLShaderProgram> Build(const char* vs, const char* fs, QString* error) {
+  auto p = std::make_unique<QOpenGLShaderProgram>();
+  if (!p->addShaderFromSourceCode(QOpenGLShader::Vertex, vs) ||
+      !p->addShaderFromSourceCode(QOpenGLShader::Fragment, fs) || !p->link()) {
+    if (error) *error = p->log();
+    return nullptr;
+  }
+  return p;
+}
+
+void SetKindColors(QOpenGLShaderProgram* p) {
+  QVector3D colors[kNodeKindCount];
+  for (int k = 0; k < kNodeKindCount; ++k) {
+    const QColor& c = KindColors()[k];
+    colors[k] = QVector3D(c.redF(), c.greenF(), c.blueF());
+  }
+  p->setUniformValueArray("u_colors", colors, kNodeKindCount);
+}
+
+// Sorted indices into ranges [first, last], joining gaps of up to `gap`.
+std::vector<std::pair<std::uint32_t, std::uint32_t>> Ranges(std::vector<std::uint32_t> v,
+                                                            std::uint32_t gap) {
+  std::sort(v.begin(), v.end());
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> out;
+  for (std::uint32_t i : v) {
+    if (!out.empty() && i <= out.back().second + gap)
+      out.back().second = std::max(out.back().second, i);
+    else
+      out.push_back({i, i});
+  }
+  return out;
+}
+
+}  // namespace
+
+const std::array<QColor, kNodeKindCount>& KindColors() {
+  static const std::array<QColor, kNodeKindCount> kColors = {
+      QColor(150, 90, 200),   // isolated: violet
+      QColor(40, 170, 60),    // leaf: green
+      QColor(178, 178, 172),  // joint: neutral grey
+      QColor(220, 40, 40),    // branching: red
+      QColor(40, 90, 230),    // articulation: blue
+  };
+  return kColors;
+}
+
+Renderer::~Renderer() = default;
+
+bool Renderer::Initialize(QString* error) {
+  initializeOpenGLFunctions();
+  QOpenGLContext* ctx = QOpenGLContext::currentContext();
+  compat_context_ = ctx->format().profile() != QSurfaceFormat::CoreProfile;
+  node_program_ = Build(kNodeVertex, kNodeFragment, error);
+  line_program_ = Build(kNodeVertex, kLineFragment, error);
+  ball_program_ = Build(kBallVertex, kBallFragment, error);
+  mesh_program_ = Build(kMeshVertex, kMeshFragment, error);
+  if (!node_program_ || !line_program_ || !ball_program_ || !mesh_program_) return false;
+
+  glGenVertexArrays(1, &node_vao_);
+  glGenVertexArrays(1, &ball_vao_);
+  glGenVertexArrays(1, &mesh_vao_);
+  GLuint buffers[10];
+  glGenBuffers(10, buffers);
+  node_vbo_ = buffers[0];
+  moving_vbo_ = buffers[1];
+  link_ibo_ = buffers[2];
+  quad_vbo_ = buffers[3];
+  highlight_ibo_ = buffers[4];
+  mesh_vbo_ = buffers[5];
+  mesh_nbo_ = buffers[6];
+  mesh_ibo_ = buffers[7];
+  mesh_edge_ibo_ = buffers[8];
+  glDeleteBuffers(1, &buffers[9]);
+
+  const float quad[] = {-1, -1, 1, -1, -1, 1, 1, 1};
+  glBindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, sizeof quad, quad, GL_STATIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  initialized_ = true;
+  return true;
+}
+
+void Renderer::Release() {
+  if (!initialized_) return;
+  GLuint buffers[] = {node_vbo_, moving_vbo_, link_ibo_, quad_vbo_,     highlight_ibo_,
+                      mesh_vbo_, mesh_nbo_,   mesh_ibo_, mesh_edge_ibo_};
+  glDeleteBuffers(9, buffers);
+  GLuint vaos[] = {node_vao_, ball_vao_, mesh_vao_};
+  glDeleteVertexArrays(3, vaos);
+  node_program_.reset();
+  line_program_.reset();
+  ball_program_.reset();
+  mesh_program_.reset();
+  initialized_ = false;
+  node_capacity_ = link_capacity_ = node_slots_ = link_count_ = 0;
+}
+
+void Renderer::BindNodeAttributes(GLuint divisor) {
+  glBindBuffer(GL_ARRAY_BUFFER, node_vbo_);
+  const GLsizei stride = sizeof(NodeRecord);
+  glEnableVertexAttribArray(kPos);
+  glVertexAttribPointer(kPos, 3, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(0));
+  glEnableVertexAttribArray(kRadius);
+  glVertexAttribPointer(kRadius, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(12));
+  glEnableVertexAttribArray(kKind);
+  glVertexAttribPointer(kKind, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(16));
+  glBindBuffer(GL_ARRAY_BUFFER, moving_vbo_);
+  glEnableVertexAttribArray(kMoving);
+  glVertexAttribPointer(kMoving, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
+  for (GLuint a : {kPos, kRadius, kKind, kMoving}) glVertexAttribDivisor(a, divisor);
+}
+
+void Renderer::Sync(DocumentMirror& mirror) {
+  DocumentMirror::Dirty d = mirror.TakeDirty();
+  const std::size_t n = mirror.records().size();
+  const std::size_t m = mirror.link_count();
+  bool nodes_all = d.all || n > node_capacity_ || d.nodes.size() * 4 > n;
+  if (nodes_all || !d.nodes.empty()) UploadNodes(mirror, d.nodes, nodes_all);
+  node_slots_ = n;
+  bool links_all = d.all || m > link_capacity_ || d.links.size() * 4 > m;
+  if (links_all || !d.links.empty()) UploadLinks(mirror, d.links, links_all);
+  link_count_ = m;
+}
+
+void Renderer::UploadNodes(const DocumentMirror& mirror,
+                           const std::vector<std::uint32_t>& slot_list, bool all) {
+  const auto& rec = mirror.records();
+  glBindBuffer(GL_ARRAY_BUFFER, node_vbo_);
+  if (all) {
+    if (rec.size() > node_capacity_ || node_capacity_ == 0) {
+      node_capacity_ = std::max<std::size_t>(1024, rec.size() + rec.size() / 2);
+      glBufferData(GL_ARRAY_BUFFER, node_capacity_ * sizeof(NodeRecord), nullptr, GL_DYNAMIC_DRAW);
+      // The moving flags follow the node buffer's capacity.
+      std::vector<float> flags(node_capacity_, 0.0f);
+      for (std::uint32_t s : moving_slots_)
+        if (s < flags.size()) flags[s] = 1.0f;
+      glBindBuffer(GL_ARRAY_BUFFER, moving_vbo_);
+      glBufferData(GL_ARRAY_BUFFER, flags.size() * sizeof(float), flags.data(), GL_DYNAMIC_DRAW);
+      glBindBuffer(GL_ARRAY_BUFFER, node_vbo_);
+    }
+    if (!rec.empty()) {
+      glBufferSubData(GL_ARRAY_BUFFER, 0, rec.size() * sizeof(NodeRecord), rec.data());
+      uploaded_bytes_ += rec.size() * sizeof(NodeRecord);
+    }
+  } else {
+    for (auto [first, last] : Ranges(slot_list, 16)) {
+      if (first >= rec.size()) continue;
+      last = std::min<std::uint32_t>(last, rec.size() - 1);
+      std::size_t count = last - first + 1;
+      glBufferSubData(GL_ARRAY_BUFFER, first * sizeof(NodeRecord), count * sizeof(NodeRecord),
+                      &rec[first]);
+      uploaded_bytes_ += count * sizeof(NodeRecord);
+    }
+  }
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void Renderer::UploadLinks(const DocumentMirror& mirror, const std::vector<std::uint32_t>& links,
+                           bool all) {
+  const auto& ls = mirror.link_slots();
+  // The element buffer is bound through the node VAO (it is VAO state).
+  glBindVertexArray(node_vao_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, link_ibo_);
+  if (all) {
+    if (ls.size() > link_capacity_ || link_capacity_ == 0) {
+      link_capacity_ = std::max<std::size_t>(1024, ls.size() + ls.size() / 2);
+      glBufferData(GL_ELEMENT_ARRAY_BUFFER, link_capacity_ * 8, nullptr, GL_DYNAMIC_DRAW);
+    }
+    if (!ls.empty()) {
+      glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, 0, ls.size() * 8, ls.data());
+      uploaded_bytes_ += ls.size() * 8;
+    }
+  } else {
+    for (auto [first, last] : Ranges(links, 16)) {
+      if (first >= ls.size()) continue;
+      last = std::min<std::uint32_t>(last, ls.size() - 1);
+      std::size_t count = last - first + 1;
+      glBufferSubData(GL_ELEMENT_ARRAY_BUFFER, first * 8, count * 8, &ls[first]);
+      uploaded_bytes_ += count * 8;
+    }
+  }
+  glBindVertexArray(0);
+}
+
+void Renderer::SetMesh(const MeshGeometry* mesh) {
+  mesh_face_count_ = mesh_edge_count_ = 0;
+  glBindVertexArray(mesh_vao_);
+  glBindBuffer(GL_ARRAY_BUFFER, mesh_vbo_);
+  if (!mesh) {
+    glBufferData(GL_ARRAY_BUFFER, 0, nullptr, GL_STATIC_DRAW);
+    glBindVertexArray(0);
+    return;
+  }
+  glBufferData(GL_ARRAY_BUFFER, mesh->positions.size() * sizeof(float), mesh->positions.data(),
+               GL_STATIC_DRAW);
+  glEnableVertexAttribArray(kPos);
+  glVertexAttribPointer(kPos, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
+  glBindBuffer(GL_ARRAY_BUFFER, mesh_nbo_);
+  glBufferData(GL_ARRAY_BUFFER, mesh->normals.size() * sizeof(float), mesh->normals.data(),
+               GL_STATIC_DRAW);
+  glEnableVertexAttribArray(kNormal);
+  glVertexAttribPointer(kNormal, 3, GL_FLOAT, GL_FALSE, 12, nullptr);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ibo_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, mesh->faces.size() * 4, mesh->faces.data(), GL_STATIC_DRAW);
+  glBindVertexArray(0);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_edge_ibo_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, mesh->edges.size() * 4, mesh->edges.data(), GL_STATIC_DRAW);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, 0);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  mesh_face_count_ = mesh->faces.size() / 3;
+  mesh_edge_count_ = mesh->edges.size() / 2;
+  uploaded_bytes_ += mesh->positions.size() * 8 + mesh->faces.size() * 4 + mesh->edges.size() * 4;
+}
+
+void Renderer::SetHighlights(std::vector<HighlightGroup> groups) {
+  highlights_ = std::move(groups);
+  std::vector<std::uint32_t> all;
+  highlight_ranges_.clear();
+  for (const HighlightGroup& g : highlights_) {
+    std::array<std::size_t, 4> r{};
+    r[0] = all.size();
+    r[1] = g.node_slots.size();
+    all.insert(all.end(), g.node_slots.begin(), g.node_slots.end());
+    r[2] = all.size();
+    r[3] = g.link_slots.size();
+    all.insert(all.end(), g.link_slots.begin(), g.link_slots.end());
+    highlight_ranges_.push_back(r);
+  }
+  glBindVertexArray(node_vao_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, highlight_ibo_);
+  glBufferData(GL_ELEMENT_ARRAY_BUFFER, all.size() * 4, all.empty() ? nullptr : all.data(),
+               GL_DYNAMIC_DRAW);
+  glBindVertexArray(0);
+}
+
+void Renderer::SetMoving(const std::vector<std::uint32_t>& slot_list) {
+  moving_slots_ = slot_list;
+  std::vector<float> flags(node_capacity_, 0.0f);
+  for (std::uint32_t s : slot_list)
+    if (s < flags.size()) flags[s] = 1.0f;
+  glBindBuffer(GL_ARRAY_BUFFER, moving_vbo_);
+  glBufferData(GL_ARRAY_BUFFER, flags.size() * sizeof(float), flags.data(), GL_DYNAMIC_DRAW);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+}
+
+void Renderer::ClearMoving() {
+  if (moving_slots_.empty()) return;
+  SetMoving({});
+}
+
+void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const QMatrix4x4& preview,
+                    const Options& o, QSize px) {
+  glViewport(0, 0, px.width(), px.height());
+  glClearColor(o.background.redF(), o.background.greenF(), o.background.blueF(), 1.0f);
+  glClearDepthf(1.0f);
+  glClear(GL_COLOR_BUFFER_BIT | GL_DEPTH_BUFFER_BIT);
+  glEnable(GL_DEPTH_TEST);
+  glDepthFunc(GL_LEQUAL);
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  glEnable(GL_PROGRAM_POINT_SIZE);
+  if (compat_context_) glEnable(GL_POINT_SPRITE);
+  const QMatrix4x4 vp = projection * view;
+
+  if (node_slots_ > 0) {
+    glBindVertexArray(node_vao_);
+    BindNodeAttributes(0);
+
+    // Links.
+    line_program_->bind();
+    line_program_->setUniformValue("u_view_projection", vp);
+    line_program_->setUniformValue("u_preview", preview);
+    line_program_->setUniformValue("u_point_size", 1.0f);
+    line_program_->setUniformValue("u_uniform_color", 1);
+    line_program_->setUniformValue("u_color", QVector4D(0.30f, 0.32f, 0.36f, 1.0f));
+    SetKindColors(line_program_.get());
+    glLineWidth(1.6f);
+    if (link_count_ > 0) {
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, link_ibo_);
+      glDrawElements(GL_LINES, GLsizei(link_count_ * 2), GL_UNSIGNED_INT, nullptr);
+    }
+    // Selected branches.
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, highlight_ibo_);
+    glLineWidth(5.0f);
+    for (std::size_t g = 0; g < highlights_.size(); ++g) {
+      const auto& r = highlight_ranges_[g];
+      if (r[3] == 0) continue;
+      const QColor& c = highlights_[g].color;
+      line_program_->setUniformValue("u_color", QVector4D(c.redF(), c.greenF(), c.blueF(), 1));
+      glDrawElements(GL_LINES, GLsizei(r[3]), GL_UNSIGNED_INT, reinterpret_cast<void*>(r[2] * 4));
+    }
+    glLineWidth(1.0f);
+
+    // Nodes.
+    node_program_->bind();
+    node_program_->setUniformValue("u_view_projection", vp);
+    node_program_->setUniformValue("u_preview", preview);
+    node_program_->setUniformValue("u_point_size", o.node_size);
+    node_program_->setUniformValue("u_uniform_color", 0);
+    node_program_->setUniformValue("u_ring", 0);
+    SetKindColors(node_program_.get());
+    glDrawArrays(GL_POINTS, 0, GLsizei(node_slots_));
+    // Selected nodes: rings around them, one group per user.
+    node_program_->setUniformValue("u_ring", 1);
+    node_program_->setUniformValue("u_uniform_color", 1);
+    node_program_->setUniformValue("u_point_size", o.node_size + 9.0f);
+    glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, highlight_ibo_);
+    for (std::size_t g = 0; g < highlights_.size(); ++g) {
+      const auto& r = highlight_ranges_[g];
+      if (r[1] == 0) continue;
+      const QColor& c = highlights_[g].color;
+      node_program_->setUniformValue("u_color", QVector4D(c.redF(), c.greenF(), c.blueF(), 1));
+      glDrawElements(GL_POINTS, GLsizei(r[1]), GL_UNSIGNED_INT, reinterpret_cast<void*>(r[0] * 4));
+    }
+    glBindVertexArray(0);
+  }
+
+  // Translucent layers: no depth writes, blended over what is drawn.
+  glEnable(GL_BLEND);
+  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  glDepthMask(GL_FALSE);
+
+  if (o.show_balls && node_slots_ > 0) {
+    glBindVertexArray(ball_vao_);
+    BindNodeAttributes(1);
+    glBindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
+    glEnableVertexAttribArray(kCorner);
+    glVertexAttribPointer(kCorner, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glVertexAttribDivisor(kCorner, 0);
+    ball_program_->bind();
+    ball_program_->setUniformValue("u_view", view);
+    ball_program_->setUniformValue("u_projection", projection);
+    ball_program_->setUniformValue("u_preview", preview);
+    ball_program_->setUniformValue("u_alpha", 0.16f);
+    SetKindColors(ball_program_.get());
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(node_slots_));
+    glBindVertexArray(0);
+  }
+
+  if (o.show_mesh && mesh_face_count_ > 0) {
+    glBindVertexArray(mesh_vao_);
+    mesh_program_->bind();
+    mesh_program_->setUniformValue("u_view_projection", vp);
+    mesh_program_->setUniformValue("u_view", view);
+    if (o.mesh_wireframe) {
+      mesh_program_->setUniformValue("u_lit", 0);
+      mesh_program_->setUniformValue("u_color", QVector4D(0.25f, 0.35f, 0.55f, 0.22f));
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_edge_ibo_);
+      glDrawElements(GL_LINES, GLsizei(mesh_edge_count_ * 2), GL_UNSIGNED_INT, nullptr);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ibo_);
+    } else {
+      mesh_program_->setUniformValue("u_lit", 1);
+      mesh_program_->setUniformValue("u_color", QVector4D(0.55f, 0.68f, 0.86f, 0.20f));
+      glEnable(GL_CULL_FACE);
+      // Back faces first, then front faces: a cheap, order-stable translucency.
+      for (GLenum cull : {GL_FRONT, GL_BACK}) {
+        glCullFace(cull);
+        glDrawElements(GL_TRIANGLES, GLsizei(mesh_face_count_ * 3), GL_UNSIGNED_INT, nullptr);
+      }
+      glDisable(GL_CULL_FACE);
+    }
+    glBindVertexArray(0);
+  }
+
+  glDepthMask(GL_TRUE);
+  glDisable(GL_BLEND);
+  glDisable(GL_DEPTH_TEST);
+  glBindBuffer(GL_ARRAY_BUFFER, 0);
+  if (QOpenGLContext::currentContext()) {
+    // Leave the program state clean for QPainter.
+    node_program_->release();
+  }
+}
+
+}  // namespace skeletonlab::desktop

@@ -1,0 +1,462 @@
+#include "client/desktop/view/viewport.h"
+
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
+#include <QPainter>
+#include <QPainterPath>
+#include <QTimer>
+#include <cmath>
+#include <unordered_set>
+
+#include "client/desktop/tools/picking.h"
+
+namespace skeletonlab::desktop {
+
+namespace {
+constexpr double kPi = 3.14159265358979323846;
+const QColor kOwnSelection(255, 140, 0);
+const QColor kAxisColors[3] = {QColor(220, 50, 50), QColor(40, 160, 60), QColor(50, 90, 230)};
+const QColor kHot(255, 200, 0);
+}  // namespace
+
+Viewport::Viewport(DocumentModel* model, Commander* commander, QWidget* parent)
+    : QOpenGLWidget(parent), model_(model), commander_(commander) {
+  setMouseTracking(true);
+  setFocusPolicy(Qt::StrongFocus);
+  setMinimumSize(320, 240);
+  interaction_ = new Interaction(commander, &camera_, this);
+  connect(interaction_, &Interaction::repaint, this, qOverload<>(&Viewport::update));
+  connect(interaction_->drag(), &DragStream::settled, this, &Viewport::OnDragSettled);
+  connect(model_, &DocumentModel::reset, this, &Viewport::OnReset);
+  connect(model_, &DocumentModel::changed, this, [this](const ChangeInfo& info) {
+    if (info.added || info.removed) highlights_dirty_ = true;
+    // Branch highlights follow links, which any change may touch.
+    if (!model_->selection().branches.empty()) highlights_dirty_ = true;
+    for (const auto& p : model_->others())
+      if (!p.selected_branches.empty()) highlights_dirty_ = true;
+    interaction_->drag()->Poll(model_->revision());
+    update();
+  });
+  connect(model_, &DocumentModel::selectionChanged, this, [this] {
+    highlights_dirty_ = true;
+    update();
+  });
+  connect(model_, &DocumentModel::presenceChanged, this, [this] {
+    highlights_dirty_ = true;
+    update();
+  });
+  connect(model_, &DocumentModel::commentsChanged, this, qOverload<>(&Viewport::update));
+  connect(model_, &DocumentModel::meshChanged, this, [this] {
+    mesh_dirty_ = true;
+    if (!fitted_ || model_->mesh()) Fit();
+    update();
+  });
+  connect(model_, &DocumentModel::connectionChanged, this, qOverload<>(&Viewport::update));
+}
+
+Viewport::~Viewport() {
+  if (gl_ready_) {
+    makeCurrent();
+    renderer_.Release();
+    doneCurrent();
+  }
+}
+
+void Viewport::SetOptions(const Renderer::Options& o) {
+  options_ = o;
+  update();
+}
+
+void Viewport::initializeGL() {
+  QString error;
+  gl_renderer_name_ = QString::fromLatin1(
+      reinterpret_cast<const char*>(context()->functions()->glGetString(GL_RENDERER)));
+  if (!renderer_.Initialize(&error)) {
+    gl_error_ = error;
+    qWarning("skeletonlab-desktop: OpenGL set-up failed: %s", qPrintable(error));
+    return;
+  }
+  gl_ready_ = true;
+  highlights_dirty_ = mesh_dirty_ = true;
+  emit glReady();
+}
+
+void Viewport::resizeGL(int w, int h) { camera_.SetViewport(QSize(w, h)); }
+
+void Viewport::OnReset() {
+  highlights_dirty_ = true;
+  if (!fitted_ && model_->mirror().node_count() > 0) Fit();
+  update();
+}
+
+void Viewport::OnDragSettled() { update(); }
+
+void Viewport::Fit() {
+  std::array<double, 3> lo{}, hi{};
+  bool have = model_->mirror().Bounds(&lo, &hi);
+  if (const auto& mesh = model_->mesh()) {
+    if (!mesh->positions.empty()) {
+      if (!have) {
+        lo = mesh->lo;
+        hi = mesh->hi;
+      } else {
+        for (int k = 0; k < 3; ++k) {
+          lo[k] = std::min(lo[k], mesh->lo[k]);
+          hi[k] = std::max(hi[k], mesh->hi[k]);
+        }
+      }
+      have = true;
+    }
+  }
+  if (!have) return;
+  camera_.SetViewport(size());
+  camera_.Fit(lo, hi);
+  fitted_ = true;
+  // Dense documents get smaller nodes so that the shape stays readable.
+  std::size_t n = model_->mirror().node_count();
+  options_.node_size = n > 20000 ? 4.5f : n > 2000 ? 7.0f : 10.0f;
+  update();
+}
+
+void Viewport::SetPreset(Camera::Preset preset) {
+  camera_.SetPreset(preset);
+  Fit();
+}
+
+void Viewport::Flash(const std::vector<std::uint64_t>& nodes) {
+  flash_ = nodes;
+  flash_timer_.start();
+  QTimer::singleShot(2000, this, [this] {
+    if (flash_timer_.isValid() && flash_timer_.elapsed() >= 1900) {
+      flash_.clear();
+      update();
+    }
+  });
+  update();
+}
+
+void Viewport::RebuildHighlights() {
+  const DocumentMirror& m = model_->mirror();
+  std::vector<Renderer::HighlightGroup> groups;
+  auto add_group = [&](QColor color, const std::vector<std::uint64_t>& nodes,
+                       const std::vector<LinkPair>& branches) {
+    Renderer::HighlightGroup g;
+    g.color = color;
+    for (std::uint64_t id : nodes)
+      if (auto s = m.SlotOf(id)) g.node_slots.push_back(*s);
+    std::unordered_set<LinkPair, LinkPairHash> seen;
+    for (const LinkPair& b : branches) {
+      auto path = m.Branch(b);
+      if (!path) continue;
+      for (const LinkPair& l : path->links) {
+        if (!seen.insert(l).second) continue;
+        auto sa = m.SlotOf(l.first), sb = m.SlotOf(l.second);
+        if (!sa || !sb) continue;
+        g.link_slots.push_back(*sa);
+        g.link_slots.push_back(*sb);
+      }
+    }
+    if (!g.node_slots.empty() || !g.link_slots.empty()) groups.push_back(std::move(g));
+  };
+  for (const client::PresenceInfo& p : model_->others()) {
+    QColor c(QString::fromStdString(p.color));
+    if (!c.isValid()) c = QColor(160, 60, 200);
+    add_group(c, p.selected_nodes, p.selected_branches);
+  }
+  // The caller's own selection is drawn last, over the others'.
+  std::vector<std::uint64_t> own(model_->selection().nodes.begin(),
+                                 model_->selection().nodes.end());
+  add_group(kOwnSelection, own, model_->selection().branches);
+  if (!flash_.empty()) add_group(QColor(255, 0, 60), flash_, {});
+  renderer_.SetHighlights(std::move(groups));
+}
+
+void Viewport::paintGL() {
+  if (!gl_ready_) return;
+  ++frames_;
+  camera_.SetViewport(size());
+  DocumentMirror& mirror = model_->mutable_mirror();
+  renderer_.Sync(mirror);
+  if (mesh_dirty_) {
+    renderer_.SetMesh(model_->mesh().get());
+    mesh_dirty_ = false;
+  }
+  if (highlights_dirty_ || !flash_.empty()) {
+    RebuildHighlights();
+    highlights_dirty_ = false;
+  }
+  DragStream* drag = interaction_->drag();
+  if (drag->active()) {
+    std::vector<std::uint32_t> slot_list;
+    slot_list.reserve(drag->nodes().size());
+    for (std::uint64_t id : drag->nodes())
+      if (auto s = mirror.SlotOf(id)) slot_list.push_back(*s);
+    // The flags are uploaded once per drag (again only if slots changed).
+    if (slot_list != moving_slots_) {
+      renderer_.SetMoving(slot_list);
+      moving_slots_ = std::move(slot_list);
+    }
+  } else if (!moving_slots_.empty()) {
+    renderer_.ClearMoving();
+    moving_slots_.clear();
+  }
+  QMatrix4x4 preview = drag->active() ? drag->Preview(model_->revision()) : QMatrix4x4();
+  const qreal dpr = devicePixelRatioF();
+  renderer_.Draw(camera_.View(), camera_.Projection(), preview, options_,
+                 QSize(int(width() * dpr), int(height() * dpr)));
+  if (measuring_) {
+    context()->functions()->glFinish();
+    ++measure_frames_;
+  }
+  PaintOverlay();
+  if (measuring_) {
+    camera_.Orbit(3, 0);
+    update();
+  }
+}
+
+bool Viewport::NodeScreenPosition(std::uint64_t id, QPointF* out) const {
+  const DocumentMirror& m = model_->mirror();
+  if (!m.Has(id)) return false;
+  const NodeRecord& r = m.Node(id);
+  double depth = 0;
+  *out = camera_.Project(QVector3D(r.x, r.y, r.z), &depth);
+  return depth > 0;
+}
+
+void Viewport::PaintOverlay() {
+  QPainter p(this);
+  p.setRenderHint(QPainter::Antialiasing);
+  const DocumentMirror& m = model_->mirror();
+  QFont small = font();
+  small.setPointSizeF(small.pointSizeF() * 0.9);
+
+  // Status text when there is nothing to draw.
+  QString empty;
+  if (model_->document().isEmpty())
+    empty = QStringLiteral("No document open. File > Open document (Ctrl+O), or Import (Ctrl+I).");
+  else if (!model_->synced())
+    empty = QStringLiteral("Loading %1...").arg(model_->document());
+  else if (m.node_count() == 0)
+    empty = QStringLiteral("Empty document: press A and click to place the first node.");
+  if (!empty.isEmpty()) {
+    p.setPen(QColor(90, 96, 110));
+    p.drawText(rect(), Qt::AlignCenter, empty);
+  }
+
+  // Comment markers (unresolved), at their anchor's current position.
+  int index = 0;
+  for (const auto& [cid, c] : model_->comments()) {
+    ++index;
+    if (c.resolved) continue;
+    QVector3D pos(c.x, c.y, c.z);
+    if (c.node && m.Has(*c.node)) {
+      const NodeRecord& r = m.Node(*c.node);
+      pos = QVector3D(r.x, r.y, r.z);
+    } else if (c.branch && m.Has(c.branch->first) && m.Has(c.branch->second)) {
+      const NodeRecord& a = m.Node(c.branch->first);
+      const NodeRecord& b = m.Node(c.branch->second);
+      pos = QVector3D((a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2);
+    } else if (!c.node && !c.branch) {
+      continue;  // document comments live in the panel
+    }
+    double depth = 0;
+    QPointF s = camera_.Project(pos, &depth);
+    if (depth <= 0) continue;
+    QRectF bubble(s.x() + 6, s.y() - 26, 22, 16);
+    QPainterPath path;
+    path.addRoundedRect(bubble, 4, 4);
+    path.moveTo(bubble.left() + 3, bubble.bottom());
+    path.lineTo(s);
+    path.lineTo(bubble.left() + 10, bubble.bottom());
+    p.setPen(QPen(QColor(120, 90, 0), 1));
+    p.setBrush(QColor(255, 225, 90));
+    p.drawPath(path);
+    p.setFont(small);
+    p.setPen(Qt::black);
+    p.drawText(bubble, Qt::AlignCenter, QString::number(index));
+  }
+
+  // Other users: their name beside their selection.
+  for (const client::PresenceInfo& u : model_->others()) {
+    std::vector<std::uint64_t> ids = u.selected_nodes;
+    for (const LinkPair& b : u.selected_branches) {
+      ids.push_back(b.first);
+      ids.push_back(b.second);
+    }
+    QVector3D sum;
+    int n = 0;
+    for (std::uint64_t id : ids) {
+      if (!m.Has(id)) continue;
+      const NodeRecord& r = m.Node(id);
+      sum += QVector3D(r.x, r.y, r.z);
+      ++n;
+    }
+    if (n == 0) continue;
+    double depth = 0;
+    QPointF s = camera_.Project(sum / float(n), &depth);
+    if (depth <= 0) continue;
+    QColor c(QString::fromStdString(u.color));
+    if (!c.isValid()) c = QColor(160, 60, 200);
+    QString name = QString::fromStdString(u.user);
+    QFontMetrics fm(small);
+    QRectF label(s.x() + 12, s.y() + 8, fm.horizontalAdvance(name) + 10, fm.height() + 4);
+    p.setPen(Qt::NoPen);
+    p.setBrush(c);
+    p.drawRoundedRect(label, 4, 4);
+    p.setFont(small);
+    p.setPen(c.lightness() > 150 ? Qt::black : Qt::white);
+    p.drawText(label, Qt::AlignCenter, name);
+  }
+
+  // Flashed nodes (named by a refusal).
+  if (!flash_.empty()) {
+    p.setPen(QPen(QColor(255, 0, 60), 2.5));
+    p.setBrush(Qt::NoBrush);
+    for (std::uint64_t id : flash_) {
+      QPointF s;
+      if (NodeScreenPosition(id, &s)) p.drawEllipse(s, 14, 14);
+    }
+  }
+
+  // Handles.
+  Interaction::HandleGeometry h = interaction_->Handles();
+  DragStream* drag = interaction_->drag();
+  if (h.visible) {
+    QVector3D pivot = h.pivot;
+    if (drag->active() && drag->kind() == DragStream::Kind::kTranslate) {
+      // The handle travels with the previewed nodes.
+      QVector3D sum;
+      int n = 0;
+      for (std::uint64_t id : drag->nodes()) {
+        if (!m.Has(id)) continue;
+        const NodeRecord& r = m.Node(id);
+        sum += QVector3D(r.x, r.y, r.z);
+        ++n;
+      }
+      if (n > 0) pivot = drag->Preview(model_->revision()).map(sum / float(n));
+    }
+    QPointF c = camera_.Project(pivot);
+    const QVector3D axes[3] = {QVector3D(1, 0, 0), QVector3D(0, 1, 0), QVector3D(0, 0, 1)};
+    if (interaction_->handle() == Interaction::Handle::kMove) {
+      for (int a = 0; a < 3; ++a) {
+        QPointF e = camera_.Project(pivot + axes[a] * float(h.length));
+        QColor col = h.hot == a ? kHot : kAxisColors[a];
+        p.setPen(QPen(col, h.hot == a ? 4 : 3, Qt::SolidLine, Qt::RoundCap));
+        p.drawLine(c, e);
+        QPointF dir = e - c;
+        double len = std::hypot(dir.x(), dir.y());
+        if (len > 1) {
+          dir /= len;
+          QPointF nrm(-dir.y(), dir.x());
+          QPolygonF head;
+          head << e + dir * 10 << e + nrm * 5 << e - nrm * 5;
+          p.setBrush(col);
+          p.setPen(Qt::NoPen);
+          p.drawPolygon(head);
+        }
+      }
+      p.setPen(QPen(h.hot == 3 ? kHot : QColor(40, 40, 40), 2));
+      p.setBrush(QColor(255, 255, 255, 160));
+      p.drawRect(QRectF(c.x() - 6, c.y() - 6, 12, 12));
+    } else if (interaction_->handle() == Interaction::Handle::kRotate) {
+      for (int a = 0; a < 3; ++a) {
+        QVector3D u = axes[(a + 1) % 3], v = axes[(a + 2) % 3];
+        QPolygonF ring;
+        for (int i = 0; i <= 64; ++i) {
+          double t = 2 * kPi * i / 64;
+          ring << camera_.Project(pivot + (u * float(std::cos(t)) + v * float(std::sin(t))) *
+                                              float(h.length));
+        }
+        p.setPen(QPen(h.hot == a ? kHot : kAxisColors[a], h.hot == a ? 3.5 : 2.2));
+        p.setBrush(Qt::NoBrush);
+        p.drawPolyline(ring);
+      }
+    }
+  }
+
+  // Rubber band.
+  if (auto band = interaction_->RubberBand()) {
+    p.setPen(QPen(QColor(30, 90, 200), 1, Qt::DashLine));
+    p.setBrush(QColor(60, 120, 230, 40));
+    p.drawRect(*band);
+  }
+
+  // Prompt of the current mode.
+  QString prompt = interaction_->Prompt();
+  if (!prompt.isEmpty()) {
+    QFontMetrics fm(font());
+    QRectF box(width() / 2.0 - fm.horizontalAdvance(prompt) / 2.0 - 12, 10,
+               fm.horizontalAdvance(prompt) + 24, fm.height() + 12);
+    p.setPen(Qt::NoPen);
+    p.setBrush(QColor(30, 40, 60, 200));
+    p.drawRoundedRect(box, 6, 6);
+    p.setPen(Qt::white);
+    p.drawText(box, Qt::AlignCenter, prompt);
+  }
+
+  // Axis triad, bottom left.
+  QPointF origin(36, height() - 36);
+  const char* names[3] = {"x", "y", "z"};
+  const QVector3D axes[3] = {QVector3D(1, 0, 0), QVector3D(0, 1, 0), QVector3D(0, 0, 1)};
+  for (int a = 0; a < 3; ++a) {
+    QVector3D d = axes[a];
+    QPointF e = origin + QPointF(QVector3D::dotProduct(d, camera_.Right()) * 24,
+                                 -QVector3D::dotProduct(d, camera_.Up()) * 24);
+    p.setPen(QPen(kAxisColors[a], 2));
+    p.drawLine(origin, e);
+    p.setFont(small);
+    p.drawText(e + QPointF(2, -2), QString::fromLatin1(names[a]));
+  }
+  p.end();
+}
+
+QImage Viewport::Grab() { return grabFramebuffer(); }
+
+void Viewport::StartMeasuring() {
+  measuring_ = true;
+  measure_frames_ = 0;
+  measure_timer_.start();
+  update();
+}
+
+double Viewport::StopMeasuring(std::uint64_t* frames) {
+  measuring_ = false;
+  double seconds = measure_timer_.elapsed() / 1000.0;
+  if (frames) *frames = measure_frames_;
+  return seconds > 0 ? measure_frames_ / seconds : 0;
+}
+
+void Viewport::mousePressEvent(QMouseEvent* e) {
+  setFocus();
+  if (!interaction_->MousePress(e)) QOpenGLWidget::mousePressEvent(e);
+}
+
+void Viewport::mouseMoveEvent(QMouseEvent* e) {
+  if (!interaction_->MouseMove(e)) {
+    // Hover: name the node under the cursor in the status bar.
+    if (e->buttons() == Qt::NoButton && model_->mirror().node_count() <= 200000) {
+      auto id = PickNode(model_->mirror(), camera_, e->pos(), Interaction::kNodeTolerance);
+      if (id) {
+        const NodeRecord& r = model_->mirror().Node(*id);
+        emit hoverChanged(QStringLiteral("node %1 (%2), radius %3, at %4, %5, %6")
+                              .arg(*id)
+                              .arg(QString::fromLatin1(KindName(model_->mirror().Kind(*id))))
+                              .arg(r.radius, 0, 'g', 4)
+                              .arg(r.x, 0, 'g', 5)
+                              .arg(r.y, 0, 'g', 5)
+                              .arg(r.z, 0, 'g', 5));
+      } else {
+        emit hoverChanged(QString());
+      }
+    }
+  }
+}
+
+void Viewport::mouseReleaseEvent(QMouseEvent* e) {
+  if (!interaction_->MouseRelease(e)) QOpenGLWidget::mouseReleaseEvent(e);
+}
+
+void Viewport::wheelEvent(QWheelEvent* e) { interaction_->Wheel(e); }
+
+}  // namespace skeletonlab::desktop

@@ -1,0 +1,96 @@
+// Viewport: the 3D view (QOpenGLWidget). It draws the DocumentModel through
+// the Renderer, overlays with QPainter what is text or a gesture (handles, the
+// rubber band, other users' names beside their selections, comment markers,
+// prompts, an axis triad), and hands mouse input to the Interaction.
+//
+// It repaints only when something changed (a model signal, a gesture, a
+// camera motion); FrameStats measures the frame rate over a continuous
+// repaint for --measure-fps.
+//
+// Thread-safety: interface thread only.
+#pragma once
+
+#include <QElapsedTimer>
+#include <QImage>
+#include <QOpenGLWidget>
+#include <memory>
+
+#include "client/desktop/model/document_model.h"
+#include "client/desktop/tools/interaction.h"
+#include "client/desktop/view/camera.h"
+#include "client/desktop/view/renderer.h"
+
+namespace skeletonlab::desktop {
+
+class Viewport : public QOpenGLWidget {
+  Q_OBJECT
+ public:
+  Viewport(DocumentModel* model, Commander* commander, QWidget* parent = nullptr);
+  ~Viewport() override;
+
+  Camera& camera() { return camera_; }
+  Interaction* interaction() { return interaction_; }
+  Renderer::Options& options() { return options_; }
+  void SetOptions(const Renderer::Options& o);
+
+  // Fits the camera to the document (and mesh).
+  void Fit();
+  void SetPreset(Camera::Preset preset);
+  // Briefly marks nodes (the ones a refusal named).
+  void Flash(const std::vector<std::uint64_t>& nodes);
+
+  // The last drawn frame, rendered now.
+  QImage Grab();
+  // Frames drawn, and a continuous-repaint measurement.
+  std::uint64_t frames() const { return frames_; }
+  void StartMeasuring();
+  // Frames per second since StartMeasuring (each frame finished on the GPU).
+  double StopMeasuring(std::uint64_t* frames);
+  bool gl_ready() const { return gl_ready_; }
+  const QString& gl_error() const { return gl_error_; }
+  QString gl_renderer_name() const { return gl_renderer_name_; }
+
+  // Screen position of a node (for tests and the overlay); false when unknown.
+  bool NodeScreenPosition(std::uint64_t id, QPointF* out) const;
+
+ signals:
+  void glReady();
+  void hoverChanged(const QString& text);
+
+ protected:
+  void initializeGL() override;
+  void resizeGL(int w, int h) override;
+  void paintGL() override;
+  void mousePressEvent(QMouseEvent* e) override;
+  void mouseMoveEvent(QMouseEvent* e) override;
+  void mouseReleaseEvent(QMouseEvent* e) override;
+  void wheelEvent(QWheelEvent* e) override;
+
+ private:
+  void RebuildHighlights();
+  void PaintOverlay();
+  void OnReset();
+  void OnDragSettled();
+
+  DocumentModel* model_;
+  Commander* commander_;
+  Camera camera_;
+  Interaction* interaction_;
+  Renderer renderer_;
+  Renderer::Options options_;
+  bool gl_ready_ = false;
+  QString gl_error_;
+  QString gl_renderer_name_;
+  bool highlights_dirty_ = true;
+  bool mesh_dirty_ = true;
+  std::vector<std::uint32_t> moving_slots_;
+  bool fitted_ = false;
+  std::vector<std::uint64_t> flash_;
+  QElapsedTimer flash_timer_;
+  std::uint64_t frames_ = 0;
+  bool measuring_ = false;
+  QElapsedTimer measure_timer_;
+  std::uint64_t measure_frames_ = 0;
+};
+
+}  // namespace skeletonlab::desktop

@@ -1,0 +1,50 @@
+# Tests of the desktop editor. desktop_tests drives real windows against a
+# skeletonlab-server process under Xvfb (Mesa's OpenGL; Qt's offscreen
+# platform has none); desktop_model_tests needs no display. They link the
+# desktop library and the client library only (no core), so they do not use
+# skeletonlab_add_test.
+find_package(Qt5 5.12 REQUIRED COMPONENTS Test)
+find_program(SKELETONLAB_XVFB_RUN xvfb-run)
+
+add_executable(desktop_model_tests document_mirror_test.cc)
+target_link_libraries(desktop_model_tests PRIVATE skeletonlab::desktop GTest::gtest_main
+                      skeletonlab_warnings)
+gtest_discover_tests(desktop_model_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+
+add_executable(desktop_tests
+  desktop_test.cc
+  desktop_test_util.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/../client/server_process.cc
+)
+target_include_directories(desktop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../client)
+target_link_libraries(desktop_tests PRIVATE skeletonlab::desktop Qt5::Test GTest::gtest
+                      skeletonlab_warnings)
+target_compile_definitions(desktop_tests PRIVATE
+  SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>"
+  SKELETONLAB_DESKTOP_BINARY="$<TARGET_FILE:skeletonlab-desktop>")
+add_dependencies(desktop_tests skeletonlab-server skeletonlab-desktop)
+if(SKELETONLAB_XVFB_RUN)
+  # One CTest entry per test, each in its own X server (-a picks a free one).
+  set(_desktop_cases
+    ClickSelectsOnTheServerAndDeleteRemovesTheNode
+    RubberBandSelectsTheNodesInside
+    ResampleThroughItsDialogThenUndo
+    BranchingNodeRemovalTransfersLinksStepByStep
+    MoveHandleDragIsOneUndoStep
+    RefusalIsShownAsReadableMessage
+    RenderedFrameShowsEveryNodeKindColour
+    ScreenshotOptionWritesThePicture
+    TwoDesktopsSeeEachOtherAndConverge
+    UndoConflictIsExplained
+    HistoryPanelListsRevisionsAndRestores
+  )
+  foreach(_case ${_desktop_cases})
+    add_test(NAME DesktopTest.${_case}
+             COMMAND ${SKELETONLAB_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
+                     $<TARGET_FILE:desktop_tests> --gtest_filter=DesktopTest.${_case})
+    set_tests_properties(DesktopTest.${_case} PROPERTIES TIMEOUT 180
+                         ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1;QT_QPA_PLATFORM=xcb")
+  endforeach()
+else()
+  message(WARNING "xvfb-run not found: the desktop's GUI tests are not registered")
+endif()
