@@ -14,8 +14,12 @@ add_custom_command(
   COMMENT "protoc store/records.proto"
   VERBATIM)
 
+# SHA-256, random bytes and constant-time compares for tokens and mesh ids.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+
 add_library(skeletonlab_server_lib STATIC
   ${_rec_gen}/store/records.pb.cc
+  auth.cc
   call_context.cc
   commands.cc
   convert/convert.cc
@@ -39,7 +43,7 @@ target_include_directories(skeletonlab_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_
 target_link_libraries(skeletonlab_server_lib
   PUBLIC skeletonlab::core skeletonlab::proto gRPC::grpc++ gRPC::grpc++_reflection
          SQLite::SQLite3
-  PRIVATE skeletonlab_warnings)
+  PRIVATE OpenSSL::Crypto skeletonlab_warnings)
 
 add_executable(skeletonlab-server main.cc)
 target_link_libraries(skeletonlab-server PRIVATE skeletonlab_server_lib skeletonlab_warnings)

@@ -15,7 +15,8 @@
 
 namespace skeletonlab::server {
 
-class Authenticator;
+// Validates a user name from metadata: 1-64 characters of [A-Za-z0-9._@-].
+bool ValidUserName(std::string_view name);
 
 // Identifies the caller of a call. Without authentication the server is
 // single-user: the caller is "local", or the name in the x-skeletonlab-user
@@ -26,16 +27,20 @@ class Identity {
   virtual ~Identity() = default;
   // UNAUTHENTICATED when the call carries no valid credentials.
   virtual StatusOr<std::string> UserOf(const grpc::ServerContextBase& context) const = 0;
+  // Whether `name` is a user of this server (documents are shared only with
+  // users that exist). Without authentication every valid name is.
+  virtual bool KnowsUser(const std::string& name) const = 0;
+  // True when callers prove who they are (tokens); false in single-user mode.
+  virtual bool authenticates() const = 0;
 };
 
 // The single-user identity (no authentication file).
 class LocalIdentity final : public Identity {
  public:
   StatusOr<std::string> UserOf(const grpc::ServerContextBase& context) const override;
+  bool KnowsUser(const std::string& name) const override { return ValidUserName(name); }
+  bool authenticates() const override { return false; }
 };
-
-// Validates a user name from metadata: 1-64 characters of [A-Za-z0-9._@-].
-bool ValidUserName(std::string_view name);
 
 // Runs `body` for a call and returns its status; exceptions become INTERNAL
 // (logged). Writes the call's log line with the values `user` and `document`

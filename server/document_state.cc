@@ -272,6 +272,11 @@ void DocumentState::DescribeLocked(const std::string& user, v1::Document* out) c
   out->set_update_time_ms(row_.update_time_ms);
   if (user == row_.owner) {
     out->set_role("owner");
+    for (const auto& [u, role] : shares_) {
+      v1::DocumentShare* share = out->add_shares();
+      share->set_user(u);
+      share->set_role(role);
+    }
   } else if (auto it = shares_.find(user); it != shares_.end()) {
     out->set_role(it->second);
   }
@@ -704,14 +709,29 @@ StatusOr<v1::Mesh> DocumentState::AttachMesh(const std::string& mesh_id) {
 Status DocumentState::Share(const std::string& user, const std::string& role) {
   std::lock_guard seq(command_mu_);
   SKL_RETURN_IF_ERROR(shared_->store->PutShare(id_, user, role));
-  std::unique_lock lock(state_mu_);
+  {
+    std::unique_lock lock(state_mu_);
+    if (role.empty()) {
+      shares_.erase(user);
+    } else {
+      shares_[user] = role;
+    }
+  }
   if (role.empty()) {
-    shares_.erase(user);
-  } else {
-    shares_[user] = role;
+    // A revoked user sees nothing more: their streams end, and the others'
+    // presence lists drop them.
+    hub_.CloseUser(user);
+    PublishPresence();
   }
   return Status::Ok();
 }
+
+std::vector<std::pair<std::string, std::string>> DocumentState::Shares() const {
+  std::shared_lock lock(state_mu_);
+  return {shares_.begin(), shares_.end()};
+}
+
+void DocumentState::CloseWatchers() { hub_.CloseAll(); }
 
 std::shared_ptr<const LiveMesh> DocumentState::mesh() const {
   std::shared_lock lock(state_mu_);

@@ -100,7 +100,14 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   StatusOr<v1::RestoreRevisionResponse> Restore(const std::string& user, std::uint64_t revision);
   Status Rename(const std::string& name);
   StatusOr<v1::Mesh> AttachMesh(const std::string& mesh_id);
+  // Sets `user`'s role ("editor", "viewer"), or revokes it (""): a revoked
+  // user's watchers are closed. REQUIRES: `role` is one of those and `user` is
+  // not the owner (the service checks).
   Status Share(const std::string& user, const std::string& role);
+  // Everyone the document is shared with: (user, role), by user.
+  std::vector<std::pair<std::string, std::string>> Shares() const;
+  // Ends every watch stream (the document was deleted).
+  void CloseWatchers();
 
   // --- reads ---
   StatusOr<v1::GetDocumentResponse> Get(std::uint64_t revision, bool with_skeleton,

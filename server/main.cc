@@ -6,18 +6,34 @@
 #include <string>
 #include <thread>
 
+#include "auth.h"
 #include "server.h"
 
 namespace {
 
 const char kUsage[] = R"(usage: skeletonlab-server [options]
+       skeletonlab-server add-user NAME --auth-file FILE [--replace]
+       skeletonlab-server remove-user NAME --auth-file FILE
+       skeletonlab-server list-users --auth-file FILE
 
 Serves SkeletonLab documents over gRPC (package skeletonlab.v1), keeping them in
 an embedded store. Stops gracefully on SIGINT or SIGTERM.
 
+add-user creates (or with --replace renews) a user in the auth file and prints
+their token on stdout, once: the file keeps only a salted hash. remove-user
+deletes a user (their token stops working). A running server re-reads the
+file within a second of a change.
+
 options:
   --listen ADDR        host:port or unix:PATH (default 127.0.0.1:50051); without
-                       authentication only loopback addresses or Unix sockets
+                       an auth file only loopback addresses or Unix sockets
+  --auth-file FILE     users and token hashes (see add-user): every call then
+                       needs `authorization: Bearer TOKEN`, and documents are
+                       seen only by their owner and whom they share them with
+  --tls-cert FILE      TLS: the server's certificate chain (PEM), with --tls-key
+  --tls-key FILE       TLS: its private key (PEM)
+  --tls-client-ca FILE TLS: accept only clients with a certificate signed by one
+                       of these CAs (PEM)
   --data-dir DIR       where the store lives (default ./skeletonlab-data)
   --sync MODE          normal (an acknowledged edit survives a crash of the
                        server) or full (it also survives power loss); default normal
@@ -30,8 +46,72 @@ options:
   --max-watchers N     watchers per document (default 256)
   --max-long-calls N   concurrent long operations per user (default 2)
   --watch-queue N      events queued per watcher before a resync (default 1024)
+  --max-streams-per-connection N  calls open at once on one connection
+                       (default 1024)
   --help               this text
 )";
+
+// add-user, remove-user and list-users.
+int UserCommand(int argc, char** argv) {
+  using namespace skeletonlab::server;
+  std::string command = argv[1], name, auth_file;
+  bool replace = false;
+  for (int i = 2; i < argc; ++i) {
+    std::string a = argv[i];
+    if (a == "--auth-file" && i + 1 < argc) {
+      auth_file = argv[++i];
+    } else if (a.rfind("--auth-file=", 0) == 0) {
+      auth_file = a.substr(12);
+    } else if (a == "--replace" && command == "add-user") {
+      replace = true;
+    } else if (a == "--help" || a == "-h") {
+      std::fputs(kUsage, stdout);
+      return 0;
+    } else if (!a.empty() && a[0] != '-' && name.empty() && command != "list-users") {
+      name = a;
+    } else {
+      std::fprintf(stderr, "skeletonlab-server %s: unexpected argument %s (see --help)\n",
+                   command.c_str(), a.c_str());
+      return 2;
+    }
+  }
+  if (auth_file.empty() || (name.empty() && command != "list-users")) {
+    std::fprintf(stderr, "skeletonlab-server %s: needs %s--auth-file FILE (see --help)\n",
+                 command.c_str(), command == "list-users" ? "" : "NAME and ");
+    return 2;
+  }
+  if (command == "add-user") {
+    skeletonlab::StatusOr<std::string> token = AddUser(auth_file, name, replace);
+    if (!token.ok()) {
+      std::fprintf(stderr, "skeletonlab-server add-user: %s\n", token.status().ToString().c_str());
+      return 1;
+    }
+    std::printf("%s\n", token->c_str());
+    std::fflush(stdout);
+    std::fprintf(stderr,
+                 "skeletonlab-server: %s user %s in %s; the token above is shown only now "
+                 "(give it to the client as --token or $SKELETONLAB_TOKEN)\n",
+                 replace ? "renewed" : "added", name.c_str(), auth_file.c_str());
+    return 0;
+  }
+  if (command == "remove-user") {
+    skeletonlab::Status st = RemoveUser(auth_file, name);
+    if (!st.ok()) {
+      std::fprintf(stderr, "skeletonlab-server remove-user: %s\n", st.ToString().c_str());
+      return 1;
+    }
+    std::fprintf(stderr, "skeletonlab-server: removed user %s from %s\n", name.c_str(),
+                 auth_file.c_str());
+    return 0;
+  }
+  skeletonlab::StatusOr<AuthTable> table = ReadAuthFile(auth_file);
+  if (!table.ok()) {
+    std::fprintf(stderr, "skeletonlab-server list-users: %s\n", table.status().ToString().c_str());
+    return 1;
+  }
+  for (const auto& [user, entry] : *table) std::printf("%s\n", user.c_str());
+  return 0;
+}
 
 bool ParseSize(const char* s, std::size_t* out) {
   char* end = nullptr;
@@ -45,7 +125,12 @@ bool ParseSize(const char* s, std::size_t* out) {
 
 int main(int argc, char** argv) {
   using namespace skeletonlab::server;
+  if (argc >= 2 &&
+      (std::strcmp(argv[1], "add-user") == 0 || std::strcmp(argv[1], "remove-user") == 0 ||
+       std::strcmp(argv[1], "list-users") == 0))
+    return UserCommand(argc, argv);
   ServerOptions o;
+  std::size_t max_streams = static_cast<std::size_t>(o.max_streams_per_connection);
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     auto value = [&](const char* name) -> const char* {
@@ -74,6 +159,16 @@ int main(int argc, char** argv) {
       o.listen = v;
     } else if ((a == "--data-dir" || a.rfind("--data-dir=", 0) == 0) && (v = value("--data-dir"))) {
       o.data_dir = v;
+    } else if ((a == "--auth-file" || a.rfind("--auth-file=", 0) == 0) &&
+               (v = value("--auth-file"))) {
+      o.auth_file = v;
+    } else if ((a == "--tls-cert" || a.rfind("--tls-cert=", 0) == 0) && (v = value("--tls-cert"))) {
+      o.tls_cert = v;
+    } else if ((a == "--tls-key" || a.rfind("--tls-key=", 0) == 0) && (v = value("--tls-key"))) {
+      o.tls_key = v;
+    } else if ((a == "--tls-client-ca" || a.rfind("--tls-client-ca=", 0) == 0) &&
+               (v = value("--tls-client-ca"))) {
+      o.tls_client_ca = v;
     } else if ((a == "--sync" || a.rfind("--sync=", 0) == 0) && (v = value("--sync"))) {
       if (std::strcmp(v, "full") == 0) {
         o.sync = skeletonlab::server::SyncMode::kFull;
@@ -97,13 +192,19 @@ int main(int argc, char** argv) {
                (r = size_flag("--max-mesh-faces", &o.limits.max_mesh_faces)) != 0 ||
                (r = size_flag("--max-watchers", &o.limits.max_watchers_per_document)) != 0 ||
                (r = size_flag("--max-long-calls", &o.limits.max_long_calls_per_user)) != 0 ||
-               (r = size_flag("--watch-queue", &o.watch_queue)) != 0) {
+               (r = size_flag("--watch-queue", &o.watch_queue)) != 0 ||
+               (r = size_flag("--max-streams-per-connection", &max_streams)) != 0) {
       if (r < 0) return 2;
     } else {
       std::fprintf(stderr, "skeletonlab-server: unknown option %s (see --help)\n", argv[i]);
       return 2;
     }
   }
+  if (max_streams == 0 || max_streams > 1'000'000) {
+    std::fprintf(stderr, "skeletonlab-server: --max-streams-per-connection is 1 to 1000000\n");
+    return 2;
+  }
+  o.max_streams_per_connection = static_cast<int>(max_streams);
   // Signals are taken by a thread with sigwait, so shutdown runs outside a handler.
   sigset_t set;
   sigemptyset(&set);

@@ -1,5 +1,7 @@
 #include "mesh_commands.h"
 
+#include <openssl/evp.h>
+
 #include <cstdio>
 
 #include "convert/convert.h"
@@ -15,17 +17,19 @@
 namespace skeletonlab::server {
 namespace {
 
-// FNV-1a 64 of the bytes, twice with different offsets: a 128-bit content id.
+// SHA-256 of the bytes, hex: a content id nobody can forge another file for
+// (mesh access is granted per id, see Store::IsMeshUser).
 std::string ContentId(const std::string& data) {
-  std::uint64_t h1 = 0xcbf29ce484222325ull, h2 = 0x84222325cbf29ce4ull;
-  for (unsigned char c : data) {
-    h1 = (h1 ^ c) * 0x100000001b3ull;
-    h2 = (h2 ^ c) * 0x100000001b3ull + 1;
+  unsigned char md[EVP_MAX_MD_SIZE];
+  unsigned int len = 0;
+  SKL_CHECK(EVP_Digest(data.data(), data.size(), md, &len, EVP_sha256(), nullptr) == 1);
+  static const char kDigits[] = "0123456789abcdef";
+  std::string out;
+  for (unsigned int i = 0; i < len; ++i) {
+    out.push_back(kDigits[md[i] >> 4]);
+    out.push_back(kDigits[md[i] & 15]);
   }
-  char buf[40];
-  std::snprintf(buf, sizeof buf, "%016llx%016llx", static_cast<unsigned long long>(h1),
-                static_cast<unsigned long long>(h2));
-  return buf;
+  return out;
 }
 
 }  // namespace

@@ -1,5 +1,6 @@
 #include "registry.h"
 
+#include <algorithm>
 #include <random>
 
 #include "convert/convert.h"
@@ -25,6 +26,13 @@ StatusOr<std::shared_ptr<DocumentState>> Registry::Get(const std::string& id,
                                                        const std::string& user, Access access) {
   if (id.empty())
     return Status::InvalidArgument("no document id given").WithReason("NO_DOCUMENT");
+  // Ids are short and plain (NewId); anything else names no document, and is
+  // neither looked up nor quoted back.
+  if (id.size() > 64 || !std::all_of(id.begin(), id.end(), [](char c) {
+        return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
+               c == '-' || c == '_';
+      }))
+    return Status::NotFound("no such document").WithReason("UNKNOWN_DOCUMENT");
   std::shared_ptr<DocumentState> doc;
   std::shared_ptr<std::mutex> loader;
   {
@@ -91,25 +99,44 @@ StatusOr<std::shared_ptr<DocumentState>> Registry::Create(const std::string& nam
 Status Registry::Delete(const std::string& id, const std::string& user) {
   SKL_ASSIGN_OR_RETURN(auto doc, Get(id, user, Access::kOwn));
   SKL_RETURN_IF_ERROR(shared_.store->DeleteDocument(id));
-  std::lock_guard lock(mu_);
-  loaded_.erase(id);
+  {
+    std::lock_guard lock(mu_);
+    loaded_.erase(id);
+  }
+  doc->CloseWatchers();
   return Status::Ok();
 }
 
 StatusOr<std::vector<v1::Document>> Registry::List(const std::string& user) {
   SKL_ASSIGN_OR_RETURN(std::vector<DocumentRow> rows, shared_.store->ListDocuments());
+  std::map<std::string, std::string> shared_with_user;
+  if (enforce_access_) {
+    SKL_ASSIGN_OR_RETURN(auto shares, shared_.store->SharesOf(user));
+    shared_with_user.insert(shares.begin(), shares.end());
+  }
   std::vector<v1::Document> out;
   for (const DocumentRow& row : rows) {
+    std::string role;
+    if (row.owner == user) {
+      role = "owner";
+    } else if (auto it = shared_with_user.find(row.id); it != shared_with_user.end()) {
+      role = it->second;
+    } else if (enforce_access_) {
+      continue;
+    } else {
+      role = "editor";  // single-user mode: everyone may do everything
+    }
     std::shared_ptr<DocumentState> doc;
     {
       std::lock_guard lock(mu_);
       auto it = loaded_.find(row.id);
       if (it != loaded_.end()) doc = it->second;
     }
+    v1::Document d;
+    d.set_id(row.id);
     if (doc) {
+      // The live document is authoritative (a share may have just changed).
       if (enforce_access_ && doc->RoleOf(user).empty()) continue;
-      v1::Document d;
-      d.set_id(row.id);
       v1::Document full = doc->Describe(user);
       // Listing stays cheap: counts come from the stored row, not a topology pass.
       d.set_name(full.name());
@@ -118,29 +145,18 @@ StatusOr<std::vector<v1::Document>> Registry::List(const std::string& user) {
       d.set_links(full.links());
       d.set_mesh(full.mesh());
       d.set_owner(full.owner());
-      d.set_role(full.role());
       d.set_create_time_ms(full.create_time_ms());
       d.set_update_time_ms(full.update_time_ms());
-      out.push_back(std::move(d));
-      continue;
+    } else {
+      d.set_name(row.name);
+      d.set_revision(row.revision);
+      d.set_nodes(row.nodes);
+      d.set_mesh(row.mesh);
+      d.set_owner(row.owner);
+      d.set_create_time_ms(row.create_time_ms);
+      d.set_update_time_ms(row.update_time_ms);
     }
-    if (enforce_access_ && row.owner != user) {
-      // Shared documents are listed once loaded; load those the user might see.
-      auto loaded = Get(row.id, user, Access::kRead);
-      if (!loaded.ok()) continue;
-      out.push_back((*loaded)->Describe(user));
-      continue;
-    }
-    v1::Document d;
-    d.set_id(row.id);
-    d.set_name(row.name);
-    d.set_revision(row.revision);
-    d.set_nodes(row.nodes);
-    d.set_mesh(row.mesh);
-    d.set_owner(row.owner);
-    d.set_role(row.owner == user ? "owner" : "editor");
-    d.set_create_time_ms(row.create_time_ms);
-    d.set_update_time_ms(row.update_time_ms);
+    d.set_role(role);
     out.push_back(std::move(d));
   }
   return out;
@@ -151,6 +167,20 @@ std::vector<std::shared_ptr<DocumentState>> Registry::Loaded() {
   std::vector<std::shared_ptr<DocumentState>> out;
   for (auto& [id, d] : loaded_) out.push_back(d);
   return out;
+}
+
+Status Registry::AddMeshUser(const std::string& mesh_id, const std::string& user) {
+  return shared_.store->AddMeshUser(mesh_id, user);
+}
+
+StatusOr<std::shared_ptr<const LiveMesh>> Registry::MeshFor(const std::string& mesh_id,
+                                                            const std::string& user) {
+  if (mesh_id.empty()) return Status::InvalidArgument("no mesh id given").WithReason("NO_MESH");
+  if (enforce_access_) {
+    SKL_ASSIGN_OR_RETURN(bool allowed, shared_.store->IsMeshUser(mesh_id, user));
+    if (!allowed) return Status::NotFound("no mesh " + mesh_id).WithReason("UNKNOWN_MESH");
+  }
+  return LoadMesh(mesh_id);
 }
 
 StatusOr<std::shared_ptr<const LiveMesh>> Registry::LoadMesh(const std::string& mesh_id) {

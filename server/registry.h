@@ -41,8 +41,17 @@ class Registry {
   // Every loaded document (heartbeats, shutdown).
   std::vector<std::shared_ptr<DocumentState>> Loaded();
 
-  // A stored mesh with its spatial index, built once and cached.
+  // A stored mesh with its spatial index, built once and cached. No access
+  // check: for meshes reached through a document the caller may see.
   StatusOr<std::shared_ptr<const LiveMesh>> LoadMesh(const std::string& mesh_id);
+  // A mesh named by its id, when `user` may use it: with access enforced, only
+  // the users who uploaded it may (NOT_FOUND UNKNOWN_MESH for anyone else,
+  // whether or not it exists). INVALID_ARGUMENT for an empty id.
+  StatusOr<std::shared_ptr<const LiveMesh>> MeshFor(const std::string& mesh_id,
+                                                    const std::string& user);
+  // Records that `user` uploaded the mesh (and may use it by id).
+  Status AddMeshUser(const std::string& mesh_id, const std::string& user);
+  bool enforce_access() const { return enforce_access_; }
 
  private:
   std::string NewId();

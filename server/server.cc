@@ -2,7 +2,13 @@
 
 #include <grpcpp/ext/proto_server_reflection_plugin.h>
 #include <grpcpp/health_check_service_interface.h>
+#include <openssl/pem.h>
+#include <openssl/x509.h>
 
+#include <fstream>
+#include <sstream>
+
+#include "auth.h"
 #include "convert/convert.h"
 
 namespace skeletonlab::server {
@@ -17,11 +23,89 @@ bool IsLoopback(const std::string& listen) {
   return host == "localhost" || host == "::1" || host.rfind("127.", 0) == 0;
 }
 
+namespace {
+
+StatusOr<std::string> ReadPemFile(const std::string& path, const char* what) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in)
+    return Status::InvalidArgument(std::string("cannot read the TLS ") + what + " file " + path)
+        .WithReason("TLS_FILE");
+  std::ostringstream text;
+  text << in.rdbuf();
+  if (text.str().find("-----BEGIN") == std::string::npos)
+    return Status::InvalidArgument(std::string("the TLS ") + what + " file " + path +
+                                   " holds no PEM block")
+        .WithReason("TLS_FILE");
+  return text.str();
+}
+
+// Whether the PEM private key belongs to the first certificate of the chain.
+Status CheckKeyPair(const std::string& cert_pem, const std::string& key_pem) {
+  BIO* cert_bio = BIO_new_mem_buf(cert_pem.data(), static_cast<int>(cert_pem.size()));
+  BIO* key_bio = BIO_new_mem_buf(key_pem.data(), static_cast<int>(key_pem.size()));
+  X509* cert = cert_bio ? PEM_read_bio_X509(cert_bio, nullptr, nullptr, nullptr) : nullptr;
+  EVP_PKEY* key = key_bio ? PEM_read_bio_PrivateKey(key_bio, nullptr, nullptr, nullptr) : nullptr;
+  Status st = Status::Ok();
+  if (!cert) {
+    st = Status::InvalidArgument("the TLS certificate file holds no readable certificate")
+             .WithReason("TLS_FILE");
+  } else if (!key) {
+    st = Status::InvalidArgument(
+             "the TLS key file holds no readable private key (encrypted "
+             "keys are not supported)")
+             .WithReason("TLS_FILE");
+  } else if (X509_check_private_key(cert, key) != 1) {
+    st = Status::InvalidArgument("the TLS key does not belong to the certificate")
+             .WithReason("TLS_FILE");
+  }
+  X509_free(cert);
+  EVP_PKEY_free(key);
+  BIO_free(cert_bio);
+  BIO_free(key_bio);
+  return st;
+}
+
+// The listening credentials: TLS when a certificate is given.
+StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions& o) {
+  if (o.tls_cert.empty() != o.tls_key.empty())
+    return Status::InvalidArgument("TLS needs both --tls-cert and --tls-key")
+        .WithReason("TLS_FILE");
+  if (o.tls_cert.empty()) {
+    if (!o.tls_client_ca.empty())
+      return Status::InvalidArgument("--tls-client-ca needs --tls-cert and --tls-key")
+          .WithReason("TLS_FILE");
+    return grpc::InsecureServerCredentials();
+  }
+  grpc::SslServerCredentialsOptions ssl;
+  grpc::SslServerCredentialsOptions::PemKeyCertPair pair;
+  SKL_ASSIGN_OR_RETURN(pair.cert_chain, ReadPemFile(o.tls_cert, "certificate"));
+  SKL_ASSIGN_OR_RETURN(pair.private_key, ReadPemFile(o.tls_key, "key"));
+  SKL_RETURN_IF_ERROR(CheckKeyPair(pair.cert_chain, pair.private_key));
+  ssl.pem_key_cert_pairs.push_back(std::move(pair));
+  if (!o.tls_client_ca.empty()) {
+    SKL_ASSIGN_OR_RETURN(ssl.pem_root_certs, ReadPemFile(o.tls_client_ca, "client CA"));
+    ssl.client_certificate_request = GRPC_SSL_REQUEST_AND_REQUIRE_CLIENT_CERTIFICATE_AND_VERIFY;
+  } else {
+    ssl.client_certificate_request = GRPC_SSL_DONT_REQUEST_CLIENT_CERTIFICATE;
+  }
+  return grpc::SslServerCredentials(ssl);
+}
+
+}  // namespace
+
 StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const ServerOptions& o) {
-  if (!IsLoopback(o.listen) && !o.insecure)
+  if (!IsLoopback(o.listen) && !o.insecure && o.auth_file.empty())
     return Status::FailedPrecondition(
         "refusing to listen on " + o.listen +
-        " without authentication: use a loopback address or a Unix socket, or pass --insecure");
+        " without authentication: give an --auth-file, use a loopback address or a Unix "
+        "socket, or pass --insecure");
+  SKL_ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> credentials, Credentials(o));
+  std::unique_ptr<Identity> identity;
+  if (!o.auth_file.empty()) {
+    SKL_ASSIGN_OR_RETURN(identity, AuthIdentity::Open(o.auth_file));
+  } else {
+    identity = std::make_unique<LocalIdentity>();
+  }
   std::unique_ptr<SkeletonLabServer> s(new SkeletonLabServer());
   SKL_ASSIGN_OR_RETURN(s->store_, OpenSqliteStore(o.data_dir, o.sync));
   ServerShared shared;
@@ -30,8 +114,8 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   shared.watch_queue = o.watch_queue;
   shared.max_nodes = o.max_nodes;
   shared.max_batch = o.max_batch;
-  s->registry_ = std::make_unique<Registry>(shared, /*enforce_access=*/false);
-  s->identity_ = std::make_unique<LocalIdentity>();
+  s->registry_ = std::make_unique<Registry>(shared, /*enforce_access=*/identity->authenticates());
+  s->identity_ = std::move(identity);
   s->env_.registry = s->registry_.get();
   s->env_.identity = s->identity_.get();
   s->env_.limits = o.limits;
@@ -47,8 +131,11 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   grpc::ServerBuilder builder;
   // One server per port: never share a port with another process.
   builder.AddChannelArgument(GRPC_ARG_ALLOW_REUSEPORT, 0);
-  builder.AddListeningPort(o.listen, grpc::InsecureServerCredentials(), &s->port_);
-  builder.SetMaxReceiveMessageSize(static_cast<int>(o.max_message_bytes));
+  builder.AddListeningPort(o.listen, credentials, &s->port_);
+  builder.SetMaxReceiveMessageSize(
+      static_cast<int>(std::min<std::size_t>(o.max_message_bytes, INT32_MAX)));
+  if (o.max_streams_per_connection > 0)
+    builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, o.max_streams_per_connection);
   builder.SetMaxSendMessageSize(1 << 30);
   for (auto& svc : s->services_) builder.RegisterService(svc.get());
   s->server_ = builder.BuildAndStart();
@@ -67,7 +154,16 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
     }
   });
   Log(LogLevel::kInfo, "listening",
-      {{"address", o.listen}, {"port", std::to_string(s->port_)}, {"data_dir", o.data_dir}});
+      {{"address", o.listen},
+       {"port", std::to_string(s->port_)},
+       {"data_dir", o.data_dir},
+       {"auth", o.auth_file.empty() ? "none (single user)" : o.auth_file},
+       {"tls", o.tls_cert.empty()        ? "off"
+               : o.tls_client_ca.empty() ? "on"
+                                         : "on, client certificates required"}});
+  if (!o.auth_file.empty() && o.tls_cert.empty() && !IsLoopback(o.listen))
+    Log(LogLevel::kWarning, "tokens travel unencrypted: give --tls-cert and --tls-key",
+        {{"address", o.listen}});
   return s;
 }
 
@@ -82,7 +178,9 @@ void SkeletonLabServer::Shutdown(int grace_seconds) {
     std::lock_guard lock(stop_mu_);
     if (stopped_ || !server_) return;
   }
+  // NOT_SERVING for good (HealthCheckServiceInterface::Shutdown keeps it so).
   server_->GetHealthCheckService()->SetServingStatus(false);
+  server_->GetHealthCheckService()->Shutdown();
   shutting_down_ = true;
   // Wake watchers so that their streams end.
   for (auto& d : registry_->Loaded()) d->Heartbeat();

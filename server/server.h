@@ -25,6 +25,18 @@ struct ServerOptions {
   SyncMode sync = SyncMode::kNormal;
   // Allow a non-loopback address without authentication.
   bool insecure = false;
+  // The auth file (auth.h): with one, every call needs a bearer token and
+  // documents are visible to their owner and the users they are shared with;
+  // empty: single-user mode.
+  std::string auth_file;
+  // TLS: the server's PEM certificate chain and private key (both or neither).
+  std::string tls_cert;
+  std::string tls_key;
+  // With TLS: a PEM bundle of the CAs whose client certificates are accepted;
+  // set, every client must present a certificate signed by one of them.
+  std::string tls_client_ca;
+  // HTTP/2 streams (calls) one connection may have open at once.
+  int max_streams_per_connection = 1024;
   std::size_t max_message_bytes = 64u << 20;
   Limits limits;
   std::size_t max_nodes = 5'000'000;
@@ -36,9 +48,12 @@ struct ServerOptions {
 class SkeletonLabServer {
  public:
   // Opens the store, builds the services and starts listening.
-  // FAILED_PRECONDITION for a non-loopback address without --insecure, a data
-  // directory in use, or a store that is newer or corrupt; UNAVAILABLE when the
-  // address cannot be bound.
+  // FAILED_PRECONDITION for a non-loopback address without an auth file or
+  // --insecure, a data directory in use, or a store that is newer or corrupt;
+  // NOT_FOUND / INVALID_ARGUMENT for a missing or malformed auth file;
+  // INVALID_ARGUMENT for TLS options that do not go together or files that
+  // cannot be read; UNAVAILABLE when the address cannot be bound (or the TLS
+  // certificate and key do not match).
   static StatusOr<std::unique_ptr<SkeletonLabServer>> Start(const ServerOptions& options);
   ~SkeletonLabServer();
 
@@ -46,9 +61,12 @@ class SkeletonLabServer {
   int port() const { return port_; }
   // A channel to this server inside the process (tests).
   std::shared_ptr<grpc::Channel> InProcessChannel();
-  // Graceful shutdown: health NOT_SERVING, refuse new calls, let in-flight
+  // Graceful shutdown: health NOT_SERVING (for good: nothing sets it back),
+  // refuse new calls with UNAVAILABLE, end the change feeds, let in-flight
   // commands finish (up to `grace_seconds`), stop, close the store.
   void Shutdown(int grace_seconds = 10);
+  // Whether callers must authenticate (an auth file was given).
+  bool authenticates() const { return identity_ && identity_->authenticates(); }
   // Blocks until Shutdown finished.
   void Wait();
 

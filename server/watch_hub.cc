@@ -7,7 +7,7 @@ namespace skeletonlab::server {
 void Watcher::Push(EventPtr event) {
   {
     std::lock_guard lock(mu_);
-    if (resync_) return;  // a snapshot will follow anyway
+    if (resync_ || closed_) return;  // a snapshot will follow anyway, or nothing
     if (queue_.size() >= capacity_) {
       queue_.clear();
       resync_ = true;
@@ -21,8 +21,9 @@ void Watcher::Push(EventPtr event) {
 
 EventPtr Watcher::Pop(bool* resync) {
   std::lock_guard lock(mu_);
-  *resync = resync_;
+  *resync = resync_ && !closed_;
   resync_ = false;
+  if (closed_) return nullptr;
   if (*resync) return nullptr;
   if (queue_.empty()) return nullptr;
   EventPtr e = std::move(queue_.front());
@@ -45,6 +46,21 @@ std::size_t Watcher::queued() const {
 std::uint64_t Watcher::overflows() const {
   std::lock_guard lock(mu_);
   return overflows_;
+}
+
+void Watcher::Close() {
+  {
+    std::lock_guard lock(mu_);
+    if (closed_) return;
+    closed_ = true;
+    queue_.clear();
+  }
+  wake_();
+}
+
+bool Watcher::closed() const {
+  std::lock_guard lock(mu_);
+  return closed_;
 }
 
 std::shared_ptr<Watcher> WatchHub::Add(std::string user, std::size_t capacity,
@@ -79,6 +95,26 @@ std::vector<std::string> WatchHub::Users() const {
   std::vector<std::string> users;
   for (const auto& w : watchers_) users.push_back(w->user());
   return users;
+}
+
+void WatchHub::CloseUser(const std::string& user) {
+  std::vector<std::shared_ptr<Watcher>> closing;
+  {
+    std::lock_guard lock(mu_);
+    for (const auto& w : watchers_)
+      if (w->user() == user) closing.push_back(w);
+    std::erase_if(watchers_, [&](const auto& w) { return w->user() == user; });
+  }
+  for (const auto& w : closing) w->Close();
+}
+
+void WatchHub::CloseAll() {
+  std::vector<std::shared_ptr<Watcher>> closing;
+  {
+    std::lock_guard lock(mu_);
+    closing.swap(watchers_);
+  }
+  for (const auto& w : closing) w->Close();
 }
 
 }  // namespace skeletonlab::server

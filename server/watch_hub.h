@@ -42,6 +42,10 @@ class Watcher {
   void DropThrough(std::uint64_t revision);
   std::size_t queued() const;
   std::uint64_t overflows() const;
+  // Ends the watch: the stream sees closed() and finishes (the user lost
+  // access, or the document was deleted). Wakes the stream.
+  void Close();
+  bool closed() const;
 
  private:
   const std::string user_;
@@ -50,6 +54,7 @@ class Watcher {
   mutable std::mutex mu_;
   std::deque<EventPtr> queue_;
   bool resync_ = false;
+  bool closed_ = false;
   std::uint64_t overflows_ = 0;
 };
 
@@ -61,6 +66,10 @@ class WatchHub {
   std::size_t size() const;
   // The users watching, one entry per stream.
   std::vector<std::string> Users() const;
+  // Closes (Watcher::Close) the watchers of `user`, or every watcher, and
+  // removes them from the hub.
+  void CloseUser(const std::string& user);
+  void CloseAll();
 
  private:
   mutable std::mutex mu_;

@@ -1,5 +1,7 @@
 #include "convert/convert.h"
 
+#include <algorithm>
+
 #include "skeletonlab/graph/validate.h"
 
 namespace skeletonlab::server {
@@ -125,22 +127,42 @@ void ToProto(const OpReport& r, std::string_view op, v1::OpReport* out) {
 
 grpc::Status ToGrpc(const Status& s) { return ToGrpc(s, {}); }
 
+namespace {
+// A refusal travels in HTTP/2 trailers, which clients cap (8 KiB by default):
+// past that the client sees RESOURCE_EXHAUSTED instead of the refusal. So the
+// message (which may quote the caller's input) and the detail lists are
+// bounded; the first nodes and conflicts are the ones named.
+constexpr std::size_t kMaxMessageBytes = 1024;
+constexpr std::size_t kMaxDetailNodes = 256;
+
+std::string BoundedMessage(const std::string& m) {
+  if (m.size() <= kMaxMessageBytes) return m;
+  std::size_t cut = kMaxMessageBytes;
+  while (cut > 0 && (static_cast<unsigned char>(m[cut]) & 0xC0) == 0x80) --cut;  // UTF-8
+  return m.substr(0, cut) + "...";
+}
+}  // namespace
+
 grpc::Status ToGrpc(const Status& s, const std::vector<v1::NodeConflict>& conflicts) {
   if (s.ok()) return grpc::Status::OK;
   auto code = static_cast<grpc::StatusCode>(static_cast<int>(s.code()));
+  const std::string message = BoundedMessage(s.message());
+  const std::size_t named = std::min(s.nodes().size(), kMaxDetailNodes);
   v1::RpcStatus rpc;
   rpc.set_code(static_cast<int>(s.code()));
-  rpc.set_message(s.message());
+  rpc.set_message(message);
   v1::ErrorInfo info;
   info.set_reason(s.reason().empty() ? std::string(StatusCodeName(s.code())) : s.reason());
   info.set_domain("skeletonlab.v1");
   if (!s.nodes().empty()) {
     std::string ids;
-    for (NodeId n : s.nodes()) {
+    for (std::size_t i = 0; i < named; ++i) {
       if (!ids.empty()) ids += ",";
-      ids += ToString(n);
+      ids += ToString(s.nodes()[i]);
     }
     (*info.mutable_metadata())["nodes"] = ids;
+    if (named < s.nodes().size())
+      (*info.mutable_metadata())["nodes_total"] = std::to_string(s.nodes().size());
   }
   if (s.line() > 0) (*info.mutable_metadata())["line"] = std::to_string(s.line());
   rpc.add_details()->PackFrom(info, "type.googleapis.com");
@@ -148,11 +170,12 @@ grpc::Status ToGrpc(const Status& s, const std::vector<v1::NodeConflict>& confli
   rpc.mutable_details(0)->set_type_url("type.googleapis.com/google.rpc.ErrorInfo");
   v1::SkeletonErrorDetail detail;
   detail.set_reason(info.reason());
-  for (NodeId n : s.nodes()) detail.add_nodes(Value(n));
+  for (std::size_t i = 0; i < named; ++i) detail.add_nodes(Value(s.nodes()[i]));
   detail.set_line(s.line());
-  for (const v1::NodeConflict& c : conflicts) *detail.add_conflicts() = c;
+  for (std::size_t i = 0; i < std::min(conflicts.size(), kMaxDetailNodes); ++i)
+    *detail.add_conflicts() = conflicts[i];
   rpc.add_details()->PackFrom(detail);
-  return grpc::Status(code, s.message(), rpc.SerializeAsString());
+  return grpc::Status(code, message, rpc.SerializeAsString());
 }
 
 }  // namespace skeletonlab::server

@@ -14,6 +14,10 @@ grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const Servi
   grpc::Status st = Guarded(method, user, document, [&]() -> grpc::Status {
     if (env.shutting_down && env.shutting_down->load())
       return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+    // A call whose deadline passed while it waited is not run at all.
+    if (ctx->deadline() < std::chrono::system_clock::now())
+      return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                          "the call's deadline passed before it started; nothing was done");
     StatusOr<std::string> u = env.identity->UserOf(*ctx);
     if (!u.ok()) return ToGrpc(u.status());
     user = *u;

@@ -84,6 +84,36 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
     });
   }
 
+  ServerUnaryReactor* ShareDocument(CallbackServerContext* ctx, const v1::ShareDocumentRequest* req,
+                                    v1::ShareDocumentResponse* resp) override {
+    return RunUnary(ctx, *env_, "ShareDocument", req->id(), [&](const std::string& user) {
+      auto doc = env_->registry->Get(req->id(), user, Access::kOwn);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      const std::string& role = req->role();
+      if (!role.empty() && role != "editor" && role != "viewer")
+        return ToGrpc(Status::InvalidArgument("a role is \"editor\", \"viewer\", or \"\" to revoke")
+                          .WithReason("BAD_ROLE"));
+      if (!ValidUserName(req->user()))
+        return ToGrpc(Status::InvalidArgument("a user name has 1-64 of A-Z a-z 0-9 . _ @ -")
+                          .WithReason("BAD_USER_NAME"));
+      if (req->user() == (*doc)->owner())
+        return ToGrpc(Status::InvalidArgument(req->user() + " owns document " + req->id() +
+                                              "; the owner's role cannot change")
+                          .WithReason("BAD_ROLE"));
+      if (!role.empty() && !env_->identity->KnowsUser(req->user()))
+        return ToGrpc(Status::NotFound("no user " + req->user() + " on this server")
+                          .WithReason("UNKNOWN_USER"));
+      Status st = (*doc)->Share(req->user(), role);
+      if (!st.ok()) return ToGrpc(st);
+      for (const auto& [u, r] : (*doc)->Shares()) {
+        v1::DocumentShare* share = resp->add_shares();
+        share->set_user(u);
+        share->set_role(r);
+      }
+      return grpc::Status::OK;
+    });
+  }
+
   grpc::ServerReadReactor<v1::ImportDocumentRequest>* ImportDocument(
       CallbackServerContext* ctx, v1::ImportDocumentResponse* resp) override {
     return new ImportReactor(ctx, env_, resp);
@@ -106,7 +136,9 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         : ctx_(ctx), env_(env), resp_(resp), start_(std::chrono::steady_clock::now()) {
       StatusOr<std::string> u = env_->identity->UserOf(*ctx);
       if (!u.ok()) {
-        Done(ToGrpc(u.status()));
+        grpc::Status st = ToGrpc(u.status());
+        LogCall("ImportDocument", "", "", st, start_);
+        Done(st);
         return;
       }
       user_ = *u;
@@ -114,27 +146,46 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
     }
     void OnReadDone(bool ok) override {
       if (!ok) {
+        // The end of the stream: a client that went away mid-file imports
+        // nothing.
+        if (cancelled_ || ctx_->IsCancelled()) {
+          LogCall("ImportDocument", user_, "", grpc::Status::CANCELLED, start_);
+          Done(grpc::Status(grpc::StatusCode::CANCELLED,
+                            "the client went away; nothing was imported"));
+          return;
+        }
         Done(Process());
         return;
       }
       if (req_.has_header()) header_ = req_.header();
-      if (data_.size() + req_.chunk().size() > env_->limits.max_import_bytes) {
-        Done(ToGrpc(Status::ResourceExhausted("the file is larger than the import limit of " +
-                                              std::to_string(env_->limits.max_import_bytes) +
-                                              " bytes")
-                        .WithReason("FILE_TOO_LARGE")));
+      if (header_.size() > env_->limits.max_import_bytes ||
+          data_.size() + req_.chunk().size() > env_->limits.max_import_bytes) {
+        grpc::Status st = ToGrpc(
+            Status::ResourceExhausted("the file is larger than the import limit of " +
+                                      std::to_string(env_->limits.max_import_bytes) + " bytes")
+                .WithReason("FILE_TOO_LARGE"));
+        LogCall("ImportDocument", user_, "", st, start_);
+        Done(st);
         return;
       }
       data_.append(req_.chunk());
       StartRead(&req_);
     }
     void OnDone() override { delete this; }
-    void OnCancel() override {}
+    void OnCancel() override { cancelled_ = true; }
 
    private:
     grpc::Status Process() {
       std::string doc_id;
       return Guarded("ImportDocument", user_, doc_id, [&]() -> grpc::Status {
+        if (env_->shutting_down && env_->shutting_down->load())
+          return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+        if (header_.size() != 0 && data_.size() != header_.size())
+          return ToGrpc(Status::InvalidArgument("the header announced " +
+                                                std::to_string(header_.size()) + " bytes but " +
+                                                std::to_string(data_.size()) +
+                                                " arrived; nothing was imported")
+                            .WithReason("TRUNCATED"));
         ImportOptions options;
         if (header_.format() != v1::SKELETON_FORMAT_UNSPECIFIED) {
           StatusOr<SkeletonFormat> f = FormatFromProto(header_.format());
@@ -173,6 +224,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
     v1::ImportDocumentRequest req_;
     v1::ImportHeader header_;
     std::string data_;
+    std::atomic<bool> cancelled_{false};
   };
 
   class ExportReactor final : public grpc::ServerWriteReactor<v1::ExportDocumentResponse> {
@@ -267,6 +319,18 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
           std::lock_guard lock(target->mu);
           if (target->reactor) target->reactor->TryWrite();
         }, &first);
+        // Access may have been revoked between the check and the registration,
+        // and concurrent watches may have passed the limit check together.
+        auto again = env_->registry->Get(req->id(), user_, Access::kRead);
+        if (!again.ok() || doc_->watchers() > env_->limits.max_watchers_per_document) {
+          doc_->Unwatch(watcher_);
+          watcher_.reset();
+          if (!again.ok()) return ToGrpc(again.status());
+          return ToGrpc(Status::ResourceExhausted(
+                            "document " + doc_id_ + " is at its limit of " +
+                            std::to_string(env_->limits.max_watchers_per_document) + " watchers")
+                            .WithReason("TOO_MANY_WATCHERS"));
+        }
         return grpc::Status::OK;
       }();
       if (!st.ok()) {
@@ -318,6 +382,12 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
       if (writing_ || finished_) return;
       if (env_->shutting_down && env_->shutting_down->load()) {
         Stop(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
+        return;
+      }
+      if (watcher_->closed()) {
+        // Access revoked or the document deleted: the same answer as for a
+        // document the caller cannot see.
+        Stop(ToGrpc(Status::NotFound("no document " + doc_id_).WithReason("UNKNOWN_DOCUMENT")));
         return;
       }
       for (;;) {

@@ -104,7 +104,7 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
           if (!identity.ok()) return ToGrpc(identity);
           auto slot = LongCallSlot::Acquire(user, env->limits.max_long_calls_per_user);
           if (!slot.ok()) return ToGrpc(slot.status());
-          auto mesh = env->registry->LoadMesh(request.mesh());
+          auto mesh = env->registry->MeshFor(request.mesh(), user);
           if (!mesh.ok()) return ToGrpc(mesh.status());
           auto progress = [&emit](const v1::Progress& p) {
             v1::ExtractSkeletonEvent e;

@@ -33,6 +33,12 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
     return RunUnary(ctx, *env_, "AttachMesh", req->document(), [&](const std::string& user) {
       auto doc = env_->registry->Get(req->document(), user, Access::kEdit);
       if (!doc.ok()) return ToGrpc(doc.status());
+      if (!req->mesh().empty()) {
+        // Only a mesh the caller may use by id: attaching would give every
+        // reader of the document access to it.
+        auto mesh = env_->registry->MeshFor(req->mesh(), user);
+        if (!mesh.ok()) return ToGrpc(mesh.status());
+      }
       auto r = (*doc)->AttachMesh(req->mesh());
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
@@ -58,16 +64,18 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
     }
     if (req.mesh().empty())
       return Status::InvalidArgument("name a mesh or a document").WithReason("NO_MESH");
-    return env_->registry->LoadMesh(req.mesh());
+    return env_->registry->MeshFor(req.mesh(), user);
   }
 
   class UploadReactor final : public grpc::ServerReadReactor<v1::UploadMeshRequest> {
    public:
     UploadReactor(CallbackServerContext* ctx, ServiceEnv* env, v1::Mesh* resp)
-        : env_(env), resp_(resp) {
+        : ctx_(ctx), env_(env), resp_(resp), start_(std::chrono::steady_clock::now()) {
       StatusOr<std::string> u = env_->identity->UserOf(*ctx);
       if (!u.ok()) {
-        Finish(ToGrpc(u.status()));
+        grpc::Status st = ToGrpc(u.status());
+        LogCall("UploadMesh", "", "", st, start_);
+        Finish(st);
         return;
       }
       user_ = *u;
@@ -75,25 +83,44 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
     }
     void OnReadDone(bool ok) override {
       if (!ok) {
+        // A client that went away mid-file stores nothing.
+        if (cancelled_ || ctx_->IsCancelled()) {
+          LogCall("UploadMesh", user_, "", grpc::Status::CANCELLED, start_);
+          Finish(grpc::Status(grpc::StatusCode::CANCELLED,
+                              "the client went away; nothing was stored"));
+          return;
+        }
         Finish(Process());
         return;
       }
       if (req_.has_header()) header_ = req_.header();
-      if (data_.size() + req_.chunk().size() > env_->limits.max_import_bytes) {
-        Finish(ToGrpc(Status::ResourceExhausted("the mesh file is larger than the limit of " +
-                                                std::to_string(env_->limits.max_import_bytes) +
-                                                " bytes")
-                          .WithReason("FILE_TOO_LARGE")));
+      if (header_.size() > env_->limits.max_import_bytes ||
+          data_.size() + req_.chunk().size() > env_->limits.max_import_bytes) {
+        grpc::Status st = ToGrpc(
+            Status::ResourceExhausted("the mesh file is larger than the limit of " +
+                                      std::to_string(env_->limits.max_import_bytes) + " bytes")
+                .WithReason("FILE_TOO_LARGE"));
+        LogCall("UploadMesh", user_, "", st, start_);
+        Finish(st);
         return;
       }
       data_.append(req_.chunk());
       StartRead(&req_);
     }
     void OnDone() override { delete this; }
+    void OnCancel() override { cancelled_ = true; }
 
    private:
     grpc::Status Process() {
       return Guarded("UploadMesh", user_, "", [&]() -> grpc::Status {
+        if (env_->shutting_down && env_->shutting_down->load())
+          return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+        if (header_.size() != 0 && data_.size() != header_.size())
+          return ToGrpc(Status::InvalidArgument("the header announced " +
+                                                std::to_string(header_.size()) + " bytes but " +
+                                                std::to_string(data_.size()) +
+                                                " arrived; nothing was stored")
+                            .WithReason("TRUNCATED"));
         auto parsed = ParseUpload(data_, header_.file_name(), env_->limits.max_mesh_faces);
         if (!parsed.ok()) return ToGrpc(parsed.status());
         const v1::Mesh& info = parsed->second;
@@ -104,16 +131,21 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
         row.data = std::move(data_);
         Status st = env_->registry->shared()->store->PutMesh(row);
         if (!st.ok()) return ToGrpc(st);
+        st = env_->registry->AddMeshUser(row.id, user_);
+        if (!st.ok()) return ToGrpc(st);
         *resp_ = info;
         return grpc::Status::OK;
       });
     }
+    CallbackServerContext* ctx_;
     ServiceEnv* env_;
     v1::Mesh* resp_;
+    std::chrono::steady_clock::time_point start_;
     std::string user_;
     v1::UploadMeshRequest req_;
     v1::MeshHeader header_;
     std::string data_;
+    std::atomic<bool> cancelled_{false};
   };
 
   class DownloadReactor final : public grpc::ServerWriteReactor<v1::MeshChunk> {

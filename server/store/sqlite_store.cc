@@ -50,6 +50,9 @@ CREATE TABLE IF NOT EXISTS requests(
 CREATE TABLE IF NOT EXISTS clipboards(user TEXT PRIMARY KEY, data BLOB NOT NULL);
 CREATE TABLE IF NOT EXISTS meshes(
   id TEXT PRIMARY KEY, name TEXT NOT NULL, info BLOB NOT NULL, data BLOB NOT NULL);
+CREATE INDEX IF NOT EXISTS shares_by_user ON shares(user);
+CREATE TABLE IF NOT EXISTS mesh_users(
+  mesh TEXT NOT NULL, user TEXT NOT NULL, PRIMARY KEY(mesh, user)) WITHOUT ROWID;
 )sql";
 
 // How many request ids are kept per document for idempotent retries.
@@ -329,6 +332,15 @@ class SqliteStore final : public Store {
     return Done(q);
   }
 
+  StatusOr<std::vector<std::pair<std::string, std::string>>> SharesOf(
+      const std::string& user) override {
+    std::lock_guard lock(mu_);
+    std::vector<std::pair<std::string, std::string>> out;
+    SKL_RETURN_IF_ERROR(
+        Pairs("SELECT doc, role FROM shares WHERE user=? ORDER BY doc", user, &out));
+    return out;
+  }
+
   Status PutClipboard(const std::string& user, const std::string& blob) override {
     std::lock_guard lock(mu_);
     Stmt& q = S("INSERT OR REPLACE INTO clipboards(user,data) VALUES(?,?)");
@@ -371,6 +383,25 @@ class SqliteStore final : public Store {
     if (rc == SQLITE_DONE) return Status::NotFound("no mesh " + id);
     if (rc != SQLITE_ROW) return Error("reading mesh");
     return m;
+  }
+
+  Status AddMeshUser(const std::string& mesh, const std::string& user) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("INSERT OR IGNORE INTO mesh_users(mesh,user) VALUES(?,?)");
+    q.BindText(1, mesh);
+    q.BindText(2, user);
+    return Done(q);
+  }
+
+  StatusOr<bool> IsMeshUser(const std::string& mesh, const std::string& user) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("SELECT 1 FROM mesh_users WHERE mesh=? AND user=?");
+    q.BindText(1, mesh);
+    q.BindText(2, user);
+    int rc = sqlite3_step(q.get());
+    q.Reset();
+    if (rc != SQLITE_ROW && rc != SQLITE_DONE) return Error("reading mesh users");
+    return rc == SQLITE_ROW;
   }
 
   Status Init() {

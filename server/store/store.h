@@ -126,6 +126,9 @@ class Store {
   virtual Status DeleteComment(const std::string& doc, const std::string& id) = 0;
   virtual Status PutShare(const std::string& doc, const std::string& user,
                           const std::string& role) = 0;  // empty role revokes
+  // The documents shared with `user`: (document id, role), by id.
+  virtual StatusOr<std::vector<std::pair<std::string, std::string>>> SharesOf(
+      const std::string& user) = 0;
 
   virtual Status PutClipboard(const std::string& user, const std::string& blob) = 0;
   virtual StatusOr<std::optional<std::string>> GetClipboard(const std::string& user) = 0;
@@ -134,6 +137,10 @@ class Store {
   virtual Status PutMesh(const MeshRow& mesh) = 0;
   // NOT_FOUND when absent. `with_data` false skips the file bytes.
   virtual StatusOr<MeshRow> GetMesh(const std::string& id, bool with_data) = 0;
+  // Who may use a mesh by its id: the users who uploaded it (a mesh is
+  // content-addressed, so several users may have uploaded the same bytes).
+  virtual Status AddMeshUser(const std::string& mesh, const std::string& user) = 0;
+  virtual StatusOr<bool> IsMeshUser(const std::string& mesh, const std::string& user) = 0;
 };
 
 enum class SyncMode { kNormal, kFull };

@@ -10,3 +10,37 @@ skeletonlab_add_test(NAME server_tests
 target_compile_definitions(server_tests PRIVATE
   SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>")
 add_dependencies(server_tests skeletonlab-server)
+
+# Access control, TLS, limits and hostile input, end to end through the real
+# server process (tests/server/security_test_util.h); the auth file unit tests.
+find_package(OpenSSL REQUIRED COMPONENTS Crypto)
+skeletonlab_add_test(NAME security_tests
+  SOURCES
+    server_test_util.cc
+    security_test_util.cc
+    test_certs.cc
+    auth_test.cc
+    access_e2e_test.cc
+    tls_e2e_test.cc
+    limits_e2e_test.cc
+    hostile_e2e_test.cc
+  LIBS skeletonlab::server OpenSSL::Crypto)
+target_compile_definitions(security_tests PRIVATE
+  SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>"
+  SKELETONLAB_TEST_DATA_DIR="${SKELETONLAB_TEST_DATA_DIR}")
+add_dependencies(security_tests skeletonlab-server)
+
+# The clients' token and TLS options (the CLI and the Python package) against
+# the server with an auth file and mutual TLS; certificates from
+# skeletonlab_test_certs.
+add_executable(skeletonlab_test_certs make_test_certs.cc test_certs.cc)
+target_link_libraries(skeletonlab_test_certs PRIVATE OpenSSL::Crypto skeletonlab_warnings)
+if(TARGET skeletonlab AND SKELETONLAB_BUILD_PYTHON AND EXISTS /usr/bin/python3)
+  add_test(NAME server.clients_access
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
+            ${CMAKE_CURRENT_SOURCE_DIR}/clients_access_test.py
+    WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties(server.clients_access PROPERTIES
+    TIMEOUT 600
+    ENVIRONMENT "PYTHONPATH=${SKELETONLAB_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;SKELETONLAB_SERVER_BIN=$<TARGET_FILE:skeletonlab-server>;SKELETONLAB_CLI=$<TARGET_FILE:skeletonlab>;SKELETONLAB_TEST_CERTS=$<TARGET_FILE:skeletonlab_test_certs>")
+endif()
