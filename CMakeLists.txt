@@ -26,6 +26,22 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 add_library(skeletonlab_warnings INTERFACE)
 target_compile_options(skeletonlab_warnings INTERFACE -Wall -Wextra -Wno-unused-parameter)
 
+# A tree for the fuzz targets only (tests/fuzz): Clang, with the whole core
+# instrumented for libFuzzer, AddressSanitizer and UndefinedBehaviorSanitizer.
+# An ordinary tree builds one in BUILD/fuzz by itself; scripts/fuzz runs them.
+option(SKELETONLAB_FUZZ "Build only the fuzz targets, instrumented (Clang)" OFF)
+if(SKELETONLAB_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "SKELETONLAB_FUZZ needs Clang (-DCMAKE_CXX_COMPILER=clang++)")
+  endif()
+  add_compile_options(-fsanitize=address,undefined,fuzzer-no-link
+                      -fno-sanitize-recover=undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+  add_subdirectory(core)
+  add_subdirectory(tests/fuzz)
+  return()
+endif()
+
 add_subdirectory(core)
 if(SKELETONLAB_BUILD_SERVER)
   # Found here so that their imported targets are visible in every folder.
@@ -43,4 +59,8 @@ endif()
 if(SKELETONLAB_BUILD_TESTS OR SKELETONLAB_BUILD_BENCHMARKS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(SKELETONLAB_BUILD_TESTS)
+  # The fuzz targets' own instrumented tree, and a bounded run of each.
+  add_subdirectory(tests/fuzz)
 endif()

@@ -406,7 +406,7 @@ bool JsonReader::TryCanonicalNode(std::uint64_t* id, double xyzr[4], bool* artic
   const char* end = text_.data() + text_.size();
   static constexpr std::string_view kKeys[4] = {",\"x\":", ",\"y\":", ",\"z\":", ",\"r\":"};
   if (!Literal(p, end, "{\"id\":")) return false;
-  if (*p == '-' || !(p = CanonicalNumber(p, end, id))) return false;
+  if (p >= end || *p == '-' || !(p = CanonicalNumber(p, end, id))) return false;
   for (int k = 0; k < 4; ++k) {
     if (!Literal(p, end, kKeys[k])) return false;
     if (!(p = CanonicalNumber(p, end, &xyzr[k]))) return false;

@@ -61,8 +61,11 @@ bool LooksLikeSwcLine(const std::vector<std::string_view>& t) {
 bool LooksLikePolylineLine(const std::vector<std::string_view>& t) {
   std::int64_t n;
   if (t.empty() || ParseInt64(t[0], &n) != NumberResult::kOk || n < 1) return false;
-  return t.size() == 64 ? n * 3 + 1 >= 64 && AllNumbers(t)
-                        : static_cast<std::int64_t>(t.size()) == 3 * n + 1 && AllNumbers(t);
+  // `n` then 3n coordinates (64 tokens: SplitTokens cut a longer line); 3n + 1
+  // is not computed, so a huge n cannot overflow.
+  std::int64_t fields = static_cast<std::int64_t>(t.size());
+  return t.size() == 64 ? n >= 21 && AllNumbers(t)
+                        : (fields - 1) % 3 == 0 && n == (fields - 1) / 3 && AllNumbers(t);
 }
 
 }  // namespace

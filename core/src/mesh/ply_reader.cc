@@ -321,6 +321,8 @@ StatusOr<MeshImport> ParsePly(std::string_view data) {
           if (!keep) continue;
           if (value != std::floor(value) || !std::isfinite(value))
             return ErrorAt(body, "MALFORMED", "a vertex index is not an integer");
+          if (std::fabs(value) > 9.0e18)  // beyond int64: no vertex has it
+            return ErrorAt(body, "BAD_INDEX", "a vertex index is out of range");
           indices.push_back(static_cast<std::int64_t>(value));
         }
         if (keep) {

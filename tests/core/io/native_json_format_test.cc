@@ -124,6 +124,8 @@ TEST(ReadNativeJsonTest, RefusesMalformedInputWithLineNumbers) {
               4, "DUPLICATE_ID");
   JsonInvalid(head + "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1}\n\n", 5,
               "PARSE_ERROR");  // truncated
+  // Found by fuzzing: the fast path read past the end after `{"id":`.
+  JsonInvalid(head + "{\"id\":", 3, "PARSE_ERROR");
   JsonInvalid(head + "{\"id\":0,\"x\":01,\"y\":0,\"z\":0,\"r\":1}]}", 3, "PARSE_ERROR");
   JsonInvalid(head + "]}\n,", 4, "PARSE_ERROR");  // trailing text
   JsonInvalid(head + "],\"links\":[[0]]}", 3, "PARSE_ERROR");

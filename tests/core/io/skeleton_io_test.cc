@@ -66,6 +66,9 @@ TEST(SniffFormatTest, RealFilesAndAmbiguousContent) {
   EXPECT_EQ(SniffFormat("hello world\n"), std::nullopt);
   EXPECT_EQ(SniffFormat("\x01\x02\x03"), std::nullopt);
   EXPECT_EQ(SniffFormat("1 2 3\n4 5 6\n"), std::nullopt);
+  // Found by fuzzing: a huge count of points overflowed `3n + 1`.
+  EXPECT_EQ(SniffFormat("9223372036854775807 1 2 3\n"), std::nullopt);
+  EXPECT_EQ(SniffFormat("6148914691236517206 1 2 3\n"), std::nullopt);
   EXPECT_EQ(SniffFormat("  {\"format\":\"skeletonlab\"}"), SkeletonFormat::kNativeJson);
 }
 

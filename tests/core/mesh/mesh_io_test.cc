@@ -235,6 +235,10 @@ TEST(MeshIoTest, ReadsAsciiPly) {
   Status s = ParseMesh(bad).status();
   EXPECT_EQ(s.reason(), "BAD_INDEX");
   EXPECT_EQ(s.line(), 15);
+  // Found by fuzzing: an index beyond any integer was converted unchecked.
+  bad = ply;
+  bad.replace(bad.find("3 0 2 3"), 7, "3 0 2 1e300");
+  EXPECT_EQ(ParseMesh(bad).status().reason(), "BAD_INDEX");
   s = ParseMesh(ply.substr(0, ply.size() - 8)).status();
   EXPECT_EQ(s.reason(), "TRUNCATED");
   s = ParseMesh("ply\nformat ascii 1.0\nelement vertex 1\nproperty float x\nend_header\n1\n")
