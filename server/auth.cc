@@ -277,11 +277,16 @@ StatusOr<std::string_view> BearerToken(std::string_view value) {
 }
 
 StatusOr<AuthTable> ReadAuthFile(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) {
+  struct stat st;
+  if (stat(path.c_str(), &st) != 0) {
     if (errno == ENOENT) return Status::NotFound("no auth file " + path).WithReason("AUTH_FILE");
     return FileError("cannot read the auth file", path);
   }
+  if (!S_ISREG(st.st_mode))
+    return Status::FailedPrecondition("the auth file " + path + " is not a regular file")
+        .WithReason("AUTH_FILE");
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return FileError("cannot read the auth file", path);
   std::ostringstream s;
   s << in.rdbuf();
   if (in.bad()) return FileError("cannot read the auth file", path);

@@ -186,6 +186,9 @@ TEST(AuthTest, AddAndRemoveUsersInAFile) {
   EXPECT_EQ(VerifyToken(*table, *bob).status().code(), StatusCode::kUnauthenticated);
   EXPECT_EQ(table->size(), 1u);
   EXPECT_EQ(ReadAuthFile(dir.path() + "/absent").status().code(), StatusCode::kNotFound);
+  // A directory (or a device) given by mistake is refused, not read.
+  EXPECT_EQ(ReadAuthFile(dir.path()).status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(ReadAuthFile("/dev/null").status().code(), StatusCode::kFailedPrecondition);
 }
 
 TEST(AuthTest, ConcurrentAddUserLosesNoEntry) {
