@@ -107,7 +107,7 @@ class SqliteStore final : public Store {
   Status CreateDocument(const DocumentRow& row, const RevisionRow& first,
                         const std::string& snapshot) override {
     std::lock_guard lock(mu_);
-    SKL_RETURN_IF_ERROR(Exec("BEGIN IMMEDIATE"));
+    SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = [&]() -> Status {
       Stmt& d = S("INSERT INTO documents(id,name,owner,create_time,update_time,revision,mesh,"
                   "nodes) VALUES(?,?,?,?,?,?,?,?)");
@@ -206,7 +206,7 @@ class SqliteStore final : public Store {
 
   Status DeleteDocument(const std::string& id) override {
     std::lock_guard lock(mu_);
-    SKL_RETURN_IF_ERROR(Exec("BEGIN IMMEDIATE"));
+    SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = Status::Ok();
     for (const char* table : {"documents", "revisions", "snapshots", "stacks", "selections",
                               "comments", "shares", "requests"}) {
@@ -222,7 +222,7 @@ class SqliteStore final : public Store {
 
   Status Commit(const CommitRecord& r) override {
     std::lock_guard lock(mu_);
-    SKL_RETURN_IF_ERROR(Exec("BEGIN IMMEDIATE"));
+    SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = [&]() -> Status {
       SKL_RETURN_IF_ERROR(InsertRevision(r.document, r.revision));
       Stmt& d = S("UPDATE documents SET revision=?, update_time=?, nodes=? WHERE id=?");
@@ -472,10 +472,10 @@ class SqliteStore final : public Store {
 
   Status Finish(const Status& st) {
     if (!st.ok()) {
-      Exec("ROLLBACK").ok();
+      Done(S("ROLLBACK")).ok();
       return st;
     }
-    return Exec("COMMIT");
+    return Done(S("COMMIT"));
   }
 
   DocumentRow ReadDoc(Stmt& q) {
@@ -625,12 +625,20 @@ StatusOr<std::unique_ptr<Store>> OpenSqliteStore(const std::string& data_dir, Sy
   }
   sqlite3_busy_timeout(db, 5000);
   auto store = std::make_unique<SqliteStore>(db, fd);
+  // One server per data directory (the LOCK file), so it holds the database's
+  // locks for its lifetime: no fcntl calls per transaction, and the WAL index
+  // lives in memory instead of a shared-memory file. Set before the first read.
+  Status st = store->Exec("PRAGMA locking_mode=EXCLUSIVE");
   // A file that is not a database, or a damaged one, fails here: refuse it.
-  Status st = store->QuickCheck();
+  if (st.ok()) st = store->QuickCheck();
   if (st.ok()) st = store->Init();
   if (st.ok())
     st = store->Exec(sync == SyncMode::kFull ? "PRAGMA synchronous=FULL"
                                              : "PRAGMA synchronous=NORMAL");
+  // Checkpoints copy the WAL into the database inside a commit; fewer and
+  // larger ones (the same hot pages are rewritten by most edits) keep edits
+  // quick. The WAL grows to about 32 MiB before one.
+  if (st.ok()) st = store->Exec("PRAGMA wal_autocheckpoint=8192");
   if (!st.ok()) {
     if (st.code() == StatusCode::kInternal)
       st = Status(StatusCode::kDataLoss, "the store " + path + " is unreadable: " + st.message());
