@@ -2,7 +2,11 @@
 #include <QAction>
 #include <QApplication>
 #include <QDir>
+#include <QElapsedTimer>
 #include <QFileInfo>
+#include <QOffscreenSurface>
+#include <QOpenGLContext>
+#include <QOpenGLFunctions>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
@@ -40,7 +44,8 @@ options:
                        render continuously (orbiting) for SECONDS, print the
                        frame rate and exit
   --size WxH           window size (default 1280x820)
-  --samples N          multisampling (default 4; 0 disables)
+  --samples N          multisampling (default 4, or 0 on a software renderer
+                       such as llvmpipe, where it halves the frame rate)
   --shortcuts          print the shortcut table (Markdown) and exit
   --help               this text
 )";
@@ -50,7 +55,7 @@ struct Args {
   QString document, screenshot, window_screenshot, view = QStringLiteral("front");
   bool balls = false, no_mesh = false, wireframe = false, shortcuts = false;
   double measure_seconds = 0;
-  int width = 1280, height = 820, samples = 4;
+  int width = 1280, height = 820, samples = -1;  // -1: chosen by the renderer
 };
 
 int ParseArgs(int argc, char** argv, Args* a) {
@@ -133,6 +138,20 @@ int ParseArgs(int argc, char** argv, Args* a) {
   return -1;
 }
 
+// The OpenGL renderer's name, from a throwaway context.
+QString ProbeRenderer() {
+  QOpenGLContext context;
+  if (!context.create()) return QString();
+  QOffscreenSurface surface;
+  surface.setFormat(context.format());
+  surface.create();
+  if (!context.makeCurrent(&surface)) return QString();
+  QString name = QString::fromLatin1(
+      reinterpret_cast<const char*>(context.functions()->glGetString(GL_RENDERER)));
+  context.doneCurrent();
+  return name;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -144,11 +163,18 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stderr);
     return 2;
   }
+  QApplication app(argc, argv);
+  if (args.samples < 0) {
+    QString renderer = ProbeRenderer().toLower();
+    bool software = renderer.contains(QLatin1String("llvmpipe")) ||
+                    renderer.contains(QLatin1String("softpipe")) ||
+                    renderer.contains(QLatin1String("swrast"));
+    args.samples = software ? 0 : 4;
+  }
   QSurfaceFormat format;
   format.setDepthBufferSize(24);
-  format.setSamples(std::max(0, args.samples));
+  format.setSamples(args.samples);
   QSurfaceFormat::setDefaultFormat(format);
-  QApplication app(argc, argv);
   QApplication::setApplicationName(QStringLiteral("skeletonlab-desktop"));
   if (args.shortcuts) {
     std::fputs(ShortcutTableMarkdown().toStdString().c_str(), stdout);
@@ -202,20 +228,31 @@ int main(int argc, char** argv) {
                             : args.view == "top" ? Camera::Preset::kTop
                                                  : Camera::Preset::kFront;
     v->SetPreset(preset);
-    // Two turns of the event loop let the layout settle before grabbing.
-    QTimer::singleShot(200, &app, [&] {
+    // Let the layout settle and the panels' reads (history) answer first.
+    auto* settle = new QTimer(&app);
+    auto started = std::make_shared<QElapsedTimer>();
+    started->start();
+    settle->start(50);
+    QObject::connect(settle, &QTimer::timeout, &app, [&, settle, started] {
+      if (started->elapsed() < 200 ||
+          (window.session()->running() > 0 && started->elapsed() < 5000))
+        return;
+      settle->stop();
       Viewport* v = window.viewport();
       if (args.measure_seconds > 0) {
         v->StartMeasuring();
         QTimer::singleShot(int(args.measure_seconds * 1000), &app, [&] {
           std::uint64_t frames = 0;
-          double fps = window.viewport()->StopMeasuring(&frames);
+          double render_ms = 0;
+          double fps = window.viewport()->StopMeasuring(&frames, &render_ms);
           const DocumentMirror& m = window.model()->mirror();
           std::printf(
-              "fps %.1f (%llu frames in %.1f s) nodes %zu links %zu mesh_faces %zu size %dx%d "
+              "fps %.1f (%llu frames in %.1f s) render_ms %.1f nodes %zu links %zu mesh_faces %zu "
+              "size %dx%d "
               "renderer \"%s\"\n",
-              fps, static_cast<unsigned long long>(frames), args.measure_seconds, m.node_count(),
-              m.link_count(), window.model()->mesh() ? window.model()->mesh()->face_count() : 0,
+              fps, static_cast<unsigned long long>(frames), args.measure_seconds, render_ms,
+              m.node_count(), m.link_count(),
+              window.model()->mesh() ? window.model()->mesh()->face_count() : 0,
               window.viewport()->width(), window.viewport()->height(),
               window.viewport()->gl_renderer_name().toStdString().c_str());
           std::fflush(stdout);

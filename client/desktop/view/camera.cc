@@ -12,13 +12,23 @@ constexpr double kPi = 3.14159265358979323846;
 void Camera::Fit(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
   QVector3D a(lo[0], lo[1], lo[2]), b(hi[0], hi[1], hi[2]);
   target_ = (a + b) * 0.5f;
-  double radius = std::max(1e-6, 0.5 * static_cast<double>((b - a).length()));
-  scene_radius_ = radius;
+  scene_radius_ = std::max(1e-6, 0.5 * static_cast<double>((b - a).length()));
+  // The box's half extents across and along the current view direction.
+  const QVector3D r = Right(), u = Up(), f = Forward();
+  double half_w = 0, half_h = 0, half_d = 0;
+  for (int corner = 0; corner < 8; ++corner) {
+    QVector3D c((corner & 1) ? b.x() : a.x(), (corner & 2) ? b.y() : a.y(),
+                (corner & 4) ? b.z() : a.z());
+    QVector3D d = c - target_;
+    half_w = std::max(half_w, std::abs(double(QVector3D::dotProduct(d, r))));
+    half_h = std::max(half_h, std::abs(double(QVector3D::dotProduct(d, u))));
+    half_d = std::max(half_d, std::abs(double(QVector3D::dotProduct(d, f))));
+  }
   double aspect = size_.height() > 0 ? double(size_.width()) / size_.height() : 1.0;
-  double half = fov_degrees_ * kPi / 360.0;
-  // The narrower of the two fields of view decides.
-  double half_min = aspect >= 1 ? half : std::atan(std::tan(half) * aspect);
-  distance_ = radius / std::sin(half_min) * 1.02;
+  double t = std::tan(fov_degrees_ * kPi / 360.0);
+  // The box's nearest face fills the view, with a margin.
+  double fit = std::max(half_h / t, half_w / (t * aspect)) * 1.08;
+  distance_ = std::max(fit + half_d, scene_radius_ * 1e-3);
 }
 
 void Camera::SetPreset(Preset preset) {

@@ -252,9 +252,16 @@ void MainWindow::BuildDocks() {
     if (std::string(d.title) != "People") previous = previous ? previous : dock;
     if (view) view->addAction(dock->toggleViewAction());
   }
-  // History shown first among the tabbed docks.
-  for (QDockWidget* dock : findChildren<QDockWidget*>())
-    if (dock->objectName() == QLatin1String("dock.history")) dock->raise();
+  // History shown first among the tabbed docks; the people list stays short.
+  QDockWidget* people = nullptr;
+  QDockWidget* history = nullptr;
+  for (QDockWidget* dock : findChildren<QDockWidget*>()) {
+    if (dock->objectName() == QLatin1String("dock.history")) history = dock;
+    if (dock->objectName() == QLatin1String("dock.people")) people = dock;
+  }
+  if (history) history->raise();
+  if (people && history) resizeDocks({people, history}, {110, 600}, Qt::Vertical);
+  if (history) resizeDocks({history}, {340}, Qt::Horizontal);
 }
 
 void MainWindow::BuildStatusBar() {

@@ -27,6 +27,7 @@ layout(location = 3) in float a_moving;
 uniform mat4 u_view_projection;
 uniform mat4 u_preview;
 uniform float u_point_size;
+uniform float u_joint_scale;
 uniform vec3 u_colors[5];
 uniform int u_uniform_color;
 uniform vec4 u_color;
@@ -38,10 +39,19 @@ void main() {
     v_color = vec4(0.0);
     return;
   }
+  bool joint = a_kind > 1.5 && a_kind < 2.5;
+  if (joint && u_joint_scale <= 0.0) {
+    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+    gl_PointSize = 1.0;
+    v_color = vec4(0.0);
+    return;
+  }
   vec4 p = vec4(a_pos, 1.0);
   if (a_moving > 0.5) p = u_preview * p;
   gl_Position = u_view_projection * p;
-  gl_PointSize = u_point_size;
+  // Joints are drawn smaller: the eye finds ends, branchings and
+  // articulations first.
+  gl_PointSize = (a_kind > 1.5 && a_kind < 2.5) ? u_point_size * u_joint_scale : u_point_size;
   v_color = u_uniform_color != 0 ? u_color : vec4(u_colors[int(a_kind + 0.5)], 1.0);
 }
 )";
@@ -424,10 +434,12 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     line_program_->setUniformValue("u_view_projection", vp);
     line_program_->setUniformValue("u_preview", preview);
     line_program_->setUniformValue("u_point_size", 1.0f);
+    line_program_->setUniformValue("u_joint_scale", 1.0f);
     line_program_->setUniformValue("u_uniform_color", 1);
     line_program_->setUniformValue("u_color", QVector4D(0.30f, 0.32f, 0.36f, 1.0f));
     SetKindColors(line_program_.get());
-    glLineWidth(1.6f);
+    // Dense documents get thin links (cheaper, and less cluttered).
+    glLineWidth(node_slots_ > 20000 ? 1.0f : 1.6f);
     if (link_count_ > 0) {
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, link_ibo_);
       glDrawElements(GL_LINES, GLsizei(link_count_ * 2), GL_UNSIGNED_INT, nullptr);
@@ -449,6 +461,7 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     node_program_->setUniformValue("u_view_projection", vp);
     node_program_->setUniformValue("u_preview", preview);
     node_program_->setUniformValue("u_point_size", o.node_size);
+    node_program_->setUniformValue("u_joint_scale", o.joint_scale);
     node_program_->setUniformValue("u_uniform_color", 0);
     node_program_->setUniformValue("u_ring", 0);
     SetKindColors(node_program_.get());
@@ -470,7 +483,8 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
 
   // Translucent layers: no depth writes, blended over what is drawn.
   glEnable(GL_BLEND);
-  glBlendFunc(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA);
+  // The frame stays opaque (alpha 1) where translucent layers are blended.
+  glBlendFuncSeparate(GL_SRC_ALPHA, GL_ONE_MINUS_SRC_ALPHA, GL_ONE, GL_ONE_MINUS_SRC_ALPHA);
   glDepthMask(GL_FALSE);
 
   if (o.show_balls && node_slots_ > 0) {
@@ -497,13 +511,13 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     mesh_program_->setUniformValue("u_view", view);
     if (o.mesh_wireframe) {
       mesh_program_->setUniformValue("u_lit", 0);
-      mesh_program_->setUniformValue("u_color", QVector4D(0.25f, 0.35f, 0.55f, 0.22f));
+      mesh_program_->setUniformValue("u_color", QVector4D(0.25f, 0.35f, 0.55f, 0.18f));
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_edge_ibo_);
       glDrawElements(GL_LINES, GLsizei(mesh_edge_count_ * 2), GL_UNSIGNED_INT, nullptr);
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ibo_);
     } else {
       mesh_program_->setUniformValue("u_lit", 1);
-      mesh_program_->setUniformValue("u_color", QVector4D(0.55f, 0.68f, 0.86f, 0.20f));
+      mesh_program_->setUniformValue("u_color", QVector4D(0.45f, 0.58f, 0.80f, 0.24f));
       glEnable(GL_CULL_FACE);
       // Back faces first, then front faces: a cheap, order-stable translucency.
       for (GLenum cull : {GL_FRONT, GL_BACK}) {

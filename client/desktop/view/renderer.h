@@ -47,7 +47,8 @@ class Renderer : protected QOpenGLExtraFunctions {
     bool show_balls = false;
     bool show_mesh = true;
     bool mesh_wireframe = false;
-    float node_size = 9;  // pixels
+    float node_size = 9;      // pixels
+    float joint_scale = 0.6;  // joints are drawn this much smaller
     QColor background{236, 239, 243};
   };
 

@@ -173,6 +173,8 @@ void Viewport::RebuildHighlights() {
 
 void Viewport::paintGL() {
   if (!gl_ready_) return;
+  QElapsedTimer frame_timer;
+  frame_timer.start();
   ++frames_;
   camera_.SetViewport(size());
   DocumentMirror& mirror = model_->mutable_mirror();
@@ -207,6 +209,7 @@ void Viewport::paintGL() {
   if (measuring_) {
     context()->functions()->glFinish();
     ++measure_frames_;
+    measure_render_ns_ += frame_timer.nsecsElapsed();
   }
   PaintOverlay();
   if (measuring_) {
@@ -416,14 +419,16 @@ QImage Viewport::Grab() { return grabFramebuffer(); }
 void Viewport::StartMeasuring() {
   measuring_ = true;
   measure_frames_ = 0;
+  measure_render_ns_ = 0;
   measure_timer_.start();
   update();
 }
 
-double Viewport::StopMeasuring(std::uint64_t* frames) {
+double Viewport::StopMeasuring(std::uint64_t* frames, double* render_ms) {
   measuring_ = false;
   double seconds = measure_timer_.elapsed() / 1000.0;
   if (frames) *frames = measure_frames_;
+  if (render_ms) *render_ms = measure_frames_ ? measure_render_ns_ / 1e6 / measure_frames_ : 0;
   return seconds > 0 ? measure_frames_ / seconds : 0;
 }
 

@@ -44,8 +44,10 @@ class Viewport : public QOpenGLWidget {
   // Frames drawn, and a continuous-repaint measurement.
   std::uint64_t frames() const { return frames_; }
   void StartMeasuring();
-  // Frames per second since StartMeasuring (each frame finished on the GPU).
-  double StopMeasuring(std::uint64_t* frames);
+  // Frames per second since StartMeasuring, as shown in the window (each
+  // frame finished on the GPU); *render_ms is the mean time of drawing one
+  // frame (the rest is Qt composing the widget into the window).
+  double StopMeasuring(std::uint64_t* frames, double* render_ms = nullptr);
   bool gl_ready() const { return gl_ready_; }
   const QString& gl_error() const { return gl_error_; }
   QString gl_renderer_name() const { return gl_renderer_name_; }
@@ -91,6 +93,7 @@ class Viewport : public QOpenGLWidget {
   bool measuring_ = false;
   QElapsedTimer measure_timer_;
   std::uint64_t measure_frames_ = 0;
+  std::int64_t measure_render_ns_ = 0;
 };
 
 }  // namespace skeletonlab::desktop
