@@ -7,6 +7,8 @@
 #include <QOffscreenSurface>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
+#include <QPainter>
+#include <QPixmap>
 #include <QSurfaceFormat>
 #include <QTimer>
 #include <cstdio>
@@ -163,8 +165,11 @@ int main(int argc, char** argv) {
     std::fputs(kUsage, stderr);
     return 2;
   }
+  // The shortcut table needs no display.
+  if (args.shortcuts && qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM"))
+    qputenv("QT_QPA_PLATFORM", "offscreen");
   QApplication app(argc, argv);
-  if (args.samples < 0) {
+  if (args.samples < 0 && !args.shortcuts) {
     QString renderer = ProbeRenderer().toLower();
     bool software = renderer.contains(QLatin1String("llvmpipe")) ||
                     renderer.contains(QLatin1String("softpipe")) ||
@@ -263,8 +268,17 @@ int main(int argc, char** argv) {
       }
       bool ok = true;
       if (!args.screenshot.isEmpty()) ok &= v->Grab().save(args.screenshot, "PNG");
-      if (!args.window_screenshot.isEmpty())
-        ok &= window.grab().save(args.window_screenshot, "PNG");
+      if (!args.window_screenshot.isEmpty()) {
+        // Grabbing the window re-renders the 3D view without its painted
+        // overlay (names, comment markers, axes): draw the view's own frame
+        // over it.
+        QPixmap shot = window.grab();
+        {
+          QPainter painter(&shot);
+          painter.drawImage(QRect(v->mapTo(&window, QPoint(0, 0)), v->size()), v->Grab());
+        }
+        ok &= shot.save(args.window_screenshot, "PNG");
+      }
       if (!ok) std::fputs("skeletonlab-desktop: cannot write the picture\n", stderr);
       exit_code = ok ? 0 : 1;
       app.exit(exit_code);
