@@ -30,6 +30,15 @@ if(SKELETONLAB_BUILD_SERVER)
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
     add_subdirectory(python)
   endif()
+  # The Docker image's runtime stage installs the packages this script finds
+  # for the two programs: it must find one for every library they load.
+  if(TARGET skeletonlab)
+    add_test(NAME docker.runtime_packages
+      COMMAND ${PROJECT_SOURCE_DIR}/docker/runtime-packages.sh
+              $<TARGET_FILE:skeletonlab-server> $<TARGET_FILE:skeletonlab>)
+    set_tests_properties(docker.runtime_packages PROPERTIES
+      PASS_REGULAR_EXPRESSION "libgrpc" FAIL_REGULAR_EXPRESSION "no package holds")
+  endif()
 endif()
 
 if(SKELETONLAB_BUILD_BENCHMARKS)

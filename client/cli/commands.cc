@@ -1189,6 +1189,8 @@ std::string GeneralHelp() {
       "  --tls-ca FILE     use TLS, trusting the CA certificates in FILE (PEM)\n"
       "  --tls-cert FILE   client certificate (PEM) for mutual TLS, with --tls-key\n"
       "  --tls-key FILE    its private key (PEM)\n"
+      "  --tls-server-name NAME  the name in the server's certificate, when it is not\n"
+      "                    the address's host\n"
       "  --timeout S       deadline of each call in seconds (default 30; 3600 for long operations)\n"
       "  --help            help (skeletonlab COMMAND --help for a command)\n"
       "  --version         the client's version\n"
