@@ -617,13 +617,14 @@ StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool
   return r;
 }
 
-StatusOr<Skeleton> DocumentState::SkeletonAt(std::uint64_t revision) const {
+StatusOr<Skeleton> DocumentState::SkeletonAt(std::optional<std::uint64_t> at) const {
   std::uint64_t current;
   {
     std::shared_lock lock(state_mu_);
     current = doc_.revision();
-    if (revision == 0 || revision == current) return doc_.skeleton();
+    if (!at || *at == current) return doc_.skeleton();
   }
+  const std::uint64_t revision = *at;
   if (revision > current)
     return Status::NotFound("document " + id_ + " has no revision " + std::to_string(revision) +
                             " (it is at " + std::to_string(current) + ")");
@@ -738,12 +739,13 @@ std::shared_ptr<const LiveMesh> DocumentState::mesh() const {
   return mesh_;
 }
 
-StatusOr<v1::GetDocumentResponse> DocumentState::Get(std::uint64_t revision, bool with_skeleton,
+StatusOr<v1::GetDocumentResponse> DocumentState::Get(std::optional<std::uint64_t> revision,
+                                                     bool with_skeleton,
                                                      const std::string& user) const {
   v1::GetDocumentResponse r;
   {
     std::shared_lock lock(state_mu_);
-    if (revision == 0 || revision == doc_.revision()) {
+    if (!revision || *revision == doc_.revision()) {
       DescribeLocked(user, r.mutable_document());
       r.set_revision(doc_.revision());
       if (with_skeleton) ToProto(doc_.skeleton(), r.mutable_skeleton());
@@ -752,8 +754,8 @@ StatusOr<v1::GetDocumentResponse> DocumentState::Get(std::uint64_t revision, boo
     DescribeLocked(user, r.mutable_document());
   }
   SKL_ASSIGN_OR_RETURN(Skeleton s, SkeletonAt(revision));
-  r.set_revision(revision);
-  r.mutable_document()->set_revision(revision);
+  r.set_revision(*revision);
+  r.mutable_document()->set_revision(*revision);
   FillCounts(s, r.mutable_document());
   if (with_skeleton) ToProto(s, r.mutable_skeleton());
   return r;

@@ -110,10 +110,10 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   void CloseWatchers();
 
   // --- reads ---
-  StatusOr<v1::GetDocumentResponse> Get(std::uint64_t revision, bool with_skeleton,
+  StatusOr<v1::GetDocumentResponse> Get(std::optional<std::uint64_t> revision, bool with_skeleton,
                                         const std::string& user) const;
   // The skeleton at a revision (current or past).
-  StatusOr<Skeleton> SkeletonAt(std::uint64_t revision) const;
+  StatusOr<Skeleton> SkeletonAt(std::optional<std::uint64_t> revision) const;
   StatusOr<v1::ListRevisionsResponse> ListRevisions(const v1::ListRevisionsRequest& r) const;
   StatusOr<v1::CheckReport> Check(std::uint64_t revision) const;
   std::shared_ptr<const LiveMesh> mesh() const;

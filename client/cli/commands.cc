@@ -7,6 +7,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 
 #include "operations.h"
@@ -48,14 +49,11 @@ bool IsFile(const std::string& path) {
 }
 
 // A past revision to read (0: the current one, as in the API).
-std::uint64_t RevisionArg(const ParsedArgs& a, const std::string& name) {
-  if (!a.Has(name)) return 0;
-  std::uint64_t r = ParseUint(a.Get(name), "--" + name);
-  if (r == 0 && name == "revision")
-    throw UsageError("--revision 0: the API reads revision 0 as \"the current one\", so the first "
-                     "revision cannot be read directly; `skeletonlab restore DOC 0` makes it "
-                     "current again");
-  return r;
+// --NAME R when given (revision 0 is the document's first), else nothing: the
+// current revision.
+std::optional<std::uint64_t> RevisionArg(const ParsedArgs& a, const std::string& name) {
+  if (!a.Has(name)) return std::nullopt;
+  return ParseUint(a.Get(name), "--" + name);
 }
 
 // Progress of long operations on stderr: one updating line on a terminal,
@@ -160,7 +158,7 @@ int RunExport(Context& ctx, const ParsedArgs& a) {
     throw UsageError("export: --json and FILE - both want stdout; give a file name");
   v1::ExportDocumentRequest req;
   req.set_id(doc);
-  req.set_revision(RevisionArg(a, "revision"));
+  if (auto r = RevisionArg(a, "revision")) req.set_revision(*r);
   v1::SkeletonFormat f = a.Has("format") ? ParseFormat(a.Get("format")) : FormatFromPath(path);
   if (f == v1::SKELETON_FORMAT_UNSPECIFIED) {
     if (!to_stdout)
@@ -267,7 +265,7 @@ void PrintDocumentHuman(Context& ctx, const v1::Document& d, std::uint64_t revis
 int RunInfo(Context& ctx, const ParsedArgs& a) {
   v1::GetDocumentRequest req;
   req.set_id(a.positionals[0]);
-  req.set_revision(RevisionArg(a, "revision"));
+  if (auto r = RevisionArg(a, "revision")) req.set_revision(*r);
   req.set_view(v1::BASIC);
   auto r = ctx.client->GetDocument(req, ctx.Call());
   if (!r.ok()) return Refused(ctx, r.error());
@@ -285,7 +283,7 @@ int RunInfo(Context& ctx, const ParsedArgs& a) {
 int RunCheck(Context& ctx, const ParsedArgs& a) {
   v1::CheckDocumentRequest req;
   req.set_document(a.positionals[0]);
-  req.set_revision(RevisionArg(a, "revision"));
+  if (auto r = RevisionArg(a, "revision")) req.set_revision(*r);
   auto r = ctx.client->CheckDocument(req, ctx.Call());
   if (!r.ok()) return Refused(ctx, r.error());
   if (ctx.json) {
@@ -748,7 +746,7 @@ int RunRestore(Context& ctx, const ParsedArgs& a) {
 int RunWatch(Context& ctx, const ParsedArgs& a) {
   v1::WatchRequest req;
   req.set_id(a.positionals[0]);
-  req.set_from_revision(RevisionArg(a, "from"));
+  req.set_from_revision(RevisionArg(a, "from").value_or(0));
   bool skeleton = a.Has("skeleton");
   req.set_include_skeleton(skeleton);
   std::uint64_t count = a.Has("count") ? ParseUint(a.Get("count"), "--count") : 0;

@@ -33,7 +33,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
     return RunUnary(ctx, *env_, "GetDocument", req->id(), [&](const std::string& user) {
       auto doc = env_->registry->Get(req->id(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
-      auto r = (*doc)->Get(req->revision(), req->view() == v1::FULL, user);
+      auto r = (*doc)->Get(RequestedRevision(*req), req->view() == v1::FULL, user);
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
@@ -241,7 +241,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         StatusOr<SkeletonFormat> format = FormatFromProto(
             req->format() == v1::SKELETON_FORMAT_UNSPECIFIED ? v1::JSON : req->format());
         if (!format.ok()) return ToGrpc(format.status());
-        StatusOr<Skeleton> s = (*doc)->SkeletonAt(req->revision());
+        StatusOr<Skeleton> s = (*doc)->SkeletonAt(RequestedRevision(*req));
         if (!s.ok()) return ToGrpc(s.status());
         DocumentExtras extras;
         extras.name = (*doc)->Describe(user).name();
@@ -250,7 +250,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         data_ = WriteSkeleton(*s, *format, &report, &extras);
         v1::ExportReport* r = first_.mutable_report();
         ToProto(report, r);
-        r->set_revision(req->revision() == 0 ? (*doc)->revision() : req->revision());
+        r->set_revision(req->has_revision() ? req->revision() : (*doc)->revision());
         r->set_size(data_.size());
         return grpc::Status::OK;
       });

@@ -80,13 +80,13 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
     return RunUnary(ctx, *env_, "CheckDocument", req->document(), [&](const std::string& user) {
       auto doc = env_->registry->Get(req->document(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
-      StatusOr<Skeleton> s = (*doc)->SkeletonAt(req->revision());
+      StatusOr<Skeleton> s = (*doc)->SkeletonAt(RequestedRevision(*req));
       if (!s.ok()) return ToGrpc(s.status());
       std::shared_ptr<const LiveMesh> mesh = (*doc)->mesh();
       StatusOr<v1::CheckReport> r = RunCheck(*s, mesh ? mesh->surface.get() : nullptr);
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
-      resp->set_revision(req->revision() == 0 ? (*doc)->revision() : req->revision());
+      resp->set_revision(req->has_revision() ? req->revision() : (*doc)->revision());
       return grpc::Status::OK;
     });
   }

@@ -7,6 +7,7 @@
 
 #include <atomic>
 #include <memory>
+#include <optional>
 
 #include "call_context.h"
 #include "registry.h"
@@ -38,6 +39,13 @@ std::unique_ptr<grpc::Service> MakeEditService(ServiceEnv* env);
 std::unique_ptr<grpc::Service> MakeHistoryService(ServiceEnv* env);
 std::unique_ptr<grpc::Service> MakeCollaborationService(ServiceEnv* env);
 std::unique_ptr<grpc::Service> MakeMeshService(ServiceEnv* env);
+
+// The revision a read request names: absent means the current one.
+template <typename Request>
+std::optional<std::uint64_t> RequestedRevision(const Request& req) {
+  if (!req.has_revision()) return std::nullopt;
+  return req.revision();
+}
 
 // Runs a unary handler: identifies the caller (UNAUTHENTICATED / INVALID_ARGUMENT
 // when that fails), runs body(user) inside Guarded and finishes the reactor.

@@ -101,9 +101,10 @@ def test_info_of_a_past_revision(cli, small_doc):
     assert (now["revision"], now["nodes"]) == (2, 5)
     past = cli.ok("info", small_doc, "--revision", "1")
     assert (past["revision"], past["nodes"]) == (1, 6)
-    # The API reads revision 0 as "current": the client says so.
-    r = cli.usage("info", small_doc, "--revision", "0")
-    assert "restore" in r.err
+    # Revision 0 is the document as created.
+    first = cli.ok("info", small_doc, "--revision", "0")
+    assert (first["revision"], first["nodes"]) == (0, 7)
+    cli.refused("info", small_doc, "--revision", "9", code="NOT_FOUND")
 
 
 def test_info_unknown_document(cli):

@@ -534,8 +534,16 @@ def test_export_formats_and_past_revision(client, star, tmp_path):
     assert report.revision == 1 and report.format == "skel"
     with client.import_file(tmp_path / "old.skel") as old:
         assert old.nodes[3].position == (3.0, 0.0, 5.0)
-    with pytest.raises(skeletonlab.InvalidArgument):
-        star.export(tmp_path / "zero.skel", revision=0)  # 0 means "current" in the API
+    # Revision 0 is the document as created, not "the current one".
+    report = star.export(tmp_path / "zero.skel", revision=0)
+    assert report.revision == 0
+    with client.import_file(tmp_path / "zero.skel") as zero:
+        assert zero.nodes[3].position == (3.0, 0.0, 0.0)
+    assert star.info(revision=0).revision == 0
+    assert star.skeleton(revision=0).nodes[3].position == (3.0, 0.0, 0.0)
+    assert star.check(revision=0).revision == 0
+    with pytest.raises(skeletonlab.NotFound):
+        star.info(revision=99)
     report = star.export(tmp_path / "star.cg")
     assert "radii" in report.lost
     data, report = star.export_bytes("obj")

@@ -3,6 +3,7 @@
 // and recovery after a restart.
 #include <gtest/gtest.h>
 
+#include <optional>
 #include <thread>
 
 #include "server_test_util.h"
@@ -37,11 +38,12 @@ class ProtocolTest : public ::testing::Test {
     return st;
   }
 
-  v1::Skeleton Fetch(const std::string& doc, std::uint64_t revision = 0) {
+  // The document at `revision`, or the current one.
+  v1::Skeleton Fetch(const std::string& doc, std::optional<std::uint64_t> revision = {}) {
     v1::GetDocumentRequest req;
     req.set_id(doc);
     req.set_view(v1::FULL);
-    req.set_revision(revision);
+    if (revision) req.set_revision(*revision);
     v1::GetDocumentResponse resp;
     grpc::Status st = server_.documents()->GetDocument(As("alice").get(), req, &resp);
     EXPECT_TRUE(st.ok()) << st.error_message();
@@ -253,6 +255,8 @@ TEST_F(ProtocolTest, HistoryTimeTravelAndRestore) {
   EXPECT_EQ(revs.revisions(0).op(), "move");
   EXPECT_EQ(revs.revisions(2).kind(), "create");
   EXPECT_DOUBLE_EQ(XOf(Fetch(id, 1), 0), 1.0);
+  EXPECT_DOUBLE_EQ(XOf(Fetch(id, 0), 0), 0.0);  // the creation revision
+  EXPECT_DOUBLE_EQ(XOf(Fetch(id), 0), 2.0);     // absent: the current one
   v1::RestoreRevisionRequest rr;
   rr.set_document(id);
   rr.set_revision(0);

@@ -57,9 +57,8 @@ class Document(Operations):
             result (default 10; 0 disables the wait).
 
     Reads that take a ``revision`` (info, skeleton, check, export) read the
-    current revision for None. The API spells "current" as 0, so revision 0
-    itself cannot be read once the document has moved on: asking for it
-    raises InvalidArgument (``restore(0)`` brings it back as a new revision).
+    current revision for None, and any past one by its number (0 is the
+    document as created).
     """
 
     def __init__(self, client, info: DocumentInfo, import_report: Optional[ImportReport] = None):
@@ -153,8 +152,8 @@ class Document(Operations):
     def info(self, revision: Optional[int] = None) -> DocumentInfo:
         """The document's metadata (counts, mesh, owner, role) at the current
         or a past revision."""
-        req = documents_pb2.GetDocumentRequest(id=self.id, revision=read_revision(revision),
-                                               view=documents_pb2.BASIC)
+        req = documents_pb2.GetDocumentRequest(id=self.id, view=documents_pb2.BASIC,
+                                               **read_revision(revision))
         resp = self._client._call(self._client._documents.GetDocument, req)
         info = DocumentInfo.from_proto(resp.document)
         if revision is None:
@@ -165,8 +164,8 @@ class Document(Operations):
     def skeleton(self, revision: Optional[int] = None) -> SkeletonState:
         """The skeleton read from the server (not the replica), at the
         current or a past revision."""
-        req = documents_pb2.GetDocumentRequest(id=self.id, revision=read_revision(revision),
-                                               view=documents_pb2.FULL)
+        req = documents_pb2.GetDocumentRequest(id=self.id, view=documents_pb2.FULL,
+                                               **read_revision(revision))
         resp = self._client._call(self._client._documents.GetDocument, req)
         return skeleton_from_proto(resp.skeleton, resp.revision)
 
@@ -272,7 +271,7 @@ class Document(Operations):
 
     def check(self, revision: Optional[int] = None) -> CheckReport:
         """The quality report (read-only; uses the attached mesh when there is one)."""
-        req = editing_pb2.CheckDocumentRequest(document=self.id, revision=read_revision(revision))
+        req = editing_pb2.CheckDocumentRequest(document=self.id, **read_revision(revision))
         return CheckReport.from_proto(self._client._call(self._client._edits.CheckDocument, req))
 
     # ------------------------------------------------------------ history
@@ -437,7 +436,7 @@ class Document(Operations):
 
     def _export(self, fmt, revision, write):
         req = documents_pb2.ExportDocumentRequest(id=self.id, format=fmt,
-                                                  revision=read_revision(revision))
+                                                  **read_revision(revision))
         call = self._client._documents.ExportDocument(req, metadata=self._client._metadata)
         first = None
         size = 0

@@ -229,21 +229,15 @@ FORMATS = {
 _FORMAT_NAMES = {v: k for k, v in FORMATS.items()}
 
 
-def read_revision(revision) -> int:
-    """The API's revision field for a read: None is the current revision.
-
-    The API uses 0 for "current", so revision 0 itself cannot be read once
-    the document has moved on; asking for it is refused here rather than
-    answered with the current revision.
-    """
+def read_revision(revision) -> dict:
+    """The keyword arguments that set a read request's revision: none for the
+    current revision (None), else ``{"revision": R}`` (0 is the creation
+    revision)."""
     if revision is None:
-        return 0
+        return {}
     if isinstance(revision, bool) or not isinstance(revision, int) or revision < 0:
         raise bad_parameter(f"a revision is a non-negative integer, got {revision!r}")
-    if revision == 0:
-        raise bad_parameter("revision 0 cannot be read through the API (0 stands for the "
-                            "current revision); use restore(0) to bring it back")
-    return revision
+    return {"revision": revision}
 
 
 def format_value(name, path: Optional[str] = None, required: bool = False) -> int:
