@@ -27,6 +27,14 @@ grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const Servi
   return reactor;
 }
 
+Status CheckStreamedFileSize(const char* what, std::size_t header_bytes, std::size_t total_bytes,
+                             std::size_t limit) {
+  if (header_bytes <= limit && total_bytes <= limit) return Status::Ok();
+  return Status::ResourceExhausted(std::string(what) + " is larger than the limit of " +
+                                   std::to_string(limit) + " bytes")
+      .WithReason("FILE_TOO_LARGE");
+}
+
 namespace {
 std::mutex g_long_mu;
 std::map<std::string, std::size_t> g_long_calls;

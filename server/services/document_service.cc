@@ -158,12 +158,11 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         return;
       }
       if (req_.has_header()) header_ = req_.header();
-      if (header_.size() > env_->limits.max_import_bytes ||
-          data_.size() + req_.chunk().size() > env_->limits.max_import_bytes) {
-        grpc::Status st = ToGrpc(
-            Status::ResourceExhausted("the file is larger than the import limit of " +
-                                      std::to_string(env_->limits.max_import_bytes) + " bytes")
-                .WithReason("FILE_TOO_LARGE"));
+      Status size = CheckStreamedFileSize("the file", header_.size(),
+                                          data_.size() + req_.chunk().size(),
+                                          env_->limits.max_import_bytes);
+      if (!size.ok()) {
+        grpc::Status st = ToGrpc(size);
         LogCall("ImportDocument", user_, "", st, start_);
         Done(st);
         return;

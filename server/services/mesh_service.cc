@@ -94,12 +94,11 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
         return;
       }
       if (req_.has_header()) header_ = req_.header();
-      if (header_.size() > env_->limits.max_import_bytes ||
-          data_.size() + req_.chunk().size() > env_->limits.max_import_bytes) {
-        grpc::Status st = ToGrpc(
-            Status::ResourceExhausted("the mesh file is larger than the limit of " +
-                                      std::to_string(env_->limits.max_import_bytes) + " bytes")
-                .WithReason("FILE_TOO_LARGE"));
+      Status size = CheckStreamedFileSize("the mesh file", header_.size(),
+                                          data_.size() + req_.chunk().size(),
+                                          env_->limits.max_import_bytes);
+      if (!size.ok()) {
+        grpc::Status st = ToGrpc(size);
         LogCall("UploadMesh", user_, "", st, start_);
         Finish(st);
         return;

@@ -47,6 +47,12 @@ std::optional<std::uint64_t> RequestedRevision(const Request& req) {
   return req.revision();
 }
 
+// RESOURCE_EXHAUSTED (FILE_TOO_LARGE) when a file streamed in chunks would
+// pass `limit` bytes: `header_bytes` of its header message, `total_bytes`
+// with the chunk just received. `what` names the file in the message.
+Status CheckStreamedFileSize(const char* what, std::size_t header_bytes, std::size_t total_bytes,
+                             std::size_t limit);
+
 // Runs a unary handler: identifies the caller (UNAUTHENTICATED / INVALID_ARGUMENT
 // when that fails), runs body(user) inside Guarded and finishes the reactor.
 grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const ServiceEnv& env,

@@ -32,24 +32,13 @@
 #include "echo.grpc.pb.h"
 #include "skeletonlab/v1/documents.grpc.pb.h"
 #include "skeletonlab/v1/editing.grpc.pb.h"
+#include "testing/free_port.h"
 
 namespace v1 = skeletonlab::v1;
 using Clock = std::chrono::steady_clock;
+using skeletonlab::testing::FreePort;
 
 namespace {
-
-int FreePort() {
-  int fd = socket(AF_INET, SOCK_STREAM, 0);
-  sockaddr_in a{};
-  a.sin_family = AF_INET;
-  a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  bind(fd, reinterpret_cast<sockaddr*>(&a), sizeof a);
-  socklen_t len = sizeof a;
-  getsockname(fd, reinterpret_cast<sockaddr*>(&a), &len);
-  int port = ntohs(a.sin_port);
-  close(fd);
-  return port;
-}
 
 struct Stats {
   double p50 = 0, p99 = 0, mean = 0;

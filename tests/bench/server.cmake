@@ -18,7 +18,7 @@ if(TARGET skeletonlab-server)
                  ${_bench_gen}/echo.grpc.pb.cc)
   target_include_directories(skeletonlab-bench PRIVATE ${_bench_gen})
   target_link_libraries(skeletonlab-bench PRIVATE skeletonlab::proto gRPC::grpc++
-                        skeletonlab_warnings)
+                        skeletonlab_free_port skeletonlab_warnings)
   target_compile_definitions(skeletonlab-bench PRIVATE
     SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>")
   add_dependencies(skeletonlab-bench skeletonlab-server)

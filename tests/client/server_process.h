@@ -8,6 +8,8 @@
 #include <string>
 #include <vector>
 
+#include "testing/free_port.h"
+
 namespace skeletonlab::testing {
 
 class ServerProcess {
@@ -35,8 +37,5 @@ class ServerProcess {
   std::string address_;
   pid_t pid_ = -1;
 };
-
-// A port nobody listens on right now.
-int FreePort();
 
 }  // namespace skeletonlab::testing

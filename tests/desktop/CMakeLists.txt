@@ -17,7 +17,7 @@ add_executable(desktop_tests
   ${CMAKE_CURRENT_SOURCE_DIR}/../client/server_process.cc
 )
 target_include_directories(desktop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../client)
-target_link_libraries(desktop_tests PRIVATE skeletonlab::desktop Qt5::Test GTest::gtest
+target_link_libraries(desktop_tests PRIVATE skeletonlab::desktop skeletonlab_free_port Qt5::Test GTest::gtest
                       skeletonlab_warnings)
 target_compile_definitions(desktop_tests PRIVATE
   SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>"

@@ -13,11 +13,9 @@
 #include <vector>
 
 #include "server_test_util.h"
+#include "testing/free_port.h"
 
 namespace skeletonlab::testing {
-
-// A TCP port on 127.0.0.1 that was free a moment ago.
-int FreePort();
 
 // Reads a whole file ("" when it cannot be read).
 std::string ReadFileText(const std::string& path);

@@ -8,7 +8,8 @@ add_library(skeletonlab_testing STATIC
 target_include_directories(skeletonlab_testing PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
 target_compile_definitions(skeletonlab_testing PUBLIC
   SKELETONLAB_TEST_DATA_DIR="${SKELETONLAB_TEST_DATA_DIR}")
-target_link_libraries(skeletonlab_testing PUBLIC skeletonlab::core_base GTest::gtest)
+target_link_libraries(skeletonlab_testing PUBLIC skeletonlab::core_base GTest::gtest
+                      skeletonlab_free_port)
 
 # The real skeletons of tests/data loaded through the readers: for tests that run
 # an operation over every test skeleton. Needs the io library.
@@ -17,3 +18,8 @@ if(TARGET skeletonlab_core_io AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/real_skelet
   target_link_libraries(skeletonlab_testing_real PUBLIC skeletonlab_testing skeletonlab::core_io)
   target_compile_definitions(skeletonlab_testing_real PUBLIC SKELETONLAB_HAVE_REAL_SKELETONS=1)
 endif()
+
+# A free TCP port for test servers; no dependencies (the client tests and the
+# load driver link it without the core).
+add_library(skeletonlab_free_port STATIC free_port.cc)
+target_include_directories(skeletonlab_free_port PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
