@@ -3,7 +3,8 @@
 // Prints, as a table and as one JSON object (last line of stdout):
 //   - p50/p99 latency of a one-node move on a 10 000-node document, next to a
 //     bare gRPC echo of the same request and response in the same run (the echo
-//     service lives in this driver), and their ratio (target <= 1.3);
+//     service lives in this driver), and their ratio (target <= 1.3), and of a
+//     read that touches no store (the server's floor for a unary call);
 //   - the same move on a 1 000 000-node document, and the 1M/10k ratio (<= 1.5);
 //   - edits per second from 8 concurrent clients;
 //   - p50/p99 delivery latency of a change to 32 watchers (target p99 < 5 ms).
@@ -30,6 +31,7 @@
 #include <vector>
 
 #include "echo.grpc.pb.h"
+#include "skeletonlab/v1/collaboration.grpc.pb.h"
 #include "skeletonlab/v1/documents.grpc.pb.h"
 #include "skeletonlab/v1/editing.grpc.pb.h"
 #include "testing/free_port.h"
@@ -131,6 +133,27 @@ std::vector<double> TimeMoves(v1::EditService::Stub* edits, const std::string& d
   return us;
 }
 
+// A read that touches no store: the server's floor for a unary call.
+std::vector<double> TimeReads(v1::CollaborationService::Stub* collab, const std::string& doc,
+                              int n) {
+  std::vector<double> us;
+  us.reserve(n);
+  for (int i = 0; i < n; ++i) {
+    v1::SelectionHistoryRequest req;
+    req.set_document(doc);
+    v1::Selection resp;
+    grpc::ClientContext ctx;
+    auto t0 = Clock::now();
+    grpc::Status st = collab->GetSelection(&ctx, req, &resp);
+    us.push_back(std::chrono::duration<double, std::micro>(Clock::now() - t0).count());
+    if (!st.ok()) {
+      std::fprintf(stderr, "read failed: %s\n", st.error_message().c_str());
+      std::exit(1);
+    }
+  }
+  return us;
+}
+
 std::vector<double> TimeEchoes(skeletonlab::bench::Echo::Stub* echo, const std::string& doc,
                                int n, int nodes) {
   std::vector<double> us;
@@ -186,6 +209,7 @@ int main(int argc, char** argv) {
   }
   auto docs = v1::DocumentService::NewStub(channel);
   auto edits = v1::EditService::NewStub(channel);
+  auto collab = v1::CollaborationService::NewStub(channel);
 
   // 1. A one-node move on 10 000 nodes vs a bare echo of the same messages.
   std::string small = CreateChain(docs.get(), 10'000);
@@ -201,14 +225,17 @@ int main(int argc, char** argv) {
       "127.0.0.1:" + std::to_string(echo_port), grpc::InsecureChannelCredentials()));
   TimeEchoes(echo.get(), small, 200, 10'000);  // warm up
   // Interleave rounds so both see the same machine state.
-  std::vector<double> move_us, echo_us;
+  TimeReads(collab.get(), small, 200);  // warm up
+  std::vector<double> move_us, echo_us, read_us;
   for (int round = 0; round < 10; ++round) {
     auto m = TimeMoves(edits.get(), small, edits_n / 10, 10'000);
     auto e = TimeEchoes(echo.get(), small, edits_n / 10, 10'000);
+    auto r = TimeReads(collab.get(), small, edits_n / 10);
     move_us.insert(move_us.end(), m.begin(), m.end());
     echo_us.insert(echo_us.end(), e.begin(), e.end());
+    read_us.insert(read_us.end(), r.begin(), r.end());
   }
-  Stats move10k = Summarize(move_us), echo10k = Summarize(echo_us);
+  Stats move10k = Summarize(move_us), echo10k = Summarize(echo_us), read10k = Summarize(read_us);
 
   // 2. The same move on a big document.
   auto t0 = Clock::now();
@@ -311,6 +338,8 @@ int main(int argc, char** argv) {
   double size_ratio = move1m.p50 / move10k.p50;
   std::printf("%-44s %10s %10s\n", "measure", "p50", "p99");
   std::printf("%-44s %8.1fus %8.1fus\n", "bare gRPC echo (same messages)", echo10k.p50, echo10k.p99);
+  std::printf("%-44s %8.1fus %8.1fus\n", "a read with no store access (GetSelection)",
+              read10k.p50, read10k.p99);
   std::printf("%-44s %8.1fus %8.1fus\n", "one-node move, 10 000 nodes", move10k.p50, move10k.p99);
   std::printf("%-44s %8.1fus %8.1fus\n", "one-node move, big document", move1m.p50, move1m.p99);
   std::printf("%-44s %8.1fus %8.1fus\n", "delivery to 32 watchers", delivery.p50, delivery.p99);
@@ -319,11 +348,12 @@ int main(int argc, char** argv) {
               "%.2f s)\n", size_ratio, big, create_s);
   std::printf("edits per second, 8 clients: %.0f\n", edits_per_s);
   std::printf(
-      "{\"echo_p50_us\":%.1f,\"echo_p99_us\":%.1f,\"move_10k_p50_us\":%.1f,\"move_10k_p99_us\":%.1f,"
+      "{\"echo_p50_us\":%.1f,\"echo_p99_us\":%.1f,\"read_p50_us\":%.1f,\"read_p99_us\":%.1f,"
+      "\"move_10k_p50_us\":%.1f,\"move_10k_p99_us\":%.1f,"
       "\"move_big_p50_us\":%.1f,\"move_big_p99_us\":%.1f,\"big_nodes\":%d,\"move_echo_ratio\":%.3f,"
       "\"move_echo_ratio_p99\":%.3f,\"big_small_ratio\":%.3f,\"edits_per_second_8_clients\":%.0f,"
       "\"delivery_p50_us\":%.1f,\"delivery_p99_us\":%.1f,\"watchers\":%d}\n",
-      echo10k.p50, echo10k.p99, move10k.p50, move10k.p99, move1m.p50, move1m.p99, big, ratio,
+      echo10k.p50, echo10k.p99, read10k.p50, read10k.p99, move10k.p50, move10k.p99, move1m.p50, move1m.p99, big, ratio,
       ratio99, size_ratio, edits_per_s, delivery.p50, delivery.p99, kWatchers);
   return 0;
 }

@@ -379,6 +379,16 @@ def test_nested_batches_commit_once(star):
     assert outer.result.revision == 1 and len(outer.result.reports) == 2
 
 
+def test_batch_names_a_misplaced_or_unknown_parameter(star):
+    with pytest.raises(skeletonlab.InvalidArgument, match="unknown parameter.*all"):
+        with star.batch() as b:
+            b.smooth(all=True)  # smooth has no `all`: it smooths every branch by default
+    with pytest.raises(skeletonlab.InvalidArgument, match="request_id to doc.batch"):
+        with star.batch() as b:
+            b.move(nodes=[3], translation=(0, 0, 1), request_id="r1")
+    assert star.info().revision == 0
+
+
 # ------------------------------------------------------------------ command options
 
 def test_validate_only(star):

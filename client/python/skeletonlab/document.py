@@ -537,9 +537,11 @@ class Batch(Operations):
         return False
 
     def _submit(self, command, options):
+        _check_options(options)  # an unknown parameter is named as such
         if options:
             raise bad_parameter(
-                "inside a batch, pass expected_revision, request_id, ... to doc.batch(...)")
+                f"inside a batch, pass {', '.join(sorted(options))} to doc.batch(...), "
+                "not to one operation")
         self._commands.append(command)
         return None
 
