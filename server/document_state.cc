@@ -209,7 +209,7 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* share
       SKL_ASSIGN_OR_RETURN(HistoryStep step, ParseStep(blob));
       h.last_revision = std::max(h.last_revision, step.revision);
       (st.stack == 0 ? h.undo : h.redo).push_back(std::move(step));
-      (st.stack == 0 ? m.undo : m.redo).push_back(seq);
+      (st.stack == 0 ? m.undo : m.redo).seqs.push_back(seq);
       d->next_seq_ = std::max(d->next_seq_, seq + 1);
     }
   }
@@ -220,6 +220,13 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* share
   std::sort(data.link_changes.begin(), data.link_changes.end(),
             [](const auto& a, const auto& b) { return a.first < b.first; });
   SKL_RETURN_IF_ERROR(d->doc_.RestoreHistory(std::move(data)));
+  // Rows beyond a stack's depth (dropped steps not yet deleted) are stale.
+  for (auto& [user, m] : d->mirrors_) {
+    const UserHistory* h = d->doc_.History(user);
+    std::size_t undo = h ? h->undo.size() : 0, redo = h ? h->redo.size() : 0;
+    m.undo.stale = m.undo.seqs.size() > undo ? m.undo.seqs.size() - undo : 0;
+    m.redo.stale = m.redo.seqs.size() > redo ? m.redo.seqs.size() - redo : 0;
+  }
   std::map<std::string, SelectionData, std::less<>> selections;
   for (const auto& [user, blob] : loaded.selections) {
     SKL_ASSIGN_OR_RETURN(selections[user], ParseSelection(blob));
@@ -326,14 +333,17 @@ void DocumentState::SyncStack(const std::string& user, int stack, const StackBef
                               const std::deque<HistoryStep>& after,
                               std::vector<StackChange>* out) {
   StackMirror& m = mirrors_[user];
-  std::deque<std::uint64_t>& seqs = stack == 0 ? m.undo : m.redo;
+  StackRows& stored = stack == 0 ? m.undo : m.redo;
+  std::deque<std::uint64_t>& seqs = stored.seqs;
   auto put_top = [&](std::uint64_t seq) {
     out->push_back({StackChange::Kind::kPut, user, stack, seq, StepBlob(after.back())});
   };
   std::size_t a = after.size();
   if (a == 0) {
-    if (before.size > 0) out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
+    if (before.size > 0 || stored.stale > 0)
+      out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
     seqs.clear();
+    stored.stale = 0;
     return;
   }
   std::uint64_t top = after.back().revision;
@@ -348,18 +358,26 @@ void DocumentState::SyncStack(const std::string& user, int stack, const StackBef
     put_top(seqs.back());
     return;
   }
-  // Pushed, possibly with the oldest step dropped to keep the depth.
-  if (a == before.size && !seqs.empty()) {
-    out->push_back({StackChange::Kind::kDelete, user, stack, seqs.front(), {}});
-    seqs.pop_front();
+  // Pushed, possibly with the oldest step dropped to keep the depth: its row
+  // becomes stale, and stale rows go in bulk (one page write per kStaleRows
+  // edits instead of one per edit).
+  if (a == before.size && seqs.size() > stored.stale) {
+    ++stored.stale;
+    if (stored.stale >= kStaleRows) {
+      out->push_back(
+          {StackChange::Kind::kDeleteThrough, user, stack, seqs[stored.stale - 1], {}});
+      seqs.erase(seqs.begin(), seqs.begin() + static_cast<std::ptrdiff_t>(stored.stale));
+      stored.stale = 0;
+    }
   }
   std::uint64_t seq = next_seq_++;
   seqs.push_back(seq);
   put_top(seq);
   // Anything else (should not happen) is repaired by rewriting the whole stack.
-  if (seqs.size() != a) {
+  if (seqs.size() - stored.stale != a) {
     out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
     seqs.clear();
+    stored.stale = 0;
     for (const HistoryStep& s : after) {
       std::uint64_t q = next_seq_++;
       seqs.push_back(q);

@@ -147,9 +147,17 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
  private:
   DocumentState(ServerShared* shared, std::string id);
 
-  struct StackMirror {
-    std::deque<std::uint64_t> undo, redo;  // a seq per stored step
+  // The rows stored for one stack: a seq per row, oldest first. The first
+  // `stale` rows are steps the document already dropped from a full stack;
+  // they are deleted in bulk once there are kStaleRows of them.
+  struct StackRows {
+    std::deque<std::uint64_t> seqs;
+    std::size_t stale = 0;
   };
+  struct StackMirror {
+    StackRows undo, redo;
+  };
+  static constexpr std::size_t kStaleRows = 64;
   struct StackBefore {
     std::size_t size = 0;
     std::uint64_t top = 0, second = 0;

@@ -532,6 +532,14 @@ class SqliteStore final : public Store {
         q.Bind(4, static_cast<std::int64_t>(c.seq));
         return Done(q);
       }
+      case StackChange::Kind::kDeleteThrough: {
+        Stmt& q = S("DELETE FROM stacks WHERE doc=? AND user=? AND stack=? AND seq<=?");
+        q.BindText(1, doc);
+        q.BindText(2, c.user);
+        q.Bind(3, c.stack);
+        q.Bind(4, static_cast<std::int64_t>(c.seq));
+        return Done(q);
+      }
       case StackChange::Kind::kClear: {
         Stmt& q = S("DELETE FROM stacks WHERE doc=? AND user=? AND stack=?");
         q.BindText(1, doc);

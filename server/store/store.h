@@ -41,12 +41,15 @@ struct RevisionRow {
 };
 
 // One change to a user's undo or redo stack. Stacks are ordered by seq.
+// kDeleteThrough drops the oldest rows, up to and including `seq`, at once:
+// the server trims a full stack's bottom in bulk rather than one row per edit
+// (a loader keeps the newest steps only).
 struct StackChange {
-  enum class Kind { kPut, kDelete, kClear };
+  enum class Kind { kPut, kDelete, kClear, kDeleteThrough };
   Kind kind = Kind::kPut;
   std::string user;
   int stack = 0;           // 0 undo, 1 redo
-  std::uint64_t seq = 0;   // kPut, kDelete
+  std::uint64_t seq = 0;   // kPut, kDelete, kDeleteThrough
   std::string step;        // kPut: serialized StoredStep
 };
 

@@ -424,6 +424,32 @@ TEST_F(ProtocolTest, RestartRestoresDocumentsHistoryAndUndoStacks) {
   EXPECT_EQ(revs.revisions(0).revision(), 8u);
 }
 
+// A full undo stack (1 000 steps) drops its oldest step on every edit; the
+// store deletes those rows in bulk. Across restarts, with dropped rows still
+// stored or not, exactly the newest 1 000 steps come back.
+TEST_F(ProtocolTest, FullUndoStackSurvivesRestarts) {
+  std::string id = CreateChain(3);
+  double x0 = XOf(Fetch(id), 0);
+  for (int i = 0; i < 1030; ++i) ASSERT_TRUE(Move(id, "alice", 0, 1).ok()) << i;
+  server_.Restart();  // 30 dropped steps still stored
+  for (int i = 0; i < 70; ++i) ASSERT_TRUE(Move(id, "alice", 0, 1).ok()) << i;
+  server_.Restart();
+  EXPECT_DOUBLE_EQ(XOf(Fetch(id), 0), x0 + 1100);
+  v1::UndoRequest undo;
+  undo.set_document(id);
+  v1::UndoResponse ur;
+  for (int i = 0; i < 1000; ++i)
+    ASSERT_TRUE(server_.edits()->Undo(As("alice").get(), undo, &ur).ok()) << i;
+  EXPECT_EQ(server_.edits()->Undo(As("alice").get(), undo, &ur).error_code(),
+            grpc::StatusCode::FAILED_PRECONDITION);
+  EXPECT_DOUBLE_EQ(XOf(Fetch(id), 0), x0 + 100);
+  // Redo comes back whole after another restart.
+  server_.Restart();
+  for (int i = 0; i < 1000; ++i)
+    ASSERT_TRUE(server_.edits()->Redo(As("alice").get(), undo, &ur).ok()) << i;
+  EXPECT_DOUBLE_EQ(XOf(Fetch(id), 0), x0 + 1100);
+}
+
 TEST_F(ProtocolTest, CopyAndPasteAcrossDocuments) {
   std::string a = CreateChain(3);
   std::string b = CreateChain(2);
