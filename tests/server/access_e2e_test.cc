@@ -764,18 +764,22 @@ TEST_F(AccessTest, MalformedAuthorizationHeaders) {
     grpc::Status st = Docs()->ListDocuments(&ctx, req, &resp);
     EXPECT_EQ(st.error_code(), StatusCode::UNAUTHENTICATED) << value.substr(0, 40);
   }
-  // A header over the transport's metadata limit is refused before any handler.
+  // A header over the transport's metadata limit is refused before any handler
+  // (on a connection of its own: the server may close it afterwards).
   {
+    auto own = v1::DocumentService::NewStub(server_->NewChannel());
     grpc::ClientContext ctx;
     ctx.AddMetadata("authorization", "Bearer " + std::string(100000, 'a'));
     ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
-    EXPECT_EQ(Docs()->ListDocuments(&ctx, req, &resp).error_code(), StatusCode::RESOURCE_EXHAUSTED);
+    EXPECT_EQ(own->ListDocuments(&ctx, req, &resp).error_code(), StatusCode::RESOURCE_EXHAUSTED);
   }
   // Two authorization values: refused even when one is valid.
   grpc::ClientContext twice;
+  twice.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(10));
   twice.AddMetadata("authorization", "Bearer " + tokens_[kStranger]);
   twice.AddMetadata("authorization", "Bearer " + tokens_[kOwner]);
-  EXPECT_EQ(Docs()->ListDocuments(&twice, req, &resp).error_code(), StatusCode::UNAUTHENTICATED);
+  grpc::Status twice_st = Docs()->ListDocuments(&twice, req, &resp);
+  EXPECT_EQ(twice_st.error_code(), StatusCode::UNAUTHENTICATED) << twice_st.error_message();
   // The health service needs no token (container health checks).
   EXPECT_EQ(Health(server_->channel()), "SERVING");
 }

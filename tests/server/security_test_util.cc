@@ -80,6 +80,9 @@ std::string Health(const std::shared_ptr<grpc::Channel>& channel,
   grpc::GenericStub stub(channel);
   grpc::ClientContext ctx;
   ctx.set_deadline(std::chrono::system_clock::now() + timeout);
+  // A hostile input may have closed the channel's connection: the probe asks
+  // whether the server answers, so it waits for a new one within `timeout`.
+  ctx.set_wait_for_ready(true);
   grpc::Slice empty("");
   grpc::ByteBuffer request(&empty, 1), response;
   std::promise<grpc::Status> done;
