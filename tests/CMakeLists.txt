@@ -38,6 +38,11 @@ if(SKELETONLAB_BUILD_SERVER)
               $<TARGET_FILE:skeletonlab-server> $<TARGET_FILE:skeletonlab>)
     set_tests_properties(docker.runtime_packages PROPERTIES
       PASS_REGULAR_EXPRESSION "libgrpc" FAIL_REGULAR_EXPRESSION "no package holds")
+    # The README's first command, end to end without a display.
+    add_test(NAME main_job.scripts_run
+      COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/run_test.sh ${PROJECT_SOURCE_DIR}
+              ${CMAKE_BINARY_DIR})
+    set_tests_properties(main_job.scripts_run PROPERTIES TIMEOUT 300)
   endif()
 endif()
 
