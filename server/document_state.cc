@@ -239,6 +239,9 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* share
     d->comments_[cid] = std::move(c);
   }
   for (const auto& [user, role] : loaded.shares) d->shares_[user] = role;
+  // The stored row may lag the revisions (see CommitRecord::write_row).
+  d->row_.nodes = d->doc_.skeleton().NodeCount();
+  d->row_dirty_ = true;
   if (!d->row_.mesh.empty()) {
     auto mesh = shared->load_mesh(d->row_.mesh);
     if (mesh.ok()) {
@@ -435,6 +438,7 @@ Status DocumentState::Persist(const std::string& user, const Edit& edit, const s
     rec.snapshot = SnapshotBlob();
     bytes_since_snapshot_ = 0;
   }
+  rec.write_row = rec.snapshot.has_value();
   Status st = shared_->store->Commit(rec);
   if (!st.ok()) {
     Log(LogLevel::kError, "commit not durable", {{"document", id_}, {"error", st.ToString()}});
@@ -447,6 +451,7 @@ Status DocumentState::Persist(const std::string& user, const Edit& edit, const s
     row_.revision = rec.revision.revision;
     row_.update_time_ms = now;
     row_.nodes = rec.nodes;
+    row_dirty_ = !rec.write_row;
     recent_.push_back(event);
     while (recent_.size() > shared_->retained_changes) recent_.pop_front();
     if (!request_id.empty()) {
@@ -913,6 +918,21 @@ v1::PresenceUpdate DocumentState::Presence() const {
     }
   }
   return p;
+}
+
+Status DocumentState::FlushRow() {
+  std::lock_guard seq(command_mu_);
+  DocumentRow row;
+  {
+    std::shared_lock lock(state_mu_);
+    if (!row_dirty_) return Status::Ok();
+    row = row_;
+  }
+  SKL_RETURN_IF_ERROR(
+      shared_->store->UpdateDocumentRow(id_, row.revision, row.update_time_ms, row.nodes));
+  std::unique_lock lock(state_mu_);
+  row_dirty_ = false;
+  return Status::Ok();
 }
 
 void DocumentState::PublishPresence() {

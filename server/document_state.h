@@ -108,6 +108,9 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   std::vector<std::pair<std::string, std::string>> Shares() const;
   // Ends every watch stream (the document was deleted).
   void CloseWatchers();
+  // Writes the stored row's revision, update time and node count when commits
+  // left them behind (at shutdown, and to repair a listing after a crash).
+  Status FlushRow();
 
   // --- reads ---
   StatusOr<v1::GetDocumentResponse> Get(std::optional<std::uint64_t> revision, bool with_skeleton,
@@ -188,6 +191,7 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // Guarded by state_mu_:
   Document doc_;
   DocumentRow row_;
+  bool row_dirty_ = false;  // the stored row lags row_ (guarded by state_mu_)
   std::map<std::string, std::string> shares_;  // user -> role
   std::map<std::string, v1::Comment> comments_;
   std::shared_ptr<const LiveMesh> mesh_;

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "convert/convert.h"
+#include "log.h"
 #include "mesh_commands.h"
 #include "skeletonlab/mesh/mesh_io.h"
 
@@ -160,6 +161,27 @@ StatusOr<std::vector<v1::Document>> Registry::List(const std::string& user) {
     out.push_back(std::move(d));
   }
   return out;
+}
+
+Status Registry::RepairListings() {
+  SKL_ASSIGN_OR_RETURN(std::vector<std::string> behind,
+                       shared_.store->DocumentsBehindTheirRevisions());
+  for (const std::string& id : behind) {
+    SKL_ASSIGN_OR_RETURN(std::shared_ptr<DocumentState> doc, DocumentState::Load(&shared_, id));
+    SKL_RETURN_IF_ERROR(doc->FlushRow());
+  }
+  if (!behind.empty())
+    Log(LogLevel::kInfo, "listings repaired", {{"documents", std::to_string(behind.size())}});
+  return Status::Ok();
+}
+
+void Registry::FlushRows() {
+  for (const std::shared_ptr<DocumentState>& doc : Loaded()) {
+    Status st = doc->FlushRow();
+    if (!st.ok())
+      Log(LogLevel::kError, "document row not written",
+          {{"document", doc->id()}, {"error", st.ToString()}});
+  }
 }
 
 std::vector<std::shared_ptr<DocumentState>> Registry::Loaded() {

@@ -40,6 +40,12 @@ class Registry {
   StatusOr<std::vector<v1::Document>> List(const std::string& user);
   // Every loaded document (heartbeats, shutdown).
   std::vector<std::shared_ptr<DocumentState>> Loaded();
+  // After a crash, the stored rows of documents edited since their last
+  // snapshot lag their revisions: loads each such document once and writes
+  // its row, so that listings are right before anyone opens it.
+  Status RepairListings();
+  // Writes every loaded document's row (at shutdown).
+  void FlushRows();
 
   // A stored mesh with its spatial index, built once and cached. No access
   // check: for meshes reached through a document the caller may see.

@@ -115,6 +115,7 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   shared.max_nodes = o.max_nodes;
   shared.max_batch = o.max_batch;
   s->registry_ = std::make_unique<Registry>(shared, /*enforce_access=*/identity->authenticates());
+  SKL_RETURN_IF_ERROR(s->registry_->RepairListings());
   s->identity_ = std::move(identity);
   s->env_.registry = s->registry_.get();
   s->env_.identity = s->identity_.get();
@@ -185,6 +186,7 @@ void SkeletonLabServer::Shutdown(int grace_seconds) {
   // Wake watchers so that their streams end.
   for (auto& d : registry_->Loaded()) d->Heartbeat();
   server_->Shutdown(std::chrono::system_clock::now() + std::chrono::seconds(grace_seconds));
+  registry_->FlushRows();  // after the last command: the rows commits left behind
   {
     std::lock_guard lock(stop_mu_);
     stopped_ = true;

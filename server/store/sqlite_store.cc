@@ -6,6 +6,7 @@
 #include <sys/stat.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <filesystem>
@@ -152,6 +153,20 @@ class SqliteStore final : public Store {
       if (rc != SQLITE_ROW) return Error("reading document " + id);
     }
     {
+      // The row's revision may lag (most commits leave it): the latest stored
+      // revision is the document's.
+      Stmt& q = S("SELECT revision, time FROM revisions WHERE doc=? ORDER BY revision DESC "
+                  "LIMIT 1");
+      q.BindText(1, id);
+      int rc = sqlite3_step(q.get());
+      if (rc == SQLITE_ROW && static_cast<std::uint64_t>(q.Int(0)) > out.row.revision) {
+        out.row.revision = static_cast<std::uint64_t>(q.Int(0));
+        out.row.update_time_ms = std::max(out.row.update_time_ms, q.Int(1));
+      }
+      q.Reset();
+      if (rc != SQLITE_ROW && rc != SQLITE_DONE) return Error("reading revisions of " + id);
+    }
+    {
       Stmt& q = S("SELECT revision, skeleton FROM snapshots WHERE doc=? ORDER BY revision DESC "
                   "LIMIT 1");
       q.BindText(1, id);
@@ -225,12 +240,9 @@ class SqliteStore final : public Store {
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = [&]() -> Status {
       SKL_RETURN_IF_ERROR(InsertRevision(r.document, r.revision));
-      Stmt& d = S("UPDATE documents SET revision=?, update_time=?, nodes=? WHERE id=?");
-      d.Bind(1, static_cast<std::int64_t>(r.revision.revision));
-      d.Bind(2, r.update_time_ms);
-      d.Bind(3, static_cast<std::int64_t>(r.nodes));
-      d.BindText(4, r.document);
-      SKL_RETURN_IF_ERROR(Done(d));
+      if (r.write_row)
+        SKL_RETURN_IF_ERROR(
+            UpdateRowLocked(r.document, r.revision.revision, r.update_time_ms, r.nodes));
       for (const StackChange& c : r.stack_changes) SKL_RETURN_IF_ERROR(ApplyStack(r.document, c));
       for (const auto& [user, blob] : r.selections)
         SKL_RETURN_IF_ERROR(PutSelectionLocked(r.document, user, blob));
@@ -252,6 +264,24 @@ class SqliteStore final : public Store {
       return Status::Ok();
     }();
     return Finish(st);
+  }
+
+  Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
+                           std::int64_t update_time_ms, std::uint64_t nodes) override {
+    std::lock_guard lock(mu_);
+    return UpdateRowLocked(id, revision, update_time_ms, nodes);
+  }
+
+  StatusOr<std::vector<std::string>> DocumentsBehindTheirRevisions() override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("SELECT d.id FROM documents d WHERE d.revision < "
+                "(SELECT MAX(r.revision) FROM revisions r WHERE r.doc = d.id)");
+    std::vector<std::string> out;
+    int rc;
+    while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) out.push_back(q.Text(0));
+    q.Reset();
+    if (rc != SQLITE_DONE) return Error("reading documents");
+    return out;
   }
 
   StatusOr<std::vector<RevisionRow>> Revisions(const std::string& doc, std::uint64_t from,
@@ -549,6 +579,17 @@ class SqliteStore final : public Store {
       }
     }
     return Status::Internal("bad stack change");
+  }
+
+  Status UpdateRowLocked(const std::string& id, std::uint64_t revision,
+                         std::int64_t update_time_ms, std::uint64_t nodes) {
+    Stmt& d = S("UPDATE documents SET revision=?, update_time=MAX(update_time, ?), nodes=? "
+                "WHERE id=?");
+    d.Bind(1, static_cast<std::int64_t>(revision));
+    d.Bind(2, update_time_ms);
+    d.Bind(3, static_cast<std::int64_t>(nodes));
+    d.BindText(4, id);
+    return Done(d);
   }
 
   Status PutSelectionLocked(const std::string& doc, const std::string& user,

@@ -66,6 +66,11 @@ struct CommitRecord {
   std::string request_user, request_id, request_response;
   // A full snapshot at this revision (serialized skeletonlab.v1.Skeleton), when due.
   std::optional<std::string> snapshot;
+  // Also write the document row's revision, update time and node count. Most
+  // commits leave them (one page write less per edit): the revisions are the
+  // truth, LoadDocument reads the latest one, and the server writes the row
+  // with snapshots, at shutdown and after a crash (DocumentsBehindTheirRevisions).
+  bool write_row = false;
 };
 
 struct StoredStack {
@@ -110,6 +115,12 @@ class Store {
   // Appends a revision and everything that goes with it atomically; returns
   // after the transaction committed (durably, as the store's sync mode says).
   virtual Status Commit(const CommitRecord& record) = 0;
+  // Writes a document row's revision, update time and node count.
+  virtual Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
+                                   std::int64_t update_time_ms, std::uint64_t nodes) = 0;
+  // The documents whose row lags their latest stored revision (the server
+  // stopped without writing it): their listing needs repairing.
+  virtual StatusOr<std::vector<std::string>> DocumentsBehindTheirRevisions() = 0;
   // Revisions in [from, to], oldest first.
   virtual StatusOr<std::vector<RevisionRow>> Revisions(const std::string& doc,
                                                        std::uint64_t from,

@@ -137,7 +137,7 @@ struct Replica {
 
 TEST(EndToEndTest, AcknowledgedEditsSurviveKill9) {
   TempDir dir;
-  std::string id;
+  std::string id, grown;
   constexpr int kEdits = 50;
   {
     ServerProcess p(dir.path() + "/data");
@@ -145,9 +145,28 @@ TEST(EndToEndTest, AcknowledgedEditsSurviveKill9) {
     auto edits = v1::EditService::NewStub(p.channel());
     for (int i = 0; i < kEdits; ++i)
       ASSERT_TRUE(MoveNode(edits.get(), id, "alice", i % 10, 1.0).ok());
+    // A second document that grows by a node.
+    grown = Create(p.channel().get(), 4);
+    v1::ApplyCommandsRequest mid;
+    mid.set_document(grown);
+    mid.add_commands()->mutable_midpoint()->set_a(0);
+    mid.mutable_commands(0)->mutable_midpoint()->set_b(1);
+    v1::ApplyCommandsResponse mr;
+    grpc::ClientContext ctx;
+    ASSERT_TRUE(edits->ApplyCommands(&ctx, mid, &mr).ok());
     EXPECT_EQ(p.Kill(SIGKILL), -SIGKILL);
   }
   ServerProcess p(dir.path() + "/data");
+  // The listing is right before either document is opened.
+  {
+    grpc::ClientContext ctx;
+    v1::ListDocumentsResponse list;
+    ASSERT_TRUE(v1::DocumentService::NewStub(p.channel())->ListDocuments(&ctx, {}, &list).ok());
+    std::map<std::string, std::pair<std::uint64_t, std::uint64_t>> listed;
+    for (const auto& d : list.documents()) listed[d.id()] = {d.revision(), d.nodes()};
+    EXPECT_EQ(listed[id], (std::pair<std::uint64_t, std::uint64_t>{kEdits, 10}));
+    EXPECT_EQ(listed[grown], (std::pair<std::uint64_t, std::uint64_t>{1, 5}));
+  }
   v1::GetDocumentRequest get;
   get.set_id(id);
   v1::GetDocumentResponse resp;
@@ -165,9 +184,22 @@ TEST(EndToEndTest, AcknowledgedEditsSurviveKill9) {
 
 TEST(EndToEndTest, SigtermShutsDownGracefully) {
   TempDir dir;
+  std::string id;
+  {
+    ServerProcess p(dir.path() + "/data");
+    id = Create(p.channel().get(), 3);
+    auto edits = v1::EditService::NewStub(p.channel());
+    for (int i = 0; i < 3; ++i) ASSERT_TRUE(MoveNode(edits.get(), id, "alice", 0, 1.0).ok());
+    EXPECT_EQ(p.Kill(SIGTERM), 0);
+  }
+  // The rows the edits left behind were written at shutdown.
   ServerProcess p(dir.path() + "/data");
-  std::string id = Create(p.channel().get(), 3);
-  EXPECT_EQ(p.Kill(SIGTERM), 0);
+  grpc::ClientContext ctx;
+  v1::ListDocumentsResponse list;
+  ASSERT_TRUE(v1::DocumentService::NewStub(p.channel())->ListDocuments(&ctx, {}, &list).ok());
+  ASSERT_EQ(list.documents_size(), 1);
+  EXPECT_EQ(list.documents(0).revision(), 3u);
+  EXPECT_EQ(list.documents(0).nodes(), 3u);
 }
 
 TEST(EndToEndTest, ConcurrentWritersAndWatchersConverge) {
