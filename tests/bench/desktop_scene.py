@@ -5,7 +5,7 @@
 OUT_DIR/tree.swc: a 3D branching tree of NODES nodes (default 100 000):
 trunks split into 2 or 3 children of decreasing length and radius, a joint
 every 0.45 units. OUT_DIR/torus.off: a closed torus of about FACES triangles
-(default 1 000 000) around the tree's crown. Deterministic (fixed seed).
+(default 1 000 000) through the lower crown. Deterministic (fixed seed).
 """
 import math
 import os

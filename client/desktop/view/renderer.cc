@@ -520,7 +520,11 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
       mesh_program_->setUniformValue("u_color", QVector4D(0.45f, 0.58f, 0.80f, 0.24f));
       glEnable(GL_CULL_FACE);
       // Back faces first, then front faces: a cheap, order-stable translucency.
+      // A dense mesh shows its front shell only: the inner surface adds little
+      // under so many faces and would double the cost of every frame.
+      const bool dense = mesh_face_count_ > kDenseMeshFaces;
       for (GLenum cull : {GL_FRONT, GL_BACK}) {
+        if (dense && cull == GL_FRONT) continue;
         glCullFace(cull);
         glDrawElements(GL_TRIANGLES, GLsizei(mesh_face_count_ * 3), GL_UNSIGNED_INT, nullptr);
       }

@@ -99,6 +99,8 @@ class Renderer : protected QOpenGLExtraFunctions {
   bool highlights_dirty_ = false;
   std::vector<std::array<std::size_t, 4>> highlight_ranges_;  // node off, count, link off, count
   std::size_t mesh_face_count_ = 0, mesh_edge_count_ = 0;
+  // Above this many faces the shaded mesh is drawn in one pass (front faces).
+  static constexpr std::size_t kDenseMeshFaces = 250000;
   std::size_t uploaded_bytes_ = 0;
   bool compat_context_ = true;
 };
