@@ -3,6 +3,8 @@
 #include <QDateTime>
 #include <cmath>
 
+#include "client/desktop/model/document_model.h"
+
 namespace skeletonlab::desktop {
 
 DragStream::DragStream(Commander* commander, QObject* parent)
@@ -95,6 +97,10 @@ void DragStream::Flush() {
                       sent_q_ = next_q;
                       acks_.push_back({r->revision(), next_t, next_q});
                       Flush();
+                      // The change feed may have shown this revision before
+                      // the reply came: settle now rather than wait for a
+                      // change that has already happened.
+                      Poll(commander_->model()->revision());
                     });
 }
 
