@@ -410,6 +410,19 @@ bool LooksLikeMeshId(const std::string& s) {
          });
 }
 
+// A mesh named on the command line: a file, uploaded first, or a stored
+// mesh's id. A usage error saying `not_a_mesh` when it is neither.
+client::Result<std::string> MeshArgument(Context& ctx, const std::string& arg,
+                                         const std::string& not_a_mesh) {
+  if (IsFile(arg)) {
+    auto up = Upload(ctx, arg);
+    if (!up.ok()) return up.error();
+    return up->id();
+  }
+  if (!LooksLikeMeshId(arg)) throw UsageError(not_a_mesh);
+  return arg;
+}
+
 int RunMeshUpload(Context& ctx, const ParsedArgs& a) {
   auto r = Upload(ctx, a.positionals[0]);
   if (!r.ok()) return Refused(ctx, r.error());
@@ -421,17 +434,13 @@ int RunMeshUpload(Context& ctx, const ParsedArgs& a) {
 }
 
 int RunMeshAttach(Context& ctx, const ParsedArgs& a) {
-  std::string mesh = a.positionals[1];
-  if (IsFile(mesh)) {
-    auto up = Upload(ctx, mesh);
-    if (!up.ok()) return Refused(ctx, up.error());
-    mesh = up->id();
-  } else if (!LooksLikeMeshId(mesh)) {
-    throw UsageError("mesh attach: " + mesh + " is neither a readable file nor a mesh id");
-  }
+  const std::string& arg = a.positionals[1];
+  auto mesh = MeshArgument(ctx, arg,
+                           "mesh attach: " + arg + " is neither a readable file nor a mesh id");
+  if (!mesh.ok()) return Refused(ctx, mesh.error());
   v1::AttachMeshRequest req;
   req.set_document(a.positionals[0]);
-  req.set_mesh(mesh);
+  req.set_mesh(*mesh);
   auto r = ctx.client->AttachMesh(req, ctx.Call());
   if (!r.ok()) return Refused(ctx, r.error());
   if (ctx.json) {
@@ -474,16 +483,12 @@ int RunMeshInfo(Context& ctx, const ParsedArgs& a) {
 }
 
 int RunExtract(Context& ctx, const ParsedArgs& a) {
-  std::string mesh = a.positionals[0];
-  if (IsFile(mesh)) {
-    auto up = Upload(ctx, mesh);
-    if (!up.ok()) return Refused(ctx, up.error());
-    mesh = up->id();
-  } else if (!LooksLikeMeshId(mesh)) {
-    throw UsageError("extract: cannot read " + mesh + " (give a mesh file or a mesh id)");
-  }
+  const std::string& arg = a.positionals[0];
+  auto mesh =
+      MeshArgument(ctx, arg, "extract: cannot read " + arg + " (give a mesh file or a mesh id)");
+  if (!mesh.ok()) return Refused(ctx, mesh.error());
   v1::ExtractSkeletonRequest req;
-  req.set_mesh(mesh);
+  req.set_mesh(*mesh);
   if (a.Has("name")) req.set_name(a.Get("name"));
   v1::ExtractParams* p = req.mutable_params();
   auto num = [&](const char* name, auto set) {
@@ -507,7 +512,7 @@ int RunExtract(Context& ctx, const ParsedArgs& a) {
   if (!r.ok()) return Refused(ctx, r.error());
   if (ctx.json) {
     Json j = ImportJson(*r);
-    j["mesh"] = mesh;
+    j["mesh"] = *mesh;
     PrintJson(ctx, j);
   } else {
     PrintImportHuman(ctx, *r, "extracted");

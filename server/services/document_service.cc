@@ -3,6 +3,7 @@
 
 #include "convert/convert.h"
 #include "convert/formats.h"
+#include "services/file_upload.h"
 #include "services/services.h"
 
 namespace skeletonlab::server {
@@ -116,7 +117,38 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
 
   grpc::ServerReadReactor<v1::ImportDocumentRequest>* ImportDocument(
       CallbackServerContext* ctx, v1::ImportDocumentResponse* resp) override {
-    return new ImportReactor(ctx, env_, resp);
+    return new FileUpload<v1::ImportDocumentRequest>(
+        ctx, env_, "ImportDocument", "the file", "nothing was imported",
+        [this, resp](const std::string& user, const v1::ImportHeader& header, std::string data,
+                     std::string* document) -> grpc::Status {
+          ImportOptions options;
+          if (header.format() != v1::SKELETON_FORMAT_UNSPECIFIED) {
+            StatusOr<SkeletonFormat> f = FormatFromProto(header.format());
+            if (!f.ok()) return ToGrpc(f.status());
+            options.format = *f;
+          }
+          if (header.has_weld_tolerance()) options.weld_tolerance = header.weld_tolerance();
+          StatusOr<ImportResult> result = ReadSkeleton(data, options, header.file_name());
+          if (!result.ok()) return ToGrpc(result.status());
+          std::string name = header.name();
+          if (name.empty()) name = result->extras.name;
+          if (name.empty()) name = BaseName(header.file_name());
+          auto doc = env_->registry->Create(name, user, std::move(result->skeleton), "import");
+          if (!doc.ok()) return ToGrpc(doc.status());
+          *document = (*doc)->id();
+          for (const DocumentComment& c : result->extras.comments) {
+            v1::AddCommentRequest add;
+            add.set_document(*document);
+            add.set_text(c.text);
+            if (c.anchor == DocumentComment::Anchor::kNode) add.set_node(Value(c.node));
+            if (c.anchor == DocumentComment::Anchor::kBranch)
+              ToProto(c.branch, add.mutable_branch());
+            (*doc)->AddComment(c.author.empty() ? user : c.author, add).status().ok();
+          }
+          *resp->mutable_document() = (*doc)->Describe(user);
+          ToProto(result->report, resp->mutable_report());
+          return grpc::Status::OK;
+        });
   }
 
   grpc::ServerWriteReactor<v1::ExportDocumentResponse>* ExportDocument(
@@ -130,102 +162,6 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
   }
 
  private:
-  class ImportReactor final : public grpc::ServerReadReactor<v1::ImportDocumentRequest> {
-   public:
-    ImportReactor(CallbackServerContext* ctx, ServiceEnv* env, v1::ImportDocumentResponse* resp)
-        : ctx_(ctx), env_(env), resp_(resp), start_(std::chrono::steady_clock::now()) {
-      StatusOr<std::string> u = env_->identity->UserOf(*ctx);
-      if (!u.ok()) {
-        grpc::Status st = ToGrpc(u.status());
-        LogCall("ImportDocument", "", "", st, start_);
-        Done(st);
-        return;
-      }
-      user_ = *u;
-      StartRead(&req_);
-    }
-    void OnReadDone(bool ok) override {
-      if (!ok) {
-        // The end of the stream: a client that went away mid-file imports
-        // nothing.
-        if (cancelled_ || ctx_->IsCancelled()) {
-          LogCall("ImportDocument", user_, "", grpc::Status::CANCELLED, start_);
-          Done(grpc::Status(grpc::StatusCode::CANCELLED,
-                            "the client went away; nothing was imported"));
-          return;
-        }
-        Done(Process());
-        return;
-      }
-      if (req_.has_header()) header_ = req_.header();
-      Status size = CheckStreamedFileSize("the file", header_.size(),
-                                          data_.size() + req_.chunk().size(),
-                                          env_->limits.max_import_bytes);
-      if (!size.ok()) {
-        grpc::Status st = ToGrpc(size);
-        LogCall("ImportDocument", user_, "", st, start_);
-        Done(st);
-        return;
-      }
-      data_.append(req_.chunk());
-      StartRead(&req_);
-    }
-    void OnDone() override { delete this; }
-    void OnCancel() override { cancelled_ = true; }
-
-   private:
-    grpc::Status Process() {
-      std::string doc_id;
-      return Guarded("ImportDocument", user_, doc_id, [&]() -> grpc::Status {
-        if (env_->shutting_down && env_->shutting_down->load())
-          return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
-        if (header_.size() != 0 && data_.size() != header_.size())
-          return ToGrpc(Status::InvalidArgument("the header announced " +
-                                                std::to_string(header_.size()) + " bytes but " +
-                                                std::to_string(data_.size()) +
-                                                " arrived; nothing was imported")
-                            .WithReason("TRUNCATED"));
-        ImportOptions options;
-        if (header_.format() != v1::SKELETON_FORMAT_UNSPECIFIED) {
-          StatusOr<SkeletonFormat> f = FormatFromProto(header_.format());
-          if (!f.ok()) return ToGrpc(f.status());
-          options.format = *f;
-        }
-        if (header_.has_weld_tolerance()) options.weld_tolerance = header_.weld_tolerance();
-        StatusOr<ImportResult> result = ReadSkeleton(data_, options, header_.file_name());
-        if (!result.ok()) return ToGrpc(result.status());
-        std::string name = header_.name();
-        if (name.empty()) name = result->extras.name;
-        if (name.empty()) name = BaseName(header_.file_name());
-        auto doc = env_->registry->Create(name, user_, std::move(result->skeleton), "import");
-        if (!doc.ok()) return ToGrpc(doc.status());
-        doc_id = (*doc)->id();
-        for (const DocumentComment& c : result->extras.comments) {
-          v1::AddCommentRequest add;
-          add.set_document(doc_id);
-          add.set_text(c.text);
-          if (c.anchor == DocumentComment::Anchor::kNode) add.set_node(Value(c.node));
-          if (c.anchor == DocumentComment::Anchor::kBranch) ToProto(c.branch, add.mutable_branch());
-          (*doc)->AddComment(c.author.empty() ? user_ : c.author, add).status().ok();
-        }
-        *resp_->mutable_document() = (*doc)->Describe(user_);
-        ToProto(result->report, resp_->mutable_report());
-        return grpc::Status::OK;
-      });
-    }
-    void Done(const grpc::Status& st) { Finish(st); }
-
-    CallbackServerContext* ctx_;
-    ServiceEnv* env_;
-    v1::ImportDocumentResponse* resp_;
-    std::chrono::steady_clock::time_point start_;
-    std::string user_;
-    v1::ImportDocumentRequest req_;
-    v1::ImportHeader header_;
-    std::string data_;
-    std::atomic<bool> cancelled_{false};
-  };
-
   class ExportReactor final : public grpc::ServerWriteReactor<v1::ExportDocumentResponse> {
    public:
     ExportReactor(CallbackServerContext* ctx, ServiceEnv* env, const v1::ExportDocumentRequest* req)

@@ -1,6 +1,7 @@
 // MeshService: upload, describe, attach and download meshes.
 #include "convert/convert.h"
 #include "mesh_commands.h"
+#include "services/file_upload.h"
 #include "services/services.h"
 
 namespace skeletonlab::server {
@@ -15,7 +16,25 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
 
   grpc::ServerReadReactor<v1::UploadMeshRequest>* UploadMesh(CallbackServerContext* ctx,
                                                              v1::Mesh* resp) override {
-    return new UploadReactor(ctx, env_, resp);
+    return new FileUpload<v1::UploadMeshRequest>(
+        ctx, env_, "UploadMesh", "the mesh file", "nothing was stored",
+        [this, resp](const std::string& user, const v1::MeshHeader& header, std::string data,
+                     std::string*) -> grpc::Status {
+          auto parsed = ParseUpload(data, header.file_name(), env_->limits.max_mesh_faces);
+          if (!parsed.ok()) return ToGrpc(parsed.status());
+          const v1::Mesh& info = parsed->second;
+          MeshRow row;
+          row.id = info.id();
+          row.name = info.name();
+          row.info = info.SerializeAsString();
+          row.data = std::move(data);
+          Status st = env_->registry->shared()->store->PutMesh(row);
+          if (!st.ok()) return ToGrpc(st);
+          st = env_->registry->AddMeshUser(row.id, user);
+          if (!st.ok()) return ToGrpc(st);
+          *resp = info;
+          return grpc::Status::OK;
+        });
   }
 
   ServerUnaryReactor* GetMesh(CallbackServerContext* ctx, const v1::GetMeshRequest* req,
@@ -66,86 +85,6 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
       return Status::InvalidArgument("name a mesh or a document").WithReason("NO_MESH");
     return env_->registry->MeshFor(req.mesh(), user);
   }
-
-  class UploadReactor final : public grpc::ServerReadReactor<v1::UploadMeshRequest> {
-   public:
-    UploadReactor(CallbackServerContext* ctx, ServiceEnv* env, v1::Mesh* resp)
-        : ctx_(ctx), env_(env), resp_(resp), start_(std::chrono::steady_clock::now()) {
-      StatusOr<std::string> u = env_->identity->UserOf(*ctx);
-      if (!u.ok()) {
-        grpc::Status st = ToGrpc(u.status());
-        LogCall("UploadMesh", "", "", st, start_);
-        Finish(st);
-        return;
-      }
-      user_ = *u;
-      StartRead(&req_);
-    }
-    void OnReadDone(bool ok) override {
-      if (!ok) {
-        // A client that went away mid-file stores nothing.
-        if (cancelled_ || ctx_->IsCancelled()) {
-          LogCall("UploadMesh", user_, "", grpc::Status::CANCELLED, start_);
-          Finish(grpc::Status(grpc::StatusCode::CANCELLED,
-                              "the client went away; nothing was stored"));
-          return;
-        }
-        Finish(Process());
-        return;
-      }
-      if (req_.has_header()) header_ = req_.header();
-      Status size = CheckStreamedFileSize("the mesh file", header_.size(),
-                                          data_.size() + req_.chunk().size(),
-                                          env_->limits.max_import_bytes);
-      if (!size.ok()) {
-        grpc::Status st = ToGrpc(size);
-        LogCall("UploadMesh", user_, "", st, start_);
-        Finish(st);
-        return;
-      }
-      data_.append(req_.chunk());
-      StartRead(&req_);
-    }
-    void OnDone() override { delete this; }
-    void OnCancel() override { cancelled_ = true; }
-
-   private:
-    grpc::Status Process() {
-      return Guarded("UploadMesh", user_, "", [&]() -> grpc::Status {
-        if (env_->shutting_down && env_->shutting_down->load())
-          return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
-        if (header_.size() != 0 && data_.size() != header_.size())
-          return ToGrpc(Status::InvalidArgument("the header announced " +
-                                                std::to_string(header_.size()) + " bytes but " +
-                                                std::to_string(data_.size()) +
-                                                " arrived; nothing was stored")
-                            .WithReason("TRUNCATED"));
-        auto parsed = ParseUpload(data_, header_.file_name(), env_->limits.max_mesh_faces);
-        if (!parsed.ok()) return ToGrpc(parsed.status());
-        const v1::Mesh& info = parsed->second;
-        MeshRow row;
-        row.id = info.id();
-        row.name = info.name();
-        row.info = info.SerializeAsString();
-        row.data = std::move(data_);
-        Status st = env_->registry->shared()->store->PutMesh(row);
-        if (!st.ok()) return ToGrpc(st);
-        st = env_->registry->AddMeshUser(row.id, user_);
-        if (!st.ok()) return ToGrpc(st);
-        *resp_ = info;
-        return grpc::Status::OK;
-      });
-    }
-    CallbackServerContext* ctx_;
-    ServiceEnv* env_;
-    v1::Mesh* resp_;
-    std::chrono::steady_clock::time_point start_;
-    std::string user_;
-    v1::UploadMeshRequest req_;
-    v1::MeshHeader header_;
-    std::string data_;
-    std::atomic<bool> cancelled_{false};
-  };
 
   class DownloadReactor final : public grpc::ServerWriteReactor<v1::MeshChunk> {
    public:

@@ -28,6 +28,13 @@ namespace skeletonlab::desktop {
 
 namespace {
 
+// A file transfer's bytes as the job's progress, under `stage`.
+client::TransferCallback TransferProgress(Job* job, QString stage) {
+  return [job, stage](std::uint64_t done, std::uint64_t total) {
+    job->ReportProgress(total ? double(done) / total : -1, stage);
+  };
+}
+
 v1::SkeletonFormat FormatForPath(const QString& path) {
   const QString s = QFileInfo(path).suffix().toLower();
   if (s == QLatin1String("skel")) return v1::SKEL;
@@ -544,12 +551,7 @@ void MainWindow::DoImport() {
       [file, header](client::Client& c, Job* job) {
         client::CallOptions call;
         call.cancel = job->token();
-        return c.ImportFile(
-            file, header,
-            [job](std::uint64_t done, std::uint64_t total) {
-              job->ReportProgress(total ? double(done) / total : -1, QStringLiteral("uploading"));
-            },
-            call);
+        return c.ImportFile(file, header, TransferProgress(job, QStringLiteral("uploading")), call);
       },
       this,
       [this](client::Result<v1::ImportDocumentResponse> r) {
@@ -590,12 +592,7 @@ void MainWindow::DoExport() {
       [req, file](client::Client& c, Job* job) -> client::Result<v1::ExportReport> {
         client::CallOptions call;
         call.cancel = job->token();
-        auto r = c.ExportDocument(
-            req,
-            [job](std::uint64_t done, std::uint64_t total) {
-              job->ReportProgress(total ? double(done) / total : -1, QStringLiteral("downloading"));
-            },
-            call);
+        auto r = c.ExportDocument(req, TransferProgress(job, QStringLiteral("downloading")), call);
         if (!r.ok()) return r.error();
         std::ofstream out(file, std::ios::binary);
         out.write(r->data.data(), std::streamsize(r->data.size()));
@@ -636,12 +633,7 @@ void MainWindow::DoAttachMesh() {
       [file, document](client::Client& c, Job* job) -> client::Result<v1::Mesh> {
         client::CallOptions call;
         call.cancel = job->token();
-        auto up = c.UploadMeshFile(
-            file,
-            [job](std::uint64_t done, std::uint64_t total) {
-              job->ReportProgress(total ? double(done) / total : -1, QStringLiteral("uploading"));
-            },
-            call);
+        auto up = c.UploadMeshFile(file, TransferProgress(job, QStringLiteral("uploading")), call);
         if (!up.ok()) return up.error();
         v1::AttachMeshRequest req;
         req.set_document(document);
@@ -675,12 +667,7 @@ void MainWindow::DoExtract() {
       [file, name](client::Client& c, Job* job) -> client::Result<v1::ImportDocumentResponse> {
         client::CallOptions call;
         call.cancel = job->token();
-        auto up = c.UploadMeshFile(
-            file,
-            [job](std::uint64_t done, std::uint64_t total) {
-              job->ReportProgress(total ? double(done) / total : -1, QStringLiteral("uploading"));
-            },
-            call);
+        auto up = c.UploadMeshFile(file, TransferProgress(job, QStringLiteral("uploading")), call);
         if (!up.ok()) return up.error();
         v1::ExtractSkeletonRequest req;
         req.set_mesh(up->id());
