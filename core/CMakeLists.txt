@@ -1,7 +1,7 @@
 # The skeleton library. Layered static libraries, one per area, so that each
 # area links only what it needs; skeletonlab::core is all of them.
 #
-#   base (status, graph, edit) <- io (skeleton formats)
+#   base (status, text, graph, edit) <- io (skeleton formats)
 #   base <- mesh (triangle meshes, mesh files)
 #   base <- ops (operations, algo/; mesh operations use only the SurfaceQuery interface)
 #   mesh, ops <- cgal (the only code that includes CGAL: SurfaceQuery on an AABB tree, extraction)
@@ -12,6 +12,8 @@ set(SKELETONLAB_CORE_SRC ${CMAKE_CURRENT_SOURCE_DIR}/src)
 
 add_library(skeletonlab_core_base STATIC
   src/status.cc
+  src/text/utf8.cc
+  src/interrupt.cc
   src/graph/skeleton.cc
   src/graph/topology.cc
   src/graph/validate.cc

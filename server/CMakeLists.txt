@@ -24,6 +24,7 @@ add_library(skeletonlab_server_lib STATIC
   commands.cc
   convert/convert.cc
   convert/formats.cc
+  convert/text.cc
   document_state.cc
   log.cc
   mesh_commands.cc
@@ -35,8 +36,10 @@ add_library(skeletonlab_server_lib STATIC
   services/edit_service.cc
   services/history_service.cc
   services/mesh_service.cc
+  services/request_errors.cc
   store/sqlite_store.cc
   watch_hub.cc
+  work_pool.cc
 )
 add_library(skeletonlab::server ALIAS skeletonlab_server_lib)
 target_include_directories(skeletonlab_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${_rec_gen})

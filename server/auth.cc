@@ -163,6 +163,19 @@ Status WriteAtomically(const std::string& path, const AuthTable& table) {
   return Status::Ok();
 }
 
+// The bearer token of a call. UNAUTHENTICATED without one, or with two.
+StatusOr<std::string_view> TokenOf(const grpc::ServerContextBase& context) {
+  const auto& md = context.client_metadata();
+  auto it = md.find("authorization");
+  if (it == md.end())
+    return Status(StatusCode::kUnauthenticated,
+                  "this server needs a token: pass `authorization: Bearer <token>` (the CLI's "
+                  "--token, $SKELETONLAB_TOKEN)")
+        .WithReason("NO_TOKEN");
+  if (md.count("authorization") > 1) return Unauthenticated();
+  return BearerToken(std::string_view(it->second.data(), it->second.size()));
+}
+
 }  // namespace
 
 StatusOr<AuthTable> ParseAuthFile(std::string_view text) {
@@ -341,43 +354,131 @@ bool AuthIdentity::Stamp(const std::string& path, FileStamp* out) {
   return true;
 }
 
-std::shared_ptr<const AuthTable> AuthIdentity::Current() const {
+std::shared_ptr<const AuthTable> AuthIdentity::Current(bool force) const {
   auto now = std::chrono::steady_clock::now();
-  std::lock_guard lock(mu_);
-  if (now < next_check_) return table_;
-  next_check_ = now + recheck_interval_;
+  std::vector<std::string> revoked;
+  std::shared_ptr<const AuthTable> table;
+  {
+    std::lock_guard lock(mu_);
+    if (force || now >= next_check_) {
+      next_check_ = now + recheck_interval_;
+      ReloadLocked(&revoked);
+    }
+    table = table_;
+  }
+  // The new table is in place before anyone is told: a stream that registers
+  // from now on is checked against it (WatchToken), one registered before is
+  // in watches_.
+  if (!revoked.empty()) Revoke(revoked);
+  return table;
+}
+
+void AuthIdentity::ReloadLocked(std::vector<std::string>* revoked) const {
   FileStamp stamp;
   if (!Stamp(path_, &stamp)) {
     // A missing file is a mistake of the operator: keep the users, say so.
     Log(LogLevel::kError, "auth file unavailable; keeping the previous users",
         {{"path", path_}, {"error", std::strerror(errno)}});
-    return table_;
+    return;
   }
-  if (stamp == stamp_) return table_;
+  if (stamp == stamp_) return;
   StatusOr<AuthTable> t = ReadAuthFile(path_);
   stamp_ = stamp;
   if (!t.ok()) {
     Log(LogLevel::kError, "auth file unreadable; keeping the previous users",
         {{"path", path_}, {"error", t.status().ToString()}});
-    return table_;
+    return;
   }
-  table_ = std::make_shared<const AuthTable>(std::move(t).value());
+  auto table = std::make_shared<const AuthTable>(std::move(t).value());
+  // A user whose entry went or changed (a new salt and hash: a new token) lost
+  // the credentials they had.
+  for (const auto& [name, entry] : *table_) {
+    auto it = table->find(name);
+    if (it == table->end() || it->second.salt != entry.salt || it->second.hash != entry.hash)
+      revoked->push_back(name);
+  }
+  table_ = std::move(table);
   Log(LogLevel::kInfo, "auth file reloaded",
-      {{"path", path_}, {"users", std::to_string(table_->size())}});
-  return table_;
+      {{"path", path_},
+       {"users", std::to_string(table_->size())},
+       {"revoked", std::to_string(revoked->size())}});
+}
+
+void AuthIdentity::Reload() const { Current(/*force=*/true); }
+
+void AuthIdentity::Revoke(const std::vector<std::string>& users) const {
+  std::vector<std::function<void()>> calls;
+  {
+    std::lock_guard lock(watch_mu_);
+    for (const std::string& user : users) {
+      auto it = watches_.find(user);
+      if (it == watches_.end()) continue;
+      for (auto& [id, on_revoke] : it->second) calls.push_back(std::move(on_revoke));
+      watches_.erase(it);
+    }
+  }
+  if (calls.empty()) return;
+  std::string names;
+  for (const std::string& user : users) names += (names.empty() ? "" : ",") + user;
+  Log(LogLevel::kInfo, "credentials revoked; ending their streams",
+      {{"users", names}, {"streams", std::to_string(calls.size())}});
+  for (const auto& on_revoke : calls) on_revoke();
+}
+
+// A registration in watches_, removed when it goes.
+class AuthIdentity::Watch final : public CredentialWatch {
+ public:
+  Watch(const AuthIdentity* identity, std::string user, std::uint64_t id)
+      : identity_(identity), user_(std::move(user)), id_(id) {}
+  ~Watch() override { identity_->Unwatch(user_, id_); }
+
+ private:
+  const AuthIdentity* const identity_;
+  const std::string user_;
+  const std::uint64_t id_;
+};
+
+void AuthIdentity::Unwatch(const std::string& user, std::uint64_t id) const {
+  std::lock_guard lock(watch_mu_);
+  auto it = watches_.find(user);
+  if (it == watches_.end()) return;  // revoked already
+  it->second.erase(id);
+  if (it->second.empty()) watches_.erase(it);
+}
+
+std::size_t AuthIdentity::watch_count() const {
+  std::lock_guard lock(watch_mu_);
+  std::size_t n = 0;
+  for (const auto& [user, watches] : watches_) n += watches.size();
+  return n;
+}
+
+StatusOr<std::unique_ptr<CredentialWatch>> AuthIdentity::WatchToken(
+    std::string_view token, const std::string& user, std::function<void()> on_revoke) const {
+  std::unique_ptr<CredentialWatch> watch;
+  {
+    std::lock_guard lock(watch_mu_);
+    std::uint64_t id = next_watch_++;
+    watches_[user].emplace(id, std::move(on_revoke));
+    watch = std::make_unique<Watch>(this, user, id);
+  }
+  // Registered first, checked second: a revocation after this check finds the
+  // registration; one before it fails the check. Either way nothing is missed.
+  StatusOr<std::string> now = VerifyToken(*Current(), token);
+  if (!now.ok() || *now != user) return CredentialsRevoked();  // `watch` unregisters
+  return watch;
+}
+
+StatusOr<std::unique_ptr<CredentialWatch>> AuthIdentity::WatchCredentials(
+    const grpc::ServerContextBase& context, const std::string& user,
+    std::function<void()> on_revoke) const {
+  StatusOr<std::string_view> token = TokenOf(context);
+  if (!token.ok()) return CredentialsRevoked();
+  return WatchToken(*token, user, std::move(on_revoke));
 }
 
 StatusOr<std::string> AuthIdentity::UserOf(const grpc::ServerContextBase& context) const {
-  const auto& md = context.client_metadata();
-  auto it = md.find("authorization");
-  if (it == md.end())
-    return Status(StatusCode::kUnauthenticated,
-                  "this server needs a token: pass `authorization: Bearer <token>` (the CLI's "
-                  "--token, $SKELETONLAB_TOKEN)")
-        .WithReason("NO_TOKEN");
-  if (md.count("authorization") > 1) return Unauthenticated();
-  SKL_ASSIGN_OR_RETURN(std::string_view token,
-                       BearerToken(std::string_view(it->second.data(), it->second.size())));
+  SKL_ASSIGN_OR_RETURN(std::string_view token, TokenOf(context));
   std::shared_ptr<const AuthTable> table = Current();
   return VerifyToken(*table, token);
 }

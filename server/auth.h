@@ -25,11 +25,14 @@
 #include <sys/types.h>
 
 #include <chrono>
+#include <cstdint>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "call_context.h"
 #include "skeletonlab/status.h"
@@ -85,12 +88,19 @@ StatusOr<AuthTable> ReadAuthFile(const std::string& path);
 // The Identity of a server with an auth file: every call needs
 // `authorization: Bearer <token>`; the x-skeletonlab-user metadata is ignored.
 // The file is re-read when it changes (checked at most once per
-// `recheck_interval`), so add-user and remove-user take effect without a
-// restart; a file that became malformed is logged and the previous users are
-// kept.
+// `recheck_interval` by calls, and by Reload), so add-user and remove-user
+// take effect without a restart; a file that became malformed is logged and
+// the previous users are kept.
+//
+// Revocation: a reload that drops a user or changes their entry (a new token
+// from `add-user --replace`) revokes their credentials: calls with the old
+// token are refused from then on, and the streams that registered with
+// WatchCredentials are told at once, so that they end instead of outliving the
+// token. The server calls Reload every `recheck_interval`, so a revocation
+// reaches open streams within that interval even when no call comes in.
 //
 // Thread-safety: all methods are thread-safe; a call takes a mutex only for
-// copying a shared pointer to the table.
+// copying a shared pointer to the table (and a stream, for registering).
 class AuthIdentity final : public Identity {
  public:
   // NOT_FOUND, FAILED_PRECONDITION or INVALID_ARGUMENT as ReadAuthFile.
@@ -101,9 +111,23 @@ class AuthIdentity final : public Identity {
   StatusOr<std::string> UserOf(const grpc::ServerContextBase& context) const override;
   bool KnowsUser(const std::string& name) const override;
   bool authenticates() const override { return true; }
+  StatusOr<std::unique_ptr<CredentialWatch>> WatchCredentials(
+      const grpc::ServerContextBase& context, const std::string& user,
+      std::function<void()> on_revoke) const override;
+  // WatchCredentials for the token itself (the bearer token of the call).
+  StatusOr<std::unique_ptr<CredentialWatch>> WatchToken(std::string_view token,
+                                                        const std::string& user,
+                                                        std::function<void()> on_revoke) const;
+  // Re-reads the file now when it changed, whenever it was last checked, and
+  // revokes what the change revoked.
+  void Reload() const;
   std::size_t user_count() const;
+  // The registered stream watches (tests).
+  std::size_t watch_count() const;
+  std::chrono::milliseconds recheck_interval() const { return recheck_interval_; }
 
  private:
+  class Watch;
   struct FileStamp {
     dev_t dev = 0;
     ino_t ino = 0;
@@ -114,7 +138,15 @@ class AuthIdentity final : public Identity {
   AuthIdentity(std::string path, std::chrono::milliseconds recheck_interval)
       : path_(std::move(path)), recheck_interval_(recheck_interval) {}
   static bool Stamp(const std::string& path, FileStamp* out);
-  std::shared_ptr<const AuthTable> Current() const;
+  // The current table, re-read first when the check is due (or `force`).
+  // Revokes the credentials the re-read dropped.
+  std::shared_ptr<const AuthTable> Current(bool force = false) const;
+  // REQUIRES: mu_ held. Re-reads the file when it changed; adds to *revoked
+  // the users whose entry the new table dropped or changed.
+  void ReloadLocked(std::vector<std::string>* revoked) const;
+  // Runs and unregisters the watches of `users`. REQUIRES: no lock held.
+  void Revoke(const std::vector<std::string>& users) const;
+  void Unwatch(const std::string& user, std::uint64_t id) const;
 
   const std::string path_;
   const std::chrono::milliseconds recheck_interval_;
@@ -123,6 +155,12 @@ class AuthIdentity final : public Identity {
   mutable std::shared_ptr<const AuthTable> table_;
   mutable FileStamp stamp_;
   mutable std::chrono::steady_clock::time_point next_check_;
+  mutable std::mutex watch_mu_;
+  // Guarded by watch_mu_: the revocation callbacks of open streams, by user
+  // and registration id.
+  mutable std::map<std::string, std::map<std::uint64_t, std::function<void()>>, std::less<>>
+      watches_;
+  mutable std::uint64_t next_watch_ = 1;
 };
 
 }  // namespace skeletonlab::server

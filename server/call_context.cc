@@ -22,6 +22,33 @@ StatusOr<std::string> LocalIdentity::UserOf(const grpc::ServerContextBase& conte
   return name;
 }
 
+StatusOr<std::unique_ptr<CredentialWatch>> LocalIdentity::WatchCredentials(
+    const grpc::ServerContextBase&, const std::string&, std::function<void()>) const {
+  return std::make_unique<CredentialWatch>();
+}
+
+Status CredentialsRevoked() {
+  return Status(StatusCode::kUnauthenticated,
+                "the credentials of this call were revoked while it ran (the user was removed "
+                "from the server's auth file or given a new token)")
+      .WithReason("CREDENTIALS_REVOKED");
+}
+
+StatusOr<std::unique_ptr<StreamCredentials>> StreamCredentials::Watch(
+    const Identity& identity, const grpc::ServerContextBase& context, const std::string& user,
+    std::function<void()> on_revoke) {
+  auto revoked = std::make_shared<std::atomic<bool>>(false);
+  SKL_ASSIGN_OR_RETURN(
+      std::unique_ptr<CredentialWatch> watch,
+      identity.WatchCredentials(context, user, [revoked, on_revoke = std::move(on_revoke)] {
+        revoked->store(true);
+        if (on_revoke) on_revoke();
+      }));
+  std::unique_ptr<StreamCredentials> out(new StreamCredentials(std::move(revoked)));
+  out->watch_ = std::move(watch);
+  return out;
+}
+
 grpc::Status Guarded(const char* method, const std::string& user, const std::string& document,
                      const std::function<grpc::Status()>& body) {
   auto start = std::chrono::steady_clock::now();

@@ -101,10 +101,31 @@ std::string OpName(const Command& c) {
   return "";
 }
 
+bool IsLongRunning(const Command& c) {
+  switch (c.op_case()) {
+    case Command::kPaste:
+    case Command::kPrune:
+    case Command::kRemoveSpurious:
+    case Command::kResample:
+    case Command::kApproximate:
+    case Command::kSmooth:
+    case Command::kCleanupClusters:
+    case Command::kFixExternal:
+    case Command::kRecenter:
+    case Command::kEstimateRadii:
+    case Command::kTransformAll:
+    case Command::kAlignToMesh:
+      return true;
+    default:
+      return false;
+  }
+}
+
 StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
                                    std::shared_ptr<std::optional<ops::Clipboard>> copied) {
   BoundCommand b;
   b.op = OpName(c);
+  b.long_running = IsLongRunning(c);
   switch (c.op_case()) {
     case Command::kAddNode: {
       const auto& m = c.add_node();

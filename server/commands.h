@@ -26,7 +26,13 @@ struct CommandEnv {
 struct BoundCommand {
   std::string op;    // the operation's name ("remove-spurious")
   BatchCommand run;  // computes the operation's result against a skeleton
+  bool long_running = false;  // see IsLongRunning
 };
+
+// Whether the operation's cost grows with the whole document (or a whole
+// selection of it) rather than with the nodes the command names: such
+// commands run off the callers' threads and on a working copy in a batch.
+bool IsLongRunning(const ::skeletonlab::v1::Command& command);
 
 // Converts one command's parameters (INVALID_ARGUMENT for malformed ones, e.g.
 // no operation set, a self-link as a branch) and binds the operation. A `copy`

@@ -1,5 +1,7 @@
 #include "document_state.h"
 
+#include <malloc.h>
+
 #include <algorithm>
 #include <chrono>
 #include <unordered_set>
@@ -7,6 +9,7 @@
 #include "commands.h"
 #include "convert/convert.h"
 #include "log.h"
+#include "skeletonlab/interrupt.h"
 #include "skeletonlab/edit/diff.h"
 #include "skeletonlab/graph/topology.h"
 #include "store/records.pb.h"
@@ -37,12 +40,13 @@ StatusOr<Edit> ParseDelta(const std::string& blob) {
   return FromProto(d);
 }
 
-std::string StepBlob(const HistoryStep& s) {
+// A stored undo step: its revision, op and merge key from `meta`, its effect `edit`.
+std::string StepBlob(const HistoryStep& meta, const Edit& edit) {
   store_pb::StoredStep p;
-  ToProto(s.edit, p.mutable_edit());
-  p.set_revision(s.revision);
-  p.set_op(s.op);
-  p.set_merge_key(s.merge_key);
+  ToProto(edit, p.mutable_edit());
+  p.set_revision(meta.revision);
+  p.set_op(meta.op);
+  p.set_merge_key(meta.merge_key);
   return Serialize(p);
 }
 
@@ -117,6 +121,41 @@ void FillCounts(const Skeleton& s, v1::Document* d) {
   kc->set_isolated(k.isolated);
 }
 
+// After a large operation the allocator keeps the freed pages (a 1 000 000-node
+// smooth frees hundreds of megabytes): give them back to the system, on the
+// pool and at most once a second, so that the server's resident memory returns
+// near its working set.
+void ReleaseMemorySoon(WorkPool* pool) {
+  static std::atomic<std::int64_t> last_ms{0};
+  std::int64_t now = NowMs();
+  std::int64_t last = last_ms.load();
+  if (now - last < 1000 || !last_ms.compare_exchange_strong(last, now)) return;
+  auto trim = [] { malloc_trim(0); };
+  if (pool) {
+    pool->Post(trim);
+  } else {
+    trim();
+  }
+}
+
+// The call's interruption check, its refusals saying what became of the work.
+std::function<Status()> StopCheck(const LongCall* call, const char* outcome) {
+  if (call == nullptr || !call->check) return nullptr;
+  return [check = call->check, outcome]() -> Status {
+    Status st = check();
+    if (st.ok()) return st;
+    return Status(st.code(), st.message() + "; " + outcome).WithReason(st.reason());
+  };
+}
+
+// Edits larger than this release memory when they are done with.
+constexpr std::size_t kLargeEditNodes = 100'000;
+
+std::size_t EditSize(const Edit& e) {
+  return e.added_nodes.size() + e.removed_nodes.size() + e.changed_nodes.size() +
+         e.added_links.size() + e.removed_links.size();
+}
+
 std::string JoinOps(const std::vector<std::string>& ops) {
   std::string out;
   for (const std::string& o : ops) {
@@ -129,7 +168,7 @@ std::string JoinOps(const std::vector<std::string>& ops) {
 }  // namespace
 
 DocumentState::DocumentState(ServerShared* shared, std::string id)
-    : shared_(shared), id_(std::move(id)) {}
+    : shared_(shared), id_(std::move(id)), sequence_(shared->pool) {}
 
 StatusOr<std::shared_ptr<DocumentState>> DocumentState::Create(ServerShared* shared,
                                                                std::string id, std::string name,
@@ -275,7 +314,7 @@ void DocumentState::DescribeLocked(const std::string& user, v1::Document* out) c
   out->set_id(id_);
   out->set_name(row_.name);
   out->set_revision(doc_.revision());
-  FillCounts(doc_.skeleton(), out);
+  out->MergeFrom(CountsLocked());
   out->set_mesh(mesh_ ? mesh_->id : row_.mesh);
   out->set_owner(row_.owner);
   out->set_create_time_ms(row_.create_time_ms);
@@ -290,6 +329,16 @@ void DocumentState::DescribeLocked(const std::string& user, v1::Document* out) c
   } else if (auto it = shares_.find(user); it != shares_.end()) {
     out->set_role(it->second);
   }
+}
+
+const v1::Document& DocumentState::CountsLocked() const {
+  std::lock_guard lock(counts_mu_);
+  if (counts_revision_ != doc_.revision()) {
+    counts_.Clear();
+    FillCounts(doc_.skeleton(), &counts_);
+    counts_revision_ = doc_.revision();
+  }
+  return counts_;
 }
 
 v1::Document DocumentState::Describe(const std::string& user) const {
@@ -324,136 +373,139 @@ std::string DocumentState::SnapshotBlob() const {
   return Serialize(snap);
 }
 
-DocumentState::StackBefore DocumentState::Before(const std::deque<HistoryStep>& s) {
-  StackBefore b;
-  b.size = s.size();
-  if (!s.empty()) b.top = s.back().revision;
-  if (s.size() >= 2) b.second = s[s.size() - 2].revision;
-  return b;
-}
-
-void DocumentState::SyncStack(const std::string& user, int stack, const StackBefore& before,
-                              const std::deque<HistoryStep>& after,
-                              std::vector<StackChange>* out) {
-  StackMirror& m = mirrors_[user];
-  StackRows& stored = stack == 0 ? m.undo : m.redo;
-  std::deque<std::uint64_t>& seqs = stored.seqs;
-  auto put_top = [&](std::uint64_t seq) {
-    out->push_back({StackChange::Kind::kPut, user, stack, seq, StepBlob(after.back())});
-  };
-  std::size_t a = after.size();
-  if (a == 0) {
-    if (before.size > 0 || stored.stale > 0)
-      out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
-    seqs.clear();
-    stored.stale = 0;
-    return;
-  }
-  std::uint64_t top = after.back().revision;
-  std::uint64_t second = a >= 2 ? after[a - 2].revision : 0;
-  if (a == before.size && top == before.top) return;  // unchanged
-  if (a + 1 == before.size && top == before.second) {  // popped
-    out->push_back({StackChange::Kind::kDelete, user, stack, seqs.back(), {}});
-    seqs.pop_back();
-    return;
-  }
-  if (a == before.size && second == before.second && !seqs.empty()) {  // top replaced (merge)
-    put_top(seqs.back());
-    return;
-  }
-  // Pushed, possibly with the oldest step dropped to keep the depth: its row
-  // becomes stale, and stale rows go in bulk (one page write per kStaleRows
-  // edits instead of one per edit).
-  if (a == before.size && seqs.size() > stored.stale) {
-    ++stored.stale;
-    if (stored.stale >= kStaleRows) {
+void DocumentState::MirrorEffect(const std::string& user, int stack, const StackEffect& effect,
+                                 const Edit& edit, StackRows* rows, std::uint64_t* next_seq,
+                                 std::vector<StackChange>* out) {
+  std::deque<std::uint64_t>& seqs = rows->seqs;
+  const bool has_live = seqs.size() > rows->stale;
+  switch (effect.kind) {
+    case StackEffect::Kind::kNone: return;
+    case StackEffect::Kind::kClear:
+      if (!seqs.empty()) out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
+      seqs.clear();
+      rows->stale = 0;
+      return;
+    case StackEffect::Kind::kPop:
+      if (!has_live) return;
+      out->push_back({StackChange::Kind::kDelete, user, stack, seqs.back(), {}});
+      seqs.pop_back();
+      return;
+    case StackEffect::Kind::kReplaceTop:
+      if (!has_live) return;
       out->push_back(
-          {StackChange::Kind::kDeleteThrough, user, stack, seqs[stored.stale - 1], {}});
-      seqs.erase(seqs.begin(), seqs.begin() + static_cast<std::ptrdiff_t>(stored.stale));
-      stored.stale = 0;
-    }
-  }
-  std::uint64_t seq = next_seq_++;
-  seqs.push_back(seq);
-  put_top(seq);
-  // Anything else (should not happen) is repaired by rewriting the whole stack.
-  if (seqs.size() - stored.stale != a) {
-    out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
-    seqs.clear();
-    stored.stale = 0;
-    for (const HistoryStep& s : after) {
-      std::uint64_t q = next_seq_++;
-      seqs.push_back(q);
-      out->push_back({StackChange::Kind::kPut, user, stack, q, StepBlob(s)});
-    }
+          {StackChange::Kind::kPut, user, stack, seqs.back(), StepBlob(effect.step, effect.step.edit)});
+      return;
+    case StackEffect::Kind::kPush:
+      // On a full stack the oldest step is dropped: its row becomes stale, and
+      // stale rows go in bulk (one page write per kStaleRows edits instead of
+      // one per edit); a loader keeps only the newest steps.
+      if (effect.drops_oldest && has_live) {
+        ++rows->stale;
+        if (rows->stale >= kStaleRows) {
+          out->push_back(
+              {StackChange::Kind::kDeleteThrough, user, stack, seqs[rows->stale - 1], {}});
+          seqs.erase(seqs.begin(), seqs.begin() + static_cast<std::ptrdiff_t>(rows->stale));
+          rows->stale = 0;
+        }
+      }
+      std::uint64_t seq = (*next_seq)++;
+      seqs.push_back(seq);
+      out->push_back({StackChange::Kind::kPut, user, stack, seq, StepBlob(effect.step, edit)});
+      return;
   }
 }
 
-EventPtr DocumentState::ChangeEvent(std::uint64_t revision, const std::string& author,
-                                    std::int64_t time_ms, const std::string& op,
-                                    const Edit& edit) const {
-  auto e = std::make_shared<v1::WatchEvent>();
-  v1::Change* c = e->mutable_change();
-  c->set_revision(revision);
-  c->set_author(author);
-  c->set_time_ms(time_ms);
-  c->set_op(op);
-  ToProto(edit, c->mutable_delta());
-  return e;
-}
-
-Status DocumentState::Persist(const std::string& user, const Edit& edit, const std::string& op,
-                              const std::string& kind, const StackBefore& undo_before,
-                              const StackBefore& redo_before, const std::string& request_id,
-                              const std::string& response) {
+Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
+                              const std::string& kind, const std::string& request_id,
+                              const std::string& response, const LongCall* call) {
+  // Everything here reads doc_ without state_mu_: this is the only writer
+  // (command_mu_), and readers only read.
+  const std::string user = prepared.user;
+  const Edit& edit = prepared.edit;
   CommitRecord rec;
   rec.document = id_;
   std::int64_t now = NowMs();
-  EventPtr event;
-  {
-    std::shared_lock lock(state_mu_);
-    rec.revision.revision = doc_.revision();
-    rec.nodes = doc_.skeleton().NodeCount();
-    const UserHistory* h = doc_.History(user);
-    static const std::deque<HistoryStep> kEmpty;
-    SyncStack(user, 0, undo_before, h ? h->undo : kEmpty, &rec.stack_changes);
-    SyncStack(user, 1, redo_before, h ? h->redo : kEmpty, &rec.stack_changes);
-  }
+  rec.revision.revision = prepared.revision;
+  rec.nodes = doc_.skeleton().NodeCount() + edit.added_nodes.size() - edit.removed_nodes.size();
+  // The stack rows change on copies, adopted once the commit is durable.
+  StackMirror mirror = mirrors_[user];
+  std::uint64_t next_seq = next_seq_;
+  MirrorEffect(user, 0, prepared.undo, edit, &mirror.undo, &next_seq, &rec.stack_changes);
+  MirrorEffect(user, 1, prepared.redo, edit, &mirror.redo, &next_seq, &rec.stack_changes);
   rec.revision.author = user;
   rec.revision.time_ms = now;
   rec.revision.op = op;
   rec.revision.kind = kind;
   rec.revision.summary = Summary(edit);
-  rec.revision.delta = DeltaBlob(edit);
+  // The delta is converted once: the stored record and the change event share it.
+  auto event = std::make_shared<v1::WatchEvent>();
+  v1::Change* change = event->mutable_change();
+  change->set_revision(prepared.revision);
+  change->set_author(user);
+  change->set_time_ms(now);
+  change->set_op(op);
+  ToProto(edit, change->mutable_delta());
+  rec.revision.delta = Serialize(change->delta());
   rec.update_time_ms = now;
   if (!request_id.empty()) {
     rec.request_user = user;
     rec.request_id = request_id;
     rec.request_response = response;
   }
-  bytes_since_snapshot_ += rec.revision.delta.size();
-  if (bytes_since_snapshot_ > std::max<std::uint64_t>(shared_->snapshot_bytes,
-                                                     64 * doc_.skeleton().NodeCount())) {
-    std::shared_lock lock(state_mu_);
+  std::uint64_t bytes_since_snapshot = bytes_since_snapshot_ + rec.revision.delta.size();
+  if (bytes_since_snapshot > std::max<std::uint64_t>(shared_->snapshot_bytes,
+                                                    64 * doc_.skeleton().NodeCount())) {
+    // The state this commit starts from: memory holds no later one yet.
     rec.snapshot = SnapshotBlob();
-    bytes_since_snapshot_ = 0;
+    rec.snapshot_revision = prepared.base_revision;
+    bytes_since_snapshot = rec.revision.delta.size();
   }
   rec.write_row = rec.snapshot.has_value();
+  // The last moment a call may still be stopped: after this, it commits.
+  if (auto stop = StopCheck(call, "nothing was committed")) SKL_RETURN_IF_ERROR(stop());
   Status st = shared_->store->Commit(rec);
   if (!st.ok()) {
     Log(LogLevel::kError, "commit not durable", {{"document", id_}, {"error", st.ToString()}});
     return Status::Unavailable("the edit could not be stored (" + st.message() +
-                               "); it was not acknowledged");
+                               "); it was not acknowledged and nothing changed")
+        .WithReason("NOT_STORED");
   }
-  event = ChangeEvent(rec.revision.revision, user, now, op, edit);
+  // Durable: now memory follows.
+  mirrors_[user] = std::move(mirror);
+  next_seq_ = next_seq;
+  bytes_since_snapshot_ = bytes_since_snapshot;
+  // Comments anchored to a node follow it, and keep its last position when it goes.
+  // (comments_ changes only under command_mu_, which this holds.)
+  std::vector<std::pair<std::string, Vec3>> moved_comments;
+  if (!comments_.empty()) {
+    std::unordered_map<NodeId, Vec3> moved;
+    for (const Node& n : edit.removed_nodes) moved[n.id] = n.position;
+    for (const NodeChange& c : edit.changed_nodes) moved[c.after.id] = c.after.position;
+    for (const auto& [cid, c] : comments_) {
+      if (!c.has_node()) continue;
+      auto it = moved.find(NodeId{c.node()});
+      if (it != moved.end()) moved_comments.emplace_back(cid, it->second);
+    }
+  }
+  std::vector<std::pair<std::string, std::string>> comment_rows;
   {
     std::unique_lock lock(state_mu_);
+    doc_.Execute(std::move(prepared));
     row_.revision = rec.revision.revision;
     row_.update_time_ms = now;
     row_.nodes = rec.nodes;
     row_dirty_ = !rec.write_row;
     recent_.push_back(event);
-    while (recent_.size() > shared_->retained_changes) recent_.pop_front();
+    recent_bytes_ += rec.revision.delta.size();
+    // Bounded in count and in bytes; a resuming watcher older than what is
+    // kept gets a snapshot instead.
+    while (recent_.size() > 1 &&
+           (recent_.size() > shared_->retained_changes ||
+            recent_bytes_ > shared_->retained_change_bytes)) {
+      recent_bytes_ -= std::min<std::uint64_t>(recent_bytes_,
+                                               recent_.front()->change().delta().ByteSizeLong());
+      recent_.pop_front();
+    }
     if (!request_id.empty()) {
       recent_requests_[{user, request_id}] = response;
       request_order_.emplace_back(user, request_id);
@@ -462,20 +514,14 @@ Status DocumentState::Persist(const std::string& user, const Edit& edit, const s
         request_order_.pop_front();
       }
     }
-    // Comments anchored to a node follow it, and keep its last position when it goes.
-    if (!comments_.empty()) {
-      std::unordered_map<NodeId, Vec3> moved;
-      for (const Node& n : edit.removed_nodes) moved[n.id] = n.position;
-      for (const NodeChange& c : edit.changed_nodes) moved[c.after.id] = c.after.position;
-      for (auto& [cid, c] : comments_) {
-        if (!c.has_node()) continue;
-        auto it = moved.find(NodeId{c.node()});
-        if (it == moved.end()) continue;
-        ToProto(it->second, c.mutable_position());
-        shared_->store->PutComment(id_, cid, c.SerializeAsString()).ok();
-      }
+    for (const auto& [cid, position] : moved_comments) {
+      auto it = comments_.find(cid);
+      if (it == comments_.end()) continue;
+      ToProto(position, it->second.mutable_position());
+      comment_rows.emplace_back(cid, it->second.SerializeAsString());
     }
   }
+  for (const auto& [cid, blob] : comment_rows) shared_->store->PutComment(id_, cid, blob).ok();
   hub_.Publish(event);
   return Status::Ok();
 }
@@ -507,115 +553,114 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
                                      " commands; the limit is " +
                                      std::to_string(shared_->max_batch))
         .WithReason("BATCH_TOO_LARGE");
+  if (request.has_expected_revision())
+    SKL_RETURN_IF_ERROR(doc_.CheckRevision(request.expected_revision()));
   CommandEnv env;
   env.surface = mesh_ ? mesh_->surface.get() : nullptr;
   env.clipboard = shared_->clipboards->Get(user);
   auto copied = std::make_shared<std::optional<ops::Clipboard>>();
   std::vector<BatchCommand> commands;
   std::vector<std::string> names;
+  bool long_running = false;
   for (int i = 0; i < request.commands_size(); ++i) {
     StatusOr<BoundCommand> b = BindCommand(request.commands(i), env, copied);
     if (!b.ok()) return CommandError(static_cast<std::size_t>(i), b.status());
     names.push_back(b->op);
+    long_running = long_running || b->long_running;
     commands.push_back(std::move(b->run));
   }
-  if (call && call->progress) {
+  // Every command computes under the call's interruption check (cancelled,
+  // deadline, shutdown, CPU budget) and reports its progress.
+  std::function<Status()> stop = StopCheck(call, "nothing was committed");
+  if (call) {
     for (std::size_t i = 0; i < commands.size(); ++i) {
       BatchCommand inner = std::move(commands[i]);
       std::string stage = names[i];
       std::size_t n = commands.size();
-      commands[i] = [inner = std::move(inner), stage, i, n, call](const Skeleton& s) {
-        v1::Progress p;
-        p.set_stage(stage);
-        p.set_fraction(static_cast<double>(i) / static_cast<double>(n));
-        p.set_message("command " + std::to_string(i + 1) + " of " + std::to_string(n));
-        call->progress(p);
-        if (call->cancelled && call->cancelled())
-          return StatusOr<OpResult>(Status::Cancelled("cancelled by the client"));
+      commands[i] = [inner = std::move(inner), stage, i, n, call, stop](const Skeleton& s) {
+        if (call->progress) {
+          v1::Progress p;
+          p.set_stage(stage);
+          p.set_fraction(static_cast<double>(i) / static_cast<double>(n));
+          p.set_message("command " + std::to_string(i + 1) + " of " + std::to_string(n));
+          call->progress(p);
+        }
+        if (!stop) return inner(s);
+        InterruptScope scope(stop);
+        scope.Check();
         return inner(s);
       };
     }
   }
   std::string op = JoinOps(names);
-  StackBefore undo_before, redo_before;
-  StatusOr<BatchCommit> result = Status::Internal("not run");
-  {
+  // Whatever the outcome, a large computation's memory goes back afterwards
+  // (validate_only and refusals keep nothing).
+  struct Release {
+    WorkPool* pool;
+    const BatchCommit* result;
+    ~Release() {
+      if (EditSize(result->edit) >= kLargeEditNodes) ReleaseMemorySoon(pool);
+    }
+  };
+  BatchCommit result;
+  Release release{shared_->pool, &result};
+  // Compute the batch's effect without changing the document. Readers go on
+  // reading: one command reads the skeleton as it is; several run on a
+  // working copy when any may take long, else tentatively on the document's
+  // own skeleton under the exclusive lock (quick commands only).
+  if (commands.size() == 1) {
+    StatusOr<OpResult> r = RunCommand(commands[0], doc_.skeleton());
+    if (!r.ok()) return CommandError(0, r.status());
+    result.edit = std::move(r->edit);
+    result.reports.push_back(std::move(r->report));
+  } else if (long_running) {
+    Skeleton working = doc_.skeleton();
+    SKL_ASSIGN_OR_RETURN(BatchResult b, RunBatch(&working, commands));
+    result.edit = std::move(b.edit);
+    result.reports = std::move(b.reports);
+  } else {
     std::unique_lock lock(state_mu_);
-    if (request.has_expected_revision())
-      SKL_RETURN_IF_ERROR(doc_.CheckRevision(request.expected_revision()));
-    if (const UserHistory* h = doc_.History(user)) {
-      undo_before = Before(h->undo);
-      redo_before = Before(h->redo);
-    }
-    bool cancellable = call && call->cancelled;
-    bool may_grow = std::any_of(names.begin(), names.end(), [](const std::string& n) {
-      return n == "resample" || n == "paste";
-    });
-    if ((cancellable || may_grow) && !request.validate_only()) {
-      // Two phases: compute the batch's effect, then commit it only if the
-      // client is still there and the document stays within its node limit.
-      result = doc_.CommitBatch(user, commands, op, request.merge_key(), /*validate_only=*/true);
-      if (result.ok() && cancellable && call->cancelled())
-        return Status::Cancelled("cancelled by the client; nothing was committed");
-      if (result.ok()) {
-        std::size_t after = doc_.skeleton().NodeCount() + result->edit.added_nodes.size() -
-                            result->edit.removed_nodes.size();
-        if (after > shared_->max_nodes)
-          return Status::ResourceExhausted("the batch would leave " + std::to_string(after) +
-                                           " nodes; the limit is " +
-                                           std::to_string(shared_->max_nodes))
-              .WithReason("TOO_MANY_NODES");
-        StatusOr<std::uint64_t> rev = doc_.Commit(user, result->edit, op, request.merge_key());
-        if (!rev.ok()) return std::move(rev).status();
-        result->revision = *rev;
-        result->committed = true;
-      }
-    } else {
-      if (!request.validate_only() &&
-          doc_.skeleton().NodeCount() + commands.size() > shared_->max_nodes &&
-          std::any_of(names.begin(), names.end(), [](const std::string& n) {
-            return n == "add-node" || n == "midpoint";
-          }))
-        return Status::ResourceExhausted("the document is at its limit of " +
-                                         std::to_string(shared_->max_nodes) + " nodes")
-            .WithReason("TOO_MANY_NODES");
-      result = doc_.CommitBatch(user, commands, op, request.merge_key(), request.validate_only());
-    }
+    SKL_ASSIGN_OR_RETURN(result, doc_.CommitBatch(user, commands, op, request.merge_key(),
+                                                  /*validate_only=*/true));
   }
-  if (!result.ok()) return std::move(result).status();
+  if (stop) SKL_RETURN_IF_ERROR(stop());
+  // The node limit, for every operation that may add nodes (checked on the
+  // effect, so that it holds whatever the parameters).
+  const std::size_t before = doc_.skeleton().NodeCount();
+  const std::size_t after =
+      before + result.edit.added_nodes.size() - result.edit.removed_nodes.size();
+  if (after > shared_->max_nodes && after > before)
+    return Status::ResourceExhausted("the batch would leave " + std::to_string(after) +
+                                     " nodes; the limit is " + std::to_string(shared_->max_nodes))
+        .WithReason("TOO_MANY_NODES");
+  StatusOr<PreparedCommit> prepared = doc_.PrepareCommit(user, result.edit, op, request.merge_key());
+  if (!prepared.ok()) {
+    if (commands.size() == 1) return CommandError(0, prepared.status());
+    return std::move(prepared).status();
+  }
   v1::ApplyCommandsResponse response;
-  response.set_revision(result->revision);
-  ToProto(result->edit, response.mutable_delta());
-  for (std::size_t i = 0; i < result->reports.size(); ++i)
-    ToProto(result->reports[i], names[i], response.add_reports());
-  response.set_committed(result->committed);
-  if (!result->committed) return response;
-  if (copied->has_value()) {
-    shared_->clipboards->Put(user, **copied);
-  }
-  SKL_RETURN_IF_ERROR(Persist(user, result->edit, op, "edit", undo_before, redo_before, rid,
-                              rid.empty() ? std::string() : response.SerializeAsString()));
+  response.set_revision(request.validate_only() ? doc_.revision() : prepared->revision);
+  ToProto(result.edit, response.mutable_delta());
+  for (std::size_t i = 0; i < result.reports.size(); ++i)
+    ToProto(result.reports[i], names[i], response.add_reports());
+  response.set_committed(!request.validate_only());
+  // validate_only: the reply is all; nothing of the computation is kept.
+  if (request.validate_only()) return response;
+  SKL_RETURN_IF_ERROR(Persist(std::move(prepared).value(), op, "edit", rid,
+                              rid.empty() ? std::string() : response.SerializeAsString(), call));
+  if (copied->has_value()) shared_->clipboards->Put(user, **copied);
   return response;
 }
 
 StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool undo,
                                                    std::optional<std::uint64_t> expected,
-                                                   std::vector<v1::NodeConflict>* conflicts) {
+                                                   std::vector<v1::NodeConflict>* conflicts,
+                                                   const LongCall* call) {
   std::lock_guard seq(command_mu_);
-  StackBefore undo_before, redo_before;
-  StatusOr<Committed> c = Status::Internal("not run");
-  std::uint64_t step_revision = 0;
-  {
-    std::unique_lock lock(state_mu_);
-    if (expected) SKL_RETURN_IF_ERROR(doc_.CheckRevision(*expected));
-    if (const UserHistory* h = doc_.History(user)) {
-      undo_before = Before(h->undo);
-      redo_before = Before(h->redo);
-      const auto& from = undo ? h->undo : h->redo;
-      if (!from.empty()) step_revision = from.back().revision;
-    }
-    c = undo ? doc_.Undo(user) : doc_.Redo(user);
-    if (!c.ok() && conflicts) {
+  if (expected) SKL_RETURN_IF_ERROR(doc_.CheckRevision(*expected));
+  StatusOr<PreparedCommit> p = undo ? doc_.PrepareUndo(user) : doc_.PrepareRedo(user);
+  if (!p.ok()) {
+    if (conflicts) {
       for (const Conflict& k : undo ? doc_.UndoConflicts(user) : doc_.RedoConflicts(user)) {
         for (NodeId n : k.nodes) {
           v1::NodeConflict nc;
@@ -628,15 +673,15 @@ StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool
         }
       }
     }
+    return std::move(p).status();
   }
-  if (!c.ok()) return std::move(c).status();
-  SKL_RETURN_IF_ERROR(Persist(user, c->edit, undo ? "undo" : "redo", undo ? "undo" : "redo",
-                              undo_before, redo_before, {}, {}));
   v1::UndoResponse r;
-  r.set_revision(c->revision);
-  ToProto(c->edit, r.mutable_delta());
-  r.set_step_revision(step_revision);
-  r.set_op(c->op);
+  r.set_revision(p->revision);
+  ToProto(p->edit, r.mutable_delta());
+  r.set_step_revision(p->step_revision);
+  r.set_op(p->op);
+  SKL_RETURN_IF_ERROR(
+      Persist(std::move(p).value(), undo ? "undo" : "redo", undo ? "undo" : "redo", {}, {}, call));
   return r;
 }
 
@@ -665,15 +710,15 @@ StatusOr<Skeleton> DocumentState::SkeletonAt(std::optional<std::uint64_t> at) co
 }
 
 StatusOr<v1::RestoreRevisionResponse> DocumentState::Restore(const std::string& user,
-                                                             std::uint64_t revision) {
+                                                             std::uint64_t revision,
+                                                             const LongCall* call) {
   std::lock_guard seq(command_mu_);
   Skeleton target;
   {
-    std::uint64_t current = this->revision();
+    std::uint64_t current = doc_.revision();
     if (revision > current)
       return Status::NotFound("document " + id_ + " has no revision " + std::to_string(revision));
     if (revision == current) {
-      std::shared_lock lock(state_mu_);
       target = doc_.skeleton();
     } else {
       SKL_ASSIGN_OR_RETURN(auto snap, shared_->store->SnapshotAtOrBefore(id_, revision));
@@ -687,23 +732,13 @@ StatusOr<v1::RestoreRevisionResponse> DocumentState::Restore(const std::string& 
       }
     }
   }
-  StackBefore undo_before, redo_before;
-  Edit edit;
-  std::uint64_t new_revision;
-  {
-    std::unique_lock lock(state_mu_);
-    if (const UserHistory* h = doc_.History(user)) {
-      undo_before = Before(h->undo);
-      redo_before = Before(h->redo);
-    }
-    edit = Diff(doc_.skeleton(), target);
-    edit.next_id = NodeId{0};  // ids never go back; the current next id stays
-    SKL_ASSIGN_OR_RETURN(new_revision, doc_.Commit(user, edit, "restore"));
-  }
-  SKL_RETURN_IF_ERROR(Persist(user, edit, "restore", "restore", undo_before, redo_before, {}, {}));
+  Edit edit = Diff(doc_.skeleton(), target);
+  edit.next_id = NodeId{0};  // ids never go back; the current next id stays
+  SKL_ASSIGN_OR_RETURN(PreparedCommit p, doc_.PrepareCommit(user, edit, "restore"));
   v1::RestoreRevisionResponse r;
-  r.set_revision(new_revision);
-  ToProto(edit, r.mutable_delta());
+  r.set_revision(p.revision);
+  ToProto(p.edit, r.mutable_delta());
+  SKL_RETURN_IF_ERROR(Persist(std::move(p), "restore", "restore", {}, {}, call));
   return r;
 }
 
@@ -756,6 +791,11 @@ std::vector<std::pair<std::string, std::string>> DocumentState::Shares() const {
 }
 
 void DocumentState::CloseWatchers() { hub_.CloseAll(); }
+
+void DocumentState::CloseUserStreams(const std::string& user) {
+  hub_.CloseUser(user);
+  PublishPresence();
+}
 
 std::shared_ptr<const LiveMesh> DocumentState::mesh() const {
   std::shared_lock lock(state_mu_);
@@ -929,7 +969,7 @@ Status DocumentState::FlushRow() {
     row = row_;
   }
   SKL_RETURN_IF_ERROR(
-      shared_->store->UpdateDocumentRow(id_, row.revision, row.update_time_ms, row.nodes));
+      shared_->store->UpdateDocumentRow(id_, row.revision, row.update_time_ms, row.nodes, std::nullopt));
   std::unique_lock lock(state_mu_);
   row_dirty_ = false;
   return Status::Ok();

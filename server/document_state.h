@@ -5,11 +5,16 @@
 // store before acknowledging it.
 //
 // Locking: command_mu_ serializes every mutation (the document's command
-// sequence). state_mu_ guards the in-memory state: mutations take it
-// exclusively only while they change memory; reads take it shared. The store
-// write happens under command_mu_ only, so reads proceed while a commit is
-// being made durable. Watchers never take either lock on the write path: the
-// writer pushes events into their bounded queues (watch_hub.h).
+// sequence; the services queue mutations on sequence() so that waiting for it
+// costs no thread). state_mu_ guards the in-memory state: reads take it
+// shared; a mutation computes its effect under command_mu_ alone (it is the
+// only writer, so it may read the state without state_mu_), makes it durable
+// in the store, and only then takes state_mu_ exclusively to apply it, for
+// O(size of the edit). So readers never wait for an operation to compute nor
+// for the store, and they see only committed states: a refused or failed store
+// write leaves memory, the change feed and every undo stack as they were.
+// Watchers never take either lock on the write path: the writer pushes events
+// into their bounded queues (watch_hub.h).
 #pragma once
 
 #include <atomic>
@@ -38,6 +43,7 @@
 #include "skeletonlab/v1/meshes.pb.h"
 #include "store/store.h"
 #include "watch_hub.h"
+#include "work_pool.h"
 
 namespace skeletonlab::server {
 
@@ -62,12 +68,22 @@ struct ServerShared {
   std::size_t max_nodes = 5'000'000;       // per document
   std::size_t max_batch = 10'000;          // commands per batch
   std::uint64_t snapshot_bytes = 4 << 20;  // delta bytes between snapshots (at least)
+  // Bytes of recent changes kept per document for resuming watchers (on top
+  // of the count limit above): a resuming watcher past them gets a snapshot.
+  std::uint64_t retained_change_bytes = 64u << 20;
+  // Where document sequences run (work_pool.h).
+  WorkPool* pool = nullptr;
 };
 
-// Cancellation and progress of a long call.
+// How a call's work is stopped, and its progress reported.
 struct LongCall {
-  std::function<bool()> cancelled;  // true once the client has gone
-  std::function<void(const v1::Progress&)> progress;
+  // OK to go on; otherwise why the call must stop: CANCELLED (the client went
+  // away), DEADLINE_EXCEEDED, UNAVAILABLE (the server is shutting down),
+  // RESOURCE_EXHAUSTED (its CPU budget is spent). Checked while the commands
+  // compute (core/interrupt.h: within every 100 ms of work) and once more just
+  // before the store transaction, so a call told it failed committed nothing.
+  std::function<Status()> check;
+  std::function<void(const v1::Progress&)> progress;  // may be empty
 };
 
 class DocumentState : public std::enable_shared_from_this<DocumentState> {
@@ -96,8 +112,10 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // Undo (undo = true) or redo of the user's latest step.
   StatusOr<v1::UndoResponse> UndoRedo(const std::string& user, bool undo,
                                       std::optional<std::uint64_t> expected_revision,
-                                      std::vector<v1::NodeConflict>* conflicts);
-  StatusOr<v1::RestoreRevisionResponse> Restore(const std::string& user, std::uint64_t revision);
+                                      std::vector<v1::NodeConflict>* conflicts,
+                                      const LongCall* call = nullptr);
+  StatusOr<v1::RestoreRevisionResponse> Restore(const std::string& user, std::uint64_t revision,
+                                                const LongCall* call = nullptr);
   Status Rename(const std::string& name);
   StatusOr<v1::Mesh> AttachMesh(const std::string& mesh_id);
   // Sets `user`'s role ("editor", "viewer"), or revokes it (""): a revoked
@@ -144,6 +162,12 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // A fresh snapshot event (for resyncs).
   EventPtr SnapshotEvent(v1::Snapshot::Reason reason, bool include_skeleton) const;
   std::size_t watchers() const { return hub_.size(); }
+  // Ends `user`'s watch streams here (their credentials are gone) and drops
+  // them from the presence list.
+  void CloseUserStreams(const std::string& user);
+
+  // The lane the services queue this document's mutations on.
+  Sequence& sequence() { return sequence_; }
   // Publishes a heartbeat to every watcher.
   void Heartbeat();
 
@@ -161,27 +185,27 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
     StackRows undo, redo;
   };
   static constexpr std::size_t kStaleRows = 64;
-  struct StackBefore {
-    std::size_t size = 0;
-    std::uint64_t top = 0, second = 0;
-  };
-  static StackBefore Before(const std::deque<HistoryStep>& s);
-  // The store changes that bring the stored stack in line with `after`.
-  void SyncStack(const std::string& user, int stack, const StackBefore& before,
-                 const std::deque<HistoryStep>& after, std::vector<StackChange>* out);
+  // The store changes that mirror one stack effect of a commit on `rows`
+  // (a copy, adopted once the commit is durable); `edit` is the commit's edit.
+  static void MirrorEffect(const std::string& user, int stack, const StackEffect& effect,
+                           const Edit& edit, StackRows* rows, std::uint64_t* next_seq,
+                           std::vector<StackChange>* out);
 
-  // Makes a commit durable and publishes it. REQUIRES: command_mu_ held.
-  Status Persist(const std::string& user, const Edit& edit, const std::string& op,
-                 const std::string& kind, const StackBefore& undo_before,
-                 const StackBefore& redo_before, const std::string& request_id,
-                 const std::string& response);
-  EventPtr ChangeEvent(std::uint64_t revision, const std::string& author, std::int64_t time_ms,
-                       const std::string& op, const Edit& edit) const;
+  // Makes a prepared commit durable (after a last call->check), then applies
+  // it to memory and publishes it. REQUIRES: command_mu_ held, and `prepared`
+  // prepared against doc_ as it is.
+  Status Persist(PreparedCommit prepared, const std::string& op, const std::string& kind,
+                 const std::string& request_id, const std::string& response,
+                 const LongCall* call);
   void PublishPresence();
   void PublishComment(v1::CommentEvent::Kind kind, const v1::Comment& c, const std::string& user);
   v1::Selection SelectionOf(const std::string& user) const;  // REQUIRES: state_mu_ held
   std::string SnapshotBlob() const;  // REQUIRES: state_mu_ held
   void DescribeLocked(const std::string& user, v1::Document* out) const;
+  // The skeleton's counts (nodes, links, components, branches, kinds) for a
+  // listing, computed once per revision (they cost O(nodes)).
+  // REQUIRES: state_mu_ held (shared is enough).
+  const v1::Document& CountsLocked() const;
 
   ServerShared* const shared_;
   const std::string id_;
@@ -196,6 +220,11 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   std::map<std::string, v1::Comment> comments_;
   std::shared_ptr<const LiveMesh> mesh_;
   std::deque<EventPtr> recent_;  // the latest changes, oldest first
+  std::uint64_t recent_bytes_ = 0;  // their serialized size
+  // CountsLocked's cache.
+  mutable std::mutex counts_mu_;
+  mutable std::uint64_t counts_revision_ = ~std::uint64_t{0};
+  mutable v1::Document counts_;
   // Guarded by command_mu_:
   std::map<std::string, StackMirror> mirrors_;
   std::uint64_t next_seq_ = 1;
@@ -205,6 +234,7 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   std::deque<std::pair<std::string, std::string>> request_order_;
 
   WatchHub hub_;
+  Sequence sequence_;
 };
 
 std::int64_t NowMs();

@@ -2,6 +2,7 @@
 #include <signal.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <thread>
@@ -22,7 +23,8 @@ an embedded store. Stops gracefully on SIGINT or SIGTERM.
 add-user creates (or with --replace renews) a user in the auth file and prints
 their token on stdout, once: the file keeps only a salted hash. remove-user
 deletes a user (their token stops working). A running server re-reads the
-file within a second of a change.
+file within a second of a change, and ends the open streams (watches, exports,
+long operations) of a removed user or of a renewed token.
 
 options:
   --listen ADDR        host:port or unix:PATH (default 127.0.0.1:50051); without
@@ -45,6 +47,10 @@ options:
   --max-mesh-faces N   faces per mesh (default 5000000)
   --max-watchers N     watchers per document (default 256)
   --max-long-calls N   concurrent long operations per user (default 2)
+  --max-call-cpu-seconds N  CPU seconds one call may compute before it is
+                       refused (RESOURCE_EXHAUSTED, CPU_BUDGET); 0: no limit
+                       (default 300)
+  --max-work-threads N threads the server's work may use at once (default 64)
   --watch-queue N      events queued per watcher before a resync (default 1024)
   --max-streams-per-connection N  calls open at once on one connection
                        (default 1024)
@@ -178,6 +184,15 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "skeletonlab-server: --sync is normal or full\n");
         return 2;
       }
+    } else if ((a == "--max-call-cpu-seconds" || a.rfind("--max-call-cpu-seconds=", 0) == 0) &&
+               (v = value("--max-call-cpu-seconds"))) {
+      char* end = nullptr;
+      double seconds = std::strtod(v, &end);
+      if (end == v || *end != '\0' || !(seconds >= 0) || seconds > 1e7) {
+        std::fprintf(stderr, "skeletonlab-server: --max-call-cpu-seconds is a number of seconds >= 0\n");
+        return 2;
+      }
+      o.limits.max_call_cpu_seconds = seconds;
     } else if ((a == "--log-level" || a.rfind("--log-level=", 0) == 0) &&
                (v = value("--log-level"))) {
       LogLevel level;
@@ -193,6 +208,7 @@ int main(int argc, char** argv) {
                (r = size_flag("--max-watchers", &o.limits.max_watchers_per_document)) != 0 ||
                (r = size_flag("--max-long-calls", &o.limits.max_long_calls_per_user)) != 0 ||
                (r = size_flag("--watch-queue", &o.watch_queue)) != 0 ||
+               (r = size_flag("--max-work-threads", &o.max_work_threads)) != 0 ||
                (r = size_flag("--max-streams-per-connection", &max_streams)) != 0) {
       if (r < 0) return 2;
     } else {

@@ -23,6 +23,11 @@ std::string Registry::NewId() {
   return id;
 }
 
+bool Registry::IsLoaded(const std::string& id) {
+  std::lock_guard lock(mu_);
+  return loaded_.count(id) > 0;
+}
+
 StatusOr<std::shared_ptr<DocumentState>> Registry::Get(const std::string& id,
                                                        const std::string& user, Access access) {
   if (id.empty())

@@ -30,6 +30,8 @@ class Registry {
   // not do this.
   StatusOr<std::shared_ptr<DocumentState>> Get(const std::string& id, const std::string& user,
                                                Access access);
+  // Whether the document is in memory (Get then costs no store read).
+  bool IsLoaded(const std::string& id);
   // Creates a document owned by `owner` with a fresh id.
   StatusOr<std::shared_ptr<DocumentState>> Create(const std::string& name,
                                                   const std::string& owner, Skeleton skeleton,

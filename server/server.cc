@@ -5,11 +5,13 @@
 #include <openssl/pem.h>
 #include <openssl/x509.h>
 
+#include <algorithm>
 #include <fstream>
 #include <sstream>
 
 #include "auth.h"
 #include "convert/convert.h"
+#include "services/request_errors.h"
 
 namespace skeletonlab::server {
 
@@ -101,14 +103,20 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
         "socket, or pass --insecure");
   SKL_ASSIGN_OR_RETURN(std::shared_ptr<grpc::ServerCredentials> credentials, Credentials(o));
   std::unique_ptr<Identity> identity;
+  const AuthIdentity* auth = nullptr;
   if (!o.auth_file.empty()) {
-    SKL_ASSIGN_OR_RETURN(identity, AuthIdentity::Open(o.auth_file));
+    SKL_ASSIGN_OR_RETURN(std::unique_ptr<AuthIdentity> a,
+                         AuthIdentity::Open(o.auth_file, o.auth_recheck));
+    auth = a.get();
+    identity = std::move(a);
   } else {
     identity = std::make_unique<LocalIdentity>();
   }
   std::unique_ptr<SkeletonLabServer> s(new SkeletonLabServer());
   SKL_ASSIGN_OR_RETURN(s->store_, OpenSqliteStore(o.data_dir, o.sync));
+  s->pool_ = std::make_unique<WorkPool>(o.max_work_threads);
   ServerShared shared;
+  shared.pool = s->pool_.get();
   shared.store = s->store_.get();
   shared.clipboards = &s->clipboards_;
   shared.watch_queue = o.watch_queue;
@@ -121,6 +129,7 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   s->env_.identity = s->identity_.get();
   s->env_.limits = o.limits;
   s->env_.shutting_down = &s->shutting_down_;
+  s->env_.pool = s->pool_.get();
   s->services_.push_back(MakeDocumentService(&s->env_));
   s->services_.push_back(MakeEditService(&s->env_));
   s->services_.push_back(MakeHistoryService(&s->env_));
@@ -139,6 +148,11 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
     builder.AddChannelArgument(GRPC_ARG_MAX_CONCURRENT_STREAMS, o.max_streams_per_connection);
   builder.SetMaxSendMessageSize(1 << 30);
   for (auto& svc : s->services_) builder.RegisterService(svc.get());
+  // A request gRPC cannot parse is refused as INVALID_ARGUMENT, not with its
+  // empty UNIMPLEMENTED (services/request_errors.h).
+  std::vector<std::unique_ptr<grpc::experimental::ServerInterceptorFactoryInterface>> interceptors;
+  interceptors.push_back(std::make_unique<UnreadableRequestInterceptorFactory>());
+  builder.experimental().SetInterceptorCreators(std::move(interceptors));
   s->server_ = builder.BuildAndStart();
   if (!s->server_) return Status::Unavailable("cannot listen on " + o.listen);
   s->server_->GetHealthCheckService()->SetServingStatus(true);
@@ -154,6 +168,21 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
       lock.lock();
     }
   });
+  if (auth) {
+    // Calls re-read a changed auth file as they come; this thread does it
+    // when none come, so that a revocation still ends the streams it should.
+    auto recheck = std::max(o.auth_recheck, std::chrono::milliseconds(10));
+    s->auth_reload_ = std::thread([raw, auth, recheck] {
+      std::unique_lock lock(raw->stop_mu_);
+      while (!raw->stopped_) {
+        raw->stop_cv_.wait_for(lock, recheck);
+        if (raw->stopped_) break;
+        lock.unlock();
+        auth->Reload();
+        lock.lock();
+      }
+    });
+  }
   Log(LogLevel::kInfo, "listening",
       {{"address", o.listen},
        {"port", std::to_string(s->port_)},
@@ -193,6 +222,7 @@ void SkeletonLabServer::Shutdown(int grace_seconds) {
   }
   stop_cv_.notify_all();
   if (heartbeat_.joinable()) heartbeat_.join();
+  if (auth_reload_.joinable()) auth_reload_.join();
   Log(LogLevel::kInfo, "stopped");
 }
 

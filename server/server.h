@@ -5,9 +5,10 @@
 #include <grpcpp/grpcpp.h>
 
 #include <atomic>
+#include <chrono>
+#include <condition_variable>
 #include <memory>
 #include <string>
-#include <condition_variable>
 #include <thread>
 
 #include "call_context.h"
@@ -15,6 +16,7 @@
 #include "registry.h"
 #include "services/services.h"
 #include "store/store.h"
+#include "work_pool.h"
 
 namespace skeletonlab::server {
 
@@ -29,6 +31,11 @@ struct ServerOptions {
   // documents are visible to their owner and the users they are shared with;
   // empty: single-user mode.
   std::string auth_file;
+  // How often the auth file is checked for changes. A change that removes a
+  // user or gives them a new token ends their open streams (Watch, exports,
+  // long operations) within this interval, with UNAUTHENTICATED
+  // (CREDENTIALS_REVOKED).
+  std::chrono::milliseconds auth_recheck = std::chrono::seconds(1);
   // TLS: the server's PEM certificate chain and private key (both or neither).
   std::string tls_cert;
   std::string tls_key;
@@ -43,6 +50,8 @@ struct ServerOptions {
   std::size_t max_batch = 10'000;
   std::size_t watch_queue = 1024;
   int heartbeat_seconds = 5;
+  // Threads handlers' work may use at once (work_pool.h); more work queues.
+  std::size_t max_work_threads = 64;
 };
 
 class SkeletonLabServer {
@@ -77,12 +86,16 @@ class SkeletonLabServer {
   ClipboardStore<ops::Clipboard> clipboards_;
   std::unique_ptr<Registry> registry_;
   std::unique_ptr<Identity> identity_;
+  // After registry_ (its tasks use it), before server_ (destroyed first, once
+  // every call finished).
+  std::unique_ptr<WorkPool> pool_;
   ServiceEnv env_;
   std::atomic<bool> shutting_down_{false};
   std::vector<std::unique_ptr<grpc::Service>> services_;
   std::unique_ptr<grpc::Server> server_;
   int port_ = 0;
   std::thread heartbeat_;
+  std::thread auth_reload_;  // with an auth file: AuthIdentity::Reload every auth_recheck
   std::mutex stop_mu_;
   std::condition_variable stop_cv_;
   bool stopped_ = false;

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "skeletonlab/graph/validate.h"
+#include "skeletonlab/text/utf8.h"
 
 namespace skeletonlab::server {
 
@@ -146,7 +147,9 @@ std::string BoundedMessage(const std::string& m) {
 grpc::Status ToGrpc(const Status& s, const std::vector<v1::NodeConflict>& conflicts) {
   if (s.ok()) return grpc::Status::OK;
   auto code = static_cast<grpc::StatusCode>(static_cast<int>(s.code()));
-  const std::string message = BoundedMessage(s.message());
+  // The message travels in a proto string too (RpcStatus.message): bytes of
+  // the caller's input that are not UTF-8 would make the details unreadable.
+  const std::string message = BoundedMessage(EscapeInvalidUtf8(s.message()));
   const std::size_t named = std::min(s.nodes().size(), kMaxDetailNodes);
   v1::RpcStatus rpc;
   rpc.set_code(static_cast<int>(s.code()));

@@ -1,5 +1,6 @@
 // CollaborationService: selections, presence and review comments.
 #include "convert/convert.h"
+#include "convert/text.h"
 #include "services/services.h"
 
 namespace skeletonlab::server {
@@ -14,10 +15,11 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
 
   ServerUnaryReactor* SetSelection(CallbackServerContext* ctx, const v1::SetSelectionRequest* req,
                                    v1::Selection* resp) override {
-    return RunUnary(ctx, *env_, "SetSelection", req->document(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->document(), user, Access::kRead);
-      if (!doc.ok()) return ToGrpc(doc.status());
-      auto r = (*doc)->SetSelection(user, *req);
+    return RunOnDocument(ctx, *env_, "SetSelection", req->document(), Access::kRead, true,
+      [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                 const LongCall& call) -> grpc::Status {
+      (void)call;
+      auto r = doc->SetSelection(user, *req);
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
@@ -41,7 +43,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
 
   ServerUnaryReactor* ListPresence(CallbackServerContext* ctx, const v1::ListPresenceRequest* req,
                                    v1::PresenceUpdate* resp) override {
-    return RunUnary(ctx, *env_, "ListPresence", req->document(), [&](const std::string& user) {
+    return RunUnary(ctx, *env_, "ListPresence", req->document(), [=, this](const std::string& user) {
       auto doc = env_->registry->Get(req->document(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
       *resp = (*doc)->Presence();
@@ -51,10 +53,13 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
 
   ServerUnaryReactor* AddComment(CallbackServerContext* ctx, const v1::AddCommentRequest* req,
                                  v1::Comment* resp) override {
-    return RunUnary(ctx, *env_, "AddComment", req->document(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->document(), user, Access::kComment);
-      if (!doc.ok()) return ToGrpc(doc.status());
-      auto r = (*doc)->AddComment(user, *req);
+    return RunOnDocument(ctx, *env_, "AddComment", req->document(), Access::kComment, true,
+      [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                 const LongCall& call) -> grpc::Status {
+      (void)call;
+      if (Status text = CheckText(req->text(), "the comment text"); !text.ok())
+        return ToGrpc(text);
+      auto r = doc->AddComment(user, *req);
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
@@ -62,10 +67,13 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
   }
   ServerUnaryReactor* EditComment(CallbackServerContext* ctx, const v1::EditCommentRequest* req,
                                   v1::Comment* resp) override {
-    return RunUnary(ctx, *env_, "EditComment", req->document(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->document(), user, Access::kComment);
-      if (!doc.ok()) return ToGrpc(doc.status());
-      auto r = (*doc)->EditComment(user, req->comment(), req->text(), std::nullopt);
+    return RunOnDocument(ctx, *env_, "EditComment", req->document(), Access::kComment, true,
+      [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                 const LongCall& call) -> grpc::Status {
+      (void)call;
+      if (Status text = CheckText(req->text(), "the comment text"); !text.ok())
+        return ToGrpc(text);
+      auto r = doc->EditComment(user, req->comment(), req->text(), std::nullopt);
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
@@ -74,10 +82,11 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
   ServerUnaryReactor* ResolveComment(CallbackServerContext* ctx,
                                      const v1::ResolveCommentRequest* req,
                                      v1::Comment* resp) override {
-    return RunUnary(ctx, *env_, "ResolveComment", req->document(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->document(), user, Access::kComment);
-      if (!doc.ok()) return ToGrpc(doc.status());
-      auto r = (*doc)->EditComment(user, req->comment(), std::nullopt, req->resolved());
+    return RunOnDocument(ctx, *env_, "ResolveComment", req->document(), Access::kComment, true,
+      [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                 const LongCall& call) -> grpc::Status {
+      (void)call;
+      auto r = doc->EditComment(user, req->comment(), std::nullopt, req->resolved());
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
@@ -86,15 +95,16 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
   ServerUnaryReactor* DeleteComment(CallbackServerContext* ctx,
                                     const v1::DeleteCommentRequest* req,
                                     v1::DeleteCommentResponse*) override {
-    return RunUnary(ctx, *env_, "DeleteComment", req->document(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->document(), user, Access::kComment);
-      if (!doc.ok()) return ToGrpc(doc.status());
-      return ToGrpc((*doc)->DeleteComment(user, req->comment()));
+    return RunOnDocument(ctx, *env_, "DeleteComment", req->document(), Access::kComment, true,
+      [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                 const LongCall& call) -> grpc::Status {
+      (void)call;
+      return ToGrpc(doc->DeleteComment(user, req->comment()));
     });
   }
   ServerUnaryReactor* ListComments(CallbackServerContext* ctx, const v1::ListCommentsRequest* req,
                                    v1::ListCommentsResponse* resp) override {
-    return RunUnary(ctx, *env_, "ListComments", req->document(), [&](const std::string& user) {
+    return RunUnary(ctx, *env_, "ListComments", req->document(), [=, this](const std::string& user) {
       auto doc = env_->registry->Get(req->document(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
       for (v1::Comment& c : (*doc)->Comments(req->include_resolved())) *resp->add_comments() = c;
@@ -105,10 +115,11 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
  private:
   ServerUnaryReactor* History(CallbackServerContext* ctx, const v1::SelectionHistoryRequest* req,
                               v1::Selection* resp, int direction, const char* method) {
-    return RunUnary(ctx, *env_, method, req->document(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->document(), user, Access::kRead);
-      if (!doc.ok()) return ToGrpc(doc.status());
-      auto r = (*doc)->SelectionHistory(user, direction);
+    return RunOnDocument(ctx, *env_, method, req->document(), Access::kRead, true,
+      [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                 const LongCall& call) -> grpc::Status {
+      (void)call;
+      auto r = doc->SelectionHistory(user, direction);
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;

@@ -1,3 +1,5 @@
+#include <time.h>
+
 #include <map>
 #include <mutex>
 
@@ -6,27 +8,159 @@
 
 namespace skeletonlab::server {
 
+namespace {
+
+double ThreadCpuSeconds() {
+  timespec ts{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+// Identifies the caller and refuses calls that must not start.
+grpc::Status Admit(grpc::CallbackServerContext* ctx, const ServiceEnv& env, std::string* user) {
+  if (env.shutting_down && env.shutting_down->load())
+    return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
+  // A call whose deadline passed while it waited is not run at all.
+  if (ctx->deadline() < std::chrono::system_clock::now())
+    return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
+                        "the call's deadline passed before it started; nothing was done");
+  StatusOr<std::string> u = env.identity->UserOf(*ctx);
+  if (!u.ok()) return ToGrpc(u.status());
+  *user = *u;
+  return grpc::Status::OK;
+}
+
+}  // namespace
+
+std::function<Status()> CallCheck(const std::atomic<bool>* client_gone,
+                                  std::chrono::system_clock::time_point deadline,
+                                  const ServiceEnv& env) {
+  const double start = ThreadCpuSeconds();
+  const double budget = env.limits.max_call_cpu_seconds;
+  std::atomic<bool>* shutting_down = env.shutting_down;
+  return [client_gone, deadline, start, budget, shutting_down]() -> Status {
+    if (client_gone && client_gone->load(std::memory_order_relaxed))
+      return Status::Cancelled("the client cancelled the call").WithReason("CANCELLED");
+    if (shutting_down && shutting_down->load(std::memory_order_relaxed))
+      return Status::Unavailable("the server is shutting down").WithReason("SHUTTING_DOWN");
+    if (std::chrono::system_clock::now() > deadline)
+      return Status(StatusCode::kDeadlineExceeded, "the call's deadline passed")
+          .WithReason("DEADLINE_EXCEEDED");
+    if (budget > 0 && ThreadCpuSeconds() - start > budget) {
+      char text[64];
+      std::snprintf(text, sizeof text, "%g", budget);
+      return Status::ResourceExhausted(std::string("the call used its CPU budget of ") + text +
+                                       " s; ask for less work (fewer nodes, iterations or a "
+                                       "smaller factor)")
+          .WithReason("CPU_BUDGET");
+    }
+    return Status::Ok();
+  };
+}
+
 grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
                                    const char* method, const std::string& document,
-                                   const std::function<grpc::Status(const std::string&)>& body) {
+                                   std::function<grpc::Status(const std::string& user)> body) {
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
-  std::string user;
-  grpc::Status st = Guarded(method, user, document, [&]() -> grpc::Status {
-    if (env.shutting_down && env.shutting_down->load())
-      return grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down");
-    // A call whose deadline passed while it waited is not run at all.
-    if (ctx->deadline() < std::chrono::system_clock::now())
-      return grpc::Status(grpc::StatusCode::DEADLINE_EXCEEDED,
-                          "the call's deadline passed before it started; nothing was done");
-    StatusOr<std::string> u = env.identity->UserOf(*ctx);
-    if (!u.ok()) return ToGrpc(u.status());
-    user = *u;
-    return body(user);
+  // The body runs on the pool: a read may convert a large document or read
+  // the store, and gRPC's threads must stay free for everyone else.
+  env.pool->Post([ctx, &env, method, document, body = std::move(body), reactor] {
+    std::string user;
+    grpc::Status st = Guarded(method, user, document, [&]() -> grpc::Status {
+      grpc::Status admitted = Admit(ctx, env, &user);
+      if (!admitted.ok()) return admitted;
+      return body(user);
+    });
+    reactor->Finish(st);
   });
-  reactor->Finish(st);
   return reactor;
 }
 
+grpc::ServerUnaryReactor* RunOnDocument(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
+                                        const char* method, const std::string& document,
+                                        Access access, bool quick, DocumentBody body) {
+  grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
+  struct Call {
+    grpc::CallbackServerContext* ctx;
+    const ServiceEnv* env;
+    const char* method;
+    std::string document;
+    Access access;
+    DocumentBody body;
+    grpc::ServerUnaryReactor* reactor;
+    std::string user;
+    std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
+
+    void Finish(const grpc::Status& st) {
+      LogCall(method, user, document, st, start);
+      reactor->Finish(st);
+    }
+    // Runs the body on the document's sequence (the calling thread is the
+    // sequence's, or the pool's while it is not yet known).
+    void Run(const std::shared_ptr<DocumentState>& doc) {
+      grpc::Status st = Guarded(method, user, document, [&]() -> grpc::Status {
+        // Queued behind a long operation, the call may have lost its client,
+        // its deadline or the server meanwhile.
+        LongCall call;
+        call.check = CallCheck(nullptr, ctx->deadline(), *env);
+        if (ctx->IsCancelled())
+          return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled; nothing was done");
+        if (Status stop = call.check(); !stop.ok())
+          return ToGrpc(Status(stop.code(), stop.message() + "; nothing was done")
+                            .WithReason(stop.reason()));
+        // The client's cancellation, seen from any thread.
+        auto* context = ctx;
+        call.check = [context, inner = call.check]() -> Status {
+          if (context->IsCancelled())
+            return Status::Cancelled("the client cancelled the call").WithReason("CANCELLED");
+          return inner();
+        };
+        return body(user, doc, call);
+      });
+      reactor->Finish(st);
+    }
+  };
+  auto call = std::make_shared<Call>();
+  call->ctx = ctx;
+  call->env = &env;
+  call->method = method;
+  call->document = document;
+  call->access = access;
+  call->body = std::move(body);
+  call->reactor = reactor;
+
+  grpc::Status admitted = Admit(ctx, env, &call->user);
+  if (!admitted.ok()) {
+    call->Finish(admitted);
+    return reactor;
+  }
+  auto queue = [call](const std::shared_ptr<DocumentState>& doc) {
+    doc->sequence().Post([call, doc] { call->Run(doc); });
+  };
+  if (env.registry->IsLoaded(document)) {
+    StatusOr<std::shared_ptr<DocumentState>> doc =
+        env.registry->Get(document, call->user, access);
+    if (!doc.ok()) {
+      call->Finish(ToGrpc(doc.status()));
+      return reactor;
+    }
+    std::shared_ptr<DocumentState> d = *doc;
+    if (quick && d->sequence().TryRunInline([&] { call->Run(d); })) return reactor;
+    queue(d);
+    return reactor;
+  }
+  // Loading reads the store: on the pool, then the document's sequence.
+  env.pool->Post([call, queue] {
+    StatusOr<std::shared_ptr<DocumentState>> doc =
+        call->env->registry->Get(call->document, call->user, call->access);
+    if (!doc.ok()) {
+      call->Finish(ToGrpc(doc.status()));
+      return;
+    }
+    queue(*doc);
+  });
+  return reactor;
+}
 Status CheckStreamedFileSize(const char* what, std::size_t header_bytes, std::size_t total_bytes,
                              std::size_t limit) {
   if (header_bytes <= limit && total_bytes <= limit) return Status::Ok();

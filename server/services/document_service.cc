@@ -3,6 +3,7 @@
 
 #include "convert/convert.h"
 #include "convert/formats.h"
+#include "convert/text.h"
 #include "services/file_upload.h"
 #include "services/services.h"
 
@@ -19,9 +20,13 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
   ServerUnaryReactor* CreateDocument(CallbackServerContext* ctx,
                                      const v1::CreateDocumentRequest* req,
                                      v1::Document* resp) override {
-    return RunUnary(ctx, *env_, "CreateDocument", "", [&](const std::string& user) {
+    return RunUnary(ctx, *env_, "CreateDocument", "", [=, this](const std::string& user) {
+      if (Status text = CheckText(req->name(), "the document name"); !text.ok())
+        return ToGrpc(text);
       StatusOr<Skeleton> s = FromProto(req->skeleton());
       if (!s.ok()) return ToGrpc(s.status());
+      // Ids near 2^64 would wrap on the document's next new nodes.
+      if (Status room = CheckIdRoom(*s); !room.ok()) return ToGrpc(room);
       auto doc = env_->registry->Create(req->name(), user, std::move(s).value(), "create");
       if (!doc.ok()) return ToGrpc(doc.status());
       *resp = (*doc)->Describe(user);
@@ -31,7 +36,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
 
   ServerUnaryReactor* GetDocument(CallbackServerContext* ctx, const v1::GetDocumentRequest* req,
                                   v1::GetDocumentResponse* resp) override {
-    return RunUnary(ctx, *env_, "GetDocument", req->id(), [&](const std::string& user) {
+    return RunUnary(ctx, *env_, "GetDocument", req->id(), [=, this](const std::string& user) {
       auto doc = env_->registry->Get(req->id(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
       auto r = (*doc)->Get(RequestedRevision(*req), req->view() == v1::FULL, user);
@@ -44,7 +49,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
   ServerUnaryReactor* ListDocuments(CallbackServerContext* ctx,
                                     const v1::ListDocumentsRequest* req,
                                     v1::ListDocumentsResponse* resp) override {
-    return RunUnary(ctx, *env_, "ListDocuments", "", [&](const std::string& user) {
+    return RunUnary(ctx, *env_, "ListDocuments", "", [=, this](const std::string& user) {
       auto docs = env_->registry->List(user);
       if (!docs.ok()) return ToGrpc(docs.status());
       std::size_t size = req->page_size() == 0 ? 100 : std::min<std::size_t>(req->page_size(), 1000);
@@ -65,31 +70,36 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
   ServerUnaryReactor* RenameDocument(CallbackServerContext* ctx,
                                      const v1::RenameDocumentRequest* req,
                                      v1::Document* resp) override {
-    return RunUnary(ctx, *env_, "RenameDocument", req->id(), [&](const std::string& user) {
-      if (req->name().empty() || req->name().size() > 256)
-        return ToGrpc(Status::InvalidArgument("a name has 1 to 256 characters").WithReason("BAD_NAME"));
-      auto doc = env_->registry->Get(req->id(), user, Access::kEdit);
-      if (!doc.ok()) return ToGrpc(doc.status());
-      Status st = (*doc)->Rename(req->name());
-      if (!st.ok()) return ToGrpc(st);
-      *resp = (*doc)->Describe(user);
-      return grpc::Status::OK;
-    });
+    return RunOnDocument(
+        ctx, *env_, "RenameDocument", req->id(), Access::kEdit, /*quick=*/true,
+        [=](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+            const LongCall&) -> grpc::Status {
+          if (req->name().empty() || req->name().size() > 256)
+            return ToGrpc(
+                Status::InvalidArgument("a name has 1 to 256 characters").WithReason("BAD_NAME"));
+          if (Status text = CheckText(req->name(), "the document name"); !text.ok())
+            return ToGrpc(text);
+          Status st = doc->Rename(req->name());
+          if (!st.ok()) return ToGrpc(st);
+          *resp = doc->Describe(user);
+          return grpc::Status::OK;
+        });
   }
 
   ServerUnaryReactor* DeleteDocument(CallbackServerContext* ctx,
                                      const v1::DeleteDocumentRequest* req,
                                      v1::DeleteDocumentResponse*) override {
-    return RunUnary(ctx, *env_, "DeleteDocument", req->id(), [&](const std::string& user) {
+    return RunUnary(ctx, *env_, "DeleteDocument", req->id(), [=, this](const std::string& user) {
       return ToGrpc(env_->registry->Delete(req->id(), user));
     });
   }
 
   ServerUnaryReactor* ShareDocument(CallbackServerContext* ctx, const v1::ShareDocumentRequest* req,
                                     v1::ShareDocumentResponse* resp) override {
-    return RunUnary(ctx, *env_, "ShareDocument", req->id(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->id(), user, Access::kOwn);
-      if (!doc.ok()) return ToGrpc(doc.status());
+    return RunOnDocument(
+        ctx, *env_, "ShareDocument", req->id(), Access::kOwn, /*quick=*/true,
+        [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                  const LongCall&) -> grpc::Status {
       const std::string& role = req->role();
       if (!role.empty() && role != "editor" && role != "viewer")
         return ToGrpc(Status::InvalidArgument("a role is \"editor\", \"viewer\", or \"\" to revoke")
@@ -97,16 +107,16 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
       if (!ValidUserName(req->user()))
         return ToGrpc(Status::InvalidArgument("a user name has 1-64 of A-Z a-z 0-9 . _ @ -")
                           .WithReason("BAD_USER_NAME"));
-      if (req->user() == (*doc)->owner())
+      if (req->user() == doc->owner())
         return ToGrpc(Status::InvalidArgument(req->user() + " owns document " + req->id() +
                                               "; the owner's role cannot change")
                           .WithReason("BAD_ROLE"));
       if (!role.empty() && !env_->identity->KnowsUser(req->user()))
         return ToGrpc(Status::NotFound("no user " + req->user() + " on this server")
                           .WithReason("UNKNOWN_USER"));
-      Status st = (*doc)->Share(req->user(), role);
+      Status st = doc->Share(req->user(), role);
       if (!st.ok()) return ToGrpc(st);
-      for (const auto& [u, r] : (*doc)->Shares()) {
+      for (const auto& [u, r] : doc->Shares()) {
         v1::DocumentShare* share = resp->add_shares();
         share->set_user(u);
         share->set_role(r);
@@ -133,6 +143,8 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
           std::string name = header.name();
           if (name.empty()) name = result->extras.name;
           if (name.empty()) name = BaseName(header.file_name());
+          // The name a reply will carry: UTF-8 (the reader checked the file's own).
+          if (Status text = CheckText(name, "the document name"); !text.ok()) return ToGrpc(text);
           auto doc = env_->registry->Create(name, user, std::move(result->skeleton), "import");
           if (!doc.ok()) return ToGrpc(doc.status());
           *document = (*doc)->id();
@@ -166,6 +178,12 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
    public:
     ExportReactor(CallbackServerContext* ctx, ServiceEnv* env, const v1::ExportDocumentRequest* req)
         : env_(env) {
+      // The conversion of a large document takes long: on the pool, never on
+      // gRPC's thread. The request lives until the call is done.
+      env_->pool->Post([this, ctx, req] { Start(ctx, req); });
+    }
+
+    void Start(CallbackServerContext* ctx, const v1::ExportDocumentRequest* req) {
       std::string user;
       grpc::Status st = Guarded("ExportDocument", user, req->id(), [&]() -> grpc::Status {
         StatusOr<std::string> u = env_->identity->UserOf(*ctx);
@@ -187,6 +205,11 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         ToProto(report, r);
         r->set_revision(req->has_revision() ? req->revision() : (*doc)->revision());
         r->set_size(data_.size());
+        // The chunks go out over a while: they stop once the caller's
+        // credentials are revoked.
+        auto c = StreamCredentials::Watch(*env_->identity, *ctx, user);
+        if (!c.ok()) return ToGrpc(c.status());
+        credentials_ = std::move(c).value();
         return grpc::Status::OK;
       });
       if (!st.ok()) {
@@ -198,6 +221,10 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
     void OnWriteDone(bool ok) override {
       if (!ok) {
         Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the client went away"));
+        return;
+      }
+      if (credentials_->revoked()) {
+        Finish(ToGrpc(CredentialsRevoked()));
         return;
       }
       WriteNext();
@@ -222,6 +249,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
       StartWrite(&msg_);
     }
     ServiceEnv* env_;
+    std::unique_ptr<StreamCredentials> credentials_;
     std::string data_;
     std::size_t offset_ = 0;
     bool sent_first_ = false;
@@ -266,6 +294,19 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
                             std::to_string(env_->limits.max_watchers_per_document) + " watchers")
                             .WithReason("TOO_MANY_WATCHERS"));
         }
+        // The feed outlives the token check above: it ends once the caller's
+        // credentials are revoked (removed from the auth file, or a new
+        // token). Closing the watcher wakes the stream, which then sees
+        // credentials_->revoked().
+        std::shared_ptr<Watcher> watcher = watcher_;
+        auto c = StreamCredentials::Watch(*env_->identity, *ctx, user_,
+                                          [watcher] { watcher->Close(); });
+        if (!c.ok()) {
+          doc_->Unwatch(watcher_);
+          watcher_.reset();
+          return ToGrpc(c.status());
+        }
+        credentials_ = std::move(c).value();
         return grpc::Status::OK;
       }();
       if (!st.ok()) {
@@ -319,6 +360,10 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         Stop(grpc::Status(grpc::StatusCode::UNAVAILABLE, "the server is shutting down"));
         return;
       }
+      if (credentials_->revoked()) {
+        Stop(ToGrpc(CredentialsRevoked()));
+        return;
+      }
       if (watcher_->closed()) {
         // Access revoked or the document deleted: the same answer as for a
         // document the caller cannot see.
@@ -363,6 +408,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
     std::string doc_id_, user_;
     std::shared_ptr<DocumentState> doc_;
     std::shared_ptr<Watcher> watcher_;
+    std::unique_ptr<StreamCredentials> credentials_;
     std::shared_ptr<Target> target_;
     bool include_skeleton_ = true;
     std::mutex mu_;

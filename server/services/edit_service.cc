@@ -1,5 +1,6 @@
 // EditService: batches of commands, undo and redo, the quality check, and
 // extraction.
+#include "commands.h"
 #include "convert/convert.h"
 #include "mesh_commands.h"
 #include "services/services.h"
@@ -10,6 +11,15 @@ namespace {
 
 using grpc::CallbackServerContext;
 using grpc::ServerUnaryReactor;
+
+// A batch that may run on the caller's thread when its document is idle: a
+// few commands, none of whose cost grows with the document.
+bool QuickBatch(const v1::ApplyCommandsRequest& r) {
+  if (r.commands_size() > 16) return false;
+  for (const v1::Command& c : r.commands())
+    if (IsLongRunning(c)) return false;
+  return true;
+}
 
 grpc::Status StatusWithConflicts(const Status& st, const std::vector<v1::NodeConflict>& c) {
   return ToGrpc(st, c);
@@ -22,11 +32,12 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
   ServerUnaryReactor* ApplyCommands(CallbackServerContext* ctx,
                                     const v1::ApplyCommandsRequest* req,
                                     v1::ApplyCommandsResponse* resp) override {
-    return RunUnary(ctx, *env_, "ApplyCommands", req->document(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->document(), user,
-                                     req->validate_only() ? Access::kRead : Access::kEdit);
-      if (!doc.ok()) return ToGrpc(doc.status());
-      auto r = (*doc)->ApplyCommands(user, *req);
+    return RunOnDocument(
+        ctx, *env_, "ApplyCommands", req->document(),
+        req->validate_only() ? Access::kRead : Access::kEdit, QuickBatch(*req),
+        [=](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+            const LongCall& call) -> grpc::Status {
+      auto r = doc->ApplyCommands(user, *req, &call);
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
@@ -40,23 +51,29 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
     v1::ApplyCommandsRequest request = *req;
     ServiceEnv* env = env_;
     Status identity = u.status();
+    auto deadline = ctx->deadline();
     return new StreamingJob<v1::ApplyCommandsEvent>(
-        "ApplyCommandsWithProgress", user, req->document(),
-        [env, user, request, identity](const auto& emit, const std::atomic<bool>& cancelled) {
+        ctx, *env_->identity, "ApplyCommandsWithProgress", user, req->document(),
+        [env, user, request, identity, deadline](const auto& emit,
+                                                 const std::atomic<bool>& cancelled) {
           if (!identity.ok()) return ToGrpc(identity);
           auto slot = LongCallSlot::Acquire(user, env->limits.max_long_calls_per_user);
           if (!slot.ok()) return ToGrpc(slot.status());
           auto doc = env->registry->Get(request.document(), user,
                                         request.validate_only() ? Access::kRead : Access::kEdit);
           if (!doc.ok()) return ToGrpc(doc.status());
-          LongCall call;
-          call.cancelled = [&cancelled] { return cancelled.load(); };
-          call.progress = [&emit](const v1::Progress& p) {
-            v1::ApplyCommandsEvent e;
-            *e.mutable_progress() = p;
-            emit(std::move(e));
-          };
-          auto r = (*doc)->ApplyCommands(user, request, &call);
+          // On the document's sequence, like every other change to it; this
+          // job's own thread waits.
+          auto r = RunOnSequenceAndWait(**doc, [&] {
+            LongCall call;
+            call.check = CallCheck(&cancelled, deadline, *env);
+            call.progress = [&emit](const v1::Progress& p) {
+              v1::ApplyCommandsEvent e;
+              *e.mutable_progress() = p;
+              emit(std::move(e));
+            };
+            return (*doc)->ApplyCommands(user, request, &call);
+          });
           if (!r.ok()) return ToGrpc(r.status());
           v1::ApplyCommandsEvent e;
           *e.mutable_result() = std::move(r).value();
@@ -77,7 +94,7 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
   ServerUnaryReactor* CheckDocument(CallbackServerContext* ctx,
                                     const v1::CheckDocumentRequest* req,
                                     v1::CheckReport* resp) override {
-    return RunUnary(ctx, *env_, "CheckDocument", req->document(), [&](const std::string& user) {
+    return RunUnary(ctx, *env_, "CheckDocument", req->document(), [=, this](const std::string& user) {
       auto doc = env_->registry->Get(req->document(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
       StatusOr<Skeleton> s = (*doc)->SkeletonAt(RequestedRevision(*req));
@@ -98,9 +115,11 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
     Status identity = u.status();
     v1::ExtractSkeletonRequest request = *req;
     ServiceEnv* env = env_;
+    auto deadline = ctx->deadline();
     return new StreamingJob<v1::ExtractSkeletonEvent>(
-        "ExtractSkeleton", user, "",
-        [env, user, request, identity](const auto& emit, const std::atomic<bool>& cancelled) {
+        ctx, *env_->identity, "ExtractSkeleton", user, "",
+        [env, user, request, identity, deadline](const auto& emit,
+                                                 const std::atomic<bool>& cancelled) {
           if (!identity.ok()) return ToGrpc(identity);
           auto slot = LongCallSlot::Acquire(user, env->limits.max_long_calls_per_user);
           if (!slot.ok()) return ToGrpc(slot.status());
@@ -111,10 +130,16 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
             *e.mutable_progress() = p;
             emit(std::move(e));
           };
-          StatusOr<Skeleton> s = RunExtract(**mesh, request.params(), progress,
-                                            [&cancelled] { return cancelled.load(); });
+          std::function<Status()> check = CallCheck(&cancelled, deadline, *env);
+          Status stopped = Status::Ok();
+          StatusOr<Skeleton> s = RunExtract(**mesh, request.params(), progress, [&] {
+            if (stopped.ok()) stopped = check();
+            return !stopped.ok();
+          });
+          if (!stopped.ok())
+            return ToGrpc(Status(stopped.code(), stopped.message() + "; nothing was created")
+                              .WithReason(stopped.reason()));
           if (!s.ok()) return ToGrpc(s.status());
-          if (cancelled) return grpc::Status(grpc::StatusCode::CANCELLED, "cancelled; nothing was created");
           std::string name = request.name().empty() ? (*mesh)->info.name() : request.name();
           std::size_t nodes = s->NodeCount(), links = s->LinkCount();
           auto doc = env->registry->Create(name, user, std::move(s).value(), "extract",
@@ -134,14 +159,13 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
  private:
   ServerUnaryReactor* UndoRedo(CallbackServerContext* ctx, const v1::UndoRequest* req,
                                v1::UndoResponse* resp, bool undo) {
-    return RunUnary(ctx, *env_, undo ? "Undo" : "Redo", req->document(),
-                    [&](const std::string& user) {
-                      auto doc = env_->registry->Get(req->document(), user, Access::kEdit);
-                      if (!doc.ok()) return ToGrpc(doc.status());
+    return RunOnDocument(ctx, *env_, undo ? "Undo" : "Redo", req->document(), Access::kEdit, true,
+                      [=](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                          const LongCall& call) -> grpc::Status {
                       std::optional<std::uint64_t> expected;
                       if (req->has_expected_revision()) expected = req->expected_revision();
                       std::vector<v1::NodeConflict> conflicts;
-                      auto r = (*doc)->UndoRedo(user, undo, expected, &conflicts);
+                      auto r = doc->UndoRedo(user, undo, expected, &conflicts, &call);
                       if (!r.ok()) return StatusWithConflicts(r.status(), conflicts);
                       *resp = std::move(r).value();
                       return grpc::Status::OK;

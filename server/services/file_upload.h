@@ -1,7 +1,7 @@
 // A client-streaming call that uploads one file: an optional header message
-// (with the file's announced `size` and its `file_name`) and chunks. Identity,
-// the size limit, a client that goes away mid-file, a shutdown and a file cut
-// short are handled here, the same for every such call; the job gets the
+// (with the file's announced `size` and its `file_name`) and chunks. Identity
+// (and its revocation mid-file: CredentialsRevoked), the size limit, a client
+// that goes away mid-file, a shutdown and a file cut short are handled here, the same for every such call; the job gets the
 // whole file once it has arrived in full and does the call's own work.
 #pragma once
 
@@ -10,11 +10,13 @@
 #include <atomic>
 #include <chrono>
 #include <functional>
+#include <memory>
 #include <string>
 #include <utility>
 
 #include "call_context.h"
 #include "convert/convert.h"
+#include "convert/text.h"
 #include "services/services.h"
 
 namespace skeletonlab::server {
@@ -40,15 +42,33 @@ class FileUpload final : public grpc::ServerReadReactor<Request> {
       return;
     }
     user_ = *u;
-    this->StartRead(&req_);
+    auto c = StreamCredentials::Watch(*env_->identity, *ctx, user_);
+    if (!c.ok()) {
+      Refuse(ToGrpc(c.status()));
+      return;
+    }
+    credentials_ = std::move(c).value();
+    ReadNext();
   }
 
   void OnReadDone(bool ok) override {
+    if (credentials_->revoked()) {
+      Refuse(ToGrpc(CredentialsRevoked()));
+      return;
+    }
     if (!ok) {
       // The end of the stream: a client that went away mid-file leaves nothing.
       if (cancelled_ || ctx_->IsCancelled()) {
         Refuse(grpc::Status(grpc::StatusCode::CANCELLED,
                             std::string("the client went away; ") + nothing_));
+        return;
+      }
+      // Or a message that did not parse (a header whose name is not UTF-8),
+      // which gRPC reports as the end of the stream too: the parser left what
+      // it read in req_, emptied before every read (ReadNext), so a message
+      // that holds anything was one, and it names the field.
+      if (req_.ByteSizeLong() != 0) {
+        Refuse(ToGrpc(UnreadableMessage(req_, nothing_)));
         return;
       }
       this->Finish(Process());
@@ -62,12 +82,17 @@ class FileUpload final : public grpc::ServerReadReactor<Request> {
       return;
     }
     data_.append(req_.chunk());
-    this->StartRead(&req_);
+    ReadNext();
   }
   void OnDone() override { delete this; }
   void OnCancel() override { cancelled_ = true; }
 
  private:
+  void ReadNext() {
+    req_.Clear();  // see OnReadDone: what a failed read leaves must be told apart
+    this->StartRead(&req_);
+  }
+
   // Finishes before the job runs, with its log line.
   void Refuse(const grpc::Status& st) {
     LogCall(method_, user_, "", st, start_);
@@ -97,6 +122,7 @@ class FileUpload final : public grpc::ServerReadReactor<Request> {
   Job job_;
   std::chrono::steady_clock::time_point start_;
   std::string user_;
+  std::unique_ptr<StreamCredentials> credentials_;
   Request req_;
   Header header_;
   std::string data_;

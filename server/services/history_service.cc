@@ -15,7 +15,7 @@ class HistoryServiceImpl final : public v1::HistoryService::CallbackService {
   ServerUnaryReactor* ListRevisions(CallbackServerContext* ctx,
                                     const v1::ListRevisionsRequest* req,
                                     v1::ListRevisionsResponse* resp) override {
-    return RunUnary(ctx, *env_, "ListRevisions", req->document(), [&](const std::string& user) {
+    return RunUnary(ctx, *env_, "ListRevisions", req->document(), [=, this](const std::string& user) {
       auto doc = env_->registry->Get(req->document(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
       auto r = (*doc)->ListRevisions(*req);
@@ -28,10 +28,10 @@ class HistoryServiceImpl final : public v1::HistoryService::CallbackService {
   ServerUnaryReactor* RestoreRevision(CallbackServerContext* ctx,
                                       const v1::RestoreRevisionRequest* req,
                                       v1::RestoreRevisionResponse* resp) override {
-    return RunUnary(ctx, *env_, "RestoreRevision", req->document(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->document(), user, Access::kEdit);
-      if (!doc.ok()) return ToGrpc(doc.status());
-      auto r = (*doc)->Restore(user, req->revision());
+    return RunOnDocument(ctx, *env_, "RestoreRevision", req->document(), Access::kEdit, false,
+      [=](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                 const LongCall& call) -> grpc::Status {
+      auto r = doc->Restore(user, req->revision(), &call);
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;

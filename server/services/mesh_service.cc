@@ -1,5 +1,6 @@
 // MeshService: upload, describe, attach and download meshes.
 #include "convert/convert.h"
+#include "convert/text.h"
 #include "mesh_commands.h"
 #include "services/file_upload.h"
 #include "services/services.h"
@@ -20,6 +21,9 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
         ctx, env_, "UploadMesh", "the mesh file", "nothing was stored",
         [this, resp](const std::string& user, const v1::MeshHeader& header, std::string data,
                      std::string*) -> grpc::Status {
+          // The file name becomes the mesh's name, which replies carry.
+          if (Status text = CheckText(header.file_name(), "the mesh file name"); !text.ok())
+            return ToGrpc(text);
           auto parsed = ParseUpload(data, header.file_name(), env_->limits.max_mesh_faces);
           if (!parsed.ok()) return ToGrpc(parsed.status());
           const v1::Mesh& info = parsed->second;
@@ -39,7 +43,7 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
 
   ServerUnaryReactor* GetMesh(CallbackServerContext* ctx, const v1::GetMeshRequest* req,
                               v1::Mesh* resp) override {
-    return RunUnary(ctx, *env_, "GetMesh", req->document(), [&](const std::string& user) {
+    return RunUnary(ctx, *env_, "GetMesh", req->document(), [=, this](const std::string& user) {
       auto mesh = Resolve(*req, user);
       if (!mesh.ok()) return ToGrpc(mesh.status());
       *resp = (*mesh)->info;
@@ -49,16 +53,18 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
 
   ServerUnaryReactor* AttachMesh(CallbackServerContext* ctx, const v1::AttachMeshRequest* req,
                                  v1::Mesh* resp) override {
-    return RunUnary(ctx, *env_, "AttachMesh", req->document(), [&](const std::string& user) {
-      auto doc = env_->registry->Get(req->document(), user, Access::kEdit);
-      if (!doc.ok()) return ToGrpc(doc.status());
+    // Not quick: the mesh's spatial index may have to be built.
+    return RunOnDocument(
+        ctx, *env_, "AttachMesh", req->document(), Access::kEdit, /*quick=*/false,
+        [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                  const LongCall&) -> grpc::Status {
       if (!req->mesh().empty()) {
         // Only a mesh the caller may use by id: attaching would give every
         // reader of the document access to it.
         auto mesh = env_->registry->MeshFor(req->mesh(), user);
         if (!mesh.ok()) return ToGrpc(mesh.status());
       }
-      auto r = (*doc)->AttachMesh(req->mesh());
+      auto r = doc->AttachMesh(req->mesh());
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
@@ -98,6 +104,10 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
         auto mesh = service->Resolve(*req, user);
         if (!mesh.ok()) return ToGrpc(mesh.status());
         mesh_ = *mesh;
+        // The chunks stop once the caller's credentials are revoked.
+        auto c = StreamCredentials::Watch(*service->env_->identity, *ctx, user);
+        if (!c.ok()) return ToGrpc(c.status());
+        credentials_ = std::move(c).value();
         return grpc::Status::OK;
       });
       if (!st.ok()) {
@@ -109,6 +119,10 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
     void OnWriteDone(bool ok) override {
       if (!ok) {
         Finish(grpc::Status(grpc::StatusCode::CANCELLED, "the client went away"));
+        return;
+      }
+      if (credentials_->revoked()) {
+        Finish(ToGrpc(CredentialsRevoked()));
         return;
       }
       Next();
@@ -148,6 +162,7 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
       StartWrite(&msg_);
     }
     std::shared_ptr<const LiveMesh> mesh_;
+    std::unique_ptr<StreamCredentials> credentials_;
     v1::MeshChunk msg_;
     std::size_t v_ = 0, f_ = 0;
     bool first_ = true, done_ = false;

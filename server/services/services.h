@@ -6,11 +6,13 @@
 #include <grpcpp/grpcpp.h>
 
 #include <atomic>
+#include <future>
 #include <memory>
 #include <optional>
 
 #include "call_context.h"
 #include "registry.h"
+#include "work_pool.h"
 #include "skeletonlab/v1/collaboration.grpc.pb.h"
 #include "skeletonlab/v1/documents.grpc.pb.h"
 #include "skeletonlab/v1/editing.grpc.pb.h"
@@ -25,6 +27,9 @@ struct Limits {
   std::size_t max_watchers_per_document = 256;
   std::size_t max_long_calls_per_user = 2;
   std::size_t chunk_bytes = 1u << 20;  // export and download chunks
+  // CPU seconds one call may spend computing (0: no limit); past it the call
+  // is refused with RESOURCE_EXHAUSTED (CPU_BUDGET) and commits nothing.
+  double max_call_cpu_seconds = 300;
 };
 
 struct ServiceEnv {
@@ -32,6 +37,7 @@ struct ServiceEnv {
   const Identity* identity = nullptr;
   Limits limits;
   std::atomic<bool>* shutting_down = nullptr;
+  WorkPool* pool = nullptr;  // where handlers' work runs (work_pool.h)
 };
 
 std::unique_ptr<grpc::Service> MakeDocumentService(ServiceEnv* env);
@@ -53,11 +59,54 @@ std::optional<std::uint64_t> RequestedRevision(const Request& req) {
 Status CheckStreamedFileSize(const char* what, std::size_t header_bytes, std::size_t total_bytes,
                              std::size_t limit);
 
-// Runs a unary handler: identifies the caller (UNAUTHENTICATED / INVALID_ARGUMENT
-// when that fails), runs body(user) inside Guarded and finishes the reactor.
+// Runs a unary handler on the work pool, never on gRPC's thread: identifies
+// the caller (UNAUTHENTICATED / INVALID_ARGUMENT when that fails), runs
+// body(user) inside Guarded and finishes the reactor. The body runs after the
+// handler returned: it captures the request and response pointers by value.
 grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
                                    const char* method, const std::string& document,
-                                   const std::function<grpc::Status(const std::string& user)>& body);
+                                   std::function<grpc::Status(const std::string& user)> body);
+
+// The body of a call that changes a document: the caller, the document (access
+// already checked) and the call's interruption check.
+using DocumentBody = std::function<grpc::Status(
+    const std::string& user, const std::shared_ptr<DocumentState>& doc, const LongCall& call)>;
+
+// Runs a call that changes document `document` on that document's sequence:
+// one at a time, in order, so that a call waiting for a busy document holds no
+// thread. A `quick` call on an idle sequence runs at once on the calling
+// thread (no hand-off). A call that lost its client, its deadline or the
+// server while it was queued does nothing. Loading the document, when needed,
+// happens on the pool.
+grpc::ServerUnaryReactor* RunOnDocument(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
+                                        const char* method, const std::string& document,
+                                        Access access, bool quick, DocumentBody body);
+
+// The interruption check of a call (LongCall::check) running on the calling
+// thread: CANCELLED once *client_gone (may be null), UNAVAILABLE once the
+// server shuts down, DEADLINE_EXCEEDED past `deadline`, RESOURCE_EXHAUSTED
+// (CPU_BUDGET) once the thread spent env.limits.max_call_cpu_seconds since the
+// check was made.
+std::function<Status()> CallCheck(const std::atomic<bool>* client_gone,
+                                  std::chrono::system_clock::time_point deadline,
+                                  const ServiceEnv& env);
+
+// Runs fn() on the document's sequence and waits for its result: for threads
+// of the server's own (streaming jobs), never gRPC's.
+template <typename Fn>
+auto RunOnSequenceAndWait(DocumentState& doc, Fn fn) -> decltype(fn()) {
+  using Result = decltype(fn());
+  std::promise<Result> done;
+  std::future<Result> result = done.get_future();
+  doc.sequence().Post([&] {
+    try {
+      done.set_value(fn());
+    } catch (...) {
+      done.set_exception(std::current_exception());
+    }
+  });
+  return result.get();
+}
 
 // Per-user count of running long calls (extract, long batches), for the limit.
 class LongCallSlot {

@@ -1,7 +1,11 @@
 // A server-streaming call that runs a long job on its own thread: the job emits
 // progress events as it goes and returns the final event or an error.
 // Cancelling the call sets the job's cancel flag; the job decides what that
-// means (the callers here commit nothing once cancelled).
+// means (the callers here commit nothing once cancelled). Revoking the
+// caller's credentials while the job runs (Identity::WatchCredentials) sets
+// the flag too, and the call then ends with CredentialsRevoked (UNAUTHENTICATED)
+// unless the job had already succeeded: a result the job committed before it
+// noticed is still delivered, as a unary call that passed its check would be.
 #pragma once
 
 #include <grpcpp/grpcpp.h>
@@ -9,10 +13,12 @@
 #include <atomic>
 #include <deque>
 #include <functional>
+#include <memory>
 #include <mutex>
 #include <thread>
 
 #include "call_context.h"
+#include "convert/convert.h"
 
 namespace skeletonlab::server {
 
@@ -24,13 +30,27 @@ class StreamingJob final : public grpc::ServerWriteReactor<Event> {
   // event is the result.
   using Job = std::function<grpc::Status(const Emit& emit, const std::atomic<bool>& cancelled)>;
 
-  StreamingJob(const char* method, std::string user, std::string document, Job job)
+  // `user` is the caller as identified from `ctx`, empty when that failed (the
+  // job then refuses the call itself).
+  StreamingJob(grpc::CallbackServerContext* ctx, const Identity& identity, const char* method,
+               std::string user, std::string document, Job job)
       : method_(method), user_(std::move(user)), document_(std::move(document)),
         start_(std::chrono::steady_clock::now()) {
+    if (!user_.empty()) {
+      std::shared_ptr<std::atomic<bool>> cancelled = cancelled_;
+      StatusOr<std::unique_ptr<StreamCredentials>> c =
+          StreamCredentials::Watch(identity, *ctx, user_, [cancelled] { cancelled->store(true); });
+      if (c.ok()) {
+        credentials_ = std::move(c).value();
+      } else {
+        revoked_at_start_ = true;
+      }
+    }
     worker_ = std::thread([this, job = std::move(job)] {
       grpc::Status st;
       try {
-        st = job([this](Event e) { Push(std::move(e)); }, cancelled_);
+        st = revoked_at_start_ ? ToGrpc(CredentialsRevoked())
+                               : job([this](Event e) { Push(std::move(e)); }, *cancelled_);
       } catch (const std::exception& e) {
         Log(LogLevel::kError, "unexpected exception", {{"method", method_}, {"error", e.what()}});
         st = grpc::Status(grpc::StatusCode::INTERNAL, std::string("internal error: ") + e.what());
@@ -46,12 +66,16 @@ class StreamingJob final : public grpc::ServerWriteReactor<Event> {
     std::lock_guard lock(mu_);
     writing_ = false;
     if (!ok) {
-      cancelled_ = true;
+      client_gone_ = true;
+      *cancelled_ = true;
       queue_.clear();
     }
     Pump();
   }
-  void OnCancel() override { cancelled_ = true; }
+  void OnCancel() override {
+    client_gone_ = true;
+    *cancelled_ = true;
+  }
   void OnDone() override {
     if (worker_.joinable()) worker_.join();
     delete this;
@@ -68,7 +92,7 @@ class StreamingJob final : public grpc::ServerWriteReactor<Event> {
   // REQUIRES: mu_ held.
   void Pump() {
     if (writing_ || finished_) return;
-    if (!queue_.empty() && !cancelled_) {
+    if (!queue_.empty() && !client_gone_) {
       current_ = std::move(queue_.front());
       queue_.pop_front();
       writing_ = true;
@@ -77,9 +101,12 @@ class StreamingJob final : public grpc::ServerWriteReactor<Event> {
     }
     if (job_done_) {
       finished_ = true;
-      grpc::Status st = cancelled_ && final_.ok()
-                            ? grpc::Status(grpc::StatusCode::CANCELLED, "cancelled")
-                            : final_;
+      grpc::Status st = final_;
+      if (client_gone_ && final_.ok()) {
+        st = grpc::Status(grpc::StatusCode::CANCELLED, "cancelled");
+      } else if (!final_.ok() && (revoked_at_start_ || (credentials_ && credentials_->revoked()))) {
+        st = ToGrpc(CredentialsRevoked());
+      }
       LogCall(method_, user_, document_, st, start_);
       this->Finish(st);
     }
@@ -88,7 +115,12 @@ class StreamingJob final : public grpc::ServerWriteReactor<Event> {
   const char* method_;
   std::string user_, document_;
   std::chrono::steady_clock::time_point start_;
-  std::atomic<bool> cancelled_{false};
+  // What the job sees: the client went away or the credentials were revoked
+  // (shared with the revocation callback, which may outlive the reactor).
+  const std::shared_ptr<std::atomic<bool>> cancelled_ = std::make_shared<std::atomic<bool>>(false);
+  std::atomic<bool> client_gone_{false};
+  std::unique_ptr<StreamCredentials> credentials_;  // null without a user
+  bool revoked_at_start_ = false;
   std::mutex mu_;
   std::deque<Event> queue_;
   Event current_;

@@ -13,19 +13,32 @@
 #include <map>
 #include <mutex>
 
+#include "log.h"
 #include "store/store.h"
 
 namespace skeletonlab::server {
 namespace {
 
-constexpr int kSchemaVersion = 1;
+// The schema's version, in meta.schema_version. A store of an older version is
+// upgraded in place at open (kMigrations); one of a newer version is refused.
+//   1  the first
+//   2  documents: the listing's counts besides nodes, and counts_revision, the
+//      revision they are of (NULL: never counted)
+constexpr int kSchemaVersion = 2;
 
+// The schema of kSchemaVersion, for a new store. Every statement is also
+// harmless on a store already at this version (IF NOT EXISTS).
 const char* kSchema = R"sql(
 CREATE TABLE IF NOT EXISTS meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
 CREATE TABLE IF NOT EXISTS documents(
   id TEXT PRIMARY KEY, name TEXT NOT NULL, owner TEXT NOT NULL,
   create_time INTEGER NOT NULL, update_time INTEGER NOT NULL,
-  revision INTEGER NOT NULL, mesh TEXT NOT NULL DEFAULT '', nodes INTEGER NOT NULL DEFAULT 0);
+  revision INTEGER NOT NULL, mesh TEXT NOT NULL DEFAULT '', nodes INTEGER NOT NULL DEFAULT 0,
+  links INTEGER NOT NULL DEFAULT 0, components INTEGER NOT NULL DEFAULT 0,
+  loops INTEGER NOT NULL DEFAULT 0, branches INTEGER NOT NULL DEFAULT 0,
+  leaf INTEGER NOT NULL DEFAULT 0, joint INTEGER NOT NULL DEFAULT 0,
+  branching INTEGER NOT NULL DEFAULT 0, articulation INTEGER NOT NULL DEFAULT 0,
+  isolated INTEGER NOT NULL DEFAULT 0, counts_revision INTEGER);
 CREATE TABLE IF NOT EXISTS revisions(
   doc TEXT NOT NULL, revision INTEGER NOT NULL, author TEXT NOT NULL, time INTEGER NOT NULL,
   op TEXT NOT NULL, kind TEXT NOT NULL, summary TEXT NOT NULL, delta BLOB NOT NULL,
@@ -55,6 +68,35 @@ CREATE INDEX IF NOT EXISTS shares_by_user ON shares(user);
 CREATE TABLE IF NOT EXISTS mesh_users(
   mesh TEXT NOT NULL, user TEXT NOT NULL, PRIMARY KEY(mesh, user)) WITHOUT ROWID;
 )sql";
+
+// The upgrade from version `to` - 1 to `to`, run in one transaction with the
+// version's update. A step may assume exactly the previous version's schema.
+struct Migration {
+  int to;
+  const char* sql;
+};
+const Migration kMigrations[] = {
+    // Rows of version 1 have no counts: counts_revision NULL makes
+    // DocumentsBehindTheirRevisions name them, and the server recounts them at
+    // its next start (Registry::RepairListings).
+    {2, R"sql(
+ALTER TABLE documents ADD COLUMN links INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE documents ADD COLUMN components INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE documents ADD COLUMN loops INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE documents ADD COLUMN branches INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE documents ADD COLUMN leaf INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE documents ADD COLUMN joint INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE documents ADD COLUMN branching INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE documents ADD COLUMN articulation INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE documents ADD COLUMN isolated INTEGER NOT NULL DEFAULT 0;
+ALTER TABLE documents ADD COLUMN counts_revision INTEGER;
+)sql"},
+};
+
+// The columns of a document row, in ReadDoc's order.
+#define SKL_DOCUMENT_COLUMNS                                                              \
+  "id,name,owner,create_time,update_time,revision,mesh,nodes,links,components,loops,"    \
+  "branches,leaf,joint,branching,articulation,isolated,counts_revision"
 
 // How many request ids are kept per document for idempotent retries.
 constexpr int kRequestsKept = 1000;
@@ -110,8 +152,8 @@ class SqliteStore final : public Store {
     std::lock_guard lock(mu_);
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = [&]() -> Status {
-      Stmt& d = S("INSERT INTO documents(id,name,owner,create_time,update_time,revision,mesh,"
-                  "nodes) VALUES(?,?,?,?,?,?,?,?)");
+      Stmt& d = S("INSERT INTO documents(" SKL_DOCUMENT_COLUMNS
+                  ") VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
       d.BindText(1, row.id);
       d.BindText(2, row.name);
       d.BindText(3, row.owner);
@@ -120,6 +162,7 @@ class SqliteStore final : public Store {
       d.Bind(6, static_cast<std::int64_t>(row.revision));
       d.BindText(7, row.mesh);
       d.Bind(8, static_cast<std::int64_t>(row.nodes));
+      BindCounts(d, 9, row.revision, row.counts);
       SKL_RETURN_IF_ERROR(Done(d));
       SKL_RETURN_IF_ERROR(InsertRevision(row.id, first));
       return InsertSnapshot(row.id, row.revision, snapshot);
@@ -129,8 +172,7 @@ class SqliteStore final : public Store {
 
   StatusOr<std::vector<DocumentRow>> ListDocuments() override {
     std::lock_guard lock(mu_);
-    Stmt& q = S("SELECT id,name,owner,create_time,update_time,revision,mesh,nodes FROM documents "
-                "ORDER BY id");
+    Stmt& q = S("SELECT " SKL_DOCUMENT_COLUMNS " FROM documents ORDER BY id");
     std::vector<DocumentRow> out;
     int rc;
     while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) out.push_back(ReadDoc(q));
@@ -143,8 +185,7 @@ class SqliteStore final : public Store {
     std::lock_guard lock(mu_);
     LoadedDocument out;
     {
-      Stmt& q = S("SELECT id,name,owner,create_time,update_time,revision,mesh,nodes FROM documents "
-                  "WHERE id=?");
+      Stmt& q = S("SELECT " SKL_DOCUMENT_COLUMNS " FROM documents WHERE id=?");
       q.BindText(1, id);
       int rc = sqlite3_step(q.get());
       if (rc == SQLITE_ROW) out.row = ReadDoc(q);
@@ -162,6 +203,7 @@ class SqliteStore final : public Store {
       if (rc == SQLITE_ROW && static_cast<std::uint64_t>(q.Int(0)) > out.row.revision) {
         out.row.revision = static_cast<std::uint64_t>(q.Int(0));
         out.row.update_time_ms = std::max(out.row.update_time_ms, q.Int(1));
+        out.row.counts.reset();  // of an older revision
       }
       q.Reset();
       if (rc != SQLITE_ROW && rc != SQLITE_DONE) return Error("reading revisions of " + id);
@@ -241,8 +283,8 @@ class SqliteStore final : public Store {
     Status st = [&]() -> Status {
       SKL_RETURN_IF_ERROR(InsertRevision(r.document, r.revision));
       if (r.write_row)
-        SKL_RETURN_IF_ERROR(
-            UpdateRowLocked(r.document, r.revision.revision, r.update_time_ms, r.nodes));
+        SKL_RETURN_IF_ERROR(UpdateRowLocked(r.document, r.revision.revision, r.update_time_ms,
+                                            r.nodes, r.counts));
       for (const StackChange& c : r.stack_changes) SKL_RETURN_IF_ERROR(ApplyStack(r.document, c));
       for (const auto& [user, blob] : r.selections)
         SKL_RETURN_IF_ERROR(PutSelectionLocked(r.document, user, blob));
@@ -260,22 +302,24 @@ class SqliteStore final : public Store {
         trim.Bind(2, static_cast<std::int64_t>(r.revision.revision) - kRequestsKept);
         SKL_RETURN_IF_ERROR(Done(trim));
       }
-      if (r.snapshot) SKL_RETURN_IF_ERROR(InsertSnapshot(r.document, r.revision.revision, *r.snapshot));
+      if (r.snapshot) SKL_RETURN_IF_ERROR(InsertSnapshot(r.document, r.snapshot_revision, *r.snapshot));
       return Status::Ok();
     }();
     return Finish(st);
   }
 
   Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
-                           std::int64_t update_time_ms, std::uint64_t nodes) override {
+                           std::int64_t update_time_ms, std::uint64_t nodes,
+                           const std::optional<DocumentCounts>& counts) override {
     std::lock_guard lock(mu_);
-    return UpdateRowLocked(id, revision, update_time_ms, nodes);
+    return UpdateRowLocked(id, revision, update_time_ms, nodes, counts);
   }
 
   StatusOr<std::vector<std::string>> DocumentsBehindTheirRevisions() override {
     std::lock_guard lock(mu_);
-    Stmt& q = S("SELECT d.id FROM documents d WHERE d.revision < "
-                "(SELECT MAX(r.revision) FROM revisions r WHERE r.doc = d.id)");
+    Stmt& q = S("SELECT d.id FROM documents d WHERE d.counts_revision IS NULL OR "
+                "d.counts_revision <> d.revision OR d.revision < "
+                "(SELECT MAX(r.revision) FROM revisions r WHERE r.doc = d.id) ORDER BY d.id");
     std::vector<std::string> out;
     int rc;
     while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) out.push_back(q.Text(0));
@@ -434,26 +478,60 @@ class SqliteStore final : public Store {
     return rc == SQLITE_ROW;
   }
 
+  // Creates the schema of a new store, upgrades an older one in place, and
+  // refuses a newer one before changing anything in it.
   Status Init() {
-    SKL_RETURN_IF_ERROR(Exec("PRAGMA journal_mode=WAL"));
-    SKL_RETURN_IF_ERROR(Exec(kSchema));
-    Stmt q(db_, "SELECT value FROM meta WHERE key='schema_version'");
-    int rc = sqlite3_step(q.get());
-    if (rc == SQLITE_ROW) {
-      int version = std::atoi(q.Text(0).c_str());
-      if (version > kSchemaVersion)
-        return Status::FailedPrecondition(
-            "the store was written by a newer SkeletonLab (schema " + std::to_string(version) +
-            ", this server knows " + std::to_string(kSchemaVersion) + "); refusing to open it");
-      if (version < 1) return Status(StatusCode::kDataLoss, "the store has a bad schema version");
-    } else if (rc == SQLITE_DONE) {
-      SKL_RETURN_IF_ERROR(Exec("INSERT INTO meta(key,value) VALUES('schema_version','" +
-                               std::to_string(kSchemaVersion) + "')"));
-    } else {
-      return Error("reading the schema version");
+    int version = 0;  // none: a new store (every version writes it at creation)
+    {
+      Stmt has_meta(db_, "SELECT 1 FROM sqlite_master WHERE type='table' AND name='meta'");
+      int rc = sqlite3_step(has_meta.get());
+      if (rc != SQLITE_ROW && rc != SQLITE_DONE) return Error("reading the schema version");
+      if (rc == SQLITE_ROW) {
+        Stmt q(db_, "SELECT value FROM meta WHERE key='schema_version'");
+        rc = sqlite3_step(q.get());
+        if (rc == SQLITE_ROW) {
+          version = std::atoi(q.Text(0).c_str());
+          if (version < 1)
+            return Status(StatusCode::kDataLoss, "the store has a bad schema version");
+        } else if (rc != SQLITE_DONE) {
+          return Error("reading the schema version");
+        }
+      }
     }
+    if (version > kSchemaVersion)
+      return Status::FailedPrecondition(
+          "the store was written by a newer SkeletonLab (schema " + std::to_string(version) +
+          ", this server knows " + std::to_string(kSchemaVersion) + "); refusing to open it");
+    SKL_RETURN_IF_ERROR(Exec("PRAGMA journal_mode=WAL"));
+    if (version == kSchemaVersion) return Exec(kSchema);
+    SKL_RETURN_IF_ERROR(Exec("BEGIN IMMEDIATE"));
+    Status st = [&]() -> Status {
+      if (version == 0) {
+        SKL_RETURN_IF_ERROR(Exec(kSchema));
+      } else {
+        for (const Migration& m : kMigrations) {
+          if (m.to <= version) continue;
+          Status step = Exec(m.sql);
+          if (!step.ok())
+            return Status(step.code(), "upgrading the store to schema " + std::to_string(m.to) +
+                                           ": " + step.message());
+        }
+        SKL_RETURN_IF_ERROR(Exec(kSchema));
+      }
+      return Exec("INSERT OR REPLACE INTO meta(key,value) VALUES('schema_version','" +
+                  std::to_string(kSchemaVersion) + "')");
+    }();
+    if (!st.ok()) {
+      Exec("ROLLBACK").ok();
+      return st;
+    }
+    SKL_RETURN_IF_ERROR(Exec("COMMIT"));
+    if (version != 0) upgraded_from_ = version;
     return Status::Ok();
   }
+
+  // The schema version the store had before Init upgraded it (0: none).
+  int upgraded_from() const { return upgraded_from_; }
 
   Status QuickCheck() {
     Stmt q(db_, "PRAGMA quick_check");
@@ -508,6 +586,7 @@ class SqliteStore final : public Store {
     return Done(S("COMMIT"));
   }
 
+  // A row from the columns of SKL_DOCUMENT_COLUMNS.
   DocumentRow ReadDoc(Stmt& q) {
     DocumentRow r;
     r.id = q.Text(0);
@@ -518,7 +597,38 @@ class SqliteStore final : public Store {
     r.revision = static_cast<std::uint64_t>(q.Int(5));
     r.mesh = q.Text(6);
     r.nodes = static_cast<std::uint64_t>(q.Int(7));
+    // Counts of another revision than the row's are not its counts.
+    if (sqlite3_column_type(q.get(), 17) != SQLITE_NULL &&
+        static_cast<std::uint64_t>(q.Int(17)) == r.revision) {
+      auto u = [&](int c) { return static_cast<std::uint64_t>(q.Int(c)); };
+      DocumentCounts& c = r.counts.emplace();
+      c.links = u(8);
+      c.components = u(9);
+      c.loops = u(10);
+      c.branches = u(11);
+      c.leaf = u(12);
+      c.joint = u(13);
+      c.branching = u(14);
+      c.articulation = u(15);
+      c.isolated = u(16);
+    }
     return r;
+  }
+
+  // Binds the columns links .. counts_revision from `first` on: `counts` as
+  // of `revision`, or none.
+  static void BindCounts(Stmt& q, int first, std::uint64_t revision,
+                         const std::optional<DocumentCounts>& counts) {
+    DocumentCounts c = counts.value_or(DocumentCounts{});
+    int i = first;
+    for (std::uint64_t v : {c.links, c.components, c.loops, c.branches, c.leaf, c.joint,
+                            c.branching, c.articulation, c.isolated})
+      q.Bind(i++, static_cast<std::int64_t>(v));
+    if (counts) {
+      q.Bind(i, static_cast<std::int64_t>(revision));
+    } else {
+      sqlite3_bind_null(q.get(), i);
+    }
   }
 
   Status InsertRevision(const std::string& doc, const RevisionRow& r) {
@@ -582,13 +692,27 @@ class SqliteStore final : public Store {
   }
 
   Status UpdateRowLocked(const std::string& id, std::uint64_t revision,
-                         std::int64_t update_time_ms, std::uint64_t nodes) {
-    Stmt& d = S("UPDATE documents SET revision=?, update_time=MAX(update_time, ?), nodes=? "
-                "WHERE id=?");
+                         std::int64_t update_time_ms, std::uint64_t nodes,
+                         const std::optional<DocumentCounts>& counts) {
+    if (!counts) {
+      // The stored counts stay, as of their older revision: ReadDoc and
+      // DocumentsBehindTheirRevisions treat them as unknown.
+      Stmt& d = S("UPDATE documents SET revision=?, update_time=MAX(update_time, ?), nodes=? "
+                  "WHERE id=?");
+      d.Bind(1, static_cast<std::int64_t>(revision));
+      d.Bind(2, update_time_ms);
+      d.Bind(3, static_cast<std::int64_t>(nodes));
+      d.BindText(4, id);
+      return Done(d);
+    }
+    Stmt& d = S("UPDATE documents SET revision=?, update_time=MAX(update_time, ?), nodes=?, "
+                "links=?, components=?, loops=?, branches=?, leaf=?, joint=?, branching=?, "
+                "articulation=?, isolated=?, counts_revision=? WHERE id=?");
     d.Bind(1, static_cast<std::int64_t>(revision));
     d.Bind(2, update_time_ms);
     d.Bind(3, static_cast<std::int64_t>(nodes));
-    d.BindText(4, id);
+    BindCounts(d, 4, revision, counts);
+    d.BindText(14, id);
     return Done(d);
   }
 
@@ -641,6 +765,7 @@ class SqliteStore final : public Store {
   std::mutex mu_;
   sqlite3* db_;
   int lock_fd_;
+  int upgraded_from_ = 0;
   std::map<std::string, std::unique_ptr<Stmt>> statements_;
 };
 
@@ -681,6 +806,11 @@ StatusOr<std::unique_ptr<Store>> OpenSqliteStore(const std::string& data_dir, Sy
   // A file that is not a database, or a damaged one, fails here: refuse it.
   if (st.ok()) st = store->QuickCheck();
   if (st.ok()) st = store->Init();
+  if (st.ok() && store->upgraded_from() != 0)
+    Log(LogLevel::kInfo, "store upgraded",
+        {{"path", path},
+         {"from_schema", std::to_string(store->upgraded_from())},
+         {"to_schema", std::to_string(kSchemaVersion)}});
   if (st.ok())
     st = store->Exec(sync == SyncMode::kFull ? "PRAGMA synchronous=FULL"
                                              : "PRAGMA synchronous=NORMAL");

@@ -19,6 +19,24 @@
 
 namespace skeletonlab::server {
 
+// The counts of a document's skeleton that a listing shows besides its nodes
+// (v1::Document's links, components, loops, branches and kinds), kept in the
+// document row so that listing a document that is not in memory needs no
+// pass over its skeleton. Conversions: document_counts.h.
+struct DocumentCounts {
+  std::uint64_t links = 0;
+  std::uint64_t components = 0;
+  std::uint64_t loops = 0;
+  std::uint64_t branches = 0;
+  // Nodes by kind (see v1::KindCounts).
+  std::uint64_t leaf = 0;
+  std::uint64_t joint = 0;
+  std::uint64_t branching = 0;
+  std::uint64_t articulation = 0;
+  std::uint64_t isolated = 0;
+  bool operator==(const DocumentCounts&) const = default;
+};
+
 struct DocumentRow {
   std::string id;
   std::string name;
@@ -28,6 +46,11 @@ struct DocumentRow {
   std::uint64_t revision = 0;
   std::string mesh;  // attached mesh id, empty when none
   std::uint64_t nodes = 0;  // node count at `revision` (for listings)
+  // The other counts at `revision` (for listings). nullopt when the store has
+  // none for that revision: the row was written without them (a commit that
+  // moved the revision, see CommitRecord::counts), or by a store of schema 1;
+  // DocumentsBehindTheirRevisions then names the document.
+  std::optional<DocumentCounts> counts;
 };
 
 struct RevisionRow {
@@ -59,14 +82,22 @@ struct CommitRecord {
   RevisionRow revision;
   std::int64_t update_time_ms = 0;
   std::uint64_t nodes = 0;  // node count after the revision
+  // With write_row: the other counts after the revision, when the server has
+  // them. nullopt leaves the row's counts unknown (DocumentRow::counts) until
+  // the next UpdateDocumentRow that has them.
+  std::optional<DocumentCounts> counts;
   std::vector<StackChange> stack_changes;
   // Selections changed by the commit (deleted nodes leave them): user -> blob.
   std::vector<std::pair<std::string, std::string>> selections;
   // The idempotency record of the request, when it had a request id.
   std::string request_user, request_id, request_response;
-  // A full snapshot at this revision (serialized skeletonlab.v1.Skeleton), when due.
+  // A full snapshot (serialized StoredSnapshot), when due, of the document at
+  // `snapshot_revision`: the server takes it of the state the commit starts
+  // from (its memory changes only after the commit), so usually the revision
+  // before this one.
   std::optional<std::string> snapshot;
-  // Also write the document row's revision, update time and node count. Most
+  std::uint64_t snapshot_revision = 0;
+  // Also write the document row's revision, update time and counts. Most
   // commits leave them (one page write less per edit): the revisions are the
   // truth, LoadDocument reads the latest one, and the server writes the row
   // with snapshots, at shutdown and after a crash (DocumentsBehindTheirRevisions).
@@ -115,11 +146,14 @@ class Store {
   // Appends a revision and everything that goes with it atomically; returns
   // after the transaction committed (durably, as the store's sync mode says).
   virtual Status Commit(const CommitRecord& record) = 0;
-  // Writes a document row's revision, update time and node count.
+  // Writes a document row's revision, update time and counts at `revision`
+  // (`counts` nullopt: not known, see DocumentRow::counts).
   virtual Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
-                                   std::int64_t update_time_ms, std::uint64_t nodes) = 0;
-  // The documents whose row lags their latest stored revision (the server
-  // stopped without writing it): their listing needs repairing.
+                                   std::int64_t update_time_ms, std::uint64_t nodes,
+                                   const std::optional<DocumentCounts>& counts) = 0;
+  // The documents whose listing needs repairing: their row lags their latest
+  // stored revision (the server stopped without writing it), or has no counts
+  // for its revision (DocumentRow::counts).
   virtual StatusOr<std::vector<std::string>> DocumentsBehindTheirRevisions() = 0;
   // Revisions in [from, to], oldest first.
   virtual StatusOr<std::vector<RevisionRow>> Revisions(const std::string& doc,

@@ -22,4 +22,11 @@ if(TARGET skeletonlab-server)
   target_compile_definitions(skeletonlab-bench PRIVATE
     SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>")
   add_dependencies(skeletonlab-bench skeletonlab-server)
+  # skeletonlab-isolation-bench: latency while a long operation runs, and memory.
+  add_executable(skeletonlab-isolation-bench isolation_bench.cc)
+  target_link_libraries(skeletonlab-isolation-bench PRIVATE skeletonlab::proto gRPC::grpc++
+                        skeletonlab_free_port skeletonlab_warnings)
+  target_compile_definitions(skeletonlab-isolation-bench PRIVATE
+    SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>")
+  add_dependencies(skeletonlab-isolation-bench skeletonlab-server)
 endif()

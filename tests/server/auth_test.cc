@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
+#include <map>
 #include <set>
 #include <thread>
 
@@ -229,6 +230,63 @@ TEST(AuthTest, IdentityReloadsAChangedFileAndKeepsUsersOfABrokenOne) {
   EXPECT_EQ((*identity)->user_count(), 1u);
   EXPECT_EQ(AuthIdentity::Open(path).status().code(), StatusCode::kInvalidArgument);
   EXPECT_EQ(AuthIdentity::Open(dir.path() + "/absent").status().code(), StatusCode::kNotFound);
+}
+
+// Revocation: a reload that drops a user or renews their token runs the
+// watches of exactly those users, once; a watch for credentials that are no
+// longer valid is refused; a watch that goes unregisters.
+TEST(AuthTest, ReloadRevokesTheWatchesOfRemovedAndRenewedUsers) {
+  TempDir dir;
+  std::string path = dir.path() + "/users";
+  std::map<std::string, std::string> tokens;
+  for (const char* name : {"alice", "bob", "carol"}) {
+    StatusOr<std::string> t = AddUser(path, name, false);
+    ASSERT_TRUE(t.ok()) << t.status().ToString();
+    tokens[name] = *t;
+  }
+  // Checked only by Reload: nothing changes behind the test's back.
+  auto identity = AuthIdentity::Open(path, std::chrono::hours(1));
+  ASSERT_TRUE(identity.ok()) << identity.status().ToString();
+  const AuthIdentity& id = **identity;
+  std::map<std::string, int> revoked;
+  std::map<std::string, std::unique_ptr<CredentialWatch>> watches;
+  for (const auto& [name, token] : tokens) {
+    auto w = id.WatchToken(token, name, [&revoked, name = name] { ++revoked[name]; });
+    ASSERT_TRUE(w.ok()) << w.status().ToString();
+    watches[name] = std::move(w).value();
+  }
+  EXPECT_EQ(id.watch_count(), 3u);
+  // A token that names someone else is not theirs to watch.
+  auto wrong = id.WatchToken(tokens["alice"], "bob", [] {});
+  EXPECT_EQ(wrong.status().code(), StatusCode::kUnauthenticated);
+  EXPECT_EQ(id.watch_count(), 3u);
+
+  ASSERT_TRUE(RemoveUser(path, "alice").ok());
+  StatusOr<std::string> renewed = AddUser(path, "bob", /*replace=*/true);
+  ASSERT_TRUE(renewed.ok());
+  EXPECT_TRUE(revoked.empty());
+  id.Reload();
+  EXPECT_EQ(revoked, (std::map<std::string, int>{{"alice", 1}, {"bob", 1}}));
+  EXPECT_EQ(id.watch_count(), 1u);
+  // Their old credentials cannot be watched any more; bob's new ones can.
+  auto old_bob = id.WatchToken(tokens["bob"], "bob", [] {});
+  EXPECT_EQ(old_bob.status().code(), StatusCode::kUnauthenticated);
+  EXPECT_EQ(old_bob.status().reason(), "CREDENTIALS_REVOKED");
+  auto new_bob = id.WatchToken(*renewed, "bob", [&revoked] { ++revoked["bob"]; });
+  ASSERT_TRUE(new_bob.ok());
+  EXPECT_EQ(id.watch_count(), 2u);
+  // A reload without a change, or with a change that revokes no one, tells
+  // no one; a broken file keeps the users and revokes nothing.
+  id.Reload();
+  ASSERT_TRUE(AddUser(path, "dave", false).ok());
+  id.Reload();
+  WriteFileText(path, ReadFileText(path) + "this line is not valid\n");
+  id.Reload();
+  EXPECT_EQ(revoked, (std::map<std::string, int>{{"alice", 1}, {"bob", 1}}));
+  // A watch that goes unregisters; the revoked ones are gone already.
+  watches.clear();
+  new_bob->reset();
+  EXPECT_EQ(id.watch_count(), 0u);
 }
 
 }  // namespace

@@ -1,8 +1,11 @@
 // The API through an in-process channel: every service, the error codes and
 // details, undo conflicts between users, idempotent retries, the change feed,
-// and recovery after a restart.
+// and recovery after a restart (the listing's counts included, from a store of
+// an older schema too).
 #include <gtest/gtest.h>
+#include <sqlite3.h>
 
+#include <map>
 #include <optional>
 #include <thread>
 
@@ -448,6 +451,131 @@ TEST_F(ProtocolTest, FullUndoStackSurvivesRestarts) {
   for (int i = 0; i < 1000; ++i)
     ASSERT_TRUE(server_.edits()->Redo(As("alice").get(), undo, &ur).ok()) << i;
   EXPECT_DOUBLE_EQ(XOf(Fetch(id), 0), x0 + 1100);
+}
+
+// What a listing shows of a document's counts.
+std::string ListedCounts(const v1::Document& d) {
+  const v1::KindCounts& k = d.kinds();
+  return "nodes " + std::to_string(d.nodes()) + " links " + std::to_string(d.links()) +
+         " components " + std::to_string(d.components()) + " loops " + std::to_string(d.loops()) +
+         " branches " + std::to_string(d.branches()) + " kinds " + std::to_string(k.leaf()) + "/" +
+         std::to_string(k.joint()) + "/" + std::to_string(k.branching()) + "/" +
+         std::to_string(k.articulation()) + "/" + std::to_string(k.isolated());
+}
+
+// Documents of every shape, some edited after their creation, keyed by id:
+// what GetDocument (which counts the live skeleton) says of them.
+std::map<std::string, std::string> MakeShapes(TestServer& server) {
+  auto docs = server.documents();
+  auto edits = server.edits();
+  std::map<std::string, std::string> out;
+  auto create = [&](const v1::Skeleton& s) {
+    v1::CreateDocumentRequest req;
+    *req.mutable_skeleton() = s;
+    v1::Document d;
+    EXPECT_TRUE(docs->CreateDocument(As("alice").get(), req, &d).ok());
+    return d.id();
+  };
+  auto apply = [&](const std::string& id, const v1::Command& c) {
+    v1::ApplyCommandsRequest req;
+    req.set_document(id);
+    *req.add_commands() = c;
+    v1::ApplyCommandsResponse resp;
+    grpc::Status st = edits->ApplyCommands(As("alice").get(), req, &resp);
+    EXPECT_TRUE(st.ok()) << st.error_message();
+  };
+  std::string chain = create(ChainProto(6));
+  std::string loop = create(ChainProto(6));
+  v1::Command link;
+  link.mutable_link()->set_a(0);
+  link.mutable_link()->set_b(5);
+  apply(loop, link);
+  std::string split = create(ChainProto(7));
+  v1::Command remove;
+  remove.mutable_remove()->add_nodes(3);
+  apply(split, remove);
+  // A star: three arms of two nodes around node 0, and a lone node.
+  v1::Skeleton star;
+  for (int i = 0; i <= 7; ++i) {
+    v1::Node* n = star.add_nodes();
+    n->set_id(i);
+    n->mutable_position()->set_x(i);
+    n->mutable_position()->set_y(i % 3);
+    n->set_radius(0.25);
+  }
+  const int kArms[][2] = {{0, 1}, {1, 2}, {0, 3}, {3, 4}, {0, 5}, {5, 6}};
+  for (const auto& arm : kArms) {
+    v1::Link* l = star.add_links();
+    l->set_a(arm[0]);
+    l->set_b(arm[1]);
+  }
+  star.set_next_id(8);
+  std::string starred = create(star);
+  for (const std::string& id : {chain, loop, split, starred}) {
+    v1::GetDocumentRequest get;
+    get.set_id(id);
+    v1::GetDocumentResponse resp;
+    EXPECT_TRUE(docs->GetDocument(As("alice").get(), get, &resp).ok());
+    out[id] = ListedCounts(resp.document());
+  }
+  return out;
+}
+
+std::map<std::string, std::string> Listed(TestServer& server) {
+  v1::ListDocumentsResponse list;
+  EXPECT_TRUE(server.documents()->ListDocuments(As("alice").get(), {}, &list).ok());
+  std::map<std::string, std::string> out;
+  for (const v1::Document& d : list.documents()) out[d.id()] = ListedCounts(d);
+  return out;
+}
+
+// After a restart the documents not opened since are listed from their stored
+// rows: with the counts of their latest revision, links and loops included,
+// not only their nodes.
+TEST_F(ProtocolTest, ListingAfterRestartHasEveryCount) {
+  std::map<std::string, std::string> shapes = MakeShapes(server_);
+  ASSERT_EQ(shapes.size(), 4u);
+  EXPECT_EQ(Listed(server_), shapes);  // live documents
+  server_.Restart();
+  EXPECT_EQ(Listed(server_), shapes);  // stored rows
+  server_.Restart();
+  EXPECT_EQ(Listed(server_), shapes);
+}
+
+// A store written by schema 1 (rows with nodes only) is upgraded at start and
+// its listing repaired before the first call: every count is right.
+TEST(ProtocolUpgradeTest, ListingOfASchemaOneStoreIsRepairedAtStart) {
+  TempDir dir;
+  std::string data = dir.path() + "/data";
+  std::map<std::string, std::string> shapes;
+  {
+    TestServer server(data);
+    shapes = MakeShapes(server);
+  }
+  // The documents table as schema 1 had it, and its version.
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open((data + "/skeletonlab.db").c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  int rc = sqlite3_exec(db, R"sql(
+BEGIN;
+CREATE TABLE documents_v1(
+  id TEXT PRIMARY KEY, name TEXT NOT NULL, owner TEXT NOT NULL,
+  create_time INTEGER NOT NULL, update_time INTEGER NOT NULL,
+  revision INTEGER NOT NULL, mesh TEXT NOT NULL DEFAULT '', nodes INTEGER NOT NULL DEFAULT 0);
+INSERT INTO documents_v1
+  SELECT id, name, owner, create_time, update_time, revision, mesh, nodes FROM documents;
+DROP TABLE documents;
+ALTER TABLE documents_v1 RENAME TO documents;
+UPDATE meta SET value='1' WHERE key='schema_version';
+COMMIT;
+)sql",
+                        nullptr, nullptr, &err);
+  std::string message = err ? err : "";
+  sqlite3_free(err);
+  sqlite3_close(db);
+  ASSERT_EQ(rc, SQLITE_OK) << message;
+  TestServer server(data);
+  EXPECT_EQ(Listed(server), shapes);
 }
 
 TEST_F(ProtocolTest, CopyAndPasteAcrossDocuments) {

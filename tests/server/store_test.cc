@@ -1,9 +1,11 @@
 // The embedded store: one server per data directory, refusal of corrupt and
-// newer stores (never a reset).
+// newer stores (never a reset), the upgrade of older ones in place, and the
+// listing's counts in the document rows.
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
 #include <fstream>
+#include <optional>
 
 #include "server_test_util.h"
 #include "store/store.h"
@@ -50,6 +52,208 @@ TEST(StoreTest, NewerSchemaIsRefused) {
   auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
   EXPECT_EQ(s.status().code(), StatusCode::kFailedPrecondition);
   EXPECT_NE(s.status().message().find("newer"), std::string::npos);
+}
+
+// The schema of version 1, as that version created it (with one document).
+constexpr char kSchemaV1[] = R"sql(
+CREATE TABLE meta(key TEXT PRIMARY KEY, value TEXT NOT NULL);
+CREATE TABLE documents(
+  id TEXT PRIMARY KEY, name TEXT NOT NULL, owner TEXT NOT NULL,
+  create_time INTEGER NOT NULL, update_time INTEGER NOT NULL,
+  revision INTEGER NOT NULL, mesh TEXT NOT NULL DEFAULT '', nodes INTEGER NOT NULL DEFAULT 0);
+CREATE TABLE revisions(
+  doc TEXT NOT NULL, revision INTEGER NOT NULL, author TEXT NOT NULL, time INTEGER NOT NULL,
+  op TEXT NOT NULL, kind TEXT NOT NULL, summary TEXT NOT NULL, delta BLOB NOT NULL,
+  PRIMARY KEY(doc, revision)) WITHOUT ROWID;
+CREATE TABLE snapshots(
+  doc TEXT NOT NULL, revision INTEGER NOT NULL, skeleton BLOB NOT NULL,
+  PRIMARY KEY(doc, revision)) WITHOUT ROWID;
+CREATE TABLE stacks(
+  doc TEXT NOT NULL, user TEXT NOT NULL, stack INTEGER NOT NULL, seq INTEGER NOT NULL,
+  step BLOB NOT NULL, PRIMARY KEY(doc, user, stack, seq)) WITHOUT ROWID;
+CREATE TABLE selections(
+  doc TEXT NOT NULL, user TEXT NOT NULL, state BLOB NOT NULL,
+  PRIMARY KEY(doc, user)) WITHOUT ROWID;
+CREATE TABLE comments(
+  doc TEXT NOT NULL, id TEXT NOT NULL, data BLOB NOT NULL,
+  PRIMARY KEY(doc, id)) WITHOUT ROWID;
+CREATE TABLE shares(
+  doc TEXT NOT NULL, user TEXT NOT NULL, role TEXT NOT NULL,
+  PRIMARY KEY(doc, user)) WITHOUT ROWID;
+CREATE TABLE requests(
+  doc TEXT NOT NULL, user TEXT NOT NULL, request_id TEXT NOT NULL, revision INTEGER NOT NULL,
+  response BLOB NOT NULL, PRIMARY KEY(doc, user, request_id)) WITHOUT ROWID;
+CREATE TABLE clipboards(user TEXT PRIMARY KEY, data BLOB NOT NULL);
+CREATE TABLE meshes(
+  id TEXT PRIMARY KEY, name TEXT NOT NULL, info BLOB NOT NULL, data BLOB NOT NULL);
+CREATE INDEX shares_by_user ON shares(user);
+CREATE TABLE mesh_users(
+  mesh TEXT NOT NULL, user TEXT NOT NULL, PRIMARY KEY(mesh, user)) WITHOUT ROWID;
+INSERT INTO meta VALUES('schema_version', '1');
+INSERT INTO documents VALUES('d1', 'old', 'alice', 1000, 2000, 2, '', 3);
+INSERT INTO revisions VALUES('d1', 0, 'alice', 1000, 'create', 'create', '', x'');
+INSERT INTO revisions VALUES('d1', 1, 'alice', 1500, 'move', 'edit', '', x'');
+INSERT INTO revisions VALUES('d1', 2, 'alice', 2000, 'move', 'edit', '', x'');
+INSERT INTO snapshots VALUES('d1', 0, x'');
+)sql";
+
+void Sql(const std::string& db_path, const std::string& sql) {
+  sqlite3* db = nullptr;
+  ASSERT_EQ(sqlite3_open(db_path.c_str(), &db), SQLITE_OK);
+  char* err = nullptr;
+  int rc = sqlite3_exec(db, sql.c_str(), nullptr, nullptr, &err);
+  std::string message = err ? err : "";
+  sqlite3_free(err);
+  sqlite3_close(db);
+  ASSERT_EQ(rc, SQLITE_OK) << message;
+}
+
+std::string SchemaVersion(const std::string& db_path) {
+  sqlite3* db = nullptr;
+  std::string version;
+  if (sqlite3_open(db_path.c_str(), &db) == SQLITE_OK) {
+    sqlite3_stmt* q = nullptr;
+    if (sqlite3_prepare_v2(db, "SELECT value FROM meta WHERE key='schema_version'", -1, &q,
+                           nullptr) == SQLITE_OK &&
+        sqlite3_step(q) == SQLITE_ROW)
+      version = reinterpret_cast<const char*>(sqlite3_column_text(q, 0));
+    sqlite3_finalize(q);
+  }
+  sqlite3_close(db);
+  return version;
+}
+
+server::DocumentCounts SomeCounts() {
+  server::DocumentCounts c;
+  c.links = 2;
+  c.components = 1;
+  c.loops = 0;
+  c.branches = 1;
+  c.leaf = 2;
+  c.joint = 1;
+  return c;
+}
+
+// A store of schema 1 is upgraded in place: its rows keep what they had, have
+// no counts until the server writes them (so the document is named for
+// repair), and report them once written; the upgraded store opens as it is.
+TEST(StoreTest, SchemaOneIsUpgradedInPlaceAndItsRowsAwaitTheirCounts) {
+  TempDir dir;
+  std::string db = dir.path() + "/skeletonlab.db";
+  Sql(db, kSchemaV1);
+  {
+    auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    auto rows = (*s)->ListDocuments();
+    ASSERT_TRUE(rows.ok()) << rows.status().ToString();
+    ASSERT_EQ(rows->size(), 1u);
+    const server::DocumentRow& row = rows->front();
+    EXPECT_EQ(row.id, "d1");
+    EXPECT_EQ(row.name, "old");
+    EXPECT_EQ(row.owner, "alice");
+    EXPECT_EQ(row.revision, 2u);
+    EXPECT_EQ(row.nodes, 3u);
+    EXPECT_EQ(row.update_time_ms, 2000);
+    EXPECT_FALSE(row.counts.has_value());
+    auto behind = (*s)->DocumentsBehindTheirRevisions();
+    ASSERT_TRUE(behind.ok());
+    EXPECT_EQ(*behind, std::vector<std::string>{"d1"});
+    // The repair writes the row with its counts.
+    ASSERT_TRUE((*s)->UpdateDocumentRow("d1", 2, 2000, 3, SomeCounts()).ok());
+    rows = (*s)->ListDocuments();
+    ASSERT_TRUE(rows.ok());
+    ASSERT_TRUE(rows->front().counts.has_value());
+    EXPECT_EQ(*rows->front().counts, SomeCounts());
+    behind = (*s)->DocumentsBehindTheirRevisions();
+    ASSERT_TRUE(behind.ok());
+    EXPECT_TRUE(behind->empty());
+    auto loaded = (*s)->LoadDocument("d1");
+    ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+    EXPECT_EQ(loaded->row.counts, SomeCounts());
+  }
+  EXPECT_EQ(SchemaVersion(db), "2");
+  auto again = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  auto rows = (*again)->ListDocuments();
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(rows->front().counts, SomeCounts());
+}
+
+// Counts are of one revision: a row written at a later revision without them
+// (a commit, or LoadDocument finding later revisions) has none, and is named
+// for repair until a write brings them.
+TEST(StoreTest, CountsAreOfTheRowsRevision) {
+  TempDir dir;
+  auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  server::DocumentRow row;
+  row.id = "d1";
+  row.name = "new";
+  row.owner = "alice";
+  row.nodes = 3;
+  row.counts = SomeCounts();
+  server::RevisionRow first;
+  first.kind = first.op = "create";
+  ASSERT_TRUE((*s)->CreateDocument(row, first, "").ok());
+  auto rows = (*s)->ListDocuments();
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(rows->front().counts, SomeCounts());
+  auto behind = (*s)->DocumentsBehindTheirRevisions();
+  ASSERT_TRUE(behind.ok());
+  EXPECT_TRUE(behind->empty());
+  // A commit that leaves the row: the row lags, and LoadDocument (which reads
+  // the latest revision) has no counts for it.
+  server::CommitRecord c;
+  c.document = "d1";
+  c.revision.revision = 1;
+  c.revision.kind = c.revision.op = "edit";
+  c.nodes = 4;
+  ASSERT_TRUE((*s)->Commit(c).ok());
+  auto loaded = (*s)->LoadDocument("d1");
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
+  EXPECT_EQ(loaded->row.revision, 1u);
+  EXPECT_FALSE(loaded->row.counts.has_value());
+  behind = (*s)->DocumentsBehindTheirRevisions();
+  ASSERT_TRUE(behind.ok());
+  EXPECT_EQ(*behind, std::vector<std::string>{"d1"});
+  // A commit that writes the row without counts: not behind in revision, but
+  // still without counts.
+  c.revision.revision = 2;
+  c.write_row = true;
+  ASSERT_TRUE((*s)->Commit(c).ok());
+  rows = (*s)->ListDocuments();
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(rows->front().revision, 2u);
+  EXPECT_EQ(rows->front().nodes, 4u);
+  EXPECT_FALSE(rows->front().counts.has_value());
+  behind = (*s)->DocumentsBehindTheirRevisions();
+  ASSERT_TRUE(behind.ok());
+  EXPECT_EQ(*behind, std::vector<std::string>{"d1"});
+  // One with them.
+  server::DocumentCounts more = SomeCounts();
+  more.links = 3;
+  c.revision.revision = 3;
+  c.counts = more;
+  ASSERT_TRUE((*s)->Commit(c).ok());
+  rows = (*s)->ListDocuments();
+  ASSERT_TRUE(rows.ok());
+  EXPECT_EQ(rows->front().counts, more);
+  behind = (*s)->DocumentsBehindTheirRevisions();
+  ASSERT_TRUE(behind.ok());
+  EXPECT_TRUE(behind->empty());
+}
+
+// A store of a newer schema is refused before anything in it changes.
+TEST(StoreTest, NewerSchemaIsLeftUntouched) {
+  TempDir dir;
+  std::string db = dir.path() + "/skeletonlab.db";
+  Sql(db, kSchemaV1);
+  Sql(db, "UPDATE meta SET value='3' WHERE key='schema_version'");
+  auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
+  EXPECT_EQ(s.status().code(), StatusCode::kFailedPrecondition);
+  EXPECT_EQ(SchemaVersion(db), "3");
+  // No column of version 2 was added.
+  Sql(db, "INSERT INTO documents VALUES('d2', 'x', 'bob', 1, 1, 0, '', 0)");
 }
 
 }  // namespace

@@ -1,4 +1,5 @@
 #include "skeletonlab/algo/catmull_rom.h"
+#include "skeletonlab/interrupt.h"
 
 #include <algorithm>
 #include <cmath>
@@ -71,6 +72,7 @@ std::vector<PolylineSample> ResampleCatmullRom(std::span<const Point> points,
   Point prev = points[0];
   for (std::size_t seg = 0; seg + 1 < n; ++seg) {
     for (std::size_t k = 1; k <= sub; ++k) {
+      PollInterrupt();
       Point q = eval(seg, double(k) / double(sub));
       table.push_back(table.back() + (q - prev).norm());
       prev = q;
@@ -83,6 +85,7 @@ std::vector<PolylineSample> ResampleCatmullRom(std::span<const Point> points,
   out.push_back({points[0], radii[0]});
   std::size_t pos = 0;  // table[pos] <= target <= table[pos + 1]
   for (std::size_t j = 1; j + 1 < count; ++j) {
+    PollInterrupt();
     double target = total * double(j) / double(count - 1);
     while (pos + 2 < table.size() && table[pos + 1] < target) ++pos;
     double step = table[pos + 1] - table[pos];

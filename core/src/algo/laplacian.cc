@@ -1,4 +1,5 @@
 #include "skeletonlab/algo/laplacian.h"
+#include "skeletonlab/interrupt.h"
 
 #include <vector>
 
@@ -24,6 +25,7 @@ void LaplacianSmooth(std::span<Point> points, std::span<double> radii,
   };
   for (int it = 0; it < options.iterations; ++it) {
     for (std::size_t i = 0; i < n; ++i) {
+      PollInterrupt();
       if (!moves(i)) continue;
       std::size_t prev = i == 0 ? n - 1 : i - 1;
       std::size_t next = i + 1 == n ? 0 : i + 1;

@@ -1,4 +1,5 @@
 #include "skeletonlab/algo/polyline.h"
+#include "skeletonlab/interrupt.h"
 
 #include <algorithm>
 #include <limits>
@@ -58,6 +59,7 @@ std::vector<PolylineSample> ResampleByArcLength(std::span<const Point> points,
   if (total <= 0) {
     // Zero length: spread over vertex indices (radii may still differ).
     for (std::size_t j = 0; j < count; ++j) {
+      PollInterrupt();
       double u = double(j) * double(n - 1) / double(count - 1);
       std::size_t i = std::min<std::size_t>(static_cast<std::size_t>(u), n - 2);
       double t = u - double(i);
@@ -69,6 +71,7 @@ std::vector<PolylineSample> ResampleByArcLength(std::span<const Point> points,
   out.push_back({points[0], radii[0]});
   std::size_t seg = 0;  // current segment: cum[seg] <= target <= cum[seg + 1]
   for (std::size_t j = 1; j + 1 < count; ++j) {
+    PollInterrupt();
     double target = total * double(j) / double(count - 1);
     while (seg + 2 < n && cum[seg + 1] < target) ++seg;
     double len = cum[seg + 1] - cum[seg];

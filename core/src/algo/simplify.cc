@@ -1,4 +1,5 @@
 #include "skeletonlab/algo/simplify.h"
+#include "skeletonlab/interrupt.h"
 
 #include <algorithm>
 #include <cstdlib>
@@ -27,6 +28,7 @@ bool Before(const Candidate& x, const Candidate& y) {  // x is a worse pick than
 Candidate Farthest(std::span<const Point> points, std::size_t lo, std::size_t hi) {
   Candidate best;
   for (std::size_t i = lo + 1; i < hi; ++i) {
+    PollInterrupt();
     Candidate c{PointSegmentDistance(points[i], points[lo], points[hi]),
                 static_cast<std::size_t>(
                     std::llabs(static_cast<long long>(2 * i) - static_cast<long long>(lo + hi))),
@@ -54,6 +56,7 @@ void Refine(std::span<const Point> points, double tolerance, std::size_t min_int
   std::size_t interior = kept->size() >= 2 ? kept->size() - 2 : 0;
   std::vector<std::size_t> added;
   while (!queue.empty()) {
+    PollInterrupt();
     Stretch top = queue.top();
     if (!(top.pick.deviation > tolerance) && interior >= min_interior) break;
     queue.pop();

@@ -3,6 +3,7 @@
 // the exact crossings are computed here in double precision from the mesh's
 // own vertices, so that faces sharing an edge agree on every crossing point.
 #include "skeletonlab/cgal/surface_index.h"
+#include "skeletonlab/interrupt.h"
 
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
@@ -85,6 +86,7 @@ class AabbSurfaceQuery final : public SurfaceQuery {
   Vec3 BoundsMax() const override { return max_; }
 
   SurfacePoint Closest(const Vec3& p) const override {
+    PollInterrupt();
     auto [point, it] = tree_.closest_point_and_primitive(ToCgal(p));
     std::size_t i = static_cast<std::size_t>(it - triangles_.cbegin());
     SurfacePoint out;
@@ -96,6 +98,7 @@ class AabbSurfaceQuery final : public SurfaceQuery {
   }
 
   bool IsInside(const Vec3& p) const override {
+    PollInterrupt();
     if (!p.allFinite()) return false;
     if ((p.array() < min_.array()).any() || (p.array() > max_.array()).any()) return false;
     int inside = 0, outside = 0;
@@ -112,6 +115,7 @@ class AabbSurfaceQuery final : public SurfaceQuery {
   }
 
   std::vector<RayHit> CastRay(const Vec3& origin, const Vec3& direction) const override {
+    PollInterrupt();
     std::vector<RayHit> hits;
     if (!origin.allFinite() || !direction.allFinite() || direction.squaredNorm() == 0) return hits;
     std::vector<Primitive::Id> candidates;
@@ -136,6 +140,7 @@ class AabbSurfaceQuery final : public SurfaceQuery {
   }
 
   std::vector<SectionCurve> Section(const Vec3& point, const Vec3& normal) const override {
+    PollInterruptNow();  // a section costs milliseconds on a large mesh
     std::vector<SectionCurve> curves;
     if (!point.allFinite() || !normal.allFinite() || normal.squaredNorm() == 0) return curves;
     const Vec3 n = normal.normalized();

@@ -4,12 +4,20 @@
 #include <string>
 #include <utility>
 
+#include "skeletonlab/interrupt.h"
+
 namespace skeletonlab {
 
 StatusOr<OpResult> RunCommand(const BatchCommand& command, const Skeleton& s) {
   if (!command) return Status::InvalidArgument("empty command").WithReason("EMPTY_COMMAND");
   try {
-    return command(s);
+    StatusOr<OpResult> r = command(s);
+    // Ids are the one resource an edit consumes from the document itself:
+    // running out is a refusal of the command, never a wrapped id.
+    if (r.ok()) SKL_RETURN_IF_ERROR(CheckIdRoom(r->edit));
+    return r;
+  } catch (const Interrupted& i) {
+    return i.status;  // cancelled, past its deadline, shutting down, over budget
   } catch (const std::exception& e) {
     return Status::Internal(std::string("command threw: ") + e.what());
   } catch (...) {

@@ -112,41 +112,86 @@ void Document::Trim(std::deque<HistoryStep>* stack) const {
   while (stack->size() > options_.max_undo_steps) stack->pop_front();
 }
 
-void Document::PushCommit(std::string_view user, Edit edit, std::string_view op,
-                          std::string_view merge_key, bool merge) {
-  auto it = histories_.find(user);
-  if (it == histories_.end()) it = histories_.emplace(std::string(user), UserHistory()).first;
-  UserHistory& h = it->second;
-  h.redo.clear();
-  h.last_revision = revision_;
-  if (merge) {
-    HistoryStep& top = h.undo.back();
+StatusOr<PreparedCommit> Document::PrepareCommit(std::string_view user, const Edit& edit,
+                                                 std::string_view op,
+                                                 std::string_view merge_key) const {
+  SKL_RETURN_IF_ERROR(RequireUser(user));
+  SKL_RETURN_IF_ERROR(CheckApplicable(skeleton_, edit));
+  PreparedCommit p;
+  p.kind = PreparedCommit::Kind::kEdit;
+  p.user = std::string(user);
+  p.base_revision = revision_;
+  p.revision = revision_ + 1;
+  p.edit = edit;
+  p.op = std::string(op);
+  p.merge_key = std::string(merge_key);
+  if (edit.empty()) return p;  // a revision, but no undo step
+  const UserHistory* h = History(user);
+  if (h != nullptr && !h->redo.empty()) p.redo.kind = StackEffect::Kind::kClear;
+  p.merge = h != nullptr && CanMerge(*h, edit, merge_key);
+  if (p.merge) {
+    HistoryStep top = h->undo.back();
     top.edit = Compose(top.edit, edit);
-    top.revision = revision_;
-    if (top.edit.empty()) h.undo.pop_back();  // the drag came back to its start
-    return;
+    top.revision = p.revision;
+    if (top.edit.empty()) {
+      p.undo.kind = StackEffect::Kind::kPop;  // the drag came back to its start
+    } else {
+      p.undo.kind = StackEffect::Kind::kReplaceTop;
+      p.undo.step = std::move(top);
+    }
+    return p;
   }
-  HistoryStep step;
-  step.edit = std::move(edit);
-  step.revision = revision_;
-  step.op = std::string(op);
-  step.merge_key = std::string(merge_key);
-  h.undo.push_back(std::move(step));
-  Trim(&h.undo);
+  p.undo.kind = StackEffect::Kind::kPush;
+  p.undo.step.revision = p.revision;
+  p.undo.step.op = p.op;
+  p.undo.step.merge_key = p.merge_key;
+  p.undo.drops_oldest = h != nullptr && h->undo.size() >= options_.max_undo_steps;
+  return p;
+}
+
+void Document::ApplyStackEffect(std::deque<HistoryStep>* stack, StackEffect effect, Edit* edit) {
+  switch (effect.kind) {
+    case StackEffect::Kind::kNone: return;
+    case StackEffect::Kind::kClear: stack->clear(); return;
+    case StackEffect::Kind::kPop:
+      SKL_CHECK(!stack->empty());
+      stack->pop_back();
+      return;
+    case StackEffect::Kind::kReplaceTop:
+      SKL_CHECK(!stack->empty());
+      stack->back() = std::move(effect.step);
+      return;
+    case StackEffect::Kind::kPush:
+      effect.step.edit = std::move(*edit);
+      stack->push_back(std::move(effect.step));
+      Trim(stack);
+      return;
+  }
+}
+
+std::uint64_t Document::Execute(PreparedCommit p) {
+  // Prepared against this very state: nothing can fail any more.
+  SKL_CHECK(p.base_revision == revision_);
+  SKL_CHECK(Apply(p.edit, &skeleton_).ok());
+  RecordApplied(p.user, p.edit);
+  const bool touches_history =
+      p.kind != PreparedCommit::Kind::kEdit || !p.edit.empty();
+  if (!touches_history) return revision_;
+  auto it = histories_.find(p.user);
+  if (it == histories_.end()) it = histories_.emplace(p.user, UserHistory()).first;
+  UserHistory& h = it->second;
+  h.last_revision = revision_;
+  // The undo stack's effect first: for an undo the step pops before the
+  // inverse is pushed on redo, and only one of the two pushes takes the edit.
+  ApplyStackEffect(&h.undo, std::move(p.undo), &p.edit);
+  ApplyStackEffect(&h.redo, std::move(p.redo), &p.edit);
+  return revision_;
 }
 
 StatusOr<std::uint64_t> Document::Commit(std::string_view user, const Edit& edit,
                                          std::string_view op, std::string_view merge_key) {
-  SKL_RETURN_IF_ERROR(RequireUser(user));
-  bool merge = false;
-  if (!edit.empty()) {
-    auto it = histories_.find(user);
-    merge = it != histories_.end() && CanMerge(it->second, edit, merge_key);
-  }
-  SKL_RETURN_IF_ERROR(Apply(edit, &skeleton_));
-  RecordApplied(user, edit);
-  if (!edit.empty()) PushCommit(user, edit, op, merge_key, merge);
-  return revision_;
+  SKL_ASSIGN_OR_RETURN(PreparedCommit p, PrepareCommit(user, edit, op, merge_key));
+  return Execute(std::move(p));
 }
 
 StatusOr<BatchCommit> Document::CommitBatch(std::string_view user,
@@ -176,21 +221,14 @@ StatusOr<BatchCommit> Document::CommitBatch(std::string_view user,
   }
   SKL_ASSIGN_OR_RETURN(BatchResult b, RunBatch(&skeleton_, commands));
   out.reports = std::move(b.reports);
+  // Back to where the batch started; then the composition commits as one
+  // edit through the one commit path.
+  SKL_CHECK(Apply(Inverse(b.edit), &skeleton_).ok());
   if (validate_only) {
-    SKL_CHECK(Apply(Inverse(b.edit), &skeleton_).ok());
     out.edit = std::move(b.edit);
     return out;
   }
-  // The batch is applied already; the records have not moved, so the merge
-  // decision is the one Commit would make.
-  bool merge = false;
-  if (!b.edit.empty()) {
-    auto it = histories_.find(user);
-    merge = it != histories_.end() && CanMerge(it->second, b.edit, merge_key);
-  }
-  RecordApplied(user, b.edit);
-  if (!b.edit.empty()) PushCommit(user, b.edit, op, merge_key, merge);
-  out.revision = revision_;
+  SKL_ASSIGN_OR_RETURN(out.revision, Commit(user, b.edit, op, merge_key));
   out.committed = true;
   out.edit = std::move(b.edit);
   return out;
@@ -235,15 +273,15 @@ std::vector<Conflict> Document::ConflictsFor(const Edit& step) const {
   return out;
 }
 
-StatusOr<Committed> Document::Revert(std::string_view user, bool undo) {
+StatusOr<PreparedCommit> Document::PrepareRevert(std::string_view user, bool undo) const {
   SKL_RETURN_IF_ERROR(RequireUser(user));
   const char* verb = undo ? "undo" : "redo";
-  auto it = histories_.find(user);
-  std::deque<HistoryStep>* from = nullptr;
-  std::deque<HistoryStep>* to = nullptr;
-  if (it != histories_.end()) {
-    from = undo ? &it->second.undo : &it->second.redo;
-    to = undo ? &it->second.redo : &it->second.undo;
+  const UserHistory* h = History(user);
+  const std::deque<HistoryStep>* from = nullptr;
+  const std::deque<HistoryStep>* to = nullptr;
+  if (h != nullptr) {
+    from = undo ? &h->undo : &h->redo;
+    to = undo ? &h->redo : &h->undo;
   }
   if (from == nullptr || from->empty())
     return Status::FailedPrecondition(std::string(user) + " has nothing to " + verb + " here")
@@ -251,16 +289,16 @@ StatusOr<Committed> Document::Revert(std::string_view user, bool undo) {
   const HistoryStep& step = from->back();
   std::vector<Conflict> conflicts = ConflictsFor(step.edit);
   Edit inverse;
-  Status applied = Status::Ok();
+  Status applicable = Status::Ok();
   if (conflicts.empty()) {
     inverse = Inverse(step.edit);
-    applied = Apply(inverse, &skeleton_);
+    applicable = CheckApplicable(skeleton_, inverse);
   }
-  if (!conflicts.empty() || !applied.ok()) {
+  if (!conflicts.empty() || !applicable.ok()) {
     std::string message = std::string("cannot ") + verb + " " + step.op + " (revision " +
                           std::to_string(step.revision) + "): ";
     std::vector<NodeId> nodes;
-    if (conflicts.empty()) message += applied.message();
+    if (conflicts.empty()) message += applicable.message();
     for (std::size_t i = 0; i < conflicts.size(); ++i) {
       nodes.insert(nodes.end(), conflicts[i].nodes.begin(), conflicts[i].nodes.end());
       if (i < kMessageConflicts) {
@@ -270,27 +308,46 @@ StatusOr<Committed> Document::Revert(std::string_view user, bool undo) {
     }
     if (conflicts.size() > kMessageConflicts)
       message += "; and " + std::to_string(conflicts.size() - kMessageConflicts) + " more";
-    if (conflicts.empty()) nodes = applied.nodes();
+    if (conflicts.empty()) nodes = applicable.nodes();
     std::sort(nodes.begin(), nodes.end());
     nodes.erase(std::unique(nodes.begin(), nodes.end()), nodes.end());
     return Status::FailedPrecondition(std::move(message))
         .WithReason(undo ? "UNDO_CONFLICT" : "REDO_CONFLICT")
         .WithNodes(std::move(nodes));
   }
-  RecordApplied(user, inverse);
+  PreparedCommit p;
+  p.kind = undo ? PreparedCommit::Kind::kUndo : PreparedCommit::Kind::kRedo;
+  p.user = std::string(user);
+  p.base_revision = revision_;
+  p.revision = revision_ + 1;
+  p.edit = std::move(inverse);
+  p.op = step.op;
+  p.step_revision = step.revision;
+  StackEffect pop, push;
+  pop.kind = StackEffect::Kind::kPop;
+  push.kind = StackEffect::Kind::kPush;
+  push.step.revision = p.revision;
+  push.step.op = step.op;  // merge key dropped: an undo or redo ends a drag
+  push.drops_oldest = to->size() >= options_.max_undo_steps;
+  p.undo = undo ? pop : push;
+  p.redo = undo ? push : pop;
+  return p;
+}
+
+StatusOr<PreparedCommit> Document::PrepareUndo(std::string_view user) const {
+  return PrepareRevert(user, true);
+}
+StatusOr<PreparedCommit> Document::PrepareRedo(std::string_view user) const {
+  return PrepareRevert(user, false);
+}
+
+StatusOr<Committed> Document::Revert(std::string_view user, bool undo) {
+  SKL_ASSIGN_OR_RETURN(PreparedCommit p, PrepareRevert(user, undo));
   Committed out;
-  out.revision = revision_;
-  out.op = step.op;
-  out.step_revision = step.revision;
-  out.edit = inverse;
-  HistoryStep moved;
-  moved.edit = std::move(inverse);
-  moved.revision = revision_;
-  moved.op = step.op;  // merge key dropped: an undo or redo ends a drag
-  from->pop_back();
-  to->push_back(std::move(moved));
-  Trim(to);
-  it->second.last_revision = revision_;
+  out.op = p.op;
+  out.step_revision = p.step_revision;
+  out.edit = p.edit;
+  out.revision = Execute(std::move(p));
   return out;
 }
 

@@ -140,6 +140,23 @@ Status Apply(const Edit& e, Skeleton* s) {
   return Status::Ok();
 }
 
+Status CheckIdRoom(const Edit& e) {
+  for (const Node& n : e.added_nodes) {
+    if (Value(n.id) >= kNodeIdLimit)
+      return Status::ResourceExhausted("the document has no node ids left: new node " +
+                                       ToString(n.id) + " would not be below 2^62 (" +
+                                       std::to_string(kNodeIdLimit) + ")")
+          .WithReason("IDS_EXHAUSTED")
+          .WithNodes({n.id});
+  }
+  if (Value(e.next_id) > kNodeIdLimit)
+    return Status::ResourceExhausted("the document has no node ids left: the next id would be " +
+                                     ToString(e.next_id) + ", past 2^62 (" +
+                                     std::to_string(kNodeIdLimit) + ")")
+        .WithReason("IDS_EXHAUSTED");
+  return Status::Ok();
+}
+
 Edit Inverse(const Edit& e) {
   Edit inv;
   inv.added_nodes = e.removed_nodes;

@@ -1,4 +1,5 @@
 #include "skeletonlab/edit/edit_builder.h"
+#include "skeletonlab/interrupt.h"
 
 #include <algorithm>
 #include <unordered_set>
@@ -47,7 +48,16 @@ EditBuilder::Entry& EditBuilder::Touch(NodeId id) {
 }
 
 NodeId EditBuilder::AddNode(const Vec3& position, double radius, bool articulation) {
+  PollInterrupt();
   NodeId id = next_id_;
+  if (Value(id) >= kNodeIdLimit) past_id_limit_ = true;
+  if (past_id_limit_) {
+    // Only on a base from before the limit existed (a stored document whose
+    // next id is near 2^64): counting on could wrap onto ids in use, so every
+    // id is checked to be free, which keeps the overlay consistent. The edit
+    // holds an id past the limit and is refused (CheckIdRoom) before it applies.
+    while (Contains(id) || over_.count(id) != 0) id = NodeId{Value(id) + 1};
+  }
   next_id_ = NodeId{Value(id) + 1};
   Entry e;
   Node n;
@@ -61,18 +71,21 @@ NodeId EditBuilder::AddNode(const Vec3& position, double radius, bool articulati
 }
 
 void EditBuilder::SetNode(const Node& node) {
+  PollInterrupt();
   Entry& e = Touch(node.id);
   SKL_CHECK(e.node.has_value());
   e.node = node;
 }
 
 void EditBuilder::SetPosition(NodeId id, const Vec3& p) {
+  PollInterrupt();
   Node n = Get(id);
   n.position = p;
   SetNode(n);
 }
 
 void EditBuilder::SetRadius(NodeId id, double r) {
+  PollInterrupt();
   Node n = Get(id);
   n.radius = r;
   SetNode(n);
@@ -85,12 +98,14 @@ void EditBuilder::SetArticulation(NodeId id, bool on) {
 }
 
 void EditBuilder::AddLink(NodeId a, NodeId b) {
+  PollInterrupt();
   SKL_CHECK(a != b && Contains(a) && Contains(b) && !HasLink(a, b));
   Touch(a).neighbors.push_back(b);
   Touch(b).neighbors.push_back(a);
 }
 
 void EditBuilder::RemoveLink(NodeId a, NodeId b) {
+  PollInterrupt();
   SKL_CHECK(HasLink(a, b));
   auto drop = [](std::vector<NodeId>& v, NodeId x) {
     auto it = std::find(v.begin(), v.end(), x);
@@ -103,6 +118,7 @@ void EditBuilder::RemoveLink(NodeId a, NodeId b) {
 }
 
 void EditBuilder::RemoveNode(NodeId id) {
+  PollInterrupt();
   SKL_CHECK(Contains(id));
   std::vector<NodeId> nb(Neighbors(id).begin(), Neighbors(id).end());
   for (NodeId n : nb) RemoveLink(id, n);

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <sstream>
 
 namespace skeletonlab {
@@ -29,6 +30,14 @@ Status ValidateNodeValues(const Node& n) {
         .WithReason("NEGATIVE_RADIUS")
         .WithNodes({n.id});
   return Status::Ok();
+}
+
+Status CheckIdRoom(const Skeleton& s) {
+  if (Value(s.next_id()) <= kNodeIdLimit) return Status::Ok();
+  return Status::ResourceExhausted("the skeleton's next id " + ToString(s.next_id()) +
+                                   " leaves no room for new nodes: ids must stay below 2^62 (" +
+                                   std::to_string(kNodeIdLimit) + ")")
+      .WithReason("IDS_EXHAUSTED");
 }
 
 // ---------------------------------------------------------------- NeighborList
@@ -181,7 +190,8 @@ Status Skeleton::AddNode(const Node& node) {
   s.neighbors.clear();
   s.alive = true;
   index_.emplace(node.id, slot);
-  ReserveIdsBelow(NodeId{Value(node.id) + 1});
+  const std::uint64_t v = Value(node.id);
+  ReserveIdsBelow(NodeId{v == std::numeric_limits<std::uint64_t>::max() ? v : v + 1});
   return Status::Ok();
 }
 

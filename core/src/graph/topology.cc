@@ -1,6 +1,8 @@
 #include "skeletonlab/graph/topology.h"
+#include "skeletonlab/interrupt.h"
 
 #include <algorithm>
+#include <unordered_set>
 #include <deque>
 #include <limits>
 #include <numeric>
@@ -48,6 +50,7 @@ bool Walk(const Skeleton& s, NodeId from, NodeId to, NodeId stop, std::vector<No
   NodeId prev = from;
   NodeId cur = to;
   for (;;) {
+    PollInterrupt();
     out->push_back(cur);
     if (cur == stop) return s.Degree(cur) == 2;
     std::span<const NodeId> nb = s.Neighbors(cur);
@@ -193,6 +196,7 @@ ComponentLabels Components(const Skeleton& s) {
     c.label.emplace(n.id, lab);
     stack.push_back(n.id);
     while (!stack.empty()) {
+      PollInterrupt();
       NodeId cur = stack.back();
       stack.pop_back();
       for (NodeId nb : s.Neighbors(cur))
@@ -239,9 +243,9 @@ BranchCounts CountBranches(const Skeleton& s) {
 
 bool AreConnected(const Skeleton& s, std::span<const NodeId> seeds_in) {
   std::vector<NodeId> seeds;
+  std::unordered_set<NodeId> seen;
   for (NodeId n : seeds_in)
-    if (s.Contains(n) && std::find(seeds.begin(), seeds.end(), n) == seeds.end())
-      seeds.push_back(n);
+    if (s.Contains(n) && seen.insert(n).second) seeds.push_back(n);
   if (seeds.size() < 2) return true;
   auto groups = internal::SeedGroups(seeds, [&](NodeId n, auto&& visit) {
     for (NodeId nb : s.Neighbors(n)) visit(nb);

@@ -79,6 +79,11 @@ Status SkeletonAssembler::AddNode(const Node& node, std::int64_t line) {
     AppendDouble(&m, node.radius);
     return LineError(line, kNegativeRadius, std::move(m));
   }
+  if (Value(node.id) >= kNodeIdLimit)
+    return IdsExhaustedError(line, "node id " + ToString(node.id) +
+                                       " leaves no room for new nodes: ids must be below 2^62 (" +
+                                       std::to_string(kNodeIdLimit) + ")")
+        .WithNodes({node.id});
   if (nodes_.size() >= 0xfffffffeull) return LineError(line, kParseError, "too many nodes");
   nodes_.push_back(node);
   node_lines_.push_back(ClampLine(line));
@@ -156,6 +161,13 @@ class DisjointSets {
 }  // namespace
 
 StatusOr<ImportResult> SkeletonAssembler::Finish(SkeletonFormat format, const Options& options) {
+  // Ids are below the limit (AddNode); the recorded next id must leave them
+  // room too, or the document's first new node would be refused.
+  if (next_id_ && *next_id_ > kNodeIdLimit)
+    return IdsExhaustedError(next_id_line_,
+                             "the next id " + std::to_string(*next_id_) +
+                                 " leaves no room for new nodes: it must be at most 2^62 (" +
+                                 std::to_string(kNodeIdLimit) + ")");
   const std::size_t n = nodes_.size();
   IdIndex index;
   if (std::size_t dup = index.Build(nodes_); dup != n) {

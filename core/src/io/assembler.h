@@ -54,8 +54,9 @@ class SkeletonAssembler {
   void Reserve(std::size_t nodes, std::size_t link_requests);
 
   // Adds a node. INVALID_ARGUMENT (with `line`) for non-finite values or a
-  // negative radius. A repeated id is refused by Finish() (DUPLICATE_ID, with
-  // the line of the later node).
+  // negative radius, RESOURCE_EXHAUSTED (IDS_EXHAUSTED) for an id not below
+  // kNodeIdLimit. A repeated id is refused by Finish() (DUPLICATE_ID, with the
+  // line of the later node).
   Status AddNode(const Node& node, std::int64_t line);
 
   // Asks for link a-b (node ids), resolved in Finish().
@@ -77,6 +78,8 @@ class SkeletonAssembler {
 
   // Resolves links and flags, notes isolated nodes and zero radii, builds the
   // skeleton and its report (format, counts, components, the log's items).
+  // RESOURCE_EXHAUSTED (IDS_EXHAUSTED, the line of the request) for a next id
+  // above kNodeIdLimit.
   // Everything but the final Skeleton is computed on dense indices: no hash
   // lookups for dense ids, no comparison sort of the links. O(n + m) expected.
   StatusOr<ImportResult> Finish(SkeletonFormat format, const Options& options);

@@ -108,9 +108,15 @@ Status ReadComment(JsonReader& json, DocumentComment* c, RepairLog* log) {
     if (key == "id") {
       SKL_RETURN_IF_ERROR(json.ReadUint(&c->id));
     } else if (key == "author") {
+      json.Peek();
+      const std::int64_t line = json.line();
       SKL_RETURN_IF_ERROR(json.ReadString(&c->author));
+      SKL_RETURN_IF_ERROR(io_internal::CheckUtf8(c->author, line, "the author of a comment"));
     } else if (key == "text") {
+      json.Peek();
+      const std::int64_t line = json.line();
       SKL_RETURN_IF_ERROR(json.ReadString(&c->text));
+      SKL_RETURN_IF_ERROR(io_internal::CheckUtf8(c->text, line, "the text of a comment"));
     } else if (key == "resolved") {
       SKL_RETURN_IF_ERROR(json.ReadBool(&c->resolved));
     } else if (key == "time_ms") {
@@ -216,7 +222,11 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
         return LineError(line, "UNSUPPORTED_VERSION",
                          "document version " + std::to_string(v) + " is not supported (only 1)");
     } else if (key == "name") {
+      // Text the document keeps must be UTF-8: every reply carries it.
+      json.Peek();
+      const std::int64_t line = json.line();
       SKL_RETURN_IF_ERROR(json.ReadString(&extras.name));
+      SKL_RETURN_IF_ERROR(CheckUtf8(extras.name, line, "the document name"));
     } else if (key == "next_id") {
       json.Peek();
       const std::int64_t line = json.line();

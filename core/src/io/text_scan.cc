@@ -3,6 +3,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "skeletonlab/text/utf8.h"
+
 namespace skeletonlab::io_internal {
 
 std::string_view Trim(std::string_view s) {
@@ -78,6 +80,22 @@ Status LineError(std::int64_t line, std::string_view reason, std::string message
   return Status::InvalidArgument("line " + std::to_string(line) + ": " + std::move(message))
       .WithReason(std::string(reason))
       .WithLine(line);
+}
+
+Status IdsExhaustedError(std::int64_t line, std::string message) {
+  return Status::ResourceExhausted("line " + std::to_string(line) + ": " + std::move(message))
+      .WithReason(kIdsExhausted)
+      .WithLine(line);
+}
+
+Status CheckUtf8(std::string_view text, std::int64_t line, std::string_view what) {
+  std::size_t bad = FindInvalidUtf8(text);
+  if (bad == std::string_view::npos) return Status::Ok();
+  static constexpr char kHex[] = "0123456789ABCDEF";
+  const auto b = static_cast<unsigned char>(text[bad]);
+  return LineError(line, kBadUtf8,
+                   std::string(what) + " is not valid UTF-8 (byte " + std::to_string(bad + 1) +
+                       " is 0x" + kHex[b >> 4] + kHex[b & 15] + ")");
 }
 
 Status ExpectedError(std::int64_t line, std::string_view what, std::string_view token,

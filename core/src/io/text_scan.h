@@ -24,6 +24,9 @@ inline constexpr char kTruncated[] = "TRUNCATED";
 inline constexpr char kEmptyFile[] = "EMPTY_FILE";
 inline constexpr char kDuplicateId[] = "DUPLICATE_ID";
 inline constexpr char kUnknownFormat[] = "UNKNOWN_FORMAT";
+inline constexpr char kBadUtf8[] = "BAD_UTF8";
+// Reason of the RESOURCE_EXHAUSTED import error for ids past kNodeIdLimit.
+inline constexpr char kIdsExhausted[] = "IDS_EXHAUSTED";
 
 inline bool IsSpace(char c) { return c == ' ' || c == '\t' || c == '\r' || c == '\v' || c == '\f'; }
 
@@ -129,6 +132,13 @@ std::string Quote(std::string_view token);
 
 // INVALID_ARGUMENT "line N: <message>" with reason and line.
 Status LineError(std::int64_t line, std::string_view reason, std::string message);
+// RESOURCE_EXHAUSTED "line N: <message>" (IDS_EXHAUSTED) with the line: a node
+// id or next id of the file that leaves no room below kNodeIdLimit.
+Status IdsExhaustedError(std::int64_t line, std::string message);
+// INVALID_ARGUMENT "line N: <what> is not valid UTF-8 ..." (BAD_UTF8) when
+// `text`, text the file gives a document (a name, a comment), is not valid
+// UTF-8; `what` names it ("the document name").
+Status CheckUtf8(std::string_view text, std::int64_t line, std::string_view what);
 // "line N: expected <what>, found '<token>'" (or "... found the end of the line").
 Status ExpectedError(std::int64_t line, std::string_view what, std::string_view token,
                      bool at_end = false);

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <unordered_set>
 
 namespace skeletonlab::ops {
 
@@ -15,15 +16,21 @@ std::string JoinIds(std::span<const NodeId> ids) {
 }
 
 Status RequireNodes(const Skeleton& s, std::span<const NodeId> ids) {
+  // O(k) for k ids: a hash set removes repeats (a request may name millions of
+  // unknown ids; a linear search per id made that O(k^2)).
   std::vector<NodeId> missing;
+  std::unordered_set<NodeId> seen;
   for (NodeId id : ids)
-    if (!s.Contains(id) && std::find(missing.begin(), missing.end(), id) == missing.end())
-      missing.push_back(id);
+    if (!s.Contains(id) && seen.insert(id).second) missing.push_back(id);
   if (missing.empty()) return Status::Ok();
-  return Status::NotFound((missing.size() == 1 ? "unknown node " : "unknown nodes ") +
-                          JoinIds(missing))
-      .WithReason("UNKNOWN_NODE")
-      .WithNodes(missing);
+  // The message names the first few; the error detail carries them all.
+  constexpr std::size_t kNamed = 20;
+  std::string message = (missing.size() == 1 ? "unknown node " : "unknown nodes ") +
+                        JoinIds(std::span<const NodeId>(missing).first(
+                            std::min(kNamed, missing.size())));
+  if (missing.size() > kNamed)
+    message += " and " + std::to_string(missing.size() - kNamed) + " more";
+  return Status::NotFound(std::move(message)).WithReason("UNKNOWN_NODE").WithNodes(missing);
 }
 
 Status RequireDistinctNonEmpty(std::span<const NodeId> ids, const char* what) {

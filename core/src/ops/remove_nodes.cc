@@ -1,6 +1,7 @@
 #include "skeletonlab/ops/remove_nodes.h"
 
 #include <algorithm>
+#include <unordered_set>
 
 #include "skeletonlab/edit/connectivity.h"
 #include "skeletonlab/edit/edit_builder.h"
@@ -84,8 +85,9 @@ StatusOr<OpResult> RemoveNodes(const Skeleton& s, const RemoveNodesParams& p) {
   if (Status st = CheckNoSplit(s, out.edit); !st.ok()) {
     if (detached.empty()) return st;
     std::vector<NodeId> named = detached;
+    std::unordered_set<NodeId> in_named(named.begin(), named.end());
     for (NodeId n : st.nodes())
-      if (std::find(named.begin(), named.end(), n) == named.end()) named.push_back(n);
+      if (in_named.insert(n).second) named.push_back(n);
     std::string advice;
     if (detached.size() == 1) {
       std::vector<NodeId> neighbors(s.Neighbors(detached[0]).begin(),

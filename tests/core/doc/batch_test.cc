@@ -179,5 +179,27 @@ TEST(BatchTest, BatchesMergeByKeyLikeSingleCommits) {
   EXPECT_TRUE(doc.skeleton() == MakeChain(4));
 }
 
+TEST(BatchTest, ACommandPastTheIdLimitIsRefusedNotWrapped) {
+  Document doc(MakeChain(4));
+  Skeleton near_top = MakeChain(4);
+  near_top.ReserveIdsBelow(NodeId{~std::uint64_t{0}});
+  Document full(std::move(near_top));
+  for (Document* d : {&doc, &full}) {
+    std::vector<BatchCommand> two = {AddLeaf(N(3)), AddLeaf(N(0))};
+    StatusOr<BatchCommit> c = d->CommitBatch("alice", two, "batch");
+    if (d == &doc) {
+      ASSERT_OK(c);
+      continue;
+    }
+    EXPECT_CODE(c, kResourceExhausted);
+    EXPECT_EQ(c.status().reason(), "IDS_EXHAUSTED");
+    EXPECT_EQ(d->revision(), 0u);
+    EXPECT_TRUE(d->skeleton() == MakeChain(4));
+    std::vector<BatchCommand> one = {AddLeaf(N(3))};
+    EXPECT_EQ(d->CommitBatch("alice", one, "add").status().reason(), "IDS_EXHAUSTED");
+    EXPECT_TRUE(d->skeleton() == MakeChain(4));
+  }
+}
+
 }  // namespace
 }  // namespace skeletonlab

@@ -75,5 +75,55 @@ TEST(DiffTest, TurnsOneSkeletonIntoAnother) {
   }
 }
 
+TEST(EditBuilderTest, NewIdsPastTheLimitStayFreshAndTheEditIsRefused) {
+  // A stored document from before the limit, whose next id is the largest one:
+  // the second new node used to wrap around onto node 0 and abort in AddLink.
+  Skeleton s = MakeChain(3);
+  s.ReserveIdsBelow(NodeId{~std::uint64_t{0}});
+  EditBuilder b(s);
+  NodeId first = b.AddNode(Vec3(0, 1, 0), 1);
+  b.AddLink(NodeId{0}, first);
+  NodeId second = b.AddNode(Vec3(0, 2, 0), 1);
+  b.AddLink(NodeId{0}, second);
+  EXPECT_NE(first, second);
+  for (NodeId id : {first, second}) EXPECT_FALSE(s.Contains(id)) << ToString(id);
+  EXPECT_EQ(b.Degree(NodeId{0}), 3u);
+  Edit e = b.Finish();
+  EXPECT_OK(CheckApplicable(s, e));  // consistent, but past the limit:
+  Status st = CheckIdRoom(e);
+  EXPECT_CODE(st, kResourceExhausted);
+  EXPECT_EQ(st.reason(), "IDS_EXHAUSTED");
+}
+
+TEST(EditBuilderTest, TheLastIdBelowTheLimitIsGivenThenTheEditIsRefused) {
+  Skeleton s = MakeChain(2);
+  s.ReserveIdsBelow(NodeId{kNodeIdLimit - 1});
+  EditBuilder last(s);
+  EXPECT_EQ(last.AddNode(Vec3::Zero(), 1), NodeId{kNodeIdLimit - 1});
+  EXPECT_OK(CheckIdRoom(last.Finish()));
+  EditBuilder past(s);
+  past.AddNode(Vec3::Zero(), 1);
+  past.AddNode(Vec3::Zero(), 1);
+  Edit e = past.Finish();
+  EXPECT_EQ(CheckIdRoom(e).reason(), "IDS_EXHAUSTED");
+  EXPECT_EQ(CheckIdRoom(e).nodes(), std::vector<NodeId>{NodeId{kNodeIdLimit}});
+}
+
+TEST(EditBuilderTest, CheckIdRoomOfASkeleton) {
+  Skeleton s = MakeChain(2);
+  EXPECT_OK(CheckIdRoom(s));
+  s.ReserveIdsBelow(NodeId{kNodeIdLimit});
+  EXPECT_OK(CheckIdRoom(s));
+  s.ReserveIdsBelow(NodeId{kNodeIdLimit + 1});
+  EXPECT_EQ(CheckIdRoom(s).reason(), "IDS_EXHAUSTED");
+  // The largest id does not wrap next_id() around to 0.
+  Skeleton top;
+  Node n;
+  n.id = NodeId{~std::uint64_t{0}};
+  ASSERT_OK(top.AddNode(n));
+  EXPECT_EQ(top.next_id(), n.id);
+  EXPECT_CODE(CheckIdRoom(top), kResourceExhausted);
+}
+
 }  // namespace
 }  // namespace skeletonlab

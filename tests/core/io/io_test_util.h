@@ -38,4 +38,17 @@ void ExpectInvalidAt(Reader&& read, std::string_view text, std::int64_t line,
       << r.status().message();
 }
 
+// RESOURCE_EXHAUSTED (IDS_EXHAUSTED) at `line`: ids that leave no room below
+// kNodeIdLimit.
+template <typename Reader>
+void ExpectIdsExhaustedAt(Reader&& read, std::string_view text, std::int64_t line) {
+  StatusOr<ImportResult> r = read(text);
+  ASSERT_FALSE(r.ok()) << "accepted:\n" << text;
+  EXPECT_EQ(r.status().code(), StatusCode::kResourceExhausted) << r.status().ToString();
+  EXPECT_EQ(r.status().reason(), "IDS_EXHAUSTED") << r.status().ToString();
+  EXPECT_EQ(r.status().line(), line) << r.status().ToString() << "\n" << text;
+  EXPECT_NE(r.status().message().find("line " + std::to_string(line)), std::string::npos)
+      << r.status().message();
+}
+
 }  // namespace skeletonlab::testing

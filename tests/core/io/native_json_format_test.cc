@@ -137,5 +137,53 @@ TEST(ReadNativeJsonTest, RefusesMalformedInputWithLineNumbers) {
               1, "PARSE_ERROR");  // nesting deeper than the limit
 }
 
+TEST(ReadNativeJsonTest, RefusesIdsThatLeaveNoRoomForNewNodes) {
+  auto doc = [](std::string next_id, std::string id) {
+    return "{\"format\":\"skeletonlab\",\n\"next_id\":" + next_id +
+           ",\n\"nodes\":[\n{\"id\":" + id + ",\"x\":0,\"y\":0,\"z\":0,\"r\":1}]}";
+  };
+  // The largest next id: its second new node used to wrap around onto node 0.
+  testing::ExpectIdsExhaustedAt(ReadNativeJson, doc("18446744073709551615", "0"), 2);
+  testing::ExpectIdsExhaustedAt(ReadNativeJson, doc("4611686018427387905", "0"), 2);
+  testing::ExpectIdsExhaustedAt(ReadNativeJson, doc("5", "4611686018427387904"), 4);
+  testing::ExpectIdsExhaustedAt(ReadNativeJson, doc("5", "18446744073709551615"), 4);
+  // In the canonical one-line form too (the reader's fast path).
+  testing::ExpectIdsExhaustedAt(
+      ReadNativeJson,
+      "{\"format\":\"skeletonlab\",\"nodes\":[\n"
+      "{\"id\":4611686018427387904,\"x\":0,\"y\":0,\"z\":0,\"r\":1,\"articulation\":false}]}",
+      2);
+  // Up to the limit is fine: the document then refuses its next new node.
+  ImportResult at = Json(doc("4611686018427387904", "4611686018427387903"));
+  EXPECT_EQ(at.skeleton.next_id(), NodeId{kNodeIdLimit});
+  EXPECT_OK(CheckIdRoom(at.skeleton));
+}
+
+TEST(ReadNativeJsonTest, RefusesTextThatIsNotUtf8) {
+  const std::string tail = "\"nodes\":[]}";
+  auto refused = [](const std::string& text, std::int64_t line, std::string_view what) {
+    JsonInvalid(text, line, "BAD_UTF8");
+    StatusOr<ImportResult> r = ReadNativeJson(text);
+    ASSERT_FALSE(r.ok());
+    EXPECT_NE(r.status().message().find(what), std::string::npos) << r.status().message();
+    EXPECT_EQ(r.status().message().find("empty"), std::string::npos) << r.status().message();
+  };
+  refused("{\"format\":\"skeletonlab\",\n\"name\":\"caf\xE9\",\n" + tail, 2,
+          "the document name is not valid UTF-8");
+  refused("{\"format\":\"skeletonlab\",\"name\":\"\xC0\xAF\"," + tail, 1,
+          "the document name");  // overlong
+  refused("{\"format\":\"skeletonlab\",\"name\":\"\xED\xA0\x80\"," + tail, 1,
+          "the document name");  // a surrogate written out
+  const std::string head = "{\"format\":\"skeletonlab\"," + tail.substr(0, tail.size() - 1) +
+                           ",\n\"comments\":[\n";
+  refused(head + "{\"text\":\"\xFF\"}]}", 3, "the text of a comment is not valid UTF-8");
+  refused(head + "{\"author\":\"\xFEx\",\"text\":\"ok\"}]}", 3,
+          "the author of a comment is not valid UTF-8");
+  // Valid UTF-8 of every length is kept as it is.
+  ImportResult r = Json("{\"format\":\"skeletonlab\",\"name\":\"caf\xC3\xA9 \xF0\x9F\x90\x99\"," +
+                        tail);
+  EXPECT_EQ(r.extras.name, "caf\xC3\xA9 \xF0\x9F\x90\x99");
+}
+
 }  // namespace
 }  // namespace skeletonlab

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/io/io_test_util.h"
 #include "skeletonlab/graph/topology.h"
 #include "skeletonlab/graph/validate.h"
 #include "testing/real_skeletons.h"
@@ -233,6 +234,18 @@ TEST(ReadSkelTest, ExtensionLinesAreCheckedAndFlagsOnNonJointsCleared) {
   ImportResult low = MustRead(base + "NEXT_ID 1\n");
   EXPECT_EQ(low.skeleton.next_id(), NodeId{3});
   EXPECT_EQ(low.report.Count(repair_kind::kNextIdRaised), 1u);
+}
+
+TEST(ReadSkelTest, RefusesIdsThatLeaveNoRoomForNewNodes) {
+  const std::string h = kHeader;
+  testing::ExpectIdsExhaustedAt(ReadSkel, h + "1\n0 0 0 0 1 0\nNEXT_ID 9223372036854775807\n",
+                                4);
+  testing::ExpectIdsExhaustedAt(ReadSkel, h + "1\n0 0 0 0 1 0\nNEXT_ID 4611686018427387905\n",
+                                4);
+  testing::ExpectIdsExhaustedAt(ReadSkel, h + "2\n0 0 0 0 1 0\n4611686018427387904 0 0 0 1 0\n",
+                                4);
+  ImportResult top = MustRead(h + "1\n4611686018427387903 0 0 0 1 0\n");
+  EXPECT_EQ(top.skeleton.next_id(), NodeId{kNodeIdLimit});
 }
 
 }  // namespace

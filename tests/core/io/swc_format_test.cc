@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include "core/io/io_test_util.h"
 #include "skeletonlab/graph/topology.h"
 #include "skeletonlab/graph/validate.h"
 #include "testing/real_skeletons.h"
@@ -123,6 +124,19 @@ TEST(ReadSwcTest, RefusesMalformedInputWithLineNumbers) {
   ExpectInvalidAt("-2 0 0 0 0 1 -1\n", 1, "PARSE_ERROR");
   ExpectInvalidAt("1 soma 0 0 0 1 -1\n", 1, "PARSE_ERROR");
   ExpectInvalidAt("1 0 0 0 0 1 -1\n\n\n\x01\x02\x03\xff\n", 4, "PARSE_ERROR");
+}
+
+TEST(ReadSwcTest, RefusesSampleIdsThatLeaveNoRoomForNewNodes) {
+  testing::ExpectIdsExhaustedAt(ReadSwc, "1 0 0 0 0 1 -1\n4611686018427387904 0 1 0 0 1 1\n", 2);
+  testing::ExpectIdsExhaustedAt(ReadSwc, "1 0 0 0 0 1 -1\n9223372036854775807 0 1 0 0 1 1\n",
+                                2);
+  // A differing repeat of the largest id would get the id past it.
+  testing::ExpectIdsExhaustedAt(ReadSwc,
+                                "4611686018427387903 0 0 0 0 1 -1\n"
+                                "4611686018427387903 0 5 0 0 1 -1\n",
+                                2);
+  ImportResult top = MustRead("4611686018427387903 0 0 0 0 1 -1\n");
+  EXPECT_EQ(top.skeleton.next_id(), NodeId{kNodeIdLimit});
 }
 
 TEST(SwcRoundTripTest, TreesKeepIdsRadiiAndLinks) {

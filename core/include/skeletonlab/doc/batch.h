@@ -53,7 +53,9 @@ struct BatchResult {
 StatusOr<BatchResult> RunBatch(Skeleton* working, std::span<const BatchCommand> commands);
 
 // Runs one command against `s`: INVALID_ARGUMENT (EMPTY_COMMAND) for an empty
-// function, INTERNAL for an exception escaping it, else its own result.
+// function, INTERNAL for an exception escaping it, RESOURCE_EXHAUSTED
+// (IDS_EXHAUSTED) when its edit would give an id past kNodeIdLimit (see
+// CheckIdRoom in edit.h), else its own result.
 StatusOr<OpResult> RunCommand(const BatchCommand& command, const Skeleton& s);
 
 // Prefixes "command i: " to a command's error, keeping its details.

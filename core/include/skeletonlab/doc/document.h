@@ -106,6 +106,43 @@ struct Committed {
   std::uint64_t step_revision = 0;  // the revision of the step that was undone or redone
 };
 
+// How a commit changes one of its user's stacks (for stores that mirror them).
+struct StackEffect {
+  enum class Kind {
+    kNone,        // unchanged
+    kPush,        // a step goes on top (the commit's own edit, see below)
+    kPop,         // the top step goes
+    kReplaceTop,  // the top step is replaced by `step` (a merge)
+    kClear,       // every step goes
+  };
+  Kind kind = Kind::kNone;
+  // kPush: the step's revision, op and merge key; its edit is the commit's edit
+  // (PreparedCommit::edit), left empty here so that it is not copied.
+  // kReplaceTop: the whole step.
+  HistoryStep step;
+  // kPush on a full stack: the oldest step is dropped to keep the depth.
+  bool drops_oldest = false;
+};
+
+// A commit computed against the document as it is, not yet applied. The
+// server makes it durable first and applies it (Execute) only once the store
+// holds it, so that a refused or failed store write leaves the document, its
+// stacks and its records exactly as they were.
+struct PreparedCommit {
+  enum class Kind { kEdit, kUndo, kRedo };
+  Kind kind = Kind::kEdit;
+  std::string user;
+  std::uint64_t base_revision = 0;  // the revision it was prepared against
+  std::uint64_t revision = 0;       // the revision it makes (base_revision + 1)
+  Edit edit;                        // the effect on the skeleton (the change-feed delta)
+  // kEdit: the operation; kUndo / kRedo: the operation of the step reverted.
+  std::string op;
+  std::string merge_key;            // kEdit only
+  std::uint64_t step_revision = 0;  // kUndo / kRedo: the revision of the step reverted
+  bool merge = false;               // kEdit: composed into the user's top undo step
+  StackEffect undo, redo;           // what it does to the user's stacks
+};
+
 // What CommitBatch did (or, with validate_only, would do).
 struct BatchCommit {
   std::uint64_t revision = 0;  // the new revision; the current one when not committed
@@ -144,6 +181,19 @@ class Document {
   StatusOr<BatchCommit> CommitBatch(std::string_view user, std::span<const BatchCommand> commands,
                                     std::string_view op, std::string_view merge_key = {},
                                     bool validate_only = false);
+
+  // The two halves of Commit, Undo and Redo: Prepare* checks everything and
+  // computes the commit without changing anything (the same refusals as the
+  // one-step calls); Execute applies it. O(size of the edit) each.
+  StatusOr<PreparedCommit> PrepareCommit(std::string_view user, const Edit& edit,
+                                         std::string_view op,
+                                         std::string_view merge_key = {}) const;
+  StatusOr<PreparedCommit> PrepareUndo(std::string_view user) const;
+  StatusOr<PreparedCommit> PrepareRedo(std::string_view user) const;
+  // Applies a prepared commit; returns the new revision. REQUIRES: `prepared`
+  // came from this document's Prepare* and nothing was committed since
+  // (checked: a violation aborts, as a broken internal invariant).
+  std::uint64_t Execute(PreparedCommit prepared);
 
   // Reverts the user's latest step as a new revision (see above).
   StatusOr<Committed> Undo(std::string_view user);
@@ -201,10 +251,11 @@ class Document {
   bool CanMerge(const UserHistory& history, const Edit& edit, std::string_view merge_key) const;
   // After a successful Apply: next revision, records, selection pruning.
   void RecordApplied(std::string_view user, const Edit& applied);
-  // The history part of a commit (the edit is already applied and recorded).
-  void PushCommit(std::string_view user, Edit edit, std::string_view op, std::string_view merge_key,
-                  bool merge);
+  // Applies one stack effect of an executed commit; `edit` is the commit's
+  // edit (moved into a pushed step).
+  void ApplyStackEffect(std::deque<HistoryStep>* stack, StackEffect effect, Edit* edit);
   std::vector<Conflict> ConflictsFor(const Edit& step) const;
+  StatusOr<PreparedCommit> PrepareRevert(std::string_view user, bool undo) const;
   StatusOr<Committed> Revert(std::string_view user, bool undo);
   void Trim(std::deque<HistoryStep>* stack) const;
 

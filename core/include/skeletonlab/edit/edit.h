@@ -61,6 +61,14 @@ Status CheckApplicable(const Skeleton& s, const Edit& e);
 // changed. O(size of e).
 Status Apply(const Edit& e, Skeleton* s);
 
+// RESOURCE_EXHAUSTED (reason IDS_EXHAUSTED, naming the first such node) when
+// `e` gives a new node an id at or past kNodeIdLimit, or moves next_id past it
+// (ids.h): the refusal of a command on a document that has no ids left.
+// RunCommand (doc/batch.h) checks every command's edit with it. It is not part
+// of CheckApplicable, so that a stored history from before the limit still
+// replays. O(added nodes).
+Status CheckIdRoom(const Edit& e);
+
 // The edit that undoes `e`: added and removed swap, before and after swap. The
 // inverse keeps next_id: ids are never given back.
 Edit Inverse(const Edit& e);

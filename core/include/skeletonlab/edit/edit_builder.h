@@ -41,7 +41,9 @@ class EditBuilder {
   NodeId next_id() const { return next_id_; }
 
   // --- mutations; REQUIRES as in Skeleton (checked: a violation is a bug) ---
-  // A new node with the next id, no links.
+  // A new node with the next id, no links. Never fails: past kNodeIdLimit (a
+  // base whose next id is near 2^64) it still gives a fresh id, and the edit
+  // is refused by CheckIdRoom (edit.h) when its command runs.
   NodeId AddNode(const Vec3& position, double radius, bool articulation = false);
   // Replaces position, radius and flag. REQUIRES: Contains(node.id).
   void SetNode(const Node& node);
@@ -69,6 +71,7 @@ class EditBuilder {
 
   const Skeleton& base_;
   NodeId next_id_;
+  bool past_id_limit_ = false;  // an id at or past kNodeIdLimit was given
   std::unordered_map<NodeId, Entry> over_;
 };
 

@@ -14,6 +14,16 @@ namespace skeletonlab {
 enum class NodeId : std::uint64_t {};
 
 constexpr std::uint64_t Value(NodeId id) { return static_cast<std::uint64_t>(id); }
+
+// Every node id of a document is below kNodeIdLimit (2^62) and its next_id is
+// at most kNodeIdLimit, so that giving one new id per new node can never wrap
+// around 2^64 onto ids in use. The limit is a refusal, never a crash: readers
+// and CreateDocument refuse skeletons past it (CheckIdRoom in skeleton.h), and
+// a command whose edit would give an id past it is refused (CheckIdRoom in
+// edit.h), both RESOURCE_EXHAUSTED with reason IDS_EXHAUSTED. No document comes
+// near it by adding nodes: 2^62 ids at a billion per second last 146 years.
+inline constexpr std::uint64_t kNodeIdLimit = std::uint64_t{1} << 62;
+
 inline std::string ToString(NodeId id) { return std::to_string(Value(id)); }
 
 // An undirected link, stored with a < b. Construct with MakeLink.

@@ -42,6 +42,13 @@ std::string ToString(const Node& n);
 // OK when the position is finite and the radius finite and >= 0.
 Status ValidateNodeValues(const Node& n);
 
+class Skeleton;
+// RESOURCE_EXHAUSTED (reason IDS_EXHAUSTED) when an id of `s` is not below
+// kNodeIdLimit or its next_id() is above it (see ids.h): for skeletons that
+// come from outside (a file, a request) before they become documents. O(1):
+// next_id() is above every id.
+Status CheckIdRoom(const Skeleton& s);
+
 // A small vector of neighbour ids with room for two inline (joints, leaves and
 // chains never touch the heap).
 class NeighborList {
@@ -121,10 +128,14 @@ class Skeleton {
   // Documents change only through Apply(edit); readers and Apply use these.
 
   // Adds a node with its own id. Fails (ALREADY_EXISTS) when the id is present,
-  // INVALID_ARGUMENT for non-finite values. Raises next_id() past the id.
+  // INVALID_ARGUMENT for non-finite values. Raises next_id() past the id (to
+  // the largest id, 2^64 - 1, for that id itself: it never wraps to 0). Any id
+  // is accepted, so that a stored document past kNodeIdLimit still loads;
+  // CheckIdRoom tells whether a skeleton is within it.
   Status AddNode(const Node& node);
   // Adds a node with the next id and returns that id.
-  // REQUIRES: values valid (see ValidateNodeValues).
+  // REQUIRES: values valid (see ValidateNodeValues), next_id() below
+  // kNodeIdLimit (a skeleton being built from nothing).
   NodeId AddNewNode(const Vec3& position, double radius);
   // Replaces position, radius and flag. REQUIRES: Contains(node.id).
   void SetNode(const Node& node);

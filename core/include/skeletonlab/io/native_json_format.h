@@ -24,7 +24,10 @@
 // Errors: INVALID_ARGUMENT with the 1-based line for an empty file, malformed
 // JSON (PARSE_ERROR), a missing or wrong "format", a "version" other than 1,
 // a node without id/x/y/z/r, non-finite numbers (NON_FINITE), a negative
-// radius (NEGATIVE_RADIUS) or a repeated node id (DUPLICATE_ID).
+// radius (NEGATIVE_RADIUS), a repeated node id (DUPLICATE_ID) or a name,
+// comment author or comment text that is not valid UTF-8 (BAD_UTF8, naming
+// it); RESOURCE_EXHAUSTED (IDS_EXHAUSTED) with the line for a node id not
+// below 2^62 or a "next_id" above it (graph/ids.h: kNodeIdLimit).
 #pragma once
 
 #include <string>

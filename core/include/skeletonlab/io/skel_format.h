@@ -23,7 +23,9 @@
 //
 // Errors: INVALID_ARGUMENT with the 1-based line for an empty file, a count or
 // valence that does not match the records, a truncated file, non-numeric or
-// non-finite values, a negative radius, or a repeated node id.
+// non-finite values, a negative radius, or a repeated node id;
+// RESOURCE_EXHAUSTED (IDS_EXHAUSTED) with the line for a node id not below 2^62
+// or a NEXT_ID above it (graph/ids.h).
 #pragma once
 
 #include <string>

@@ -9,7 +9,11 @@
 // format could not hold). Imports never half-succeed: on any error nothing is
 // returned but the Status, INVALID_ARGUMENT with the 1-based line (reason
 // EMPTY_FILE, PARSE_ERROR, NON_FINITE, NEGATIVE_RADIUS, COUNT_MISMATCH,
-// TRUNCATED, DUPLICATE_ID, UNKNOWN_FORMAT or BAD_OPTION).
+// TRUNCATED, DUPLICATE_ID, UNKNOWN_FORMAT, BAD_OPTION, or BAD_UTF8 for text the
+// document would keep), or RESOURCE_EXHAUSTED with the line (IDS_EXHAUSTED)
+// when a node id the file gives is not below kNodeIdLimit (2^62, graph/ids.h)
+// or its recorded next id is above it: every id of an imported skeleton is
+// below the limit and its next_id() at most the limit.
 #pragma once
 
 #include <optional>

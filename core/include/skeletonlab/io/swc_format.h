@@ -19,7 +19,9 @@
 // A file of comments only is an empty skeleton (EMPTY).
 //
 // Errors: INVALID_ARGUMENT with the 1-based line for an empty file, fewer than
-// seven values, non-numeric or non-finite values, a negative radius or id.
+// seven values, non-numeric or non-finite values, a negative radius or id;
+// RESOURCE_EXHAUSTED (IDS_EXHAUSTED) with the line for a sample id, or the new
+// id of a repeated one, not below 2^62 (graph/ids.h).
 #pragma once
 
 #include <string>
