@@ -8,6 +8,7 @@
 
 #include "commands.h"
 #include "convert/convert.h"
+#include "convert/text.h"
 #include "log.h"
 #include "skeletonlab/interrupt.h"
 #include "skeletonlab/edit/diff.h"
@@ -190,7 +191,7 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Create(ServerShared* sha
   d->row_.revision = 0;
   d->row_.mesh = mesh_id;
   d->row_.nodes = skeleton.NodeCount();
-  d->doc_ = Document(std::move(skeleton), 0);
+  d->doc_ = Document(std::move(skeleton), 0, d->DocOptions());
   if (!mesh_id.empty()) {
     SKL_ASSIGN_OR_RETURN(d->mesh_, shared->load_mesh(mesh_id));
   }
@@ -239,7 +240,7 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* share
     for (const Link& l : e.removed_links) link_changes[l] = lc;
     d->bytes_since_snapshot_ += rev.delta.size();
   }
-  d->doc_ = Document(std::move(skeleton), loaded.row.revision);
+  d->doc_ = Document(std::move(skeleton), loaded.row.revision, d->DocOptions());
   HistoryData data;
   for (const StoredStack& st : loaded.stacks) {
     UserHistory& h = data.users[st.user];
@@ -273,7 +274,7 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* share
   SKL_RETURN_IF_ERROR(d->doc_.RestoreSelections(selections));
   for (const auto& [cid, blob] : loaded.comments) {
     v1::Comment c;
-    if (!c.ParseFromString(blob)) return Status(StatusCode::kDataLoss, "a stored comment is unreadable");
+    if (!ParseStored(blob, &c)) return Status(StatusCode::kDataLoss, "a stored comment is unreadable");
     if (cid.size() > 1) d->next_comment_ = std::max<std::uint64_t>(d->next_comment_, std::strtoull(cid.c_str() + 1, nullptr, 10) + 1);
     d->comments_[cid] = std::move(c);
   }
@@ -312,7 +313,7 @@ std::uint64_t DocumentState::revision() const {
 
 void DocumentState::DescribeLocked(const std::string& user, v1::Document* out) const {
   out->set_id(id_);
-  out->set_name(row_.name);
+  out->set_name(ShownText(row_.name));
   out->set_revision(doc_.revision());
   out->MergeFrom(CountsLocked());
   out->set_mesh(mesh_ ? mesh_->id : row_.mesh);
@@ -351,7 +352,7 @@ v1::Document DocumentState::Describe(const std::string& user) const {
 std::string DocumentState::SnapshotBlob() const {
   store_pb::StoredSnapshot snap;
   ToProto(doc_.skeleton(), snap.mutable_skeleton());
-  HistoryData data = doc_.ExportHistory();
+  HistoryData data = doc_.ExportChangeRecords();
   std::map<std::string, std::uint32_t> user_index;
   auto index_of = [&](const std::string& u) {
     auto [it, inserted] = user_index.emplace(u, static_cast<std::uint32_t>(user_index.size()));
@@ -413,6 +414,18 @@ void DocumentState::MirrorEffect(const std::string& user, int stack, const Stack
       out->push_back({StackChange::Kind::kPut, user, stack, seq, StepBlob(effect.step, edit)});
       return;
   }
+}
+
+Status DocumentState::EnsureTopStepLoaded(const std::string& user, int stack) {
+  if (!doc_.TopStepEvicted(user, stack)) return Status::Ok();
+  const StackRows& rows = stack == 0 ? mirrors_[user].undo : mirrors_[user].redo;
+  if (rows.seqs.size() <= rows.stale)
+    return Status(StatusCode::kDataLoss, "the stored undo stack of " + user + " is missing a step");
+  SKL_ASSIGN_OR_RETURN(std::string blob,
+                       shared_->store->LoadStep(id_, user, stack, rows.seqs.back()));
+  SKL_ASSIGN_OR_RETURN(HistoryStep step, ParseStep(blob));
+  std::unique_lock lock(state_mu_);
+  return doc_.ReloadTopStep(user, stack, std::move(step.edit));
 }
 
 Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
@@ -658,6 +671,7 @@ StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool
                                                    const LongCall* call) {
   std::lock_guard seq(command_mu_);
   if (expected) SKL_RETURN_IF_ERROR(doc_.CheckRevision(*expected));
+  SKL_RETURN_IF_ERROR(EnsureTopStepLoaded(user, undo ? 0 : 1));
   StatusOr<PreparedCommit> p = undo ? doc_.PrepareUndo(user) : doc_.PrepareRedo(user);
   if (!p.ok()) {
     if (conflicts) {

@@ -71,6 +71,9 @@ struct ServerShared {
   // Bytes of recent changes kept per document for resuming watchers (on top
   // of the count limit above): a resuming watcher past them gets a snapshot.
   std::uint64_t retained_change_bytes = 64u << 20;
+  // Bytes of undo and redo steps held in memory per document; older steps'
+  // edits are read back from the store when they are undone or redone.
+  std::size_t max_history_bytes = 256u << 20;
   // Where document sequences run (work_pool.h).
   WorkPool* pool = nullptr;
 };
@@ -173,6 +176,11 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
 
  private:
   DocumentState(ServerShared* shared, std::string id);
+  DocumentOptions DocOptions() const {
+    DocumentOptions o;
+    o.max_history_bytes = shared_->max_history_bytes;
+    return o;
+  }
 
   // The rows stored for one stack: a seq per row, oldest first. The first
   // `stale` rows are steps the document already dropped from a full stack;
@@ -190,6 +198,10 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   static void MirrorEffect(const std::string& user, int stack, const StackEffect& effect,
                            const Edit& edit, StackRows* rows, std::uint64_t* next_seq,
                            std::vector<StackChange>* out);
+
+  // Reads the top step of `user`'s undo (0) or redo (1) stack back from the
+  // store when memory dropped its edit. REQUIRES: command_mu_ held.
+  Status EnsureTopStepLoaded(const std::string& user, int stack);
 
   // Makes a prepared commit durable (after a last call->check), then applies
   // it to memory and publishes it. REQUIRES: command_mu_ held, and `prepared`

@@ -51,6 +51,9 @@ options:
                        refused (RESOURCE_EXHAUSTED, CPU_BUDGET); 0: no limit
                        (default 300)
   --max-work-threads N threads the server's work may use at once (default 64)
+  --max-history-bytes N  undo and redo steps kept in memory per document, in
+                       bytes (default 268435456); older ones are read back
+                       from the store when undone
   --watch-queue N      events queued per watcher before a resync (default 1024)
   --max-streams-per-connection N  calls open at once on one connection
                        (default 1024)
@@ -209,6 +212,7 @@ int main(int argc, char** argv) {
                (r = size_flag("--max-long-calls", &o.limits.max_long_calls_per_user)) != 0 ||
                (r = size_flag("--watch-queue", &o.watch_queue)) != 0 ||
                (r = size_flag("--max-work-threads", &o.max_work_threads)) != 0 ||
+               (r = size_flag("--max-history-bytes", &o.max_history_bytes)) != 0 ||
                (r = size_flag("--max-streams-per-connection", &max_streams)) != 0) {
       if (r < 0) return 2;
     } else {

@@ -4,6 +4,7 @@
 #include <random>
 
 #include "convert/convert.h"
+#include "convert/text.h"
 #include "log.h"
 #include "mesh_commands.h"
 #include "skeletonlab/mesh/mesh_io.h"
@@ -154,7 +155,7 @@ StatusOr<std::vector<v1::Document>> Registry::List(const std::string& user) {
       d.set_create_time_ms(full.create_time_ms());
       d.set_update_time_ms(full.update_time_ms());
     } else {
-      d.set_name(row.name);
+      d.set_name(ShownText(row.name));
       d.set_revision(row.revision);
       d.set_nodes(row.nodes);
       d.set_mesh(row.mesh);

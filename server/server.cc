@@ -122,6 +122,7 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   shared.watch_queue = o.watch_queue;
   shared.max_nodes = o.max_nodes;
   shared.max_batch = o.max_batch;
+  shared.max_history_bytes = o.max_history_bytes;
   s->registry_ = std::make_unique<Registry>(shared, /*enforce_access=*/identity->authenticates());
   SKL_RETURN_IF_ERROR(s->registry_->RepairListings());
   s->identity_ = std::move(identity);

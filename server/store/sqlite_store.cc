@@ -366,6 +366,24 @@ class SqliteStore final : public Store {
     return out;
   }
 
+  StatusOr<std::string> LoadStep(const std::string& doc, const std::string& user, int stack,
+                                 std::uint64_t seq) override {
+    std::lock_guard lock(mu_);
+    Stmt& q = S("SELECT step FROM stacks WHERE doc=? AND user=? AND stack=? AND seq=?");
+    q.BindText(1, doc);
+    q.BindText(2, user);
+    q.Bind(3, static_cast<std::int64_t>(stack));
+    q.Bind(4, static_cast<std::int64_t>(seq));
+    int rc = sqlite3_step(q.get());
+    std::string out;
+    if (rc == SQLITE_ROW) out = q.Blob(0);
+    q.Reset();
+    if (rc == SQLITE_DONE)
+      return Status::NotFound("no stored step " + std::to_string(seq) + " of " + user);
+    if (rc != SQLITE_ROW) return Error("reading an undo step");
+    return out;
+  }
+
   Status PutSelection(const std::string& doc, const std::string& user,
                       const std::string& blob) override {
     std::lock_guard lock(mu_);

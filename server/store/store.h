@@ -162,6 +162,9 @@ class Store {
   // The latest snapshot at or before `revision`: (its revision, blob).
   virtual StatusOr<std::pair<std::uint64_t, std::string>> SnapshotAtOrBefore(
       const std::string& doc, std::uint64_t revision) = 0;
+  // One stored undo (stack 0) or redo (1) step, by its seq: NOT_FOUND when absent.
+  virtual StatusOr<std::string> LoadStep(const std::string& doc, const std::string& user,
+                                         int stack, std::uint64_t seq) = 0;
   // The stored response of an earlier request, if any.
   virtual StatusOr<std::optional<std::string>> FindRequest(const std::string& doc,
                                                            const std::string& user,

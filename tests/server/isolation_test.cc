@@ -193,6 +193,68 @@ TEST(IsolationTest, PathologicalParametersRunIntoTheCpuBudget) {
   (*started)->Shutdown(1);
 }
 
+// Undo history held in memory has a byte budget: older steps' edits leave
+// memory and come back from the store when undone, so that every step still
+// undoes exactly, before and after a restart.
+TEST(IsolationTest, UndoStepsBeyondTheMemoryBudgetComeBackFromTheStore) {
+  TempDir dir;
+  server::ServerOptions o;
+  o.listen = "127.0.0.1:0";
+  o.data_dir = dir.path();
+  o.max_history_bytes = 64u << 10;  // a few steps of 200 moved nodes
+  for (int round = 0; round < 2; ++round) {
+    auto started = server::SkeletonLabServer::Start(o);
+    ASSERT_TRUE(started.ok()) << started.status().ToString();
+    auto channel = (*started)->InProcessChannel();
+    auto documents = v1::DocumentService::NewStub(channel);
+    auto edits = v1::EditService::NewStub(channel);
+    static std::string doc;
+    const int steps = 30;
+    if (round == 0) {
+      v1::CreateDocumentRequest create;
+      *create.mutable_skeleton() = ChainProto(400);
+      v1::Document d;
+      ASSERT_TRUE(documents->CreateDocument(As("alice").get(), create, &d).ok());
+      doc = d.id();
+      for (int i = 0; i < steps; ++i) {
+        v1::ApplyCommandsRequest req;
+        req.set_document(doc);
+        v1::MoveOp* m = req.add_commands()->mutable_move();
+        for (int n = 0; n < 200; ++n) m->add_nodes(static_cast<std::uint64_t>((n + i) % 400));
+        m->mutable_translation()->set_y(1.0 + i);
+        v1::ApplyCommandsResponse resp;
+        ASSERT_TRUE(edits->ApplyCommands(As("alice").get(), req, &resp).ok());
+      }
+      // Half the steps now, the other half after a restart.
+      for (int i = 0; i < steps / 2; ++i) {
+        v1::UndoRequest undo;
+        undo.set_document(doc);
+        v1::UndoResponse u;
+        grpc::Status st = edits->Undo(As("alice").get(), undo, &u);
+        ASSERT_TRUE(st.ok()) << "undo " << i << ": " << st.error_message();
+      }
+    } else {
+      for (int i = steps / 2; i < steps; ++i) {
+        v1::UndoRequest undo;
+        undo.set_document(doc);
+        v1::UndoResponse u;
+        grpc::Status st = edits->Undo(As("alice").get(), undo, &u);
+        ASSERT_TRUE(st.ok()) << "undo " << i << " after the restart: " << st.error_message();
+      }
+      v1::GetDocumentRequest get;
+      get.set_id(doc);
+      get.set_view(v1::FULL);
+      v1::GetDocumentResponse r;
+      ASSERT_TRUE(documents->GetDocument(As("alice").get(), get, &r).ok());
+      for (const v1::Node& n : r.skeleton().nodes()) {
+        ASSERT_DOUBLE_EQ(n.position().y(), 0.0) << "node " << n.id();
+        ASSERT_DOUBLE_EQ(n.position().x(), static_cast<double>(n.id()));
+      }
+    }
+    (*started)->Shutdown(1);
+  }
+}
+
 // A small filesystem of our own that fills up under several writers.
 class FullDisk {
  public:

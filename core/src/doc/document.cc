@@ -41,6 +41,12 @@ std::string ConflictMessage(const Difference& d, const std::optional<LastChange>
 
 }  // namespace
 
+std::size_t EditBytes(const Edit& e) {
+  return sizeof(Edit) + sizeof(Node) * (e.added_nodes.size() + e.removed_nodes.size()) +
+         sizeof(NodeChange) * e.changed_nodes.size() +
+         sizeof(Link) * (e.added_links.size() + e.removed_links.size());
+}
+
 Document::Document(Skeleton skeleton, std::uint64_t revision, DocumentOptions options)
     : skeleton_(std::move(skeleton)), revision_(revision), options_(options) {
   if (options_.max_undo_steps == 0) options_.max_undo_steps = 1;
@@ -66,6 +72,7 @@ bool Document::CanMerge(const UserHistory& history, const Edit& edit,
                         std::string_view merge_key) const {
   if (merge_key.empty() || history.undo.empty()) return false;
   const HistoryStep& top = history.undo.back();
+  if (top.evicted) return false;
   if (top.merge_key != merge_key || top.revision != history.last_revision) return false;
   // Composing is only faithful when nobody else changed, since the top step, a
   // node the new edit touches (their change would be folded into the step),
@@ -185,6 +192,7 @@ std::uint64_t Document::Execute(PreparedCommit p) {
   // inverse is pushed on redo, and only one of the two pushes takes the edit.
   ApplyStackEffect(&h.undo, std::move(p.undo), &p.edit);
   ApplyStackEffect(&h.redo, std::move(p.redo), &p.edit);
+  EnforceHistoryBudget();
   return revision_;
 }
 
@@ -287,6 +295,11 @@ StatusOr<PreparedCommit> Document::PrepareRevert(std::string_view user, bool und
     return Status::FailedPrecondition(std::string(user) + " has nothing to " + verb + " here")
         .WithReason(undo ? "NOTHING_TO_UNDO" : "NOTHING_TO_REDO");
   const HistoryStep& step = from->back();
+  if (step.evicted)
+    return Status::FailedPrecondition("the step to " + std::string(verb) + " (revision " +
+                                      std::to_string(step.revision) +
+                                      ") is not in memory; reload it first")
+        .WithReason("STEP_NOT_LOADED");
   std::vector<Conflict> conflicts = ConflictsFor(step.edit);
   Edit inverse;
   Status applicable = Status::Ok();
@@ -401,8 +414,60 @@ std::optional<LastChange> Document::LastChangeOf(const Link& link) const {
 }
 
 HistoryData Document::ExportHistory() const {
-  HistoryData d;
+  HistoryData d = ExportChangeRecords();
   for (const auto& [name, h] : histories_) d.users.emplace(name, h);
+  return d;
+}
+
+bool Document::TopStepEvicted(std::string_view user, int stack) const {
+  const UserHistory* h = History(user);
+  if (h == nullptr) return false;
+  const std::deque<HistoryStep>& s = stack == 0 ? h->undo : h->redo;
+  return !s.empty() && s.back().evicted;
+}
+
+Status Document::ReloadTopStep(std::string_view user, int stack, Edit edit) {
+  auto it = histories_.find(user);
+  std::deque<HistoryStep>* s = nullptr;
+  if (it != histories_.end()) s = stack == 0 ? &it->second.undo : &it->second.redo;
+  if (s == nullptr || s->empty() || !s->back().evicted)
+    return Status::InvalidArgument("no evicted top step to reload").WithReason("BAD_HISTORY");
+  s->back().edit = std::move(edit);
+  s->back().evicted = false;
+  return Status::Ok();
+}
+
+std::size_t Document::HistoryBytes() const {
+  std::size_t total = 0;
+  for (const auto& [name, h] : histories_)
+    for (const std::deque<HistoryStep>* stack : {&h.undo, &h.redo})
+      for (const HistoryStep& step : *stack)
+        if (!step.evicted) total += EditBytes(step.edit);
+  return total;
+}
+
+void Document::EnforceHistoryBudget() {
+  if (options_.max_history_bytes == 0) return;
+  std::size_t total = HistoryBytes();
+  if (total <= options_.max_history_bytes) return;
+  // Every resident step below a top, oldest first.
+  std::vector<HistoryStep*> candidates;
+  for (auto& [name, h] : histories_)
+    for (std::deque<HistoryStep>* stack : {&h.undo, &h.redo})
+      for (std::size_t i = 0; i + 1 < stack->size(); ++i)
+        if (!(*stack)[i].evicted) candidates.push_back(&(*stack)[i]);
+  std::sort(candidates.begin(), candidates.end(),
+            [](const HistoryStep* a, const HistoryStep* b) { return a->revision < b->revision; });
+  for (HistoryStep* step : candidates) {
+    if (total <= options_.max_history_bytes) break;
+    total -= EditBytes(step->edit);
+    step->edit = Edit{};  // releases the memory
+    step->evicted = true;
+  }
+}
+
+HistoryData Document::ExportChangeRecords() const {
+  HistoryData d;
   d.node_changes.reserve(node_changes_.size());
   for (const auto& [id, r] : node_changes_) d.node_changes.emplace_back(id, ToLastChange(r));
   std::sort(d.node_changes.begin(), d.node_changes.end(),
@@ -456,6 +521,7 @@ Status Document::RestoreHistory(HistoryData data) {
     Trim(&h.redo);
     histories_.emplace(name, std::move(h));
   }
+  EnforceHistoryBudget();
   return Status::Ok();
 }
 

@@ -96,6 +96,34 @@ TEST(PreparedCommitTest, RefusalsAreTheOneStepCallsOnes) {
   EXPECT_EQ(ToStatus(doc.PrepareCommit("", Edit{}, "move")).reason(), "EMPTY_USER");
 }
 
+TEST(HistoryBudgetTest, OldStepsLeaveMemoryAndTheTopStaysUntilReloaded) {
+  DocumentOptions options;
+  options.max_history_bytes = 1;  // everything but the tops leaves memory
+  Document doc(MakeChain(6), 0, options);
+  std::vector<Edit> edits;
+  for (std::uint64_t i = 1; i <= 4; ++i) {
+    edits.push_back(MoveEdit(doc.skeleton(), N(i), Vec3(0, 1, 0)));
+    ASSERT_OK(doc.Commit("alice", edits.back(), "move"));
+  }
+  const UserHistory* h = doc.History("alice");
+  ASSERT_EQ(h->undo.size(), 4u);
+  EXPECT_FALSE(h->undo.back().evicted);
+  for (std::size_t i = 0; i + 1 < h->undo.size(); ++i) {
+    EXPECT_TRUE(h->undo[i].evicted) << i;
+    EXPECT_TRUE(h->undo[i].edit.empty()) << i;
+  }
+  EXPECT_EQ(doc.HistoryBytes(), EditBytes(edits.back()));
+  ASSERT_OK(doc.Undo("alice"));
+  // The next step down is out of memory: refused until its edit comes back.
+  EXPECT_TRUE(doc.TopStepEvicted("alice", 0));
+  EXPECT_EQ(ToStatus(doc.PrepareUndo("alice")).reason(), "STEP_NOT_LOADED");
+  ASSERT_OK(doc.ReloadTopStep("alice", 0, edits[2]));
+  ASSERT_OK(doc.Undo("alice"));
+  EXPECT_EQ(doc.skeleton().Get(N(3)).position, Vec3(3, 0, 0));
+  EXPECT_EQ(doc.skeleton().Get(N(4)).position, Vec3(4, 0, 0));
+  EXPECT_EQ(doc.ReloadTopStep("alice", 1, Edit{}).reason(), "BAD_HISTORY");
+}
+
 TEST(InterruptTest, AnInterruptedCommandStopsWithTheChecksStatus) {
   Skeleton s = MakeChain(2000);
   const Skeleton before = s;

@@ -88,7 +88,15 @@ struct DocumentOptions {
   // Depth of every user's undo and redo stacks and selection stacks, in steps;
   // the oldest steps are dropped first. At least 1 (0 is taken as 1).
   std::size_t max_undo_steps = 1000;
+  // Bytes of undo and redo steps (every user's, estimated from their edits'
+  // sizes) held in memory; beyond it the oldest steps' edits are dropped from
+  // memory (HistoryStep::evicted), never the top step of a stack, and must be
+  // given back (ReloadTopStep) before such a step is reverted. 0: no limit.
+  std::size_t max_history_bytes = 0;
 };
+
+// An estimate of the memory an edit holds, in bytes.
+std::size_t EditBytes(const Edit& e);
 
 // One reason an undo or redo is refused, with who changed the node or link last.
 struct Conflict {
@@ -221,6 +229,20 @@ class Document {
 
   // Every user's stacks and every change record, sorted. O(history + records).
   HistoryData ExportHistory() const;
+  // The change records only (no stacks), sorted: O(records).
+  HistoryData ExportChangeRecords() const;
+
+  // --- history held in memory (DocumentOptions::max_history_bytes) ------------
+
+  // Whether the top step of the user's undo (stack 0) or redo (stack 1) stack
+  // has its edit out of memory.
+  bool TopStepEvicted(std::string_view user, int stack) const;
+  // Gives the top step of that stack its edit back (read from where its owner
+  // keeps it). INVALID_ARGUMENT (BAD_HISTORY) when there is no such step or it
+  // is not evicted.
+  Status ReloadTopStep(std::string_view user, int stack, Edit edit);
+  // Bytes of the steps' edits held in memory now.
+  std::size_t HistoryBytes() const;
   // Replaces the history with stored data (as produced by ExportHistory for
   // this skeleton and revision). INVALID_ARGUMENT (BAD_HISTORY) when a user name
   // is empty or a revision is 0 or beyond revision(); stacks deeper than
@@ -258,6 +280,9 @@ class Document {
   StatusOr<PreparedCommit> PrepareRevert(std::string_view user, bool undo) const;
   StatusOr<Committed> Revert(std::string_view user, bool undo);
   void Trim(std::deque<HistoryStep>* stack) const;
+  // Drops the oldest steps' edits from memory until the history fits in
+  // options_.max_history_bytes (the top of every stack stays).
+  void EnforceHistoryBudget();
 
   Skeleton skeleton_;
   std::uint64_t revision_ = 0;

@@ -46,6 +46,11 @@ struct HistoryStep {
   // Consecutive commits by the same user with the same non-empty key are one
   // step (one drag). Empty: never merged. Redo steps have none.
   std::string merge_key;
+  // The edit is not held in memory (DocumentOptions::max_history_bytes): its
+  // owner keeps it elsewhere (the server's store) and gives it back with
+  // Document::ReloadTopStep before the step can be reverted. Never the top step
+  // of a stack after a commit.
+  bool evicted = false;
 
   friend bool operator==(const HistoryStep&, const HistoryStep&) = default;
 };
