@@ -8,6 +8,7 @@
 #include <grpcpp/generic/generic_stub.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <cmath>
 #include <future>
 #include <limits>
@@ -721,6 +722,96 @@ TEST(ShutdownTest, SigtermStopsTheProcessCleanly) {
   ASSERT_TRUE(server.running());
   EXPECT_EQ(server.Stop(SIGTERM), 0);
   EXPECT_NE(server.log().find("msg=stopped"), std::string::npos) << server.log();
+}
+
+}  // namespace
+}  // namespace skeletonlab::testing
+
+namespace skeletonlab::testing {
+namespace {
+
+// SIGTERM while an operation that would run for minutes holds a document: the
+// operation stops at its next interruption check, the server stops well
+// within its grace period, and nothing of the operation was committed.
+TEST(ShutdownTest, SigtermStopsTheServerWhileALongOperationRuns) {
+  TempDir dir;
+  auto server = std::make_unique<ServerProcess>(dir.path());
+  auto docs = v1::DocumentService::NewStub(server->channel());
+  v1::CreateDocumentRequest create;
+  *create.mutable_skeleton() = ChainProto(50000);
+  v1::Document d;
+  ASSERT_TRUE(docs->CreateDocument(As("alice").get(), create, &d).ok());
+  grpc::Status long_status;
+  std::thread runner([&] {
+    v1::ApplyCommandsRequest smooth;
+    smooth.set_document(d.id());
+    smooth.add_commands()->mutable_smooth()->set_iterations(10000);
+    v1::ApplyCommandsResponse resp;
+    long_status = v1::EditService::NewStub(server->channel())
+                      ->ApplyCommands(As("alice").get(), smooth, &resp);
+  });
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  auto start = std::chrono::steady_clock::now();
+  EXPECT_EQ(server->Stop(SIGTERM), 0);
+  auto took = std::chrono::steady_clock::now() - start;
+  runner.join();
+  EXPECT_LT(took, std::chrono::seconds(8)) << "the default grace period is 10 s";
+  EXPECT_FALSE(long_status.ok());
+  EXPECT_NE(server->log().find("msg=stopped"), std::string::npos);
+  // Started again on the same store: the document is as created.
+  server = std::make_unique<ServerProcess>(dir.path());
+  docs = v1::DocumentService::NewStub(server->channel());
+  v1::GetDocumentRequest get;
+  get.set_id(d.id());
+  v1::GetDocumentResponse r;
+  ASSERT_TRUE(docs->GetDocument(As("alice").get(), get, &r).ok());
+  EXPECT_EQ(r.revision(), 0u);
+}
+
+// While a hostile request is being refused (two million unknown ids in one
+// move), the health check and an edit of another document are served.
+TEST(HostileIsolationTest, TheServerStaysResponsiveWhileAHugeRequestIsRefused) {
+  TempDir dir;
+  ServerProcess server(dir.path());
+  auto docs = v1::DocumentService::NewStub(server.channel());
+  v1::CreateDocumentRequest create;
+  *create.mutable_skeleton() = ChainProto(100);
+  v1::Document target, other;
+  ASSERT_TRUE(docs->CreateDocument(As("alice").get(), create, &target).ok());
+  ASSERT_TRUE(docs->CreateDocument(As("bob").get(), create, &other).ok());
+  std::atomic<bool> done{false};
+  grpc::Status hostile;
+  std::thread attacker([&] {
+    v1::ApplyCommandsRequest req;
+    req.set_document(target.id());
+    v1::MoveOp* m = req.add_commands()->mutable_move();
+    for (std::uint64_t i = 0; i < 2'000'000; ++i) m->add_nodes(1'000'000 + i);
+    m->mutable_translation()->set_x(1);
+    v1::ApplyCommandsResponse resp;
+    hostile = v1::EditService::NewStub(server.NewChannel())->ApplyCommands(As("alice").get(), req, &resp);
+    done = true;
+  });
+  int served = 0;
+  do {
+    EXPECT_EQ(Health(server.NewChannel()), "SERVING");
+    v1::ApplyCommandsRequest move;
+    move.set_document(other.id());
+    v1::MoveOp* m = move.add_commands()->mutable_move();
+    m->add_nodes(3);
+    m->mutable_translation()->set_y(1);
+    v1::ApplyCommandsResponse resp;
+    auto ctx = As("bob");
+    ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(5));
+    ASSERT_TRUE(v1::EditService::NewStub(server.channel())->ApplyCommands(ctx.get(), move, &resp).ok());
+    ++served;
+  } while (!done);
+  attacker.join();
+  EXPECT_EQ(hostile.error_code(), StatusCode::NOT_FOUND) << hostile.error_message();
+  v1::GetDocumentRequest get;
+  get.set_id(target.id());
+  v1::GetDocumentResponse r;
+  ASSERT_TRUE(docs->GetDocument(As("alice").get(), get, &r).ok());
+  EXPECT_EQ(r.revision(), 0u) << "the refused request changed nothing";
 }
 
 }  // namespace
