@@ -9,6 +9,7 @@
 #include "commands.h"
 #include "convert/convert.h"
 #include "convert/text.h"
+#include "document_counts.h"
 #include "log.h"
 #include "skeletonlab/interrupt.h"
 #include "skeletonlab/edit/diff.h"
@@ -192,6 +193,10 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Create(ServerShared* sha
   d->row_.mesh = mesh_id;
   d->row_.nodes = skeleton.NodeCount();
   d->doc_ = Document(std::move(skeleton), 0, d->DocOptions());
+  {
+    std::shared_lock lock(d->state_mu_);  // (nobody else has d yet)
+    d->row_.counts = CountsFromProto(d->CountsLocked());
+  }
   if (!mesh_id.empty()) {
     SKL_ASSIGN_OR_RETURN(d->mesh_, shared->load_mesh(mesh_id));
   }
@@ -507,7 +512,9 @@ Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
     row_.revision = rec.revision.revision;
     row_.update_time_ms = now;
     row_.nodes = rec.nodes;
-    row_dirty_ = !rec.write_row;
+    // A row written without the counts (not known before the commit) still
+    // needs FlushRow.
+    row_dirty_ = !rec.write_row || !rec.counts;
     recent_.push_back(event);
     recent_bytes_ += rec.revision.delta.size();
     // Bounded in count and in bytes; a resuming watcher older than what is
@@ -806,11 +813,6 @@ std::vector<std::pair<std::string, std::string>> DocumentState::Shares() const {
 
 void DocumentState::CloseWatchers() { hub_.CloseAll(); }
 
-void DocumentState::CloseUserStreams(const std::string& user) {
-  hub_.CloseUser(user);
-  PublishPresence();
-}
-
 std::shared_ptr<const LiveMesh> DocumentState::mesh() const {
   std::shared_lock lock(state_mu_);
   return mesh_;
@@ -981,9 +983,10 @@ Status DocumentState::FlushRow() {
     std::shared_lock lock(state_mu_);
     if (!row_dirty_) return Status::Ok();
     row = row_;
+    row.counts = CountsFromProto(CountsLocked());
   }
-  SKL_RETURN_IF_ERROR(
-      shared_->store->UpdateDocumentRow(id_, row.revision, row.update_time_ms, row.nodes, std::nullopt));
+  SKL_RETURN_IF_ERROR(shared_->store->UpdateDocumentRow(id_, row.revision, row.update_time_ms,
+                                                        row.nodes, row.counts));
   std::unique_lock lock(state_mu_);
   row_dirty_ = false;
   return Status::Ok();

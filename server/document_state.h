@@ -165,10 +165,6 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // A fresh snapshot event (for resyncs).
   EventPtr SnapshotEvent(v1::Snapshot::Reason reason, bool include_skeleton) const;
   std::size_t watchers() const { return hub_.size(); }
-  // Ends `user`'s watch streams here (their credentials are gone) and drops
-  // them from the presence list.
-  void CloseUserStreams(const std::string& user);
-
   // The lane the services queue this document's mutations on.
   Sequence& sequence() { return sequence_; }
   // Publishes a heartbeat to every watcher.

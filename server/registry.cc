@@ -5,6 +5,7 @@
 
 #include "convert/convert.h"
 #include "convert/text.h"
+#include "document_counts.h"
 #include "log.h"
 #include "mesh_commands.h"
 #include "skeletonlab/mesh/mesh_io.h"
@@ -145,11 +146,11 @@ StatusOr<std::vector<v1::Document>> Registry::List(const std::string& user) {
       // The live document is authoritative (a share may have just changed).
       if (enforce_access_ && doc->RoleOf(user).empty()) continue;
       v1::Document full = doc->Describe(user);
-      // Listing stays cheap: counts come from the stored row, not a topology pass.
+      // Its counts are cached per revision (DocumentState::CountsLocked).
       d.set_name(full.name());
       d.set_revision(full.revision());
       d.set_nodes(full.nodes());
-      d.set_links(full.links());
+      CountsToProto(CountsFromProto(full), &d);
       d.set_mesh(full.mesh());
       d.set_owner(full.owner());
       d.set_create_time_ms(full.create_time_ms());
@@ -158,6 +159,7 @@ StatusOr<std::vector<v1::Document>> Registry::List(const std::string& user) {
       d.set_name(ShownText(row.name));
       d.set_revision(row.revision);
       d.set_nodes(row.nodes);
+      if (row.counts) CountsToProto(*row.counts, &d);
       d.set_mesh(row.mesh);
       d.set_owner(row.owner);
       d.set_create_time_ms(row.create_time_ms);

@@ -262,6 +262,13 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
     WatchReactor(CallbackServerContext* ctx, ServiceEnv* env, const v1::WatchRequest* req)
         : env_(env), start_(std::chrono::steady_clock::now()), doc_id_(req->id()) {
       target_ = std::make_shared<Target>();
+      // Opening the feed may load the document and builds its first snapshot
+      // (O(nodes)): on the pool, never on gRPC's thread. The request lives
+      // until the call is done, and nothing finishes the call before Start.
+      env_->pool->Post([this, ctx, req] { Start(ctx, req); });
+    }
+
+    void Start(CallbackServerContext* ctx, const v1::WatchRequest* req) {
       std::vector<EventPtr> first;
       grpc::Status st = [&]() -> grpc::Status {
         StatusOr<std::string> u = env_->identity->UserOf(*ctx);
@@ -310,14 +317,26 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         return grpc::Status::OK;
       }();
       if (!st.ok()) {
-        LogCall("Watch", user_, doc_id_, st, start_);
-        Finish(st);
+        std::lock_guard lock(mu_);
+        started_ = true;
+        Stop(st);
         return;
       }
-      pending_.assign(first.begin(), first.end());
+      {
+        std::lock_guard lock(mu_);
+        pending_.assign(first.begin(), first.end());
+      }
       {
         std::lock_guard lock(target_->mu);
         target_->reactor = this;
+      }
+      {
+        std::lock_guard lock(mu_);
+        started_ = true;
+        if (cancel_pending_) {
+          Stop(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled"));
+          return;
+        }
       }
       TryWrite();
     }
@@ -340,6 +359,11 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
 
     void OnCancel() override {
       std::lock_guard lock(mu_);
+      // Before Start has run, the call must not finish (Start still uses it).
+      if (!started_) {
+        cancel_pending_ = true;
+        return;
+      }
       Stop(grpc::Status(grpc::StatusCode::CANCELLED, "cancelled"));
     }
 
@@ -416,6 +440,8 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
     EventPtr current_;
     bool writing_ = false;
     bool finished_ = false;
+    bool started_ = false;         // Start has run (guarded by mu_)
+    bool cancel_pending_ = false;  // cancelled before that
     std::uint64_t last_revision_ = 0;
   };
 

@@ -48,7 +48,10 @@ constexpr Reader kReader = static_cast<Reader>(SKELETONLAB_FUZZ_READER);
   std::abort();
 }
 
+// A reader refuses with INVALID_ARGUMENT, or with RESOURCE_EXHAUSTED
+// (IDS_EXHAUSTED) for ids that leave no room for new nodes.
 void CheckRefusal(const Status& st) {
+  if (st.code() == StatusCode::kResourceExhausted && st.reason() == "IDS_EXHAUSTED") return;
   if (st.code() != StatusCode::kInvalidArgument)
     Fail("refusal is not INVALID_ARGUMENT:", st.ToString());
 }
