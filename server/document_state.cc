@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <thread>
 #include <unordered_set>
 
 #include "commands.h"
@@ -132,7 +133,11 @@ void ReleaseMemorySoon(WorkPool* pool) {
   std::int64_t now = NowMs();
   std::int64_t last = last_ms.load();
   if (now - last < 1000 || !last_ms.compare_exchange_strong(last, now)) return;
-  auto trim = [] { malloc_trim(0); };
+  // A little later: the reply (which holds the delta too) goes once it is sent.
+  auto trim = [] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    malloc_trim(0);
+  };
   if (pool) {
     pool->Post(trim);
   } else {
@@ -519,7 +524,8 @@ Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
     recent_bytes_ += rec.revision.delta.size();
     // Bounded in count and in bytes; a resuming watcher older than what is
     // kept gets a snapshot instead.
-    while (recent_.size() > 1 &&
+    // (A single change larger than the byte budget is not kept at all.)
+    while (!recent_.empty() &&
            (recent_.size() > shared_->retained_changes ||
             recent_bytes_ > shared_->retained_change_bytes)) {
       recent_bytes_ -= std::min<std::uint64_t>(recent_bytes_,

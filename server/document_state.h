@@ -73,7 +73,7 @@ struct ServerShared {
   std::uint64_t retained_change_bytes = 64u << 20;
   // Bytes of undo and redo steps held in memory per document; older steps'
   // edits are read back from the store when they are undone or redone.
-  std::size_t max_history_bytes = 256u << 20;
+  std::size_t max_history_bytes = 64u << 20;
   // Where document sequences run (work_pool.h).
   WorkPool* pool = nullptr;
 };

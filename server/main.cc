@@ -52,7 +52,7 @@ options:
                        (default 300)
   --max-work-threads N threads the server's work may use at once (default 64)
   --max-history-bytes N  undo and redo steps kept in memory per document, in
-                       bytes (default 268435456); older ones are read back
+                       bytes (default 67108864); older ones are read back
                        from the store when undone
   --watch-queue N      events queued per watcher before a resync (default 1024)
   --max-streams-per-connection N  calls open at once on one connection

@@ -52,7 +52,7 @@ struct ServerOptions {
   int heartbeat_seconds = 5;
   // Bytes of undo and redo steps a document holds in memory (older steps are
   // read back from the store when undone).
-  std::size_t max_history_bytes = 256u << 20;
+  std::size_t max_history_bytes = 64u << 20;
   // Threads handlers' work may use at once (work_pool.h); more work queues.
   std::size_t max_work_threads = 64;
 };

@@ -113,21 +113,29 @@ std::size_t Sequence::pending() const {
 }
 
 void Sequence::Drain() {
-  // One task per pool turn, so that a document with a long queue does not keep
-  // a thread from other documents' work for longer than one task.
+  // Runs what is queued, up to 64 tasks or 5 ms, then gives the thread back to
+  // the pool so that a document with a long queue does not keep it from other
+  // documents' work; several tasks per turn save a hand-off per task when
+  // calls on one document come in bursts.
+  const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(5);
   std::function<void()> task;
-  {
-    std::lock_guard lock(mu_);
-    task = std::move(queue_.front());
-    queue_.pop_front();
+  for (int n = 0;; ++n) {
+    {
+      std::lock_guard lock(mu_);
+      if (n > 0 && (queue_.empty() || n == 64 || std::chrono::steady_clock::now() > until)) {
+        running_ = false;
+        ScheduleLocked();
+        break;
+      }
+      // Replacing the task run before is safe here: the next one keeps the
+      // sequence's owner alive (every task holds a reference to it).
+      task = std::move(queue_.front());
+      queue_.pop_front();
+    }
+    task();
   }
-  task();
-  {
-    std::lock_guard lock(mu_);
-    running_ = false;
-    ScheduleLocked();
-  }
-  // `task` goes last: it may hold the last reference to the sequence's owner.
+  // `task` goes last, after the last use of `this`: it may hold the last
+  // reference to the sequence's owner.
 }
 
 }  // namespace skeletonlab::server

@@ -53,6 +53,8 @@ class WorkPool {
 };
 
 // A serial lane on a pool: tasks run one at a time, in the order posted.
+// Tasks must keep the sequence's owner alive while they are queued (the
+// document's tasks hold a reference to it).
 class Sequence {
  public:
   explicit Sequence(WorkPool* pool) : pool_(pool) {}

@@ -28,6 +28,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
@@ -151,10 +152,11 @@ std::string CreateChain(v1::DocumentService::Stub* docs, int n, const std::strin
   for (int i = 0; i < n; ++i) {
     v1::Node* node = s->add_nodes();
     node->set_id(i);
-    // A zigzag, so that every smooth moves every interior node (a straight
-    // chain would give smoothing nothing to do).
+    // A helix, so that every smooth moves every interior node again (a
+    // straight chain gives smoothing nothing to do, a zigzag is flat after one).
     node->mutable_position()->set_x(i);
-    node->mutable_position()->set_y(i % 2 ? 0.5 : 0.0);
+    node->mutable_position()->set_y(std::sin(0.7 * i));
+    node->mutable_position()->set_z(std::cos(0.7 * i));
     node->set_radius(0.25);
     if (i > 0) {
       v1::Link* l = s->add_links();

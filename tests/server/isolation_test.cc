@@ -6,7 +6,10 @@
 #include <sys/mount.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <atomic>
+#include <cmath>
+#include <functional>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
@@ -252,6 +255,175 @@ TEST(IsolationTest, UndoStepsBeyondTheMemoryBudgetComeBackFromTheStore) {
       }
     }
     (*started)->Shutdown(1);
+  }
+}
+
+// The hostile-request suite: for every unary call, malformed and oversized
+// requests and their neighbours. Each is refused with its code (never
+// INTERNAL or UNKNOWN), changes nothing, and leaves the server serving an
+// edit of another document at once.
+TEST(HostileRequestTest, EveryUnaryCallRefusesItsHostileCasesAndChangesNothing) {
+  TestServer server;
+  const std::string doc = CreateChain(server, 50);
+  const std::string other = CreateChain(server, 10);
+  const std::string long_text(100000, 'x');
+  const std::string bad_utf8 = "caf\xe9";
+  constexpr std::uint64_t kMax = ~std::uint64_t{0};
+  using Code = grpc::StatusCode;
+  struct Case {
+    const char* name;
+    std::function<grpc::Status()> call;
+    std::vector<Code> codes;
+  };
+  auto apply = [&](const std::function<void(v1::ApplyCommandsRequest*)>& fill) {
+    v1::ApplyCommandsRequest req;
+    req.set_document(doc);
+    fill(&req);
+    v1::ApplyCommandsResponse resp;
+    return server.edits()->ApplyCommands(As("alice").get(), req, &resp);
+  };
+  std::vector<Case> cases = {
+      {"GetDocument: a 100 000-character id", [&] {
+         v1::GetDocumentRequest r; r.set_id(long_text); v1::GetDocumentResponse o;
+         return server.documents()->GetDocument(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"GetDocument: revision 2^64-1", [&] {
+         v1::GetDocumentRequest r; r.set_id(doc); r.set_revision(kMax); v1::GetDocumentResponse o;
+         return server.documents()->GetDocument(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"ListDocuments: the largest page and a huge token", [&] {
+         v1::ListDocumentsRequest r; r.set_page_size(0xffffffffu); r.set_page_token(long_text);
+         v1::ListDocumentsResponse o;
+         return server.documents()->ListDocuments(As("alice").get(), r, &o); }, {Code::OK}},
+      {"RenameDocument: 100 000 characters", [&] {
+         v1::RenameDocumentRequest r; r.set_id(doc); r.set_name(long_text); v1::Document o;
+         return server.documents()->RenameDocument(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT}},
+      {"RenameDocument: not UTF-8", [&] {
+         v1::RenameDocumentRequest r; r.set_id(doc); r.set_name(bad_utf8); v1::Document o;
+         return server.documents()->RenameDocument(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT}},
+      {"DeleteDocument: unknown", [&] {
+         v1::DeleteDocumentRequest r; r.set_id("nosuchdoc"); v1::DeleteDocumentResponse o;
+         return server.documents()->DeleteDocument(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"ShareDocument: a 100 000-character user", [&] {
+         v1::ShareDocumentRequest r; r.set_id(doc); r.set_user(long_text); r.set_role("viewer");
+         v1::ShareDocumentResponse o;
+         return server.documents()->ShareDocument(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT}},
+      {"ShareDocument: an unknown role", [&] {
+         v1::ShareDocumentRequest r; r.set_id(doc); r.set_user("bob"); r.set_role(long_text);
+         v1::ShareDocumentResponse o;
+         return server.documents()->ShareDocument(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT}},
+      {"CreateDocument: a link to a node it lacks", [&] {
+         v1::CreateDocumentRequest r; *r.mutable_skeleton() = ChainProto(3);
+         v1::Link* l = r.mutable_skeleton()->add_links(); l->set_a(0); l->set_b(kMax);
+         v1::Document o;
+         return server.documents()->CreateDocument(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT, Code::RESOURCE_EXHAUSTED}},
+      {"CreateDocument: a position that is not a number", [&] {
+         v1::CreateDocumentRequest r; *r.mutable_skeleton() = ChainProto(3);
+         r.mutable_skeleton()->mutable_nodes(1)->mutable_position()->set_y(std::nan(""));
+         v1::Document o;
+         return server.documents()->CreateDocument(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT}},
+      {"ApplyCommands: one command more than the batch limit", [&] {
+         return apply([](v1::ApplyCommandsRequest* r) {
+           for (int i = 0; i < 10001; ++i) r->add_commands()->mutable_move()->add_nodes(1); }); },
+       {Code::RESOURCE_EXHAUSTED}},
+      {"ApplyCommands: 200 000 unknown ids", [&] {
+         return apply([](v1::ApplyCommandsRequest* r) {
+           v1::MoveOp* m = r->add_commands()->mutable_move();
+           for (std::uint64_t i = 0; i < 200000; ++i) m->add_nodes(kMax - i);
+           m->mutable_translation()->set_x(1); }); }, {Code::NOT_FOUND}},
+      {"ApplyCommands: a command with no operation", [&] {
+         return apply([](v1::ApplyCommandsRequest* r) { r->add_commands(); }); },
+       {Code::INVALID_ARGUMENT}},
+      {"ApplyCommands: expected revision 2^64-1", [&] {
+         return apply([](v1::ApplyCommandsRequest* r) {
+           r->set_expected_revision(kMax);
+           r->add_commands()->mutable_move()->add_nodes(1); }); }, {Code::ABORTED}},
+      {"ApplyCommands: 2^32-1 smoothing iterations", [&] {
+         return apply([](v1::ApplyCommandsRequest* r) {
+           r->add_commands()->mutable_smooth()->set_iterations(0xffffffffu); }); },
+       {Code::INVALID_ARGUMENT}},
+      {"ApplyCommands: resample to 1e300 percent", [&] {
+         return apply([](v1::ApplyCommandsRequest* r) {
+           v1::ResampleOp* op = r->add_commands()->mutable_resample();
+           op->set_all(true); op->set_percentage(1e300); }); },
+       {Code::INVALID_ARGUMENT, Code::RESOURCE_EXHAUSTED}},
+      {"ApplyCommands: a move by infinity", [&] {
+         return apply([](v1::ApplyCommandsRequest* r) {
+           v1::MoveOp* m = r->add_commands()->mutable_move();
+           m->add_nodes(2); m->mutable_translation()->set_z(HUGE_VAL); }); },
+       {Code::INVALID_ARGUMENT}},
+      {"Undo: expected revision 2^64-1", [&] {
+         v1::UndoRequest r; r.set_document(doc); r.set_expected_revision(kMax); v1::UndoResponse o;
+         return server.edits()->Undo(As("alice").get(), r, &o); }, {Code::ABORTED}},
+      {"Redo: nothing to redo", [&] {
+         v1::UndoRequest r; r.set_document(doc); v1::UndoResponse o;
+         return server.edits()->Redo(As("alice").get(), r, &o); }, {Code::FAILED_PRECONDITION}},
+      {"CheckDocument: revision 2^64-1", [&] {
+         v1::CheckDocumentRequest r; r.set_document(doc); r.set_revision(kMax); v1::CheckReport o;
+         return server.edits()->CheckDocument(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"ListRevisions: a token that is not a revision", [&] {
+         v1::ListRevisionsRequest r; r.set_document(doc); r.set_page_token(long_text);
+         v1::ListRevisionsResponse o;
+         return server.history()->ListRevisions(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT}},
+      {"RestoreRevision: revision 2^64-1", [&] {
+         v1::RestoreRevisionRequest r; r.set_document(doc); r.set_revision(kMax);
+         v1::RestoreRevisionResponse o;
+         return server.history()->RestoreRevision(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"SetSelection: several targets", [&] {
+         v1::SetSelectionRequest r; r.set_document(doc); r.add_nodes(1); r.set_all(true);
+         v1::Selection o;
+         return server.collaboration()->SetSelection(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT}},
+      {"SetSelection: 200 000 unknown nodes", [&] {
+         v1::SetSelectionRequest r; r.set_document(doc);
+         for (std::uint64_t i = 0; i < 200000; ++i) r.add_nodes(kMax - i);
+         v1::Selection o;
+         return server.collaboration()->SetSelection(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"AddComment: 100 000 characters", [&] {
+         v1::AddCommentRequest r; r.set_document(doc); r.set_text(long_text); v1::Comment o;
+         return server.collaboration()->AddComment(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT}},
+      {"AddComment: node 2^64-1", [&] {
+         v1::AddCommentRequest r; r.set_document(doc); r.set_text("here"); r.set_node(kMax);
+         v1::Comment o;
+         return server.collaboration()->AddComment(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"AddComment: not UTF-8", [&] {
+         v1::AddCommentRequest r; r.set_document(doc); r.set_text(bad_utf8); v1::Comment o;
+         return server.collaboration()->AddComment(As("alice").get(), r, &o); }, {Code::INVALID_ARGUMENT}},
+      {"EditComment: unknown", [&] {
+         v1::EditCommentRequest r; r.set_document(doc); r.set_comment(long_text); r.set_text("t");
+         v1::Comment o;
+         return server.collaboration()->EditComment(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"ResolveComment: unknown", [&] {
+         v1::ResolveCommentRequest r; r.set_document(doc); r.set_comment("c999999"); r.set_resolved(true);
+         v1::Comment o;
+         return server.collaboration()->ResolveComment(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"DeleteComment: unknown", [&] {
+         v1::DeleteCommentRequest r; r.set_document(doc); r.set_comment("c999999");
+         v1::DeleteCommentResponse o;
+         return server.collaboration()->DeleteComment(As("alice").get(), r, &o); }, {Code::NOT_FOUND}},
+      {"GetMesh: unknown", [&] {
+         v1::GetMeshRequest r; r.set_mesh(long_text); v1::Mesh o;
+         return server.meshes()->GetMesh(As("alice").get(), r, &o); }, {Code::NOT_FOUND, Code::INVALID_ARGUMENT}},
+      {"AttachMesh: unknown", [&] {
+         v1::AttachMeshRequest r; r.set_document(doc); r.set_mesh(long_text); v1::Mesh o;
+         return server.meshes()->AttachMesh(As("alice").get(), r, &o); }, {Code::NOT_FOUND, Code::INVALID_ARGUMENT}},
+  };
+  std::uint64_t other_revision = 0;
+  for (const Case& c : cases) {
+    grpc::Status st = c.call();
+    EXPECT_NE(std::find(c.codes.begin(), c.codes.end(), st.error_code()), c.codes.end())
+        << c.name << ": code " << st.error_code() << " " << st.error_message();
+    EXPECT_LT(st.error_message().size(), 4096u) << c.name;
+    EXPECT_EQ(RevisionOf(server, doc), 0u) << c.name << " changed the document";
+    v1::ListCommentsRequest lc;
+    lc.set_document(doc);
+    v1::ListCommentsResponse comments;
+    ASSERT_TRUE(server.collaboration()->ListComments(As("alice").get(), lc, &comments).ok());
+    EXPECT_EQ(comments.comments_size(), 0) << c.name;
+    // Still serving: an edit of another document, at once.
+    grpc::ClientContext ctx;
+    ctx.AddMetadata("x-skeletonlab-user", "alice");
+    ctx.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
+    v1::ApplyCommandsResponse moved;
+    ASSERT_TRUE(server.edits()->ApplyCommands(&ctx, Move(other, 1, 1.0), &moved).ok()) << c.name;
+    EXPECT_EQ(moved.revision(), ++other_revision) << c.name;
   }
 }
 
