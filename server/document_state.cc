@@ -426,6 +426,12 @@ void DocumentState::MirrorEffect(const std::string& user, int stack, const Stack
   }
 }
 
+void DocumentState::SetHistoryBudget(std::size_t bytes) {
+  std::lock_guard seq(command_mu_);
+  std::unique_lock lock(state_mu_);
+  doc_.SetMaxHistoryBytes(bytes);
+}
+
 Status DocumentState::EnsureTopStepLoaded(const std::string& user, int stack) {
   if (!doc_.TopStepEvicted(user, stack)) return Status::Ok();
   const StackRows& rows = stack == 0 ? mirrors_[user].undo : mirrors_[user].redo;

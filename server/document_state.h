@@ -74,6 +74,11 @@ struct ServerShared {
   // Bytes of undo and redo steps held in memory per document; older steps'
   // edits are read back from the store when they are undone or redone.
   std::size_t max_history_bytes = 64u << 20;
+  // The same for the whole server: each loaded document gets an equal share
+  // (at most max_history_bytes), kept in *history_share by the registry.
+  std::size_t max_server_history_bytes = std::size_t{1} << 30;
+  std::shared_ptr<std::atomic<std::size_t>> history_share =
+      std::make_shared<std::atomic<std::size_t>>(64u << 20);
   // Where document sequences run (work_pool.h).
   WorkPool* pool = nullptr;
 };
@@ -165,6 +170,10 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // A fresh snapshot event (for resyncs).
   EventPtr SnapshotEvent(v1::Snapshot::Reason reason, bool include_skeleton) const;
   std::size_t watchers() const { return hub_.size(); }
+  // Sets the bytes of undo history this document keeps in memory (its share of
+  // the server's budget); evicts at once to fit.
+  void SetHistoryBudget(std::size_t bytes);
+
   // The lane the services queue this document's mutations on.
   Sequence& sequence() { return sequence_; }
   // Publishes a heartbeat to every watcher.
@@ -174,7 +183,7 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   DocumentState(ServerShared* shared, std::string id);
   DocumentOptions DocOptions() const {
     DocumentOptions o;
-    o.max_history_bytes = shared_->max_history_bytes;
+    o.max_history_bytes = shared_->history_share->load();
     return o;
   }
 

@@ -54,6 +54,8 @@ options:
   --max-history-bytes N  undo and redo steps kept in memory per document, in
                        bytes (default 67108864); older ones are read back
                        from the store when undone
+  --max-server-history-bytes N  the same for all documents together, shared
+                       equally among the loaded ones (default 1073741824)
   --watch-queue N      events queued per watcher before a resync (default 1024)
   --max-streams-per-connection N  calls open at once on one connection
                        (default 1024)
@@ -213,6 +215,7 @@ int main(int argc, char** argv) {
                (r = size_flag("--watch-queue", &o.watch_queue)) != 0 ||
                (r = size_flag("--max-work-threads", &o.max_work_threads)) != 0 ||
                (r = size_flag("--max-history-bytes", &o.max_history_bytes)) != 0 ||
+               (r = size_flag("--max-server-history-bytes", &o.max_server_history_bytes)) != 0 ||
                (r = size_flag("--max-streams-per-connection", &max_streams)) != 0) {
       if (r < 0) return 2;
     } else {

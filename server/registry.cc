@@ -72,6 +72,7 @@ StatusOr<std::shared_ptr<DocumentState>> Registry::Get(const std::string& id,
       std::lock_guard lock(mu_);
       loaded_[id] = doc;
       loading_.erase(id);
+      RebalanceHistoryLocked();
     }
   }
   if (!enforce_access_) return doc;
@@ -101,7 +102,24 @@ StatusOr<std::shared_ptr<DocumentState>> Registry::Create(const std::string& nam
                                                        owner, std::move(skeleton), kind, mesh_id));
   std::lock_guard lock(mu_);
   loaded_[id] = doc;
+  RebalanceHistoryLocked();
   return doc;
+}
+
+void Registry::RebalanceHistoryLocked() {
+  std::size_t share = std::min(shared_.max_history_bytes,
+                               shared_.max_server_history_bytes / std::max<std::size_t>(1, loaded_.size()));
+  if (share == shared_.history_share->exchange(share)) return;
+  // Each document applies its new share on its own sequence (never while it
+  // computes); documents created from now on start with it.
+  for (auto& [id, doc] : loaded_) {
+    std::shared_ptr<DocumentState> d = doc;
+    if (shared_.pool) {
+      d->sequence().Post([d, share] { d->SetHistoryBudget(share); });
+    } else {
+      d->SetHistoryBudget(share);
+    }
+  }
 }
 
 Status Registry::Delete(const std::string& id, const std::string& user) {

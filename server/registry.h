@@ -63,6 +63,9 @@ class Registry {
 
  private:
   std::string NewId();
+  // After a document joined the loaded ones: every loaded document's share of
+  // the server's history budget. REQUIRES: mu_ held.
+  void RebalanceHistoryLocked();
 
   ServerShared shared_;
   const bool enforce_access_;

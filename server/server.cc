@@ -123,6 +123,8 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   shared.max_nodes = o.max_nodes;
   shared.max_batch = o.max_batch;
   shared.max_history_bytes = o.max_history_bytes;
+  shared.max_server_history_bytes = o.max_server_history_bytes;
+  shared.history_share->store(std::min(o.max_history_bytes, o.max_server_history_bytes));
   s->registry_ = std::make_unique<Registry>(shared, /*enforce_access=*/identity->authenticates());
   SKL_RETURN_IF_ERROR(s->registry_->RepairListings());
   s->identity_ = std::move(identity);

@@ -53,6 +53,8 @@ struct ServerOptions {
   // Bytes of undo and redo steps a document holds in memory (older steps are
   // read back from the store when undone).
   std::size_t max_history_bytes = 64u << 20;
+  // The same for all documents together (each loaded one gets an equal share).
+  std::size_t max_server_history_bytes = std::size_t{1} << 30;
   // Threads handlers' work may use at once (work_pool.h); more work queues.
   std::size_t max_work_threads = 64;
 };

@@ -258,6 +258,56 @@ TEST(IsolationTest, UndoStepsBeyondTheMemoryBudgetComeBackFromTheStore) {
   }
 }
 
+// The server's history budget is shared among the loaded documents: with a
+// total far below what they hold, every document's steps still undo exactly.
+TEST(IsolationTest, TheServersHistoryBudgetIsSharedAndEveryStepStillUndoes) {
+  TempDir dir;
+  server::ServerOptions o;
+  o.listen = "127.0.0.1:0";
+  o.data_dir = dir.path();
+  o.max_server_history_bytes = 128u << 10;
+  auto started = server::SkeletonLabServer::Start(o);
+  ASSERT_TRUE(started.ok()) << started.status().ToString();
+  auto channel = (*started)->InProcessChannel();
+  auto documents = v1::DocumentService::NewStub(channel);
+  auto edits = v1::EditService::NewStub(channel);
+  std::vector<std::string> docs;
+  for (int k = 0; k < 4; ++k) {
+    v1::CreateDocumentRequest create;
+    *create.mutable_skeleton() = ChainProto(300);
+    v1::Document d;
+    ASSERT_TRUE(documents->CreateDocument(As("alice").get(), create, &d).ok());
+    docs.push_back(d.id());
+  }
+  for (int i = 0; i < 12; ++i) {
+    for (const std::string& doc : docs) {
+      v1::ApplyCommandsRequest req;
+      req.set_document(doc);
+      v1::MoveOp* m = req.add_commands()->mutable_move();
+      for (int n = 0; n < 300; ++n) m->add_nodes(static_cast<std::uint64_t>(n));
+      m->mutable_translation()->set_z(1.0);
+      v1::ApplyCommandsResponse resp;
+      ASSERT_TRUE(edits->ApplyCommands(As("alice").get(), req, &resp).ok());
+    }
+  }
+  for (const std::string& doc : docs) {
+    for (int i = 0; i < 12; ++i) {
+      v1::UndoRequest undo;
+      undo.set_document(doc);
+      v1::UndoResponse u;
+      grpc::Status st = edits->Undo(As("alice").get(), undo, &u);
+      ASSERT_TRUE(st.ok()) << doc << " undo " << i << ": " << st.error_message();
+    }
+    v1::GetDocumentRequest get;
+    get.set_id(doc);
+    get.set_view(v1::FULL);
+    v1::GetDocumentResponse r;
+    ASSERT_TRUE(documents->GetDocument(As("alice").get(), get, &r).ok());
+    for (const v1::Node& n : r.skeleton().nodes()) ASSERT_DOUBLE_EQ(n.position().z(), 0.0);
+  }
+  (*started)->Shutdown(1);
+}
+
 // The hostile-request suite: for every unary call, malformed and oversized
 // requests and their neighbours. Each is refused with its code (never
 // INTERNAL or UNKNOWN), changes nothing, and leaves the server serving an

@@ -446,6 +446,11 @@ std::size_t Document::HistoryBytes() const {
   return total;
 }
 
+void Document::SetMaxHistoryBytes(std::size_t bytes) {
+  options_.max_history_bytes = bytes;
+  EnforceHistoryBudget();
+}
+
 void Document::EnforceHistoryBudget() {
   if (options_.max_history_bytes == 0) return;
   std::size_t total = HistoryBytes();

@@ -124,6 +124,16 @@ TEST(HistoryBudgetTest, OldStepsLeaveMemoryAndTheTopStaysUntilReloaded) {
   EXPECT_EQ(doc.ReloadTopStep("alice", 1, Edit{}).reason(), "BAD_HISTORY");
 }
 
+TEST(HistoryBudgetTest, ANewBudgetAppliesAtOnce) {
+  Document doc(MakeChain(6));
+  for (std::uint64_t i = 1; i <= 3; ++i)
+    ASSERT_OK(doc.Commit("bob", MoveEdit(doc.skeleton(), N(i), Vec3(0, 0, 1)), "move"));
+  EXPECT_FALSE(doc.History("bob")->undo.front().evicted) << "no budget: everything stays";
+  doc.SetMaxHistoryBytes(1);
+  EXPECT_TRUE(doc.History("bob")->undo.front().evicted);
+  EXPECT_FALSE(doc.History("bob")->undo.back().evicted);
+}
+
 TEST(InterruptTest, AnInterruptedCommandStopsWithTheChecksStatus) {
   Skeleton s = MakeChain(2000);
   const Skeleton before = s;

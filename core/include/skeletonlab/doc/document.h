@@ -243,6 +243,8 @@ class Document {
   Status ReloadTopStep(std::string_view user, int stack, Edit edit);
   // Bytes of the steps' edits held in memory now.
   std::size_t HistoryBytes() const;
+  // Changes DocumentOptions::max_history_bytes (and evicts to fit at once).
+  void SetMaxHistoryBytes(std::size_t bytes);
   // Replaces the history with stored data (as produced by ExportHistory for
   // this skeleton and revision). INVALID_ARGUMENT (BAD_HISTORY) when a user name
   // is empty or a revision is 0 or beyond revision(); stacks deeper than
