@@ -446,7 +446,8 @@ Status DocumentState::EnsureTopStepLoaded(const std::string& user, int stack) {
 
 Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
                               const std::string& kind, const std::string& request_id,
-                              const std::string& response, const LongCall* call) {
+                              const std::string& response,
+                              const std::function<Status()>& stop) {
   // Everything here reads doc_ without state_mu_: this is the only writer
   // (command_mu_), and readers only read.
   const std::string user = prepared.user;
@@ -491,7 +492,7 @@ Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
   }
   rec.write_row = rec.snapshot.has_value();
   // The last moment a call may still be stopped: after this, it commits.
-  if (auto stop = StopCheck(call, "nothing was committed")) SKL_RETURN_IF_ERROR(stop());
+  if (stop) SKL_RETURN_IF_ERROR(stop());
   Status st = shared_->store->Commit(rec);
   if (!st.ok()) {
     Log(LogLevel::kError, "commit not durable", {{"document", id_}, {"error", st.ToString()}});
@@ -629,13 +630,12 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
   // (validate_only and refusals keep nothing).
   struct Release {
     WorkPool* pool;
-    const BatchCommit* result;
+    bool large;
     ~Release() {
-      if (EditSize(result->edit) >= kLargeEditNodes) ReleaseMemorySoon(pool);
+      if (large) ReleaseMemorySoon(pool);
     }
   };
   BatchCommit result;
-  Release release{shared_->pool, &result};
   // Compute the batch's effect without changing the document. Readers go on
   // reading: one command reads the skeleton as it is; several run on a
   // working copy when any may take long, else tentatively on the document's
@@ -655,6 +655,7 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
     SKL_ASSIGN_OR_RETURN(result, doc_.CommitBatch(user, commands, op, request.merge_key(),
                                                   /*validate_only=*/true));
   }
+  Release release{shared_->pool, EditSize(result.edit) >= kLargeEditNodes};
   if (stop) SKL_RETURN_IF_ERROR(stop());
   // The node limit, for every operation that may add nodes (checked on the
   // effect, so that it holds whatever the parameters).
@@ -665,21 +666,27 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
     return Status::ResourceExhausted("the batch would leave " + std::to_string(after) +
                                      " nodes; the limit is " + std::to_string(shared_->max_nodes))
         .WithReason("TOO_MANY_NODES");
-  StatusOr<PreparedCommit> prepared = doc_.PrepareCommit(user, result.edit, op, request.merge_key());
-  if (!prepared.ok()) {
-    if (commands.size() == 1) return CommandError(0, prepared.status());
-    return std::move(prepared).status();
-  }
+  auto refusal = [&](const Status& st) {
+    return commands.size() == 1 ? CommandError(0, st) : st;
+  };
   v1::ApplyCommandsResponse response;
-  response.set_revision(request.validate_only() ? doc_.revision() : prepared->revision);
   ToProto(result.edit, response.mutable_delta());
   for (std::size_t i = 0; i < result.reports.size(); ++i)
     ToProto(result.reports[i], names[i], response.add_reports());
-  response.set_committed(!request.validate_only());
-  // validate_only: the reply is all; nothing of the computation is kept.
-  if (request.validate_only()) return response;
+  if (request.validate_only()) {
+    // The reply is all; nothing of the computation is kept.
+    if (Status st = CheckApplicable(doc_.skeleton(), result.edit); !st.ok()) return refusal(st);
+    response.set_revision(doc_.revision());
+    response.set_committed(false);
+    return response;
+  }
+  StatusOr<PreparedCommit> prepared =
+      doc_.PrepareCommit(user, std::move(result.edit), op, request.merge_key());
+  if (!prepared.ok()) return refusal(prepared.status());
+  response.set_revision(prepared->revision);
+  response.set_committed(true);
   SKL_RETURN_IF_ERROR(Persist(std::move(prepared).value(), op, "edit", rid,
-                              rid.empty() ? std::string() : response.SerializeAsString(), call));
+                              rid.empty() ? std::string() : response.SerializeAsString(), stop));
   if (copied->has_value()) shared_->clipboards->Put(user, **copied);
   return response;
 }
@@ -714,7 +721,8 @@ StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool
   r.set_step_revision(p->step_revision);
   r.set_op(p->op);
   SKL_RETURN_IF_ERROR(
-      Persist(std::move(p).value(), undo ? "undo" : "redo", undo ? "undo" : "redo", {}, {}, call));
+      Persist(std::move(p).value(), undo ? "undo" : "redo", undo ? "undo" : "redo", {}, {},
+              StopCheck(call, "nothing was committed")));
   return r;
 }
 
@@ -767,11 +775,12 @@ StatusOr<v1::RestoreRevisionResponse> DocumentState::Restore(const std::string& 
   }
   Edit edit = Diff(doc_.skeleton(), target);
   edit.next_id = NodeId{0};  // ids never go back; the current next id stays
-  SKL_ASSIGN_OR_RETURN(PreparedCommit p, doc_.PrepareCommit(user, edit, "restore"));
+  SKL_ASSIGN_OR_RETURN(PreparedCommit p, doc_.PrepareCommit(user, std::move(edit), "restore"));
   v1::RestoreRevisionResponse r;
   r.set_revision(p.revision);
   ToProto(p.edit, r.mutable_delta());
-  SKL_RETURN_IF_ERROR(Persist(std::move(p), "restore", "restore", {}, {}, call));
+  SKL_RETURN_IF_ERROR(Persist(std::move(p), "restore", "restore", {}, {},
+                              StopCheck(call, "nothing was committed")));
   return r;
 }
 

@@ -208,12 +208,13 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // store when memory dropped its edit. REQUIRES: command_mu_ held.
   Status EnsureTopStepLoaded(const std::string& user, int stack);
 
-  // Makes a prepared commit durable (after a last call->check), then applies
-  // it to memory and publishes it. REQUIRES: command_mu_ held, and `prepared`
-  // prepared against doc_ as it is.
+  // Makes a prepared commit durable (after a last `stop` check, when given:
+  // the call's interruption check), then applies it to memory and publishes
+  // it. REQUIRES: command_mu_ held, and `prepared` prepared against doc_ as it
+  // is.
   Status Persist(PreparedCommit prepared, const std::string& op, const std::string& kind,
                  const std::string& request_id, const std::string& response,
-                 const LongCall* call);
+                 const std::function<Status()>& stop);
   void PublishPresence();
   void PublishComment(v1::CommentEvent::Kind kind, const v1::Comment& c, const std::string& user);
   v1::Selection SelectionOf(const std::string& user) const;  // REQUIRES: state_mu_ held

@@ -119,19 +119,20 @@ void Document::Trim(std::deque<HistoryStep>* stack) const {
   while (stack->size() > options_.max_undo_steps) stack->pop_front();
 }
 
-StatusOr<PreparedCommit> Document::PrepareCommit(std::string_view user, const Edit& edit,
+StatusOr<PreparedCommit> Document::PrepareCommit(std::string_view user, Edit edit_in,
                                                  std::string_view op,
                                                  std::string_view merge_key) const {
   SKL_RETURN_IF_ERROR(RequireUser(user));
-  SKL_RETURN_IF_ERROR(CheckApplicable(skeleton_, edit));
+  SKL_RETURN_IF_ERROR(CheckApplicable(skeleton_, edit_in));
   PreparedCommit p;
   p.kind = PreparedCommit::Kind::kEdit;
   p.user = std::string(user);
   p.base_revision = revision_;
   p.revision = revision_ + 1;
-  p.edit = edit;
+  p.edit = std::move(edit_in);
   p.op = std::string(op);
   p.merge_key = std::string(merge_key);
+  const Edit& edit = p.edit;
   if (edit.empty()) return p;  // a revision, but no undo step
   const UserHistory* h = History(user);
   if (h != nullptr && !h->redo.empty()) p.redo.kind = StackEffect::Kind::kClear;

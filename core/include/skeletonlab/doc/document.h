@@ -193,7 +193,8 @@ class Document {
   // The two halves of Commit, Undo and Redo: Prepare* checks everything and
   // computes the commit without changing anything (the same refusals as the
   // one-step calls); Execute applies it. O(size of the edit) each.
-  StatusOr<PreparedCommit> PrepareCommit(std::string_view user, const Edit& edit,
+  // PrepareCommit takes the edit by value: move it in to spare a copy.
+  StatusOr<PreparedCommit> PrepareCommit(std::string_view user, Edit edit,
                                          std::string_view op,
                                          std::string_view merge_key = {}) const;
   StatusOr<PreparedCommit> PrepareUndo(std::string_view user) const;
