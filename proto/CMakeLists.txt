@@ -3,6 +3,7 @@
 # build tree's python/skeletonlab/_proto package.
 
 set(SKELETONLAB_PROTOS
+  skeletonlab/v1/options.proto
   skeletonlab/v1/types.proto
   skeletonlab/v1/errors.proto
   skeletonlab/v1/operations.proto
@@ -37,9 +38,34 @@ foreach(p ${SKELETONLAB_PROTOS})
     VERBATIM)
 endforeach()
 
-add_library(skeletonlab_proto STATIC ${_srcs})
+# The same files as one FileDescriptorSet with their comments, embedded in the
+# library (and in the Python package) for the clients' help texts.
+set(_desc ${_gen}/skeletonlab/v1/api.desc)
+set(_desc_cc ${_gen}/skeletonlab/v1/api_descriptor_set.cc)
+set(_desc_outs ${_desc_cc})
+set(_desc_py_arg)
+if(SKELETONLAB_BUILD_PYTHON)
+  set(_desc_py ${CMAKE_BINARY_DIR}/python/skeletonlab/_proto/api_descriptor.py)
+  list(APPEND _desc_outs ${_desc_py})
+  set(_desc_py_arg -DPY=${_desc_py})
+endif()
+add_custom_command(
+  OUTPUT ${_desc_outs}
+  COMMAND protobuf::protoc
+    --proto_path=${CMAKE_CURRENT_SOURCE_DIR}
+    --include_source_info --include_imports
+    --descriptor_set_out=${_desc}
+    ${_abs}
+  COMMAND ${CMAKE_COMMAND} -DDESC=${_desc} -DCXX=${_desc_cc} ${_desc_py_arg}
+          -P ${CMAKE_CURRENT_SOURCE_DIR}/embed_descriptor.cmake
+  DEPENDS ${_abs} ${CMAKE_CURRENT_SOURCE_DIR}/embed_descriptor.cmake
+  COMMENT "protoc descriptor set (with comments)"
+  VERBATIM)
+
+add_library(skeletonlab_proto STATIC ${_srcs} ${_desc_cc} src/catalog.cc)
 add_library(skeletonlab::proto ALIAS skeletonlab_proto)
 target_include_directories(skeletonlab_proto SYSTEM PUBLIC ${_gen})
+target_include_directories(skeletonlab_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 target_link_libraries(skeletonlab_proto PUBLIC protobuf::libprotobuf gRPC::grpc++)
 
 # Python stubs: the private subpackage skeletonlab._proto.v1 of the Python
@@ -74,5 +100,5 @@ if(SKELETONLAB_BUILD_PYTHON)
     DEPENDS ${_abs} ${CMAKE_CURRENT_SOURCE_DIR}/stage_python.cmake
     COMMENT "protoc (Python) skeletonlab._proto.v1"
     VERBATIM)
-  add_custom_target(skeletonlab_python_stubs ALL DEPENDS ${_py_outs})
+  add_custom_target(skeletonlab_python_stubs ALL DEPENDS ${_py_outs} ${_desc_py})
 endif()

@@ -23,6 +23,7 @@
 #include "skeletonlab/ops/transform_all.h"
 #include "skeletonlab/ops/unlink.h"
 #include "mesh_commands.h"
+#include "skeletonlab/v1/catalog.h"
 
 namespace skeletonlab::server {
 namespace {
@@ -69,56 +70,13 @@ BatchCommand Bind(Params p, Fn fn) {
 }  // namespace
 
 std::string OpName(const Command& c) {
-  switch (c.op_case()) {
-    case Command::kAddNode: return "add-node";
-    case Command::kMove: return "move";
-    case Command::kTransform: return "transform";
-    case Command::kSetRadius: return "set-radius";
-    case Command::kMidpoint: return "midpoint";
-    case Command::kSlide: return "slide";
-    case Command::kRemove: return "remove";
-    case Command::kCopy: return "copy";
-    case Command::kPaste: return "paste";
-    case Command::kMerge: return "merge";
-    case Command::kLink: return "link";
-    case Command::kUnlink: return "unlink";
-    case Command::kArticulation: return "articulation";
-    case Command::kPrune: return "prune";
-    case Command::kRemoveBranch: return "remove-branch";
-    case Command::kRemoveSpurious: return "remove-spurious";
-    case Command::kResample: return "resample";
-    case Command::kApproximate: return "approximate";
-    case Command::kSmooth: return "smooth";
-    case Command::kCleanupClusters: return "cleanup-clusters";
-    case Command::kFixExternal: return "fix-external";
-    case Command::kRecenter: return "recenter";
-    case Command::kEstimateRadii: return "estimate-radii";
-    case Command::kPose: return "pose";
-    case Command::kTransformAll: return "transform-all";
-    case Command::kAlignToMesh: return "align-to-mesh";
-    case Command::OP_NOT_SET: return "";
-  }
-  return "";
+  const v1::Operation* op = v1::OperationOf(c);
+  return op ? op->name() : std::string();
 }
 
 bool IsLongRunning(const Command& c) {
-  switch (c.op_case()) {
-    case Command::kPaste:
-    case Command::kPrune:
-    case Command::kRemoveSpurious:
-    case Command::kResample:
-    case Command::kApproximate:
-    case Command::kSmooth:
-    case Command::kCleanupClusters:
-    case Command::kFixExternal:
-    case Command::kRecenter:
-    case Command::kEstimateRadii:
-    case Command::kTransformAll:
-    case Command::kAlignToMesh:
-      return true;
-    default:
-      return false;
-  }
+  const v1::Operation* op = v1::OperationOf(c);
+  return op != nullptr && op->info.long_running();
 }
 
 StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
@@ -126,6 +84,11 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
   BoundCommand b;
   b.op = OpName(c);
   b.long_running = IsLongRunning(c);
+  if (const v1::Operation* op = v1::OperationOf(c); op && op->info.needs_mesh()) {
+    SKL_ASSIGN_OR_RETURN(BoundCommand mesh, BindMeshCommand(c, b.op, env.surface));
+    mesh.long_running = b.long_running;
+    return mesh;
+  }
   switch (c.op_case()) {
     case Command::kAddNode: {
       const auto& m = c.add_node();
@@ -347,13 +310,10 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
       b.run = Bind(p, ops::TransformAll);
       break;
     }
-    case Command::kFixExternal:
-    case Command::kRecenter:
-    case Command::kEstimateRadii:
-    case Command::kAlignToMesh:
-      return BindMeshCommand(c, b.op, env.surface);
     case Command::OP_NOT_SET:
       return Status::InvalidArgument("a command without an operation").WithReason("NO_OPERATION");
+    default:
+      return Status::Internal("the server has no binding for " + b.op);
   }
   return b;
 }

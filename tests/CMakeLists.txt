@@ -18,32 +18,27 @@ endfunction()
 add_subdirectory(core)
 if(SKELETONLAB_BUILD_SERVER)
   add_subdirectory(server)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/client/CMakeLists.txt)
-    add_subdirectory(client)
-  endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/cli/CMakeLists.txt)
-    add_subdirectory(cli)
-  endif()
-  if(SKELETONLAB_BUILD_DESKTOP AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/desktop/CMakeLists.txt)
+  add_subdirectory(client)
+  add_subdirectory(cli)
+  if(SKELETONLAB_BUILD_DESKTOP)
     add_subdirectory(desktop)
   endif()
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/python/CMakeLists.txt)
-    add_subdirectory(python)
+  add_subdirectory(python)
+  if(SKELETONLAB_BUILD_DESKTOP AND SKELETONLAB_BUILD_PYTHON)
+    add_subdirectory(conformance)
   endif()
   # The Docker image's runtime stage installs the packages this script finds
   # for the two programs: it must find one for every library they load.
-  if(TARGET skeletonlab)
-    add_test(NAME docker.runtime_packages
-      COMMAND ${PROJECT_SOURCE_DIR}/docker/runtime-packages.sh
-              $<TARGET_FILE:skeletonlab-server> $<TARGET_FILE:skeletonlab>)
-    set_tests_properties(docker.runtime_packages PROPERTIES
-      PASS_REGULAR_EXPRESSION "libgrpc" FAIL_REGULAR_EXPRESSION "no package holds")
-    # The README's first command, end to end without a display.
-    add_test(NAME main_job.scripts_run
-      COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/run_test.sh ${PROJECT_SOURCE_DIR}
-              ${CMAKE_BINARY_DIR})
-    set_tests_properties(main_job.scripts_run PROPERTIES TIMEOUT 300)
-  endif()
+  add_test(NAME docker.runtime_packages
+    COMMAND ${PROJECT_SOURCE_DIR}/docker/runtime-packages.sh
+            $<TARGET_FILE:skeletonlab-server> $<TARGET_FILE:skeletonlab>)
+  set_tests_properties(docker.runtime_packages PROPERTIES
+    PASS_REGULAR_EXPRESSION "libgrpc" FAIL_REGULAR_EXPRESSION "no package holds")
+  # The README's first command, end to end without a display.
+  add_test(NAME main_job.scripts_run
+    COMMAND ${PROJECT_SOURCE_DIR}/tests/scripts/run_test.sh ${PROJECT_SOURCE_DIR}
+            ${CMAKE_BINARY_DIR})
+  set_tests_properties(main_job.scripts_run PROPERTIES TIMEOUT 300)
 endif()
 
 if(SKELETONLAB_BUILD_BENCHMARKS)

@@ -1,7 +1,7 @@
-// Command-line parsing for skeletonlab: option specs, the parsed arguments,
-// and the value syntaxes of SPEC 6.2 (ids "3,5,8", branches "3-5", vectors
-// "x,y,z"). Every malformed input throws UsageError, which the program turns
-// into exit status 2 with the message.
+// Command-line parsing for skeletonlab: option specs, the parsed arguments, and
+// the value syntaxes of the README's "Command line" (ids "3,5,8", branches
+// "3-5", vectors "x,y,z"). Every malformed input throws UsageError, which the
+// program turns into exit status 2 with the message.
 #pragma once
 
 #include <cstdint>

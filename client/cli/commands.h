@@ -1,5 +1,5 @@
-// The table of skeletonlab's commands (SPEC 6.2): name, arguments, options,
-// help and the function that runs it.
+// The table of skeletonlab's commands (README, "Command line"): name,
+// arguments, options, help and the function that runs it.
 #pragma once
 
 #include <functional>

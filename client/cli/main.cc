@@ -1,4 +1,4 @@
-// skeletonlab: the command-line client of skeletonlab-server (SPEC 6.2).
+// skeletonlab: the command-line client of skeletonlab-server (README, "Command line").
 //
 // Global options are taken from anywhere on the line; the rest goes to the
 // command (commands.h), which prints its result as text or, with --json, as one

@@ -2,127 +2,80 @@
 
 #include <algorithm>
 #include <cmath>
+#include <map>
 #include <set>
 
 namespace skeletonlab::cli {
 namespace {
 
+namespace pb = ::google::protobuf;
 using Cmd = v1::Command;
-using LinkList = std::vector<std::pair<std::uint64_t, std::uint64_t>>;
+using FD = pb::FieldDescriptor;
+
+constexpr double kPi = 3.14159265358979323846;
 
 std::string Dashed(const std::string& name) { return "--" + name; }
 
+std::string Kebab(std::string s) {
+  std::replace(s.begin(), s.end(), '_', '-');
+  return s;
+}
+
+// The option name of a field: its (param).cli_name, else its name in kebab case.
+std::string OptionName(const FD* f) {
+  const std::string& n = v1::ParamOf(f).cli_name();
+  return n.empty() ? Kebab(f->name()) : n;
+}
+
+bool IsMessage(const FD* f, const pb::Descriptor* d) {
+  return f->cpp_type() == FD::CPPTYPE_MESSAGE && f->message_type() == d;
+}
+
+// Setters of one field of the operation's message, by reflection.
+struct Field {
+  const v1::Operation* op;
+  const FD* f;
+  pb::Message* Msg(Cmd* c) const { return op->Select(c); }
+  const pb::Reflection* R(Cmd* c) const { return Msg(c)->GetReflection(); }
+  pb::Message* Sub(Cmd* c) const { return R(c)->MutableMessage(Msg(c), f); }
+  pb::Message* AddSub(Cmd* c) const { return R(c)->AddMessage(Msg(c), f); }
+};
+
+void SetVec3(pb::Message* m, const std::vector<double>& xyz) {
+  auto* v = static_cast<v1::Vec3*>(m);
+  v->set_x(xyz[0]);
+  v->set_y(xyz[1]);
+  v->set_z(xyz[2]);
+}
+
+void SetLink(pb::Message* m, std::pair<std::uint64_t, std::uint64_t> ab) {
+  auto* l = static_cast<v1::Link*>(m);
+  l->set_a(ab.first);
+  l->set_b(ab.second);
+}
+
 OpOption Flag(std::string name, std::string help, std::function<void(Cmd*, bool)> set) {
   std::string what = Dashed(name);
-  return {{name, "", std::move(help)}, [set, what](Cmd* c, const std::string& v) {
-            set(c, ParseBool(v, what));
-          }};
+  return {{name, "", std::move(help)},
+          [set, what](Cmd* c, const std::string& v) { set(c, ParseBool(v, what)); }};
 }
 
-OpOption Ids(std::string name, std::string help,
-             std::function<void(Cmd*, const std::vector<std::uint64_t>&)> set) {
-  std::string what = Dashed(name);
-  return {{name, "IDS", std::move(help), /*repeatable=*/true},
-          [set, what](Cmd* c, const std::string& v) { set(c, ParseIds(v, what)); }};
-}
-
-OpOption Id(std::string name, std::string help, std::function<void(Cmd*, std::uint64_t)> set) {
-  std::string what = Dashed(name);
-  return {{name, "ID", std::move(help)},
-          [set, what](Cmd* c, const std::string& v) { set(c, ParseId(v, what)); }};
-}
-
-// --nodes A,B for the two-node operations.
-OpOption Pair(std::function<void(Cmd*, std::uint64_t, std::uint64_t)> set) {
-  return {{"nodes", "A,B", "the two nodes"}, [set](Cmd* c, const std::string& v) {
-            std::vector<std::uint64_t> ids = ParseIds(v, "--nodes");
-            if (ids.size() != 2)
-              throw UsageError("--nodes: needs exactly two node ids, such as 3,5");
-            set(c, ids[0], ids[1]);
-          }};
-}
-
-OpOption Number(std::string name, std::string placeholder, std::string help,
-                std::function<void(Cmd*, double)> set) {
-  std::string what = Dashed(name);
-  return {{name, std::move(placeholder), std::move(help)},
-          [set, what](Cmd* c, const std::string& v) { set(c, ParseDouble(v, what)); }};
-}
-
-OpOption Count(std::string name, std::string help, std::function<void(Cmd*, std::uint32_t)> set) {
-  std::string what = Dashed(name);
-  return {{name, "N", std::move(help)}, [set, what](Cmd* c, const std::string& v) {
-            std::uint64_t n = ParseUint(v, what);
-            if (n > 0xffffffffu) throw UsageError(what + ": " + v + " is too large");
-            set(c, static_cast<std::uint32_t>(n));
-          }};
-}
-
-OpOption Vector(std::string name, std::string help, std::function<v1::Vec3*(Cmd*)> get) {
-  std::string what = Dashed(name);
-  return {{name, "X,Y,Z", std::move(help)}, [get, what](Cmd* c, const std::string& v) {
-            std::vector<double> xyz = ParseNumbers(v, 3, what);
-            v1::Vec3* out = get(c);
-            out->set_x(xyz[0]);
-            out->set_y(xyz[1]);
-            out->set_z(xyz[2]);
-          }};
-}
-
-OpOption Choice(std::string name, std::vector<std::string> names, std::string help,
-                std::function<void(Cmd*, std::size_t)> set) {
-  std::string what = Dashed(name);
-  std::string placeholder;
-  for (const std::string& n : names) placeholder += (placeholder.empty() ? "" : "|") + n;
-  return {{name, placeholder, std::move(help)}, [set, what, names](Cmd* c, const std::string& v) {
-            set(c, ParseChoice(v, names, what));
-          }};
-}
-
-OpOption Branch(std::function<v1::Link*(Cmd*)> get) {
-  return {{"branch", "A-B", "the branch, by any one of its links"},
-          [get](Cmd* c, const std::string& v) {
-            auto [a, b] = ParseLink(v, "--branch");
-            v1::Link* l = get(c);
-            l->set_a(a);
-            l->set_b(b);
-          }};
-}
-
-// --branch and --branches for operations on several branches (both append).
-std::vector<OpOption> Branches(std::function<void(Cmd*, const LinkList&)> add) {
-  auto set = [add](const char* what) {
-    return [add, what](Cmd* c, const std::string& v) { add(c, ParseLinks(v, what)); };
-  };
-  return {{{"branch", "A-B[,C-D...]", "branches, by any one of their links", true},
-           set("--branch")},
-          {{"branches", "A-B[,C-D...]", "the same as --branch", true}, set("--branches")}};
-}
-
-void AddLinks(google::protobuf::RepeatedPtrField<v1::Link>* out, const LinkList& links) {
-  for (auto [a, b] : links) {
-    v1::Link* l = out->Add();
-    l->set_a(a);
-    l->set_b(b);
-  }
-}
-
-void AddIds(google::protobuf::RepeatedField<std::uint64_t>* out,
-            const std::vector<std::uint64_t>& ids) {
-  for (std::uint64_t id : ids) out->Add(id);
-}
-
-// --axis/--angle/--degrees or --quaternion.
-std::vector<OpOption> RotationOptions(std::function<v1::Rotation*(Cmd*)> get) {
+// --axis/--angle/--degrees or --quaternion for a Rotation field.
+std::vector<OpOption> RotationOptions(Field fd) {
+  auto get = [fd](Cmd* c) { return static_cast<v1::Rotation*>(fd.Sub(c)); };
   return {
-      Vector("axis", "rotation axis (need not be unit length)",
-             [get](Cmd* c) { return get(c)->mutable_axis_angle()->mutable_axis(); }),
-      Number("angle", "RADIANS", "rotation angle about --axis, counter-clockwise",
-             [get](Cmd* c, double a) { get(c)->mutable_axis_angle()->set_angle(a); }),
-      Number("degrees", "DEG", "rotation angle in degrees (instead of --angle)",
-             [get](Cmd* c, double d) {
-               get(c)->mutable_axis_angle()->set_angle(d * 3.14159265358979323846 / 180.0);
-             }),
+      {{"axis", "X,Y,Z", "rotation axis (need not be unit length)"},
+       [get](Cmd* c, const std::string& v) {
+         SetVec3(get(c)->mutable_axis_angle()->mutable_axis(), ParseNumbers(v, 3, "--axis"));
+       }},
+      {{"angle", "RADIANS", "rotation angle about --axis, counter-clockwise"},
+       [get](Cmd* c, const std::string& v) {
+         get(c)->mutable_axis_angle()->set_angle(ParseDouble(v, "--angle"));
+       }},
+      {{"degrees", "DEG", "rotation angle in degrees (instead of --angle)"},
+       [get](Cmd* c, const std::string& v) {
+         get(c)->mutable_axis_angle()->set_angle(ParseDouble(v, "--degrees") * kPi / 180.0);
+       }},
       {{"quaternion", "W,X,Y,Z", "rotation as a unit quaternion (instead of --axis)"},
        [get](Cmd* c, const std::string& v) {
          std::vector<double> q = ParseNumbers(v, 4, "--quaternion");
@@ -149,387 +102,296 @@ void Exclusive(const ParsedArgs& a, const std::vector<std::string>& names) {
   std::string given;
   int n = 0;
   for (const std::string& name : names)
-    if (a.Has(name)) {
-      given += (n++ ? " and --" : "--") + name;
-    }
+    if (a.Has(name)) given += (n++ ? " and --" : "--") + name;
   if (n > 1) throw UsageError(given + " exclude each other");
 }
 
-void Require(const ParsedArgs& a, const std::string& name, const std::string& why) {
-  if (!a.Has(name)) throw UsageError("needs --" + name + " " + why);
-}
+// How a field shows on the command line, for the generic checks.
+struct Presence {
+  std::vector<std::string> options;  // any of these given means the field is
+  std::string wording;               // "--count N", "a rotation (...)"
+};
 
-void RequireBranchesOrAll(const ParsedArgs& a) {
-  bool branches = a.Has("branch") || a.Has("branches");
-  if (branches && a.Has("all")) throw UsageError("give --branch or --all, not both");
-  if (!branches && !a.Has("all"))
-    throw UsageError("needs --branch A-B (one or more branches) or --all (every branch)");
-}
-
-void NoBranchesWithAll(const ParsedArgs& a) {
-  if ((a.Has("branch") || a.Has("branches")) && a.Has("all"))
-    throw UsageError("give --branch or --all, not both");
-}
-
-OpOption AllFlag(std::string help, std::function<void(Cmd*, bool)> set) {
-  return Flag("all", std::move(help), std::move(set));
-}
-
-std::vector<OpSpec> MakeOperations() {
-  std::vector<OpSpec> ops;
-  auto add = [&ops](OpSpec s) { ops.push_back(std::move(s)); };
-
-  // Node mode (SPEC 3.1).
-  add({"add-node", "a new node linked to --anchor (without one only in an empty document)", "node",
-       false,
-       {Id("anchor", "the node the new one links to",
-           [](Cmd* c, std::uint64_t v) { c->mutable_add_node()->set_anchor(v); }),
-        Vector("position", "where the new node goes (required)",
-               [](Cmd* c) { return c->mutable_add_node()->mutable_position(); }),
-        Number("radius", "R", "ball radius (default: the anchor's)",
-               [](Cmd* c, double r) { c->mutable_add_node()->set_radius(r); })},
-       [](Cmd* c) { c->mutable_add_node(); },
-       [](const ParsedArgs& a) { Require(a, "position", "X,Y,Z"); }});
-  add({"move", "translate nodes", "node", false,
-       {Ids("nodes", "the nodes to move",
-            [](Cmd* c, const auto& ids) { AddIds(c->mutable_move()->mutable_nodes(), ids); }),
-        Vector("translation", "the displacement",
-               [](Cmd* c) { return c->mutable_move()->mutable_translation(); }),
-        Flag("keep-inside", "refuse if a node would leave the document's mesh",
-             [](Cmd* c, bool v) { c->mutable_move()->set_keep_inside(v); })},
-       [](Cmd* c) { c->mutable_move(); },
-       [](const ParsedArgs& a) {
-         Require(a, "nodes", "IDS");
-         Require(a, "translation", "X,Y,Z");
-       }});
-  {
-    OpSpec s{"transform", "rigid motion of nodes: rotate about the pivot, then translate", "node",
-             false,
-             {Ids("nodes", "the nodes to move",
-                  [](Cmd* c, const auto& ids) {
-                    AddIds(c->mutable_transform()->mutable_nodes(), ids);
-                  }),
-              Vector("pivot", "centre of the rotation (default: the nodes' centroid)",
-                     [](Cmd* c) { return c->mutable_transform()->mutable_pivot(); }),
-              Vector("translation", "applied after the rotation",
-                     [](Cmd* c) { return c->mutable_transform()->mutable_translation(); })},
-             [](Cmd* c) { c->mutable_transform(); },
-             [](const ParsedArgs& a) {
-               Require(a, "nodes", "IDS");
-               ValidateRotation(a, false);
-               if (!a.Has("axis") && !a.Has("quaternion") && !a.Has("translation"))
-                 throw UsageError("needs a rotation (--axis with --angle, or --quaternion) or --translation");
-             }};
-    for (OpOption& o : RotationOptions([](Cmd* c) { return c->mutable_transform()->mutable_rotation(); }))
-      s.options.push_back(std::move(o));
-    add(std::move(s));
+// The options one field becomes (none for the second field of a pair).
+std::vector<OpOption> OptionsOf(const v1::Operation* op, const FD* f,
+                                const std::map<std::string, std::vector<const FD*>>& by_name,
+                                std::vector<std::string>* unsupported) {
+  Field fd{op, f};
+  const v1::ParamInfo& info = v1::ParamOf(f);
+  std::string name = OptionName(f);
+  std::string what = Dashed(name);
+  std::string help = v1::CommentOf(f);
+  std::vector<OpOption> out;
+  switch (f->cpp_type()) {
+    case FD::CPPTYPE_BOOL:
+      out.push_back(Flag(name, help, [fd](Cmd* c, bool v) { fd.R(c)->SetBool(fd.Msg(c), fd.f, v); }));
+      if (!info.negation().empty())
+        out.push_back(Flag(info.negation(), "the opposite of --" + name,
+                           [fd](Cmd* c, bool v) { fd.R(c)->SetBool(fd.Msg(c), fd.f, !v); }));
+      return out;
+    case FD::CPPTYPE_UINT64: {
+      if (f->is_repeated()) {
+        out.push_back({{name, "IDS", help, /*repeatable=*/true},
+                       [fd, what](Cmd* c, const std::string& v) {
+                         for (std::uint64_t id : ParseIds(v, what))
+                           fd.R(c)->AddUInt64(fd.Msg(c), fd.f, id);
+                       }});
+        return out;
+      }
+      const std::vector<const FD*>& same = by_name.at(name);
+      if (same.size() == 2) {
+        if (same[0] != f) return out;  // the pair's option is made once
+        const FD* second = same[1];
+        out.push_back({{name, "A,B", help}, [fd, second, what](Cmd* c, const std::string& v) {
+                         std::vector<std::uint64_t> ids = ParseIds(v, what);
+                         if (ids.size() != 2)
+                           throw UsageError(what + ": needs exactly two node ids, such as 3,5");
+                         fd.R(c)->SetUInt64(fd.Msg(c), fd.f, ids[0]);
+                         fd.R(c)->SetUInt64(fd.Msg(c), second, ids[1]);
+                       }});
+        return out;
+      }
+      out.push_back({{name, "ID", help}, [fd, what](Cmd* c, const std::string& v) {
+                       fd.R(c)->SetUInt64(fd.Msg(c), fd.f, ParseId(v, what));
+                     }});
+      return out;
+    }
+    case FD::CPPTYPE_UINT32:
+      out.push_back({{name, "N", help}, [fd, what](Cmd* c, const std::string& v) {
+                       std::uint64_t n = ParseUint(v, what);
+                       if (n > 0xffffffffu) throw UsageError(what + ": " + v + " is too large");
+                       fd.R(c)->SetUInt32(fd.Msg(c), fd.f, static_cast<std::uint32_t>(n));
+                     }});
+      return out;
+    case FD::CPPTYPE_DOUBLE: {
+      std::string placeholder = info.placeholder();
+      if (placeholder.empty())
+        placeholder = std::string(1, static_cast<char>(std::toupper(static_cast<unsigned char>(name[0]))));
+      out.push_back({{name, placeholder, help}, [fd, what](Cmd* c, const std::string& v) {
+                       fd.R(c)->SetDouble(fd.Msg(c), fd.f, ParseDouble(v, what));
+                     }});
+      return out;
+    }
+    case FD::CPPTYPE_ENUM: {
+      std::vector<std::string> names;
+      std::vector<int> numbers;
+      for (const pb::EnumValueDescriptor* v : v1::NamedValues(f->enum_type())) {
+        names.push_back(v1::ValueName(v));
+        numbers.push_back(v->number());
+      }
+      std::string placeholder;
+      for (const std::string& n : names) placeholder += (placeholder.empty() ? "" : "|") + n;
+      out.push_back({{name, placeholder, help}, [fd, what, names, numbers](Cmd* c, const std::string& v) {
+                       fd.R(c)->SetEnumValue(fd.Msg(c), fd.f, numbers[ParseChoice(v, names, what)]);
+                     }});
+      return out;
+    }
+    case FD::CPPTYPE_MESSAGE:
+      if (IsMessage(f, v1::Vec3::descriptor()) && !f->is_repeated()) {
+        out.push_back({{name, "X,Y,Z", help}, [fd, what](Cmd* c, const std::string& v) {
+                         SetVec3(fd.Sub(c), ParseNumbers(v, 3, what));
+                       }});
+        return out;
+      }
+      if (IsMessage(f, v1::Rotation::descriptor()) && !f->is_repeated()) return RotationOptions(fd);
+      if (IsMessage(f, v1::Link::descriptor()) && !f->is_repeated()) {
+        out.push_back({{name, "A-B", help}, [fd, what](Cmd* c, const std::string& v) {
+                         SetLink(fd.Sub(c), ParseLink(v, what));
+                       }});
+        return out;
+      }
+      if (IsMessage(f, v1::Link::descriptor())) {
+        auto add = [fd](const std::string& opt) {
+          return [fd, opt](Cmd* c, const std::string& v) {
+            for (auto ab : ParseLinks(v, opt)) SetLink(fd.AddSub(c), ab);
+          };
+        };
+        if (!info.alias().empty()) {
+          out.push_back({{info.alias(), "A-B[,C-D...]", help, true}, add(Dashed(info.alias()))});
+          out.push_back({{name, "A-B[,C-D...]", "the same as --" + info.alias(), true}, add(what)});
+        } else {
+          out.push_back({{name, "A-B[,C-D...]", help, true}, add(what)});
+        }
+        return out;
+      }
+      break;
+    default:
+      break;
   }
-  add({"set-radius", "set, scale or add to the radii of nodes", "node", false,
-       {Ids("nodes", "the nodes",
-            [](Cmd* c, const auto& ids) { AddIds(c->mutable_set_radius()->mutable_nodes(), ids); }),
-        Choice("mode", {"set", "scale", "add"}, "how --value applies (default set)",
-               [](Cmd* c, std::size_t i) {
-                 static const v1::SetRadiusOp::Mode kModes[] = {
-                     v1::SetRadiusOp::SET, v1::SetRadiusOp::SCALE, v1::SetRadiusOp::ADD};
-                 c->mutable_set_radius()->set_mode(kModes[i]);
-               }),
-        Number("value", "V", "the radius, factor or increment (model units for set and add)",
-               [](Cmd* c, double v) { c->mutable_set_radius()->set_value(v); })},
-       [](Cmd* c) { c->mutable_set_radius(); },
-       [](const ParsedArgs& a) {
-         Require(a, "nodes", "IDS");
-         Require(a, "value", "V");
-       }});
-  add({"midpoint", "a new node halfway between two linked nodes", "node", false,
-       {Pair([](Cmd* c, std::uint64_t a, std::uint64_t b) {
-         c->mutable_midpoint()->set_a(a);
-         c->mutable_midpoint()->set_b(b);
-       })},
-       [](Cmd* c) { c->mutable_midpoint(); },
-       [](const ParsedArgs& a) { Require(a, "nodes", "A,B"); }});
-  add({"slide", "move a joint along the segment between its two neighbours", "node", false,
-       {Id("node", "the joint", [](Cmd* c, std::uint64_t v) { c->mutable_slide()->set_node(v); }),
-        Number("t", "T", "position in [0, 1]; 0 at the neighbour with the smaller id",
-               [](Cmd* c, double t) { c->mutable_slide()->set_t(t); })},
-       [](Cmd* c) { c->mutable_slide(); },
-       [](const ParsedArgs& a) {
-         Require(a, "node", "ID");
-         Require(a, "t", "T");
-       }});
-  add({"remove", "remove nodes (joints are bridged; see --policy for branching nodes)", "node",
-       false,
-       {Ids("nodes", "the nodes, removed in this order",
-            [](Cmd* c, const auto& ids) { AddIds(c->mutable_remove()->mutable_nodes(), ids); }),
-        Choice("policy", {"detach", "transfer"},
-               "branching nodes: detach (drop their leaf-ending branches) or transfer their links "
-               "to --to (default detach)",
-               [](Cmd* c, std::size_t i) {
-                 c->mutable_remove()->set_policy(i == 0 ? v1::RemoveOp::DETACH
-                                                        : v1::RemoveOp::TRANSFER);
-               }),
-        Id("to", "with --policy transfer: the neighbour that receives the links",
-           [](Cmd* c, std::uint64_t v) {
-             c->mutable_remove()->set_transfer_to(v);
-             c->mutable_remove()->set_policy(v1::RemoveOp::TRANSFER);
-           })},
-       [](Cmd* c) { c->mutable_remove(); },
-       [](const ParsedArgs& a) {
-         Require(a, "nodes", "IDS");
-         if (a.Has("policy") && ParseChoice(a.Get("policy"), {"detach", "transfer"}, "--policy") == 1 &&
-             !a.Has("to"))
+  unsupported->push_back(f->full_name());
+  return out;
+}
+
+Presence PresenceOf(const FD* f) {
+  const v1::ParamInfo& info = v1::ParamOf(f);
+  std::string name = OptionName(f);
+  if (IsMessage(f, v1::Rotation::descriptor()))
+    return {{"axis", "quaternion"}, "a rotation (--axis with --angle, or --quaternion)"};
+  Presence p{{name}, "--" + name};
+  if (!info.alias().empty()) {
+    p.options.insert(p.options.begin(), info.alias());
+    p.wording = "--" + info.alias() + " A-B";
+  }
+  return p;
+}
+
+bool Given(const ParsedArgs& a, const Presence& p) {
+  return std::any_of(p.options.begin(), p.options.end(),
+                     [&](const std::string& o) { return a.Has(o); });
+}
+
+std::string OneOfWording(const std::vector<Presence>& ps) {
+  std::string out;
+  for (std::size_t i = 0; i < ps.size(); ++i)
+    out += (i == 0 ? "" : i + 1 == ps.size() ? " or " : ", ") + ps[i].wording;
+  return out;
+}
+
+// The checks that follow from the descriptor: required fields, proto oneofs
+// (exactly one member), needs_one_of groups, flags with their negation, and a
+// branch list against `all`.
+std::function<void(const ParsedArgs&)> GenericChecks(const v1::Operation* op) {
+  std::vector<std::function<void(const ParsedArgs&)>> checks;
+  const pb::Descriptor* m = op->message;
+  const FD* branches = nullptr;
+  const FD* all = nullptr;
+  for (int i = 0; i < m->field_count(); ++i) {
+    const FD* f = m->field(i);
+    const v1::ParamInfo& info = v1::ParamOf(f);
+    bool rotation = IsMessage(f, v1::Rotation::descriptor());
+    if (rotation) {
+      bool required = info.required();
+      checks.push_back([required](const ParsedArgs& a) { ValidateRotation(a, required); });
+    } else if (info.required()) {
+      Presence p = PresenceOf(f);
+      checks.push_back([p](const ParsedArgs& a) {
+        if (!Given(a, p)) throw UsageError("needs " + p.wording);
+      });
+    }
+    if (!info.negation().empty()) {
+      std::vector<std::string> both{OptionName(f), info.negation()};
+      checks.push_back([both](const ParsedArgs& a) { Exclusive(a, both); });
+    }
+    if (IsMessage(f, v1::Link::descriptor()) && f->is_repeated()) branches = f;
+    if (f->name() == "all" && f->cpp_type() == FD::CPPTYPE_BOOL) all = f;
+  }
+  for (int i = 0; i < m->oneof_decl_count(); ++i) {
+    const pb::OneofDescriptor* o = m->oneof_decl(i);
+    if (o->is_synthetic()) continue;  // a proto3 `optional`
+    std::vector<std::string> names;
+    std::vector<Presence> ps;
+    for (int j = 0; j < o->field_count(); ++j) {
+      names.push_back(OptionName(o->field(j)));
+      ps.push_back(PresenceOf(o->field(j)));
+    }
+    checks.push_back([names, ps](const ParsedArgs& a) {
+      Exclusive(a, names);
+      if (std::none_of(ps.begin(), ps.end(), [&](const Presence& p) { return Given(a, p); }))
+        throw UsageError("needs " + OneOfWording(ps));
+    });
+  }
+  for (const std::string& group : op->info.needs_one_of()) {
+    std::vector<Presence> ps;
+    std::size_t at = 0;
+    while (at < group.size()) {
+      std::size_t end = group.find(' ', at);
+      if (end == std::string::npos) end = group.size();
+      if (end > at)
+        if (const FD* f = m->FindFieldByName(group.substr(at, end - at))) ps.push_back(PresenceOf(f));
+      at = end + 1;
+    }
+    checks.push_back([ps](const ParsedArgs& a) {
+      if (std::none_of(ps.begin(), ps.end(), [&](const Presence& p) { return Given(a, p); }))
+        throw UsageError("needs " + OneOfWording(ps));
+    });
+  }
+  if (branches && all) {
+    Presence p = PresenceOf(branches);
+    std::string message = "give --" + p.options.front() + " or --all, not both";
+    checks.insert(checks.begin(), [p, message](const ParsedArgs& a) {
+      if (Given(a, p) && a.Has("all")) throw UsageError(message);
+    });
+  }
+  return [checks](const ParsedArgs& a) {
+    for (const auto& check : checks) check(a);
+  };
+}
+
+// Checks across fields the descriptor cannot say, by operation.
+const std::map<std::string, std::function<void(const ParsedArgs&, Cmd*)>>& CrossFieldChecks() {
+  static const std::map<std::string, std::function<void(const ParsedArgs&, Cmd*)>> kChecks = {
+      {"remove",
+       [](const ParsedArgs& a, Cmd* c) {
+         v1::RemoveOp* m = c->mutable_remove();
+         if (a.Has("policy") && m->policy() == v1::RemoveOp::TRANSFER && !a.Has("to"))
            throw UsageError("--policy transfer needs --to ID (the neighbour receiving the links)");
-         if (a.Has("to") && a.Has("policy") &&
-             ParseChoice(a.Get("policy"), {"detach", "transfer"}, "--policy") == 0)
+         if (a.Has("to") && a.Has("policy") && m->policy() != v1::RemoveOp::TRANSFER)
            throw UsageError("--to goes with --policy transfer");
-       }});
-  add({"copy", "copy connected nodes to your clipboard (shared across documents)", "node", false,
-       {Ids("nodes", "the nodes (connected)",
-            [](Cmd* c, const auto& ids) { AddIds(c->mutable_copy()->mutable_nodes(), ids); }),
-        Id("source", "one of --nodes: the node that lands on the paste destination",
-           [](Cmd* c, std::uint64_t v) { c->mutable_copy()->set_source(v); })},
-       [](Cmd* c) { c->mutable_copy(); },
-       [](const ParsedArgs& a) {
-         Require(a, "nodes", "IDS");
-         Require(a, "source", "ID");
-       }});
-  {
-    OpSpec s{"paste", "insert your clipboard so that its source merges into --destination",
-             "node", false,
-             {Id("destination", "the node the clipboard's source merges into",
-                 [](Cmd* c, std::uint64_t v) { c->mutable_paste()->set_destination(v); })},
-             [](Cmd* c) { c->mutable_paste(); },
-             [](const ParsedArgs& a) {
-               Require(a, "destination", "ID");
-               ValidateRotation(a, false);
-             }};
-    for (OpOption& o : RotationOptions([](Cmd* c) { return c->mutable_paste()->mutable_rotation(); }))
-      s.options.push_back(std::move(o));
-    add(std::move(s));
-  }
-  add({"merge", "merge the second node into the first (not linked); it inherits the links", "node",
-       false,
-       {Pair([](Cmd* c, std::uint64_t a, std::uint64_t b) {
-          c->mutable_merge()->set_a(a);
-          c->mutable_merge()->set_b(b);
-        }),
-        Choice("position", {"midpoint", "keep-a"}, "where the merged node goes (default midpoint)",
-               [](Cmd* c, std::size_t i) {
-                 c->mutable_merge()->set_position(i == 0 ? v1::MergeOp::MIDPOINT
-                                                         : v1::MergeOp::KEEP_A);
-               })},
-       [](Cmd* c) { c->mutable_merge(); },
-       [](const ParsedArgs& a) { Require(a, "nodes", "A,B"); }});
-  add({"link", "link two distinct, unlinked nodes", "node", false,
-       {Pair([](Cmd* c, std::uint64_t a, std::uint64_t b) {
-         c->mutable_link()->set_a(a);
-         c->mutable_link()->set_b(b);
-       })},
-       [](Cmd* c) { c->mutable_link(); },
-       [](const ParsedArgs& a) { Require(a, "nodes", "A,B"); }});
-  add({"unlink", "delete a link (refused if the skeleton would split)", "node", false,
-       {Pair([](Cmd* c, std::uint64_t a, std::uint64_t b) {
-         c->mutable_unlink()->set_a(a);
-         c->mutable_unlink()->set_b(b);
-       })},
-       [](Cmd* c) { c->mutable_unlink(); },
-       [](const ParsedArgs& a) { Require(a, "nodes", "A,B"); }});
-  add({"articulation", "mark joints as articulations (--off clears the flag)", "node", false,
-       {Ids("nodes", "the joints",
-            [](Cmd* c, const auto& ids) {
-              AddIds(c->mutable_articulation()->mutable_nodes(), ids);
-            }),
-        Flag("on", "set the flag (the default)",
-             [](Cmd* c, bool v) { c->mutable_articulation()->set_on(v); }),
-        Flag("off", "clear the flag", [](Cmd* c, bool v) { c->mutable_articulation()->set_on(!v); })},
-       [](Cmd* c) { c->mutable_articulation()->set_on(true); },
-       [](const ParsedArgs& a) {
-         Require(a, "nodes", "IDS");
-         Exclusive(a, {"on", "off"});
-       }});
+         if (a.Has("to")) m->set_policy(v1::RemoveOp::TRANSFER);
+       }},
+  };
+  return kChecks;
+}
 
-  // Branch mode (SPEC 3.2).
-  add({"prune", "remove the leaf of a leaf-ending branch", "branch", false,
-       {Branch([](Cmd* c) { return c->mutable_prune()->mutable_branch(); })},
-       [](Cmd* c) { c->mutable_prune(); },
-       [](const ParsedArgs& a) { Require(a, "branch", "A-B"); }});
-  add({"remove-branch", "remove a branch (internal: its ends merge per --policy)", "branch", false,
-       {Branch([](Cmd* c) { return c->mutable_remove_branch()->mutable_branch(); }),
-        Choice("policy", {"merge-midpoint", "keep-start", "keep-end"},
-               "internal branches: where the two ends merge (default merge-midpoint)",
-               [](Cmd* c, std::size_t i) {
-                 static const v1::RemoveBranchOp::InternalPolicy kPolicies[] = {
-                     v1::RemoveBranchOp::MERGE_MIDPOINT, v1::RemoveBranchOp::KEEP_START,
-                     v1::RemoveBranchOp::KEEP_END};
-                 c->mutable_remove_branch()->set_policy(kPolicies[i]);
-               })},
-       [](Cmd* c) { c->mutable_remove_branch(); },
-       [](const ParsedArgs& a) { Require(a, "branch", "A-B"); }});
-  {
-    OpSpec s{"remove-spurious",
-             "remove every branch whose end balls intersect, shortest first, until none is left",
-             "branch", false,
-             {Number("scale", "S", "ends closer than S x (r1 + r2) intersect (default 1.0)",
-                     [](Cmd* c, double v) { c->mutable_remove_spurious()->set_scale(v); }),
-              AllFlag("every branch (the default)", [](Cmd*, bool) {})},
-             [](Cmd* c) { c->mutable_remove_spurious(); }, NoBranchesWithAll};
-    std::size_t at = 0;
-    for (OpOption& o : Branches([](Cmd* c, const LinkList& l) {
-           AddLinks(c->mutable_remove_spurious()->mutable_branches(), l);
-         }))
-      s.options.insert(s.options.begin() + static_cast<long>(at++), std::move(o));
-    add(std::move(s));
+std::string GroupName(v1::OperationGroup g) {
+  switch (g) {
+    case v1::OPERATION_GROUP_NODE: return "node";
+    case v1::OPERATION_GROUP_BRANCH: return "branch";
+    default: return "mesh";
   }
-  {
-    OpSpec s{"resample", "arc-length resampling of branches (ends and articulations kept)",
-             "branch", false,
-             {AllFlag("every branch", [](Cmd* c, bool v) { c->mutable_resample()->set_all(v); }),
-              Count("count", "nodes per branch, ends included",
-                    [](Cmd* c, std::uint32_t n) { c->mutable_resample()->set_count(n); }),
-              Number("spacing", "D", "distance between consecutive nodes (model units)",
-                     [](Cmd* c, double v) { c->mutable_resample()->set_spacing(v); }),
-              Number("percentage", "P", "percentage of the current node count (100 = unchanged)",
-                     [](Cmd* c, double v) { c->mutable_resample()->set_percentage(v); }),
-              Flag("smooth-curve", "sample a smooth curve through the nodes, not the polyline",
-                   [](Cmd* c, bool v) { c->mutable_resample()->set_smooth_curve(v); })},
-             [](Cmd* c) { c->mutable_resample(); },
-             [](const ParsedArgs& a) {
-               RequireBranchesOrAll(a);
-               Exclusive(a, {"count", "spacing", "percentage"});
-               if (!a.Has("count") && !a.Has("spacing") && !a.Has("percentage"))
-                 throw UsageError("needs --count N, --spacing D or --percentage P");
-             }};
-    std::size_t at = 0;
-    for (OpOption& o : Branches([](Cmd* c, const LinkList& l) {
-           AddLinks(c->mutable_resample()->mutable_branches(), l);
-         }))
-      s.options.insert(s.options.begin() + static_cast<long>(at++), std::move(o));
-    add(std::move(s));
-  }
-  {
-    OpSpec s{"approximate", "keep a subset of each branch's nodes (ends and articulations kept)",
-             "branch", false,
-             {AllFlag("every branch", [](Cmd* c, bool v) { c->mutable_approximate()->set_all(v); }),
-              Choice("method", {"douglas-peucker", "radius-distance"},
-                     "simplification method (default douglas-peucker)",
-                     [](Cmd* c, std::size_t i) {
-                       c->mutable_approximate()->set_method(
-                           i == 0 ? v1::ApproximateOp::DOUGLAS_PEUCKER
-                                  : v1::ApproximateOp::RADIUS_DISTANCE);
-                     }),
-              Number("tolerance", "T",
-                     "douglas-peucker: model units (default relative to the branch's radii)",
-                     [](Cmd* c, double v) { c->mutable_approximate()->set_tolerance(v); }),
-              Number("scale", "S",
-                     "radius-distance: drop nodes closer than S x (sum of radii) (default 1.0)",
-                     [](Cmd* c, double v) { c->mutable_approximate()->set_scale(v); })},
-             [](Cmd* c) { c->mutable_approximate(); }, RequireBranchesOrAll};
-    std::size_t at = 0;
-    for (OpOption& o : Branches([](Cmd* c, const LinkList& l) {
-           AddLinks(c->mutable_approximate()->mutable_branches(), l);
-         }))
-      s.options.insert(s.options.begin() + static_cast<long>(at++), std::move(o));
-    add(std::move(s));
-  }
-  {
-    OpSpec s{"smooth", "Laplacian smoothing of joint positions (ends and articulations fixed)",
-             "branch", false,
-             {AllFlag("every branch (the default)", [](Cmd*, bool) {}),
-              Count("iterations", "passes (default 1)",
-                    [](Cmd* c, std::uint32_t n) { c->mutable_smooth()->set_iterations(n); }),
-              Number("strength", "S", "in (0, 1] (default 0.5)",
-                     [](Cmd* c, double v) { c->mutable_smooth()->set_strength(v); }),
-              Flag("radii", "smooth the radii too",
-                   [](Cmd* c, bool v) { c->mutable_smooth()->set_radii(v); })},
-             [](Cmd* c) { c->mutable_smooth(); }, NoBranchesWithAll};
-    std::size_t at = 0;
-    for (OpOption& o : Branches([](Cmd* c, const LinkList& l) {
-           AddLinks(c->mutable_smooth()->mutable_branches(), l);
-         }))
-      s.options.insert(s.options.begin() + static_cast<long>(at++), std::move(o));
-    add(std::move(s));
-  }
-  add({"cleanup-clusters", "thin clusters of nodes crowded around branching nodes", "branch", false,
-       {Number("scale", "S", "nodes closer than S x (sum of radii) crowd (default 0.85)",
-               [](Cmd* c, double v) { c->mutable_cleanup_clusters()->set_scale(v); })},
-       [](Cmd* c) { c->mutable_cleanup_clusters(); }, nullptr});
+}
 
-  // Skeleton-wide, with the document's mesh (SPEC 3.3).
-  add({"fix-external", "move every node outside the mesh inside (needs a mesh)", "mesh", true,
-       {Number("epsilon", "E",
-               "extra depth, model units (default 1e-3 x the mesh's bounding-box diagonal)",
-               [](Cmd* c, double v) { c->mutable_fix_external()->set_epsilon(v); })},
-       [](Cmd* c) { c->mutable_fix_external(); }, nullptr});
-  add({"recenter", "move nodes to the centre of the local cross-section (needs a mesh)", "mesh",
-       true,
-       {Choice("method", {"iterative", "ellipse-fit", "sqem", "cutting-plane"},
-               "algorithm (default iterative)",
-               [](Cmd* c, std::size_t i) {
-                 static const v1::RecenterOp::Method kMethods[] = {
-                     v1::RecenterOp::ITERATIVE, v1::RecenterOp::ELLIPSE_FIT, v1::RecenterOp::SQEM,
-                     v1::RecenterOp::CUTTING_PLANE};
-                 c->mutable_recenter()->set_method(kMethods[i]);
-               }),
-        Ids("nodes", "the nodes (default all)",
-            [](Cmd* c, const auto& ids) { AddIds(c->mutable_recenter()->mutable_nodes(), ids); }),
-        Count("rays", "iterative: ray directions in the plane (default 16)",
-              [](Cmd* c, std::uint32_t n) { c->mutable_recenter()->set_rays(n); }),
-        Count("iterations", "iterative: passes (default 1)",
-              [](Cmd* c, std::uint32_t n) { c->mutable_recenter()->set_iterations(n); }),
-        Number("z-score-limit", "Z", "sqem: outlier filter (default 1.96)",
-               [](Cmd* c, double v) { c->mutable_recenter()->set_z_score_limit(v); }),
-        Flag("update-radii", "set radii from the section too (the default)",
-             [](Cmd* c, bool v) { c->mutable_recenter()->set_update_radii(v); }),
-        Flag("no-update-radii", "keep the radii",
-             [](Cmd* c, bool v) { c->mutable_recenter()->set_update_radii(!v); }),
-        Flag("protect-branching-zones",
-             "nodes inside a branching node's ball keep their position, then are interpolated",
-             [](Cmd* c, bool v) { c->mutable_recenter()->set_protect_branching_zones(v); })},
-       [](Cmd* c) { c->mutable_recenter(); },
-       [](const ParsedArgs& a) { Exclusive(a, {"update-radii", "no-update-radii"}); }});
-  add({"estimate-radii", "radius = distance to the closest surface point (needs a mesh)", "mesh",
-       true,
-       {Ids("nodes", "the nodes (default all)",
-            [](Cmd* c, const auto& ids) {
-              AddIds(c->mutable_estimate_radii()->mutable_nodes(), ids);
-            })},
-       [](Cmd* c) { c->mutable_estimate_radii(); }, nullptr});
-  {
-    OpSpec s{"pose", "rotate the part of a leaf-ending branch beyond its pivot (articulation)",
-             "mesh", false,
-             {Id("node", "an articulation or a leaf",
-                 [](Cmd* c, std::uint64_t v) { c->mutable_pose()->set_node(v); })},
-             [](Cmd* c) { c->mutable_pose(); },
-             [](const ParsedArgs& a) {
-               Require(a, "node", "ID");
-               ValidateRotation(a, true);
-             }};
-    for (OpOption& o : RotationOptions([](Cmd* c) { return c->mutable_pose()->mutable_rotation(); }))
-      s.options.push_back(std::move(o));
-    add(std::move(s));
+OpSpec Derive(const v1::Operation& op) {
+  OpSpec s;
+  s.op = &op;
+  s.name = op.name();
+  s.summary = op.summary;
+  s.group = GroupName(op.info.group());
+  s.long_running = op.info.needs_mesh();
+  const pb::Descriptor* m = op.message;
+  std::map<std::string, std::vector<const FD*>> by_name;
+  for (int i = 0; i < m->field_count(); ++i)
+    if (m->field(i)->cpp_type() == FD::CPPTYPE_UINT64 && !m->field(i)->is_repeated())
+      by_name[OptionName(m->field(i))].push_back(m->field(i));
+  std::vector<const FD*> defaults_true;
+  for (int i = 0; i < m->field_count(); ++i) {
+    const FD* f = m->field(i);
+    for (OpOption& o : OptionsOf(&op, f, by_name, &s.unsupported)) s.options.push_back(std::move(o));
+    if (v1::ParamOf(f).default_true()) defaults_true.push_back(f);
   }
-  {
-    OpSpec s{"transform-all", "move the whole skeleton: scale and rotate about the pivot, translate",
-             "mesh", false,
-             {Vector("translation", "applied last",
-                     [](Cmd* c) { return c->mutable_transform_all()->mutable_translation(); }),
-              Number("scale", "S", "uniform scale factor, > 0 (default 1)",
-                     [](Cmd* c, double v) { c->mutable_transform_all()->set_scale(v); }),
-              Vector("pivot", "centre of scale and rotation (default: the centroid)",
-                     [](Cmd* c) { return c->mutable_transform_all()->mutable_pivot(); })},
-             [](Cmd* c) { c->mutable_transform_all(); },
-             [](const ParsedArgs& a) {
-               ValidateRotation(a, false);
-               if (!a.Has("axis") && !a.Has("quaternion") && !a.Has("translation") &&
-                   !a.Has("scale"))
-                 throw UsageError("needs a rotation, --translation or --scale");
-             }};
-    for (OpOption& o : RotationOptions([](Cmd* c) { return c->mutable_transform_all()->mutable_rotation(); }))
-      s.options.push_back(std::move(o));
-    add(std::move(s));
+  auto generic = GenericChecks(&op);
+  auto cross = CrossFieldChecks().find(op.name());
+  std::function<void(const ParsedArgs&, Cmd*)> extra;
+  if (cross != CrossFieldChecks().end()) extra = cross->second;
+  s.validate = [generic, extra](const ParsedArgs& a, Cmd* c) {
+    generic(a);
+    if (extra) extra(a, c);
+  };
+  // Selecting the operation (also when no option is given) and its defaults.
+  const v1::Operation* opp = &op;
+  s.init = [opp, defaults_true](Cmd* c) {
+    pb::Message* msg = opp->Select(c);
+    for (const FD* f : defaults_true) msg->GetReflection()->SetBool(msg, f, true);
+  };
+  return s;
+}
+
+// `text` broken into lines of at most `width` columns.
+std::string Wrap(const std::string& text, std::size_t width) {
+  std::string out, line;
+  std::size_t at = 0;
+  while (at < text.size()) {
+    std::size_t end = text.find(' ', at);
+    if (end == std::string::npos) end = text.size();
+    std::string word = text.substr(at, end - at);
+    if (!line.empty() && line.size() + 1 + word.size() > width) {
+      out += line + "\n";
+      line.clear();
+    }
+    line += (line.empty() ? "" : " ") + word;
+    at = end + 1;
   }
-  add({"align-to-mesh", "match centroid, principal axes and extent to the mesh (needs a mesh)",
-       "mesh", true, {}, [](Cmd* c) { c->mutable_align_to_mesh(); }, nullptr});
-  return ops;
+  return out + line;
 }
 
 // A recipe value as the option's text.
@@ -561,7 +423,11 @@ std::string JsonToText(const nlohmann::json& v, const std::string& what, bool fl
 }  // namespace
 
 const std::vector<OpSpec>& Operations() {
-  static const std::vector<OpSpec> kOps = MakeOperations();
+  static const std::vector<OpSpec> kOps = [] {
+    std::vector<OpSpec> ops;
+    for (const v1::Operation& op : v1::Operations()) ops.push_back(Derive(op));
+    return ops;
+  }();
   return kOps;
 }
 
@@ -586,7 +452,7 @@ v1::Command BuildCommand(const OpSpec& op, const ParsedArgs& args) {
     if (it == op.options.end()) continue;  // a common option of apply/run
     it->set(&c, value);
   }
-  if (op.validate) op.validate(args);
+  op.validate(args, &c);
   return c;
 }
 
@@ -597,7 +463,9 @@ v1::Command BuildCommandFromJson(const nlohmann::json& entry, const std::string&
   auto op_it = entry.find("op");
   if (op_it == entry.end() || !op_it->is_string())
     throw UsageError(where + ": needs \"op\" with an operation name (see apply --help)");
-  const OpSpec* op = FindOperation(op_it->get<std::string>());
+  std::string op_name = op_it->get<std::string>();
+  std::replace(op_name.begin(), op_name.end(), '_', '-');
+  const OpSpec* op = FindOperation(op_name);
   if (!op)
     throw UsageError(where + ": unknown operation \"" + op_it->get<std::string>() +
                      "\" (see skeletonlab apply --help)");
@@ -625,7 +493,7 @@ v1::Command BuildCommandFromJson(const nlohmann::json& entry, const std::string&
     v1::Command c;
     op->init(&c);
     for (const auto& [opt, value] : sets) opt->set(&c, value);
-    if (op->validate) op->validate(args);
+    op->validate(args, &c);
     return c;
   } catch (const UsageError& e) {
     throw UsageError(where + " (" + op->name + "): " + e.what());
@@ -634,7 +502,8 @@ v1::Command BuildCommandFromJson(const nlohmann::json& entry, const std::string&
 
 std::string OperationHelp(const OpSpec& op) {
   std::string out = "usage: skeletonlab apply DOC " + op.name + " [options]\n\n" + op.summary + ".\n";
-  if (op.group == "mesh" && op.long_running)
+  if (!op.op->description.empty()) out += "\n" + Wrap(op.op->description, 78) + "\n";
+  if (op.long_running)
     out += "Runs with progress on stderr; Ctrl-C cancels it and nothing is committed.\n";
   out += "\noptions:\n";
   out += op.options.empty() ? std::string("  (none)\n") : FormatOptions(OptionSpecs(op));

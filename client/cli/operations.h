@@ -1,8 +1,10 @@
-// The table of operations `skeletonlab apply DOC OP` knows (SPEC section 3):
-// for each, its options mapped to the fields of its message in
-// proto/skeletonlab/v1/operations.proto. The same table reads recipe entries
-// for `run` ({"op": "move", "nodes": [3], "translation": [0, 0, 1]}), whose
-// keys are the option names ("keep-inside" or "keep_inside").
+// The operations `skeletonlab apply DOC OP` knows, derived from the operation
+// descriptor (proto/skeletonlab/v1/operations.proto and options.proto): every
+// field of an operation's message becomes options by its type (node ids,
+// vectors, rotations, branches, enum choices, numbers, flags), with the help
+// text from the field's comment. The same table reads recipe entries for
+// `run` ({"op": "move", "nodes": [3], "translation": [0, 0, 1]}), whose keys
+// are the option names ("keep-inside" or "keep_inside").
 #pragma once
 
 #include <functional>
@@ -11,6 +13,7 @@
 
 #include "args.h"
 #include "nlohmann/json.hpp"
+#include "skeletonlab/v1/catalog.h"
 #include "skeletonlab/v1/operations.pb.h"
 
 namespace skeletonlab::cli {
@@ -25,19 +28,25 @@ struct OpOption {
 };
 
 struct OpSpec {
-  std::string name;     // "remove-spurious"
-  std::string summary;  // one line
-  std::string group;    // "node", "branch", "mesh" (skeleton-wide)
-  // Runs through the progress stream (mesh work, whole-skeleton passes).
+  const v1::Operation* op = nullptr;  // the descriptor entry
+  std::string name;                   // "remove-spurious"
+  std::string summary;                // one line
+  std::string group;                  // "node", "branch", "mesh" (skeleton-wide)
+  // Runs through the progress stream (the mesh operations).
   bool long_running = false;
   std::vector<OpOption> options;
-  // Selects the operation in a Command (also when no option is given).
+  // Fields of the message no option could be derived for (the conformance
+  // test requires none).
+  std::vector<std::string> unsupported;
+  // Selects the operation in a Command (also when no option is given) and
+  // sets the defaults that are not the proto's.
   std::function<void(v1::Command*)> init;
-  // Checks the combination of given options; throws UsageError.
-  std::function<void(const ParsedArgs&)> validate;
+  // Checks the combination of given options and completes the command;
+  // throws UsageError.
+  std::function<void(const ParsedArgs&, v1::Command*)> validate;
 };
 
-// Every operation, in SPEC order.
+// Every operation, in the descriptor's order.
 const std::vector<OpSpec>& Operations();
 // nullptr when unknown.
 const OpSpec* FindOperation(const std::string& name);

@@ -8,6 +8,7 @@
 #include <sstream>
 
 #include "args.h"
+#include "skeletonlab/v1/catalog.h"
 
 namespace skeletonlab::cli {
 
@@ -23,19 +24,6 @@ std::string FormatTime(std::int64_t ms) {
 }
 
 namespace {
-
-struct FormatEntry {
-  const char* name;
-  v1::SkeletonFormat format;
-};
-const FormatEntry kFormats[] = {
-    {"skel", v1::SKEL}, {"cg", v1::CG},   {"cgr", v1::CGR},   {"cskel", v1::CSKEL},
-    {"polylines", v1::POLYLINES}, {"swc", v1::SWC}, {"obj", v1::OBJ}, {"json", v1::JSON},
-};
-
-bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
-}
 
 Json IdsJson(const std::vector<std::uint64_t>& ids) {
   Json a = Json::array();
@@ -68,35 +56,14 @@ std::string Plural(std::size_t n, const char* one, const char* many) {
 const std::vector<std::string>& FormatNames() {
   static const std::vector<std::string> kNames = [] {
     std::vector<std::string> v;
-    for (const FormatEntry& f : kFormats) v.push_back(f.name);
+    for (v1::SkeletonFormat f : v1::Formats()) v.push_back(v1::FormatName(f));
     return v;
   }();
   return kNames;
 }
 
-std::string FormatName(v1::SkeletonFormat f) {
-  for (const FormatEntry& e : kFormats)
-    if (e.format == f) return e.name;
-  return "unknown";
-}
-
 v1::SkeletonFormat ParseFormat(const std::string& name) {
-  return kFormats[ParseChoice(name, FormatNames(), "--format")].format;
-}
-
-v1::SkeletonFormat FormatFromPath(const std::string& path) {
-  std::string p;
-  for (char c : path) p += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
-  if (EndsWith(p, ".polylines.txt") || EndsWith(p, ".polylines") || EndsWith(p, ".cgal"))
-    return v1::POLYLINES;
-  if (EndsWith(p, ".skel")) return v1::SKEL;
-  if (EndsWith(p, ".cgr")) return v1::CGR;
-  if (EndsWith(p, ".cg")) return v1::CG;
-  if (EndsWith(p, ".cskel")) return v1::CSKEL;
-  if (EndsWith(p, ".swc")) return v1::SWC;
-  if (EndsWith(p, ".obj")) return v1::OBJ;
-  if (EndsWith(p, ".json")) return v1::JSON;
-  return v1::SKELETON_FORMAT_UNSPECIFIED;
+  return v1::Formats()[ParseChoice(name, FormatNames(), "--format")];
 }
 
 Json LinkJson(const v1::Link& l) { return Json::array({l.a(), l.b()}); }
@@ -154,10 +121,8 @@ Json DocumentJson(const v1::Document& d) {
   j["owner"] = d.owner();
   j["role"] = d.role();
   Json shares = Json::array();
-#if SKELETONLAB_API_HAS_SHARE
   for (const v1::DocumentShare& sh : d.shares())
     shares.push_back(Json{{"user", sh.user()}, {"role", sh.role()}});
-#endif
   j["shares"] = std::move(shares);
   j["created"] = d.create_time_ms() ? Json(FormatTime(d.create_time_ms())) : Json(nullptr);
   j["updated"] = d.update_time_ms() ? Json(FormatTime(d.update_time_ms())) : Json(nullptr);
@@ -275,15 +240,8 @@ Json RevisionJson(const v1::Revision& r) {
 }
 
 namespace {
-const char* CommentKind(v1::CommentEvent::Kind k) {
-  switch (k) {
-    case v1::CommentEvent::ADDED: return "ADDED";
-    case v1::CommentEvent::EDITED: return "EDITED";
-    case v1::CommentEvent::RESOLVED: return "RESOLVED";
-    case v1::CommentEvent::REOPENED: return "REOPENED";
-    case v1::CommentEvent::DELETED: return "DELETED";
-    default: return "UNSPECIFIED";
-  }
+std::string CommentKind(v1::CommentEvent::Kind k) {
+  return k == v1::CommentEvent::KIND_UNSPECIFIED ? "UNSPECIFIED" : v1::CommentEvent::Kind_Name(k);
 }
 }  // namespace
 

@@ -1,6 +1,6 @@
-// What skeletonlab prints: the --json objects of SPEC 6.2 built from the
-// API's messages, human-readable tables, and error messages that say what to
-// do next.
+// What skeletonlab prints: the --json objects of the README's "Command line"
+// built from the API's messages, human-readable tables, and error messages that
+// say what to do next.
 #pragma once
 
 #include <cstdint>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "client/cpp/client.h"
+#include "skeletonlab/v1/catalog.h"
 #include "nlohmann/json.hpp"
 
 namespace skeletonlab::cli {
@@ -19,12 +20,10 @@ using Json = nlohmann::ordered_json;
 // "2024-05-01T12:00:00.123Z".
 std::string FormatTime(std::int64_t ms_since_epoch);
 
-// Skeleton file formats by name ("skel", "cg", "cgr", "cskel", "polylines",
-// "swc", "obj", "json"); FormatFromPath guesses from a file name's extension
-// (SKELETON_FORMAT_UNSPECIFIED when it cannot).
-std::string FormatName(v1::SkeletonFormat f);
+// Skeleton file formats by their names in the descriptor ("skel", "swc", ...;
+// v1::FormatName and v1::FormatFromPath in skeletonlab/v1/catalog.h give the
+// name of one and guess one from a file name).
 v1::SkeletonFormat ParseFormat(const std::string& name);  // throws UsageError
-v1::SkeletonFormat FormatFromPath(const std::string& path);
 const std::vector<std::string>& FormatNames();
 
 // Pieces of the --json objects.

@@ -20,15 +20,8 @@ LinkPair ToPair(const v1::Link& l) {
   return l.a() < l.b() ? LinkPair{l.a(), l.b()} : LinkPair{l.b(), l.a()};
 }
 
-const char* CommentKindName(v1::CommentEvent::Kind k) {
-  switch (k) {
-    case v1::CommentEvent::ADDED: return "ADDED";
-    case v1::CommentEvent::EDITED: return "EDITED";
-    case v1::CommentEvent::RESOLVED: return "RESOLVED";
-    case v1::CommentEvent::REOPENED: return "REOPENED";
-    case v1::CommentEvent::DELETED: return "DELETED";
-    default: return "UNSPECIFIED";
-  }
+std::string CommentKindName(v1::CommentEvent::Kind k) {
+  return k == v1::CommentEvent::KIND_UNSPECIFIED ? "UNSPECIFIED" : v1::CommentEvent::Kind_Name(k);
 }
 
 }  // namespace

@@ -1,37 +1,23 @@
 #include "convert/formats.h"
 
 #include "convert/convert.h"
+#include "skeletonlab/io/format.h"
+#include "skeletonlab/v1/catalog.h"
 
 namespace skeletonlab::server {
 
+// The two enums meet by name: the proto's (format) option and the core's
+// FormatName are the same words ("polylines"); the conversion test checks
+// every value.
 StatusOr<SkeletonFormat> FormatFromProto(v1::SkeletonFormat f) {
-  switch (f) {
-    case v1::SKEL: return SkeletonFormat::kSkel;
-    case v1::CG: return SkeletonFormat::kCg;
-    case v1::CGR: return SkeletonFormat::kCgr;
-    case v1::CSKEL: return SkeletonFormat::kCskel;
-    case v1::POLYLINES: return SkeletonFormat::kPolylines;
-    case v1::SWC: return SkeletonFormat::kSwc;
-    case v1::OBJ: return SkeletonFormat::kObj;
-    case v1::JSON: return SkeletonFormat::kNativeJson;
-    default:
-      return Status::InvalidArgument("unknown skeleton format " + std::to_string(f))
-          .WithReason("UNKNOWN_FORMAT");
-  }
+  if (f != v1::SKELETON_FORMAT_UNSPECIFIED)
+    if (std::optional<SkeletonFormat> core = FormatFromName(v1::FormatName(f))) return *core;
+  return Status::InvalidArgument("unknown skeleton format " + std::to_string(f))
+      .WithReason("UNKNOWN_FORMAT");
 }
 
 v1::SkeletonFormat FormatToProto(SkeletonFormat f) {
-  switch (f) {
-    case SkeletonFormat::kSkel: return v1::SKEL;
-    case SkeletonFormat::kCg: return v1::CG;
-    case SkeletonFormat::kCgr: return v1::CGR;
-    case SkeletonFormat::kCskel: return v1::CSKEL;
-    case SkeletonFormat::kPolylines: return v1::POLYLINES;
-    case SkeletonFormat::kSwc: return v1::SWC;
-    case SkeletonFormat::kObj: return v1::OBJ;
-    case SkeletonFormat::kNativeJson: return v1::JSON;
-  }
-  return v1::SKELETON_FORMAT_UNSPECIFIED;
+  return v1::FormatByName(std::string(FormatName(f)));
 }
 
 void ToProto(const ImportReport& r, v1::ImportReport* out) {
