@@ -1,5 +1,7 @@
 #include "mesh_commands.h"
 
+#include <algorithm>
+
 #include <openssl/evp.h>
 
 #include <cstdio>
@@ -97,6 +99,8 @@ StatusOr<BoundCommand> BindMeshCommand(const v1::Command& c, const std::string& 
       for (auto n : m.nodes()) p.nodes.push_back(NodeId{n});
       if (m.has_rays()) p.rays = static_cast<int>(m.rays());
       if (m.has_iterations()) p.iterations = static_cast<int>(m.iterations());
+      if (m.has_convergence()) p.convergence = m.convergence();
+      if (m.has_max_passes()) p.max_passes = static_cast<int>(std::min<std::uint32_t>(m.max_passes(), 1u << 30));
       if (m.has_z_score_limit()) p.z_score_limit = m.z_score_limit();
       if (m.has_update_radii()) p.update_radii = m.update_radii();
       p.protect_branching_zones = m.protect_branching_zones();

@@ -34,7 +34,10 @@ Status CheckParams(const RecenterParams& p) {
   };
   if (p.method == RecenterMethod::kIterative) {
     if (p.rays < 2 || p.rays % 2 != 0) return bad("rays must be even and at least 2");
-    if (p.iterations < 1) return bad("iterations must be at least 1");
+    if (p.iterations < 0) return bad("iterations must be 0 (until converged) or more");
+    if (!(p.convergence > 0) || !std::isfinite(p.convergence))
+      return bad("convergence must be finite and positive");
+    if (p.max_passes < 1) return bad("max_passes must be at least 1");
   }
   if (p.method == RecenterMethod::kSqem &&
       (!(p.z_score_limit > 0) || !std::isfinite(p.z_score_limit)))
@@ -307,8 +310,13 @@ StatusOr<OpResult> Recenter(const Skeleton& s, const RecenterParams& p,
 
   Recenterer work(s, p, surface);
   std::unordered_set<NodeId> no_answer;
-  const int passes = p.method == RecenterMethod::kIterative ? p.iterations : 1;
-  for (int pass = 0; pass < passes; ++pass) {
+  const bool iterative = p.method == RecenterMethod::kIterative;
+  const bool until_converged = iterative && p.iterations == 0;
+  const int passes = !iterative ? 1 : until_converged ? p.max_passes : p.iterations;
+  int passes_made = 0;
+  bool converged = !until_converged;
+  for (int pass = 0; pass < passes && !(until_converged && converged); ++pass) {
+    ++passes_made;
     // Step 1: every selected, unprotected node that still has answers, from
     // the positions of the previous pass (all at once).
     std::vector<std::pair<NodeId, Answer>> answers;
@@ -321,6 +329,13 @@ StatusOr<OpResult> Recenter(const Skeleton& s, const RecenterParams& p,
         no_answer.insert(id);
       }
     }
+    // The largest shift of this pass, relative to the node's radius.
+    double largest = 0;
+    for (const auto& [id, a] : answers) {
+      double radius = std::max({a.radius, work.RadiusOf(id), 1e-12});
+      largest = std::max(largest, (a.centre - work.PositionOf(id)).norm() / radius);
+    }
+    converged = largest < p.convergence;
     for (const auto& [id, a] : answers)
       work.Set(id, a.centre, p.update_radii ? std::optional<double>(a.radius) : std::nullopt);
 
@@ -376,6 +391,10 @@ StatusOr<OpResult> Recenter(const Skeleton& s, const RecenterParams& p,
   out.edit = b.Finish();
   out.report.summary =
       "recentred " + std::to_string(recentred) + (recentred == 1 ? " node" : " nodes");
+  if (iterative)
+    out.report.summary += " in " + std::to_string(passes_made) +
+                          (passes_made == 1 ? " pass" : " passes") +
+                          (converged ? "" : " (not converged: raise max_passes)");
   if (!failed.empty())
     out.report.summary += "; no answer for " + std::to_string(failed.size()) +
                           (failed.size() == 1 ? " node" : " nodes");
@@ -384,7 +403,8 @@ StatusOr<OpResult> Recenter(const Skeleton& s, const RecenterParams& p,
                        {"no_answer", static_cast<double>(out.report.nodes.size())},
                        {"protected", static_cast<double>(protected_selected)},
                        {"mean_shift", recentred ? shift_sum / recentred : 0.0},
-                       {"max_shift", max_shift}};
+                       {"max_shift", max_shift},
+                       {"passes", static_cast<double>(passes_made)}};
   return out;
 }
 

@@ -88,6 +88,7 @@ TEST(RecenterTest, IterativeIteratesForReal) {
   }
   // More rays change nothing on a circle; an odd or tiny count is refused.
   RecenterParams p;
+  p.iterations = 1;
   p.rays = 64;
   StatusOr<OpResult> r = Recenter(s, p, cylinder);
   ASSERT_OK(r);
@@ -97,8 +98,70 @@ TEST(RecenterTest, IterativeIteratesForReal) {
   p.rays = 0;
   EXPECT_CODE(Recenter(s, p, cylinder), kInvalidArgument);
   p.rays = 16;
-  p.iterations = 0;
+  p.iterations = -1;
   EXPECT_CODE(Recenter(s, p, cylinder), kInvalidArgument);
+  p.iterations = 0;
+  p.convergence = 0;
+  EXPECT_CODE(Recenter(s, p, cylinder), kInvalidArgument);
+  p.convergence = std::nan("");
+  EXPECT_CODE(Recenter(s, p, cylinder), kInvalidArgument);
+  p.convergence = 0.01;
+  p.max_passes = 0;
+  EXPECT_CODE(Recenter(s, p, cylinder), kInvalidArgument);
+}
+
+double ReportValue(const OpResult& r, const std::string& name) {
+  for (const auto& [n, v] : r.report.values)
+    if (n == name) return v;
+  ADD_FAILURE() << "no report value " << name;
+  return -1;
+}
+
+TEST(RecenterTest, ByDefaultIterativeIteratesUntilTheNodesAreCentred) {
+  // A straight tube with a noisy skeleton: every joint off the axis by up to
+  // 0.4 radii in a different direction. One pass leaves half of each offset;
+  // the default keeps passing until a pass moves no node by 1% of its radius.
+  CylinderSurface cylinder(Vec3(0, 0, 0), Vec3(0, 0, 12), 2.0);
+  std::vector<NodeSpec> nodes;
+  std::vector<std::pair<std::uint64_t, std::uint64_t>> links;
+  for (std::uint64_t i = 0; i < 9; ++i) {
+    double a = 2.3 * static_cast<double>(i), d = 0.2 + 0.075 * static_cast<double>(i % 5);
+    Vec3 p(d * std::cos(a), d * std::sin(a), 2.0 + static_cast<double>(i));
+    nodes.push_back({i, p.x(), p.y(), p.z(), 1.0});
+    if (i > 0) links.push_back({i - 1, i});
+  }
+  Skeleton s = Build(nodes, links);
+  RecenterParams p;
+  StatusOr<OpResult> r = Recenter(s, p, cylinder);
+  ASSERT_OK(r);
+  Skeleton after;
+  ASSERT_TRUE(ApplyValidateUndo(s, r->edit, &after));
+  // The ends' planes tilt with their neighbours' offsets, so they settle with
+  // the others rather than exactly; every node ends within 2% of the radius.
+  after.ForEachNode([&](const Node& n) { EXPECT_LT(OffAxis(n.position), 0.04) << ToString(n); });
+  double passes = ReportValue(*r, "passes");
+  EXPECT_GE(passes, 4);
+  EXPECT_LT(passes, 100);
+  EXPECT_NE(r->report.summary.find("passes"), std::string::npos) << r->report.summary;
+
+  // One pass, as before: about half of the offsets remain.
+  p.iterations = 1;
+  StatusOr<OpResult> once = Recenter(s, p, cylinder);
+  ASSERT_OK(once);
+  EXPECT_EQ(ReportValue(*once, "passes"), 1);
+  Skeleton half = Applied(s, once->edit);
+  double worst = 0;
+  half.ForEachNode([&](const Node& n) { worst = std::max(worst, OffAxis(n.position)); });
+  EXPECT_GT(worst, 0.1);
+
+  // A cap below what it needs says so.
+  p.iterations = 0;
+  p.max_passes = 2;
+  StatusOr<OpResult> capped = Recenter(s, p, cylinder);
+  ASSERT_OK(capped);
+  EXPECT_EQ(ReportValue(*capped, "passes"), 2);
+  EXPECT_NE(capped->report.summary.find("not converged"), std::string::npos)
+      << capped->report.summary;
 }
 
 TEST(RecenterTest, SphereAndItsBranchingNode) {
@@ -128,9 +191,15 @@ TEST(RecenterTest, SphereAndItsBranchingNode) {
     ASSERT_TRUE(ApplyValidateUndo(s, r->edit, &after));
     const Node& centre = after.Get(NodeId{0});
     if (m == RecenterMethod::kIterative) {
-      // One pass: every plane's answer is halfway to the circle's centre.
-      EXPECT_TRUE(centre.position.isApprox(Vec3(0, 0, 0.3), 1e-12)) << centre.position;
+      // Until converged (the default): near the centre, from 0.6 away.
+      EXPECT_LT(centre.position.norm(), 0.05) << centre.position;
       EXPECT_NEAR(centre.radius, 3.0, 0.06);
+      // One pass: every plane's answer is halfway to the circle's centre.
+      p.iterations = 1;
+      StatusOr<OpResult> once = Recenter(s, p, sphere);
+      ASSERT_OK(once);
+      Vec3 half = Applied(s, once->edit).Get(NodeId{0}).position;
+      EXPECT_TRUE(half.isApprox(Vec3(0, 0, 0.3), 1e-12)) << half;
     } else {
       EXPECT_LT(centre.position.norm(), 1e-9);
       EXPECT_NEAR(centre.radius, 3.0, 1e-9);  // the sphere's radius

@@ -1,5 +1,6 @@
-// recenter (SPEC 3.3, paper 4.4.2-4.4.3): moves nodes to the centre of the
-// shape's local cross-section and, optionally, sets their radius from it.
+// recenter (docs/architecture.md, "Skeleton-wide"; paper 4.4.2-4.4.3): moves
+// nodes to the centre of the shape's local cross-section and, optionally, sets
+// their radius from it.
 //
 // Every node N_i has planes P_i through it whose normal is the local skeletal
 // direction: a leaf's from its neighbour to it, a joint's the sum of the unit
@@ -9,8 +10,13 @@
 //                  the nearest hit where the ray leaves the solid; for each
 //                  pair with both hits, their midpoint. Centre = centroid of
 //                  the midpoints, radius = mean half-distance of the pairs.
-//                  Repeated `iterations` times: every pass recomputes the
-//                  planes from the positions the previous pass left.
+//                  Every pass recomputes the planes from the positions the
+//                  previous pass left. On a circular section the midpoints
+//                  of a node at offset d average to d / 2, so one pass
+//                  removes only half of an offset: by default passes repeat
+//                  until the largest shift of a pass is below `convergence`
+//                  x the node's radius (at most `max_passes`); `iterations`
+//                  N >= 1 makes exactly N passes instead.
 //   ELLIPSE_FIT    the plane's section of the mesh, its connected component
 //                  nearest to the node, the vertices and segment midpoints of
 //                  that component (the set R), a direct least-squares ellipse
@@ -53,7 +59,11 @@
 //   nodes             the nodes to recentre; empty: all nodes. Others stay put
 //                     (and serve as neighbours and interpolation anchors).
 //   rays              ITERATIVE: even, >= 2 (default 16).
-//   iterations        ITERATIVE: passes, >= 1 (default 1).
+//   iterations        ITERATIVE: 0 (default) until converged, else exactly
+//                     this many passes.
+//   convergence       ITERATIVE until converged: > 0 (default 0.01, a
+//                     fraction of each node's radius).
+//   max_passes        ITERATIVE until converged: >= 1 (default 100).
 //   z_score_limit     SQEM: > 0 (default 1.96).
 //   update_radii      default on: radii from the method as above.
 //   protect_branching_zones  default off.
@@ -61,7 +71,7 @@
 // Returns NOT_FOUND for unknown nodes; INVALID_ARGUMENT for a node listed
 // twice or a parameter out of range (BAD_PARAMETER). The report lists the
 // nodes with no answer, with figures "recentred", "no_answer", "protected",
-// "mean_shift" and "max_shift" (model units).
+// "mean_shift" and "max_shift" (model units), and "passes" (the passes made).
 // Cost: per node and pass, `rays` ray casts (ITERATIVE) or one plane section
 // (and for SQEM, without section normals, one closest-point query per point),
 // per plane of the node; O(k) nodes touched for k given. The mesh's index is
@@ -83,7 +93,9 @@ struct RecenterParams {
   RecenterMethod method = RecenterMethod::kIterative;
   std::vector<NodeId> nodes;    // empty: all nodes
   int rays = 16;                // ITERATIVE: ray directions per plane, even
-  int iterations = 1;           // ITERATIVE: passes
+  int iterations = 0;           // ITERATIVE: passes; 0 until converged
+  double convergence = 0.01;    // ITERATIVE: stop below this x radius
+  int max_passes = 100;         // ITERATIVE: cap when converging
   double z_score_limit = 1.96;  // SQEM: outlier filter
   bool update_radii = true;
   bool protect_branching_zones = false;
