@@ -4,7 +4,7 @@
 #   base (status, text, graph, edit) <- io (skeleton formats)
 #   base <- mesh (triangle meshes, mesh files)
 #   base <- ops (operations, algo/; mesh operations use only the SurfaceQuery interface)
-#   mesh, ops <- cgal (the only code that includes CGAL: SurfaceQuery on an AABB tree, extraction)
+#   mesh <- cgal (the only code that includes CGAL: SurfaceQuery on an AABB tree, extraction)
 #   base <- doc (document, per-user history, selection, clipboard)
 
 set(SKELETONLAB_CORE_INCLUDE ${CMAKE_CURRENT_SOURCE_DIR}/include)
@@ -29,16 +29,12 @@ target_include_directories(skeletonlab_core_base
 target_link_libraries(skeletonlab_core_base PUBLIC Eigen3::Eigen PRIVATE skeletonlab_warnings)
 
 foreach(area io mesh ops cgal doc)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/src/${area}/CMakeLists.txt)
-    add_subdirectory(src/${area})
-  endif()
+  add_subdirectory(src/${area})
 endforeach()
 
 add_library(skeletonlab_core INTERFACE)
 add_library(skeletonlab::core ALIAS skeletonlab_core)
 target_link_libraries(skeletonlab_core INTERFACE skeletonlab_core_base)
 foreach(area io mesh ops cgal doc)
-  if(TARGET skeletonlab_core_${area})
-    target_link_libraries(skeletonlab_core INTERFACE skeletonlab_core_${area})
-  endif()
+  target_link_libraries(skeletonlab_core INTERFACE skeletonlab_core_${area})
 endforeach()

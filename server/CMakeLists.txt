@@ -25,7 +25,9 @@ add_library(skeletonlab_server_lib STATIC
   convert/convert.cc
   convert/formats.cc
   convert/text.cc
+  document_comments.cc
   document_state.cc
+  document_watch.cc
   log.cc
   mesh_commands.cc
   registry.cc
@@ -37,7 +39,9 @@ add_library(skeletonlab_server_lib STATIC
   services/history_service.cc
   services/mesh_service.cc
   services/request_errors.cc
+  store/record_codec.cc
   store/sqlite_store.cc
+  undo_stack_mirror.cc
   watch_hub.cc
   work_pool.cc
 )

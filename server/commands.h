@@ -1,6 +1,7 @@
 // Binding of API commands to core operations: the one dispatch from the
-// Command oneof to the operation functions (DESIGN section 5: adding an
-// operation adds one case here).
+// Command oneof to the operation functions (docs/architecture.md, "Adding an
+// operation": adding an operation adds one case here, or in BindMeshCommand,
+// mesh_commands.h, for an operation that needs the mesh).
 #pragma once
 
 #include <memory>

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <thread>
+#include <unordered_map>
 #include <unordered_set>
 
 #include "commands.h"
@@ -15,7 +16,7 @@
 #include "skeletonlab/interrupt.h"
 #include "skeletonlab/edit/diff.h"
 #include "skeletonlab/graph/topology.h"
-#include "store/records.pb.h"
+#include "store/record_codec.h"
 
 namespace skeletonlab::server {
 
@@ -26,87 +27,6 @@ std::int64_t NowMs() {
 }
 
 namespace {
-
-namespace store_pb = ::skeletonlab::store;
-
-std::string Serialize(const google::protobuf::Message& m) { return m.SerializeAsString(); }
-
-std::string DeltaBlob(const Edit& e) {
-  v1::Delta d;
-  ToProto(e, &d);
-  return Serialize(d);
-}
-
-StatusOr<Edit> ParseDelta(const std::string& blob) {
-  v1::Delta d;
-  if (!d.ParseFromString(blob)) return Status(StatusCode::kDataLoss, "a stored delta is unreadable");
-  return FromProto(d);
-}
-
-// A stored undo step: its revision, op and merge key from `meta`, its effect `edit`.
-std::string StepBlob(const HistoryStep& meta, const Edit& edit) {
-  store_pb::StoredStep p;
-  ToProto(edit, p.mutable_edit());
-  p.set_revision(meta.revision);
-  p.set_op(meta.op);
-  p.set_merge_key(meta.merge_key);
-  return Serialize(p);
-}
-
-StatusOr<HistoryStep> ParseStep(const std::string& blob) {
-  store_pb::StoredStep p;
-  if (!p.ParseFromString(blob)) return Status(StatusCode::kDataLoss, "a stored undo step is unreadable");
-  HistoryStep s;
-  SKL_ASSIGN_OR_RETURN(s.edit, FromProto(p.edit()));
-  s.revision = p.revision();
-  s.op = p.op();
-  s.merge_key = p.merge_key();
-  return s;
-}
-
-void ToProto(const SelectionStep& s, store_pb::StoredSelectionStep* out) {
-  for (NodeId n : s.added_nodes) out->add_added_nodes(Value(n));
-  for (NodeId n : s.removed_nodes) out->add_removed_nodes(Value(n));
-  for (const Link& l : s.added_branches) server::ToProto(l, out->add_added_branches());
-  for (const Link& l : s.removed_branches) server::ToProto(l, out->add_removed_branches());
-}
-
-SelectionStep FromProto(const store_pb::StoredSelectionStep& p) {
-  SelectionStep s;
-  for (auto n : p.added_nodes()) s.added_nodes.push_back(NodeId{n});
-  for (auto n : p.removed_nodes()) s.removed_nodes.push_back(NodeId{n});
-  for (const auto& l : p.added_branches()) s.added_branches.push_back(MakeLink(NodeId{l.a()}, NodeId{l.b()}));
-  for (const auto& l : p.removed_branches()) s.removed_branches.push_back(MakeLink(NodeId{l.a()}, NodeId{l.b()}));
-  return s;
-}
-
-std::string SelectionBlob(const SelectionData& d) {
-  store_pb::StoredSelection p;
-  for (NodeId n : d.nodes) p.add_nodes(Value(n));
-  for (const Link& l : d.branches) server::ToProto(l, p.add_branches());
-  for (const SelectionStep& s : d.undo) ToProto(s, p.add_undo());
-  for (const SelectionStep& s : d.redo) ToProto(s, p.add_redo());
-  return Serialize(p);
-}
-
-StatusOr<SelectionData> ParseSelection(const std::string& blob) {
-  store_pb::StoredSelection p;
-  if (!p.ParseFromString(blob)) return Status(StatusCode::kDataLoss, "a stored selection is unreadable");
-  SelectionData d;
-  for (auto n : p.nodes()) d.nodes.push_back(NodeId{n});
-  for (const auto& l : p.branches()) d.branches.push_back(MakeLink(NodeId{l.a()}, NodeId{l.b()}));
-  for (const auto& s : p.undo()) d.undo.push_back(FromProto(s));
-  for (const auto& s : p.redo()) d.redo.push_back(FromProto(s));
-  return d;
-}
-
-// A stable colour per user name.
-std::string ColorOf(const std::string& user) {
-  static const char* kPalette[] = {"#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4",
-                                   "#42d4f4", "#f032e6", "#bfef45", "#469990", "#9a6324"};
-  std::size_t h = std::hash<std::string>{}(user);
-  return kPalette[h % (sizeof kPalette / sizeof *kPalette)];
-}
 
 void FillCounts(const Skeleton& s, v1::Document* d) {
   d->set_nodes(s.NodeCount());
@@ -174,6 +94,11 @@ std::string JoinOps(const std::vector<std::string>& ops) {
 
 }  // namespace
 
+DocumentState::CommitDelta::CommitDelta(const Edit& edit) {
+  ToProto(edit, &message);
+  blob = message.SerializeAsString();
+}
+
 DocumentState::DocumentState(ServerShared* shared, std::string id)
     : shared_(shared), id_(std::move(id)), sequence_(shared->pool) {}
 
@@ -223,20 +148,14 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* share
   SKL_ASSIGN_OR_RETURN(LoadedDocument loaded, shared->store->LoadDocument(id));
   std::shared_ptr<DocumentState> d(new DocumentState(shared, id));
   d->row_ = loaded.row;
-  store_pb::StoredSnapshot snap;
-  if (!snap.ParseFromString(loaded.snapshot))
-    return Status(StatusCode::kDataLoss, "the snapshot of document " + id + " is unreadable");
-  SKL_ASSIGN_OR_RETURN(Skeleton skeleton, FromProto(snap.skeleton()));
+  SKL_ASSIGN_OR_RETURN(SnapshotRecord snap,
+                       ParseSnapshot(loaded.snapshot, "the snapshot of document " + id));
+  Skeleton skeleton = std::move(snap.skeleton);
   // Authorship records: from the snapshot, then from every later revision.
-  std::vector<std::string> users(snap.users().begin(), snap.users().end());
   std::unordered_map<NodeId, LastChange> node_changes;
   std::unordered_map<Link, LastChange, LinkHash> link_changes;
-  for (const auto& r : snap.node_changes())
-    if (r.user() < users.size()) node_changes[NodeId{r.node()}] = {users[r.user()], r.revision()};
-  for (const auto& r : snap.link_changes())
-    if (r.user() < users.size())
-      link_changes[MakeLink(NodeId{r.link().a()}, NodeId{r.link().b()})] = {users[r.user()],
-                                                                             r.revision()};
+  for (auto& [n, lc] : snap.node_changes) node_changes[n] = std::move(lc);
+  for (auto& [l, lc] : snap.link_changes) link_changes[l] = std::move(lc);
   for (const RevisionRow& rev : loaded.revisions) {
     SKL_ASSIGN_OR_RETURN(Edit e, ParseDelta(rev.delta));
     Status st = Apply(e, &skeleton);
@@ -252,17 +171,7 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* share
   }
   d->doc_ = Document(std::move(skeleton), loaded.row.revision, d->DocOptions());
   HistoryData data;
-  for (const StoredStack& st : loaded.stacks) {
-    UserHistory& h = data.users[st.user];
-    StackMirror& m = d->mirrors_[st.user];
-    for (const auto& [seq, blob] : st.steps) {
-      SKL_ASSIGN_OR_RETURN(HistoryStep step, ParseStep(blob));
-      h.last_revision = std::max(h.last_revision, step.revision);
-      (st.stack == 0 ? h.undo : h.redo).push_back(std::move(step));
-      (st.stack == 0 ? m.undo : m.redo).seqs.push_back(seq);
-      d->next_seq_ = std::max(d->next_seq_, seq + 1);
-    }
-  }
+  SKL_RETURN_IF_ERROR(d->stacks_.Load(loaded.stacks, &data));
   for (auto& [n, lc] : node_changes) data.node_changes.emplace_back(n, lc);
   for (auto& [l, lc] : link_changes) data.link_changes.emplace_back(l, lc);
   std::sort(data.node_changes.begin(), data.node_changes.end(),
@@ -271,23 +180,13 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* share
             [](const auto& a, const auto& b) { return a.first < b.first; });
   SKL_RETURN_IF_ERROR(d->doc_.RestoreHistory(std::move(data)));
   // Rows beyond a stack's depth (dropped steps not yet deleted) are stale.
-  for (auto& [user, m] : d->mirrors_) {
-    const UserHistory* h = d->doc_.History(user);
-    std::size_t undo = h ? h->undo.size() : 0, redo = h ? h->redo.size() : 0;
-    m.undo.stale = m.undo.seqs.size() > undo ? m.undo.seqs.size() - undo : 0;
-    m.redo.stale = m.redo.seqs.size() > redo ? m.redo.seqs.size() - redo : 0;
-  }
+  d->stacks_.MarkStale(d->doc_);
   std::map<std::string, SelectionData, std::less<>> selections;
   for (const auto& [user, blob] : loaded.selections) {
     SKL_ASSIGN_OR_RETURN(selections[user], ParseSelection(blob));
   }
   SKL_RETURN_IF_ERROR(d->doc_.RestoreSelections(selections));
-  for (const auto& [cid, blob] : loaded.comments) {
-    v1::Comment c;
-    if (!ParseStored(blob, &c)) return Status(StatusCode::kDataLoss, "a stored comment is unreadable");
-    if (cid.size() > 1) d->next_comment_ = std::max<std::uint64_t>(d->next_comment_, std::strtoull(cid.c_str() + 1, nullptr, 10) + 1);
-    d->comments_[cid] = std::move(c);
-  }
+  for (const auto& [cid, blob] : loaded.comments) SKL_RETURN_IF_ERROR(d->comments_.Load(cid, blob));
   for (const auto& [user, role] : loaded.shares) d->shares_[user] = role;
   // The stored row may lag the revisions (see CommitRecord::write_row).
   d->row_.nodes = d->doc_.skeleton().NodeCount();
@@ -360,70 +259,7 @@ v1::Document DocumentState::Describe(const std::string& user) const {
 }
 
 std::string DocumentState::SnapshotBlob() const {
-  store_pb::StoredSnapshot snap;
-  ToProto(doc_.skeleton(), snap.mutable_skeleton());
-  HistoryData data = doc_.ExportChangeRecords();
-  std::map<std::string, std::uint32_t> user_index;
-  auto index_of = [&](const std::string& u) {
-    auto [it, inserted] = user_index.emplace(u, static_cast<std::uint32_t>(user_index.size()));
-    if (inserted) snap.add_users(u);
-    return it->second;
-  };
-  for (const auto& [n, lc] : data.node_changes) {
-    auto* r = snap.add_node_changes();
-    r->set_node(Value(n));
-    r->set_user(index_of(lc.user));
-    r->set_revision(lc.revision);
-  }
-  for (const auto& [l, lc] : data.link_changes) {
-    auto* r = snap.add_link_changes();
-    server::ToProto(l, r->mutable_link());
-    r->set_user(index_of(lc.user));
-    r->set_revision(lc.revision);
-  }
-  return Serialize(snap);
-}
-
-void DocumentState::MirrorEffect(const std::string& user, int stack, const StackEffect& effect,
-                                 const Edit& edit, StackRows* rows, std::uint64_t* next_seq,
-                                 std::vector<StackChange>* out) {
-  std::deque<std::uint64_t>& seqs = rows->seqs;
-  const bool has_live = seqs.size() > rows->stale;
-  switch (effect.kind) {
-    case StackEffect::Kind::kNone: return;
-    case StackEffect::Kind::kClear:
-      if (!seqs.empty()) out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
-      seqs.clear();
-      rows->stale = 0;
-      return;
-    case StackEffect::Kind::kPop:
-      if (!has_live) return;
-      out->push_back({StackChange::Kind::kDelete, user, stack, seqs.back(), {}});
-      seqs.pop_back();
-      return;
-    case StackEffect::Kind::kReplaceTop:
-      if (!has_live) return;
-      out->push_back(
-          {StackChange::Kind::kPut, user, stack, seqs.back(), StepBlob(effect.step, effect.step.edit)});
-      return;
-    case StackEffect::Kind::kPush:
-      // On a full stack the oldest step is dropped: its row becomes stale, and
-      // stale rows go in bulk (one page write per kStaleRows edits instead of
-      // one per edit); a loader keeps only the newest steps.
-      if (effect.drops_oldest && has_live) {
-        ++rows->stale;
-        if (rows->stale >= kStaleRows) {
-          out->push_back(
-              {StackChange::Kind::kDeleteThrough, user, stack, seqs[rows->stale - 1], {}});
-          seqs.erase(seqs.begin(), seqs.begin() + static_cast<std::ptrdiff_t>(rows->stale));
-          rows->stale = 0;
-        }
-      }
-      std::uint64_t seq = (*next_seq)++;
-      seqs.push_back(seq);
-      out->push_back({StackChange::Kind::kPut, user, stack, seq, StepBlob(effect.step, edit)});
-      return;
-  }
+  return server::SnapshotBlob(doc_.skeleton(), doc_.ExportChangeRecords());
 }
 
 void DocumentState::SetHistoryBudget(std::size_t bytes) {
@@ -434,17 +270,16 @@ void DocumentState::SetHistoryBudget(std::size_t bytes) {
 
 Status DocumentState::EnsureTopStepLoaded(const std::string& user, int stack) {
   if (!doc_.TopStepEvicted(user, stack)) return Status::Ok();
-  const StackRows& rows = stack == 0 ? mirrors_[user].undo : mirrors_[user].redo;
-  if (rows.seqs.size() <= rows.stale)
+  std::optional<std::uint64_t> seq = stacks_.TopSeq(user, stack);
+  if (!seq)
     return Status(StatusCode::kDataLoss, "the stored undo stack of " + user + " is missing a step");
-  SKL_ASSIGN_OR_RETURN(std::string blob,
-                       shared_->store->LoadStep(id_, user, stack, rows.seqs.back()));
+  SKL_ASSIGN_OR_RETURN(std::string blob, shared_->store->LoadStep(id_, user, stack, *seq));
   SKL_ASSIGN_OR_RETURN(HistoryStep step, ParseStep(blob));
   std::unique_lock lock(state_mu_);
   return doc_.ReloadTopStep(user, stack, std::move(step.edit));
 }
 
-Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
+Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const std::string& op,
                               const std::string& kind, const std::string& request_id,
                               const std::string& response,
                               const std::function<Status()>& stop) {
@@ -457,25 +292,24 @@ Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
   std::int64_t now = NowMs();
   rec.revision.revision = prepared.revision;
   rec.nodes = doc_.skeleton().NodeCount() + edit.added_nodes.size() - edit.removed_nodes.size();
-  // The stack rows change on copies, adopted once the commit is durable.
-  StackMirror mirror = mirrors_[user];
-  std::uint64_t next_seq = next_seq_;
-  MirrorEffect(user, 0, prepared.undo, edit, &mirror.undo, &next_seq, &rec.stack_changes);
-  MirrorEffect(user, 1, prepared.redo, edit, &mirror.redo, &next_seq, &rec.stack_changes);
+  // The delta was converted once (CommitDelta): the stored revision and a
+  // pushed stack step hold its bytes, the change event the message.
+  rec.revision.delta = std::move(delta.blob);
+  // The stack rows change on a copy, adopted once the commit is durable.
+  UndoStackMirror::Pending stacks =
+      stacks_.Mirror(prepared, rec.revision.delta, &rec.stack_changes);
   rec.revision.author = user;
   rec.revision.time_ms = now;
   rec.revision.op = op;
   rec.revision.kind = kind;
   rec.revision.summary = Summary(edit);
-  // The delta is converted once: the stored record and the change event share it.
   auto event = std::make_shared<v1::WatchEvent>();
   v1::Change* change = event->mutable_change();
   change->set_revision(prepared.revision);
   change->set_author(user);
   change->set_time_ms(now);
   change->set_op(op);
-  ToProto(edit, change->mutable_delta());
-  rec.revision.delta = Serialize(change->delta());
+  *change->mutable_delta() = std::move(delta.message);
   rec.update_time_ms = now;
   if (!request_id.empty()) {
     rec.request_user = user;
@@ -501,22 +335,11 @@ Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
         .WithReason("NOT_STORED");
   }
   // Durable: now memory follows.
-  mirrors_[user] = std::move(mirror);
-  next_seq_ = next_seq;
+  stacks_.Adopt(std::move(stacks));
   bytes_since_snapshot_ = bytes_since_snapshot;
   // Comments anchored to a node follow it, and keep its last position when it goes.
   // (comments_ changes only under command_mu_, which this holds.)
-  std::vector<std::pair<std::string, Vec3>> moved_comments;
-  if (!comments_.empty()) {
-    std::unordered_map<NodeId, Vec3> moved;
-    for (const Node& n : edit.removed_nodes) moved[n.id] = n.position;
-    for (const NodeChange& c : edit.changed_nodes) moved[c.after.id] = c.after.position;
-    for (const auto& [cid, c] : comments_) {
-      if (!c.has_node()) continue;
-      auto it = moved.find(NodeId{c.node()});
-      if (it != moved.end()) moved_comments.emplace_back(cid, it->second);
-    }
-  }
+  std::vector<std::pair<std::string, Vec3>> moved_comments = comments_.Moved(edit);
   std::vector<std::pair<std::string, std::string>> comment_rows;
   {
     std::unique_lock lock(state_mu_);
@@ -547,12 +370,7 @@ Status DocumentState::Persist(PreparedCommit prepared, const std::string& op,
         request_order_.pop_front();
       }
     }
-    for (const auto& [cid, position] : moved_comments) {
-      auto it = comments_.find(cid);
-      if (it == comments_.end()) continue;
-      ToProto(position, it->second.mutable_position());
-      comment_rows.emplace_back(cid, it->second.SerializeAsString());
-    }
+    comment_rows = comments_.Move(moved_comments);
   }
   for (const auto& [cid, blob] : comment_rows) shared_->store->PutComment(id_, cid, blob).ok();
   hub_.Publish(event);
@@ -670,12 +488,12 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
     return commands.size() == 1 ? CommandError(0, st) : st;
   };
   v1::ApplyCommandsResponse response;
-  ToProto(result.edit, response.mutable_delta());
   for (std::size_t i = 0; i < result.reports.size(); ++i)
     ToProto(result.reports[i], names[i], response.add_reports());
   if (request.validate_only()) {
     // The reply is all; nothing of the computation is kept.
     if (Status st = CheckApplicable(doc_.skeleton(), result.edit); !st.ok()) return refusal(st);
+    ToProto(result.edit, response.mutable_delta());
     response.set_revision(doc_.revision());
     response.set_committed(false);
     return response;
@@ -683,9 +501,11 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
   StatusOr<PreparedCommit> prepared =
       doc_.PrepareCommit(user, std::move(result.edit), op, request.merge_key());
   if (!prepared.ok()) return refusal(prepared.status());
+  CommitDelta delta(prepared->edit);
+  *response.mutable_delta() = delta.message;
   response.set_revision(prepared->revision);
   response.set_committed(true);
-  SKL_RETURN_IF_ERROR(Persist(std::move(prepared).value(), op, "edit", rid,
+  SKL_RETURN_IF_ERROR(Persist(std::move(prepared).value(), std::move(delta), op, "edit", rid,
                               rid.empty() ? std::string() : response.SerializeAsString(), stop));
   if (copied->has_value()) shared_->clipboards->Put(user, **copied);
   return response;
@@ -715,14 +535,15 @@ StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool
     }
     return std::move(p).status();
   }
+  CommitDelta delta(p->edit);
   v1::UndoResponse r;
   r.set_revision(p->revision);
-  ToProto(p->edit, r.mutable_delta());
+  *r.mutable_delta() = delta.message;
   r.set_step_revision(p->step_revision);
   r.set_op(p->op);
-  SKL_RETURN_IF_ERROR(
-      Persist(std::move(p).value(), undo ? "undo" : "redo", undo ? "undo" : "redo", {}, {},
-              StopCheck(call, "nothing was committed")));
+  SKL_RETURN_IF_ERROR(Persist(std::move(p).value(), std::move(delta), undo ? "undo" : "redo",
+                              undo ? "undo" : "redo", {}, {},
+                              StopCheck(call, "nothing was committed")));
   return r;
 }
 
@@ -738,9 +559,7 @@ StatusOr<Skeleton> DocumentState::SkeletonAt(std::optional<std::uint64_t> at) co
     return Status::NotFound("document " + id_ + " has no revision " + std::to_string(revision) +
                             " (it is at " + std::to_string(current) + ")");
   SKL_ASSIGN_OR_RETURN(auto snap, shared_->store->SnapshotAtOrBefore(id_, revision));
-  store_pb::StoredSnapshot stored;
-  if (!stored.ParseFromString(snap.second)) return Status(StatusCode::kDataLoss, "a snapshot is unreadable");
-  SKL_ASSIGN_OR_RETURN(Skeleton s, FromProto(stored.skeleton()));
+  SKL_ASSIGN_OR_RETURN(Skeleton s, ParseSnapshotSkeleton(snap.second));
   SKL_ASSIGN_OR_RETURN(auto revs, shared_->store->Revisions(id_, snap.first + 1, revision));
   for (const RevisionRow& r : revs) {
     SKL_ASSIGN_OR_RETURN(Edit e, ParseDelta(r.delta));
@@ -763,9 +582,7 @@ StatusOr<v1::RestoreRevisionResponse> DocumentState::Restore(const std::string& 
       target = doc_.skeleton();
     } else {
       SKL_ASSIGN_OR_RETURN(auto snap, shared_->store->SnapshotAtOrBefore(id_, revision));
-      store_pb::StoredSnapshot stored;
-      if (!stored.ParseFromString(snap.second)) return Status(StatusCode::kDataLoss, "a snapshot is unreadable");
-      SKL_ASSIGN_OR_RETURN(target, FromProto(stored.skeleton()));
+      SKL_ASSIGN_OR_RETURN(target, ParseSnapshotSkeleton(snap.second));
       SKL_ASSIGN_OR_RETURN(auto revs, shared_->store->Revisions(id_, snap.first + 1, revision));
       for (const RevisionRow& r : revs) {
         SKL_ASSIGN_OR_RETURN(Edit e, ParseDelta(r.delta));
@@ -776,10 +593,11 @@ StatusOr<v1::RestoreRevisionResponse> DocumentState::Restore(const std::string& 
   Edit edit = Diff(doc_.skeleton(), target);
   edit.next_id = NodeId{0};  // ids never go back; the current next id stays
   SKL_ASSIGN_OR_RETURN(PreparedCommit p, doc_.PrepareCommit(user, std::move(edit), "restore"));
+  CommitDelta delta(p.edit);
   v1::RestoreRevisionResponse r;
   r.set_revision(p.revision);
-  ToProto(p.edit, r.mutable_delta());
-  SKL_RETURN_IF_ERROR(Persist(std::move(p), "restore", "restore", {}, {},
+  *r.mutable_delta() = delta.message;
+  SKL_RETURN_IF_ERROR(Persist(std::move(p), std::move(delta), "restore", "restore", {}, {},
                               StopCheck(call, "nothing was committed")));
   return r;
 }
@@ -888,115 +706,6 @@ StatusOr<v1::ListRevisionsResponse> DocumentState::ListRevisions(
   return out;
 }
 
-v1::Selection DocumentState::SelectionOf(const std::string& user) const {
-  v1::Selection s;
-  s.set_document(id_);
-  s.set_user(user);
-  if (const Selection* sel = doc_.FindSelection(user)) {
-    for (NodeId n : sel->SortedNodes()) s.add_nodes(Value(n));
-    for (const Link& l : sel->SortedBranches()) ToProto(l, s.add_branches());
-  }
-  return s;
-}
-
-StatusOr<v1::Selection> DocumentState::SetSelection(const std::string& user,
-                                                    const v1::SetSelectionRequest& r) {
-  SelectionRequest req;
-  switch (r.mode()) {
-    case v1::SetSelectionRequest::ADD: req.mode = SelectMode::kAdd; break;
-    case v1::SetSelectionRequest::REMOVE: req.mode = SelectMode::kRemove; break;
-    case v1::SetSelectionRequest::TOGGLE: req.mode = SelectMode::kToggle; break;
-    default: req.mode = SelectMode::kReplace; break;
-  }
-  int targets = (r.nodes_size() > 0) + (r.branches_size() > 0) +
-                (r.kind() != v1::NODE_KIND_UNSPECIFIED) + r.all() + r.all_branches() + r.none();
-  if (targets > 1)
-    return Status::InvalidArgument(
-               "a selection request names one target: nodes, branches, a kind, all, "
-               "all branches or none")
-        .WithReason("SEVERAL_TARGETS");
-  if (r.none() || targets == 0) {
-    req.target = SelectTarget::kNone;
-  } else if (r.nodes_size() > 0) {
-    req.target = SelectTarget::kNodes;
-    for (auto n : r.nodes()) req.nodes.push_back(NodeId{n});
-  } else if (r.branches_size() > 0) {
-    req.target = r.branch_nodes() ? SelectTarget::kBranchNodes : SelectTarget::kBranches;
-    for (const auto& l : r.branches()) {
-      SKL_ASSIGN_OR_RETURN(Link link, FromProto(l));
-      req.branches.push_back(link);
-    }
-  } else if (r.kind() != v1::NODE_KIND_UNSPECIFIED) {
-    req.target = SelectTarget::kKind;
-    switch (r.kind()) {
-      case v1::NODE_KIND_LEAF: req.kind = SelectKind::kLeaf; break;
-      case v1::NODE_KIND_JOINT: req.kind = SelectKind::kJoint; break;
-      case v1::NODE_KIND_BRANCHING: req.kind = SelectKind::kBranching; break;
-      case v1::NODE_KIND_ARTICULATION: req.kind = SelectKind::kArticulation; break;
-      case v1::NODE_KIND_ISOLATED: req.kind = SelectKind::kIsolated; break;
-      default: return Status::InvalidArgument("unknown node kind").WithReason("BAD_KIND");
-    }
-  } else if (r.all()) {
-    req.target = SelectTarget::kAllNodes;
-  } else {
-    req.target = SelectTarget::kAllBranches;
-  }
-  v1::Selection out;
-  std::string blob;
-  {
-    std::lock_guard seq(command_mu_);
-    {
-      std::unique_lock lock(state_mu_);
-      SKL_RETURN_IF_ERROR(doc_.Select(user, req).status());
-      out = SelectionOf(user);
-      blob = SelectionBlob(doc_.FindSelection(user)->ToData());
-    }
-    SKL_RETURN_IF_ERROR(shared_->store->PutSelection(id_, user, blob));
-  }
-  PublishPresence();
-  return out;
-}
-
-StatusOr<v1::Selection> DocumentState::SelectionHistory(const std::string& user, int direction) {
-  v1::Selection out;
-  if (direction == 0) {
-    std::shared_lock lock(state_mu_);
-    return SelectionOf(user);
-  }
-  std::string blob;
-  {
-    std::lock_guard seq(command_mu_);
-    {
-      std::unique_lock lock(state_mu_);
-      SKL_RETURN_IF_ERROR(
-          (direction < 0 ? doc_.UndoSelection(user) : doc_.RedoSelection(user)).status());
-      out = SelectionOf(user);
-      blob = SelectionBlob(doc_.FindSelection(user)->ToData());
-    }
-    SKL_RETURN_IF_ERROR(shared_->store->PutSelection(id_, user, blob));
-  }
-  PublishPresence();
-  return out;
-}
-
-v1::PresenceUpdate DocumentState::Presence() const {
-  v1::PresenceUpdate p;
-  std::map<std::string, std::uint32_t> sessions;
-  for (const std::string& u : hub_.Users()) ++sessions[u];
-  std::shared_lock lock(state_mu_);
-  for (const auto& [user, n] : sessions) {
-    v1::Presence* pr = p.add_presence();
-    pr->set_user(user);
-    pr->set_color(ColorOf(user));
-    pr->set_sessions(n);
-    if (const Selection* sel = doc_.FindSelection(user)) {
-      for (NodeId id : sel->SortedNodes()) pr->add_selected_nodes(Value(id));
-      for (const Link& l : sel->SortedBranches()) ToProto(l, pr->add_selected_branches());
-    }
-  }
-  return p;
-}
-
 Status DocumentState::FlushRow() {
   std::lock_guard seq(command_mu_);
   DocumentRow row;
@@ -1013,61 +722,17 @@ Status DocumentState::FlushRow() {
   return Status::Ok();
 }
 
-void DocumentState::PublishPresence() {
-  auto e = std::make_shared<v1::WatchEvent>();
-  *e->mutable_presence() = Presence();
-  hub_.Publish(e);
-}
-
-void DocumentState::PublishComment(v1::CommentEvent::Kind kind, const v1::Comment& c,
-                                   const std::string& user) {
-  auto e = std::make_shared<v1::WatchEvent>();
-  e->mutable_comment()->set_kind(kind);
-  *e->mutable_comment()->mutable_comment() = c;
-  e->mutable_comment()->set_user(user);
-  hub_.Publish(e);
-}
-
 StatusOr<v1::Comment> DocumentState::AddComment(const std::string& user,
                                                 const v1::AddCommentRequest& r) {
-  if (r.text().empty())
-    return Status::InvalidArgument("a comment needs text").WithReason("EMPTY_TEXT");
-  if (r.text().size() > 10000)
-    return Status::InvalidArgument("a comment holds at most 10000 characters").WithReason("TOO_LONG");
+  SKL_RETURN_IF_ERROR(DocumentComments::CheckNew(r));
   v1::Comment c;
   {
     std::lock_guard seq(command_mu_);
     {
       std::unique_lock lock(state_mu_);
-      const Skeleton& s = doc_.skeleton();
-      if (r.has_node()) {
-        const Node* n = s.Find(NodeId{r.node()});
-        if (n == nullptr)
-          return Status::NotFound("unknown node " + std::to_string(r.node()))
-              .WithReason("UNKNOWN_NODE")
-              .WithNodes({NodeId{r.node()}});
-        c.set_node(r.node());
-        ToProto(n->position, c.mutable_position());
-      } else if (r.has_branch()) {
-        NodeId a{r.branch().a()}, b{r.branch().b()};
-        if (!s.HasLink(a, b))
-          return Status::NotFound("no branch " + std::to_string(r.branch().a()) + "-" +
-                                  std::to_string(r.branch().b()))
-              .WithReason("UNKNOWN_BRANCH")
-              .WithNodes({a, b});
-        ToProto(MakeLink(a, b), c.mutable_branch());
-        ToProto(0.5 * (s.Get(a).position + s.Get(b).position), c.mutable_position());
-      }
-      c.set_id("c" + std::to_string(next_comment_++));
-      c.set_author(user);
-      c.set_text(r.text());
-      std::int64_t now = NowMs();
-      c.set_create_time_ms(now);
-      c.set_update_time_ms(now);
-      c.set_revision(doc_.revision());
-      comments_[c.id()] = c;
+      SKL_ASSIGN_OR_RETURN(c, comments_.Add(user, r, doc_.skeleton(), doc_.revision(), NowMs()));
     }
-    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), c.SerializeAsString()));
+    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), DocumentComments::Blob(c)));
   }
   PublishComment(v1::CommentEvent::ADDED, c, user);
   return c;
@@ -1083,26 +748,10 @@ StatusOr<v1::Comment> DocumentState::EditComment(const std::string& user,
     std::lock_guard seq(command_mu_);
     {
       std::unique_lock lock(state_mu_);
-      auto it = comments_.find(comment);
-      if (it == comments_.end())
-        return Status::NotFound("no comment " + comment).WithReason("UNKNOWN_COMMENT");
-      if (text) {
-        if (it->second.author() != user)
-          return Status::PermissionDenied("only " + it->second.author() +
-                                          " can edit the text of comment " + comment);
-        if (text->empty())
-          return Status::InvalidArgument("a comment needs text").WithReason("EMPTY_TEXT");
-        it->second.set_text(*text);
-      }
-      if (resolved) {
-        it->second.set_resolved(*resolved);
-        kind = *resolved ? v1::CommentEvent::RESOLVED : v1::CommentEvent::REOPENED;
-      }
-      it->second.set_update_time_ms(NowMs());
-      it->second.set_revision(doc_.revision());
-      c = it->second;
+      SKL_ASSIGN_OR_RETURN(
+          c, comments_.Update(user, comment, text, resolved, doc_.revision(), NowMs(), &kind));
     }
-    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), c.SerializeAsString()));
+    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), DocumentComments::Blob(c)));
   }
   PublishComment(kind, c, user);
   return c;
@@ -1114,14 +763,7 @@ Status DocumentState::DeleteComment(const std::string& user, const std::string& 
     std::lock_guard seq(command_mu_);
     {
       std::unique_lock lock(state_mu_);
-      auto it = comments_.find(comment);
-      if (it == comments_.end())
-        return Status::NotFound("no comment " + comment).WithReason("UNKNOWN_COMMENT");
-      if (it->second.author() != user && user != row_.owner)
-        return Status::PermissionDenied("only " + it->second.author() +
-                                        " or the document's owner can delete comment " + comment);
-      c = it->second;
-      comments_.erase(it);
+      SKL_ASSIGN_OR_RETURN(c, comments_.Delete(user, comment, row_.owner));
     }
     SKL_RETURN_IF_ERROR(shared_->store->DeleteComment(id_, comment));
   }
@@ -1131,65 +773,7 @@ Status DocumentState::DeleteComment(const std::string& user, const std::string& 
 
 std::vector<v1::Comment> DocumentState::Comments(bool include_resolved) const {
   std::shared_lock lock(state_mu_);
-  std::vector<v1::Comment> out;
-  for (const auto& [id, c] : comments_)
-    if (include_resolved || !c.resolved()) out.push_back(c);
-  std::sort(out.begin(), out.end(), [](const v1::Comment& a, const v1::Comment& b) {
-    return a.create_time_ms() < b.create_time_ms() ||
-           (a.create_time_ms() == b.create_time_ms() && a.id() < b.id());
-  });
-  return out;
-}
-
-EventPtr DocumentState::SnapshotEvent(v1::Snapshot::Reason reason, bool include_skeleton) const {
-  auto e = std::make_shared<v1::WatchEvent>();
-  v1::Snapshot* s = e->mutable_snapshot();
-  s->set_reason(reason);
-  {
-    std::shared_lock lock(state_mu_);
-    DescribeLocked("", s->mutable_document());
-    s->set_revision(doc_.revision());
-    if (include_skeleton) ToProto(doc_.skeleton(), s->mutable_skeleton());
-    for (const auto& [id, c] : comments_) *s->add_comments() = c;
-  }
-  *s->mutable_presence() = Presence().presence();
-  return e;
-}
-
-std::shared_ptr<Watcher> DocumentState::Watch(const std::string& user,
-                                              std::uint64_t from_revision,
-                                              bool include_skeleton, std::function<void()> wake,
-                                              std::vector<EventPtr>* first) {
-  std::shared_ptr<Watcher> w = hub_.Add(user, shared_->watch_queue, std::move(wake));
-  bool resumed = false;
-  if (from_revision > 0) {
-    std::shared_lock lock(state_mu_);
-    std::uint64_t current = doc_.revision();
-    if (from_revision == current) {
-      resumed = true;
-    } else if (from_revision < current && !recent_.empty() &&
-               recent_.front()->change().revision() <= from_revision + 1) {
-      for (const EventPtr& e : recent_)
-        if (e->change().revision() > from_revision) first->push_back(e);
-      resumed = true;
-    }
-  }
-  if (!resumed) first->push_back(SnapshotEvent(v1::Snapshot::INITIAL, include_skeleton));
-  PublishPresence();
-  return w;
-}
-
-void DocumentState::Unwatch(const std::shared_ptr<Watcher>& w) {
-  hub_.Remove(w);
-  PublishPresence();
-}
-
-void DocumentState::Heartbeat() {
-  if (hub_.size() == 0) return;
-  auto e = std::make_shared<v1::WatchEvent>();
-  e->mutable_heartbeat()->set_revision(revision());
-  e->mutable_heartbeat()->set_time_ms(NowMs());
-  hub_.Publish(e);
+  return comments_.List(include_resolved);
 }
 
 }  // namespace skeletonlab::server

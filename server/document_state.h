@@ -15,6 +15,11 @@
 // write leaves memory, the change feed and every undo stack as they were.
 // Watchers never take either lock on the write path: the writer pushes events
 // into their bounded queues (watch_hub.h).
+//
+// Parts: document_state.cc (loading, commits, reads), document_watch.cc
+// (selections, presence, watching); the comments (document_comments.h), the
+// stored undo stacks (undo_stack_mirror.h) and the stored records
+// (store/record_codec.h) are their own.
 #pragma once
 
 #include <atomic>
@@ -29,10 +34,10 @@
 #include <string>
 #include <vector>
 
+#include "document_comments.h"
+#include "live_mesh.h"
 #include "skeletonlab/doc/clipboard.h"
 #include "skeletonlab/doc/document.h"
-#include "skeletonlab/mesh/surface_query.h"
-#include "skeletonlab/mesh/triangle_mesh.h"
 #include "skeletonlab/ops/copy.h"
 #include "skeletonlab/status.h"
 #include "skeletonlab/v1/collaboration.pb.h"
@@ -42,20 +47,13 @@
 #include "skeletonlab/v1/errors.pb.h"
 #include "skeletonlab/v1/meshes.pb.h"
 #include "store/store.h"
+#include "undo_stack_mirror.h"
 #include "watch_hub.h"
 #include "work_pool.h"
 
 namespace skeletonlab::server {
 
 namespace v1 = ::skeletonlab::v1;
-
-// A mesh ready for operations: its description and its spatial index.
-struct LiveMesh {
-  std::string id;
-  v1::Mesh info;
-  std::shared_ptr<const SurfaceQuery> surface;  // built once per mesh
-  std::shared_ptr<const TriangleMesh> mesh;     // the triangles (for download, extraction)
-};
 
 // What every document shares: the store, the clipboards, limits, and how to
 // get a mesh's spatial index (cached across documents).
@@ -144,7 +142,6 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // The skeleton at a revision (current or past).
   StatusOr<Skeleton> SkeletonAt(std::optional<std::uint64_t> revision) const;
   StatusOr<v1::ListRevisionsResponse> ListRevisions(const v1::ListRevisionsRequest& r) const;
-  StatusOr<v1::CheckReport> Check(std::uint64_t revision) const;
   std::shared_ptr<const LiveMesh> mesh() const;
 
   // --- selection and presence ---
@@ -187,22 +184,14 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
     return o;
   }
 
-  // The rows stored for one stack: a seq per row, oldest first. The first
-  // `stale` rows are steps the document already dropped from a full stack;
-  // they are deleted in bulk once there are kStaleRows of them.
-  struct StackRows {
-    std::deque<std::uint64_t> seqs;
-    std::size_t stale = 0;
+  // A commit's delta, converted from its edit once: the reply copies the
+  // message, the change event takes it, and the stored revision and a pushed
+  // undo or redo step hold its bytes.
+  struct CommitDelta {
+    explicit CommitDelta(const Edit& edit);
+    v1::Delta message;
+    std::string blob;  // the message, serialized
   };
-  struct StackMirror {
-    StackRows undo, redo;
-  };
-  static constexpr std::size_t kStaleRows = 64;
-  // The store changes that mirror one stack effect of a commit on `rows`
-  // (a copy, adopted once the commit is durable); `edit` is the commit's edit.
-  static void MirrorEffect(const std::string& user, int stack, const StackEffect& effect,
-                           const Edit& edit, StackRows* rows, std::uint64_t* next_seq,
-                           std::vector<StackChange>* out);
 
   // Reads the top step of `user`'s undo (0) or redo (1) stack back from the
   // store when memory dropped its edit. REQUIRES: command_mu_ held.
@@ -210,11 +199,11 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
 
   // Makes a prepared commit durable (after a last `stop` check, when given:
   // the call's interruption check), then applies it to memory and publishes
-  // it. REQUIRES: command_mu_ held, and `prepared` prepared against doc_ as it
-  // is.
-  Status Persist(PreparedCommit prepared, const std::string& op, const std::string& kind,
-                 const std::string& request_id, const std::string& response,
-                 const std::function<Status()>& stop);
+  // it. `delta` is CommitDelta(prepared.edit). REQUIRES: command_mu_ held, and
+  // `prepared` prepared against doc_ as it is.
+  Status Persist(PreparedCommit prepared, CommitDelta delta, const std::string& op,
+                 const std::string& kind, const std::string& request_id,
+                 const std::string& response, const std::function<Status()>& stop);
   void PublishPresence();
   void PublishComment(v1::CommentEvent::Kind kind, const v1::Comment& c, const std::string& user);
   v1::Selection SelectionOf(const std::string& user) const;  // REQUIRES: state_mu_ held
@@ -235,7 +224,8 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   DocumentRow row_;
   bool row_dirty_ = false;  // the stored row lags row_ (guarded by state_mu_)
   std::map<std::string, std::string> shares_;  // user -> role
-  std::map<std::string, v1::Comment> comments_;
+  // (Changed under command_mu_ too.)
+  DocumentComments comments_;
   std::shared_ptr<const LiveMesh> mesh_;
   std::deque<EventPtr> recent_;  // the latest changes, oldest first
   std::uint64_t recent_bytes_ = 0;  // their serialized size
@@ -244,10 +234,8 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   mutable std::uint64_t counts_revision_ = ~std::uint64_t{0};
   mutable v1::Document counts_;
   // Guarded by command_mu_:
-  std::map<std::string, StackMirror> mirrors_;
-  std::uint64_t next_seq_ = 1;
+  UndoStackMirror stacks_;  // the stored rows of every user's stacks
   std::uint64_t bytes_since_snapshot_ = 0;
-  std::uint64_t next_comment_ = 1;
   std::map<std::pair<std::string, std::string>, std::string> recent_requests_;
   std::deque<std::pair<std::string, std::string>> request_order_;
 

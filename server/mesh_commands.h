@@ -8,7 +8,7 @@
 #include <string>
 
 #include "commands.h"
-#include "document_state.h"
+#include "live_mesh.h"
 #include "skeletonlab/mesh/surface_query.h"
 #include "skeletonlab/mesh/triangle_mesh.h"
 #include "skeletonlab/v1/editing.pb.h"

@@ -242,7 +242,6 @@ Result<void> Client::DeleteDocument(const v1::DeleteDocumentRequest& request,
   return {};
 }
 
-#if SKELETONLAB_API_HAS_SHARE
 Result<v1::ShareDocumentResponse> Client::ShareDocument(const v1::ShareDocumentRequest& request,
                                                         const CallOptions& call) {
   return Unary<v1::ShareDocumentResponse>(*connection_, call, request,
@@ -250,7 +249,6 @@ Result<v1::ShareDocumentResponse> Client::ShareDocument(const v1::ShareDocumentR
                                             return documents_->ShareDocument(ctx, req, resp);
                                           });
 }
-#endif
 
 Result<v1::ImportDocumentResponse> Client::ImportDocument(v1::ImportHeader header,
                                                           std::string_view data,

@@ -98,11 +98,8 @@ class Client {
                                       const CallOptions& call = {});
   Result<void> DeleteDocument(const v1::DeleteDocumentRequest& request,
                               const CallOptions& call = {});
-#if SKELETONLAB_API_HAS_SHARE
-  // Defined when the API has DocumentService.ShareDocument.
   Result<v1::ShareDocumentResponse> ShareDocument(const v1::ShareDocumentRequest& request,
                                                   const CallOptions& call = {});
-#endif
   // Streams `data` after `header` (header.size is set from data).
   Result<v1::ImportDocumentResponse> ImportDocument(v1::ImportHeader header, std::string_view data,
                                                     const TransferCallback& progress = {},

@@ -9,6 +9,7 @@ endif()
 
 set(SKELETONLAB_PYTHON_MODULES
   skeletonlab/__init__.py
+  skeletonlab/catalog.py
   skeletonlab/client.py
   skeletonlab/document.py
   skeletonlab/errors.py
@@ -44,6 +45,9 @@ if(SKELETONLAB_PYTHON3 AND NOT SKELETONLAB_PYTHON_INSTALL_DIR)
         "Where the skeletonlab Python package is installed")
   endif()
 endif()
+# The whole package folder of the build tree: the modules above, the stubs
+# (_proto/v1/*_pb2*.py) and _proto/api_descriptor.py, the descriptor set with
+# the .proto comments that skeletonlab.catalog reads (all of them *.py).
 if(SKELETONLAB_PYTHON_INSTALL_DIR)
   install(DIRECTORY ${SKELETONLAB_PYTHON_DIR}/skeletonlab
           DESTINATION ${SKELETONLAB_PYTHON_INSTALL_DIR}

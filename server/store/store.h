@@ -1,8 +1,8 @@
 // The store: where the server keeps documents, their revisions, everyone's undo
 // history, selections, comments, clipboards and meshes.
 //
-// An interface (DESIGN section 7): SQLite is the embedded default; a networked
-// store can stand behind the same calls. Blobs are serialized protobuf messages
+// An interface (docs/architecture.md, "Store"): SQLite is the embedded default;
+// a networked store can stand behind the same calls. Blobs are serialized protobuf messages
 // (server/store/records.proto) so every store keeps the same format.
 //
 // Thread-safety: implementations are safe to call from several threads; calls

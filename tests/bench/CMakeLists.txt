@@ -1,6 +1,7 @@
 # Benchmarks print figures; they are not tests.
-foreach(area io mesh ops cgal doc server)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
-    include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
-  endif()
+foreach(area io mesh ops doc)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/${area}.cmake)
 endforeach()
+if(SKELETONLAB_BUILD_SERVER)
+  include(${CMAKE_CURRENT_SOURCE_DIR}/server.cmake)
+endif()

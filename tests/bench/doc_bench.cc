@@ -5,9 +5,7 @@
 // close to 1 (the budget is 1.5). Prints the figures and the ratios; this is
 // not a timed test.
 //
-// The edits come from ops::Move and ops::RemoveNodes when the operations
-// library has them, else from an equivalent EditBuilder edit (the output says
-// which).
+// The edits come from ops::Move and ops::RemoveNodes.
 #include <benchmark/benchmark.h>
 #include <unistd.h>
 
@@ -18,15 +16,8 @@
 #include <string>
 
 #include "skeletonlab/doc/document.h"
-#include "skeletonlab/edit/edit_builder.h"
-
-#ifndef SKELETONLAB_BENCH_WITH_OPS
-#define SKELETONLAB_BENCH_WITH_OPS 0
-#endif
-#if SKELETONLAB_BENCH_WITH_OPS
 #include "skeletonlab/ops/move.h"
 #include "skeletonlab/ops/remove_nodes.h"
-#endif
 
 namespace skeletonlab {
 namespace {
@@ -78,32 +69,20 @@ Document& Doc(std::int64_t n) {
 }
 
 Edit MoveOne(const Skeleton& s, NodeId id, const Vec3& d) {
-#if SKELETONLAB_BENCH_WITH_OPS
   ops::MoveParams p;
   p.nodes = {id};
   p.translation = d;
   StatusOr<OpResult> r = ops::Move(s, p, nullptr);
   if (!r.ok()) std::abort();
   return std::move(r->edit);
-#else
-  EditBuilder b(s);
-  b.SetPosition(id, s.Get(id).position + d);
-  return b.Finish();
-#endif
 }
 
 Edit RemoveOne(const Skeleton& s, NodeId id) {
-#if SKELETONLAB_BENCH_WITH_OPS
   ops::RemoveNodesParams p;
   p.nodes = {id};
   StatusOr<OpResult> r = ops::RemoveNodes(s, p);
   if (!r.ok()) std::abort();
   return std::move(r->edit);
-#else
-  EditBuilder b(s);
-  b.RemoveNode(id);
-  return b.Finish();
-#endif
 }
 
 // A node in the middle of the spine, and its leaf.
@@ -193,10 +172,7 @@ class RatioReporter : public benchmark::ConsoleReporter {
 }  // namespace skeletonlab
 
 int main(int argc, char** argv) {
-  std::printf("edits from %s\n",
-              SKELETONLAB_BENCH_WITH_OPS
-                  ? "ops::Move and ops::RemoveNodes"
-                  : "EditBuilder (the operations library has no move/remove yet)");
+  std::printf("edits from ops::Move and ops::RemoveNodes\n");
   benchmark::Initialize(&argc, argv);
   if (benchmark::ReportUnrecognizedArguments(argc, argv)) return 1;
   skeletonlab::RatioReporter reporter;

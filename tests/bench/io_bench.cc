@@ -8,8 +8,9 @@
 // file back through ReadSkeletonFile (time), checks the result equals the
 // original, and prints the memory the imported skeleton holds: the growth of
 // the resident set across the read divided by the node count (measured after
-// malloc_trim, the file's text being unmapped before the read returns). Targets (SPEC section 7):
-// read under 2 s, under 200 bytes per node. Prints figures; it is not a timed test.
+// malloc_trim, the file's text being unmapped before the read returns).
+// Targets (the README's "Measured figures"): read under 2 s, under 200 bytes
+// per node. Prints figures; it is not a timed test.
 #include <malloc.h>
 #include <time.h>
 #include <unistd.h>

@@ -10,11 +10,18 @@
 //   2. Memory: the server's VmRSS after creating and opening an M-node
 //      document, then after each of eight whole-skeleton smooths (iterations=1),
 //      and the ratio final/after-open (target < 2.0).
+//   3. Writers beside a stalled watcher: the time (mean, p50/p99/max) of an
+//      edit that moves every node of a W-node chain, E edits each with no
+//      watcher, with a watcher that read its snapshot and then nothing (on a
+//      server with --watch-queue 16, so that it falls behind and gets a RESYNC
+//      snapshot), and after that watcher caught up and left; the ratios to the
+//      edits with no watcher, and whether the RESYNC came.
 // It is a benchmark, not a test: it asserts nothing.
 //
 //   skeletonlab-isolation-bench [--server-binary PATH] [--nodes N]
 //       [--memory-nodes N] [--smooth-iterations N] [--long-op-seconds S]
-//       [--skip-memory] [--skip-isolation]
+//       [--watch-nodes W] [--watch-edits E]
+//       [--skip-memory] [--skip-isolation] [--skip-stalled-watcher]
 //
 // Without --smooth-iterations the long smooth's iterations are calibrated (a
 // 50-iteration smooth of A, timed idle) so that it takes about
@@ -50,7 +57,7 @@ namespace {
 constexpr int kMaxMessage = 1 << 30;
 
 struct Stats {
-  double p50 = 0, p99 = 0, max = 0;
+  double p50 = 0, p99 = 0, max = 0, mean = 0;
   std::size_t n = 0;
 };
 
@@ -58,6 +65,7 @@ Stats Summarize(std::vector<double> us) {
   Stats s;
   s.n = us.size();
   if (us.empty()) return s;
+  for (double x : us) s.mean += x / static_cast<double>(us.size());
   std::sort(us.begin(), us.end());
   s.p50 = us[us.size() / 2];
   s.p99 = us[std::min(us.size() - 1, static_cast<std::size_t>(us.size() * 0.99))];
@@ -75,7 +83,9 @@ struct ServerProcess {
   int port = 0;
   std::string dir;
 
-  bool Start(const std::string& binary, const std::string& tag) {
+  // `extra`: more server arguments.
+  bool Start(const std::string& binary, const std::string& tag,
+             std::vector<std::string> extra = {}) {
     dir = (std::filesystem::temp_directory_path() /
            ("skeletonlab-isolation-" + tag + "-" + std::to_string(getpid())))
               .string();
@@ -83,11 +93,14 @@ struct ServerProcess {
     port = FreePort();
     pid = fork();
     if (pid == 0) {
-      std::string listen = "127.0.0.1:" + std::to_string(port);
-      std::string max_msg = std::to_string(kMaxMessage);
-      execl(binary.c_str(), binary.c_str(), "--listen", listen.c_str(), "--data-dir", dir.c_str(),
-            "--log-level", "warning", "--max-message-bytes", max_msg.c_str(),
-            static_cast<char*>(nullptr));
+      std::vector<std::string> args = {binary, "--listen", "127.0.0.1:" + std::to_string(port),
+                                       "--data-dir", dir, "--log-level", "warning",
+                                       "--max-message-bytes", std::to_string(kMaxMessage)};
+      args.insert(args.end(), extra.begin(), extra.end());
+      std::vector<char*> argv;
+      for (std::string& a : args) argv.push_back(a.data());
+      argv.push_back(nullptr);
+      execv(argv[0], argv.data());
       _exit(127);
     }
     auto ch = Channel();
@@ -142,7 +155,7 @@ void Check(const grpc::Status& st, const char* what) {
   std::exit(1);
 }
 
-// Node i at x=i, radius 0.25, links i-1..i (as ChainProto in server_test_util.cc).
+// Node i at x=i, radius 0.25, links i-1..i (as ChainProto in testing/chain_proto.h).
 std::string CreateChain(v1::DocumentService::Stub* docs, int n, const std::string& name) {
   v1::CreateDocumentRequest req;
   req.set_name(name);
@@ -338,13 +351,86 @@ MemoryResult RunMemory(const std::string& binary, int nodes) {
   return r;
 }
 
+struct StalledResult {
+  bool ran = false;
+  int nodes = 0, edits = 0;
+  Stats none, stalled, after;
+  bool resynced = false;
+  // The watcher's last revision, and the document's after the stalled edits.
+  std::uint64_t caught_up = 0, latest = 0;
+};
+
+const char* kStalledNames[3] = {"no watcher", "a stalled watcher", "after it caught up and left"};
+const char* kStalledKeys[3] = {"none", "stalled", "after"};
+
+StalledResult RunStalledWatcher(const std::string& binary, int nodes, int edits) {
+  StalledResult r;
+  r.nodes = nodes;
+  r.edits = edits;
+  ServerProcess server;
+  if (!server.Start(binary, "watch", {"--watch-queue", "16"})) std::exit(1);
+  auto channel = server.Channel();
+  auto docs = v1::DocumentService::NewStub(channel);
+  auto edit_stub = v1::EditService::NewStub(channel);
+  std::string doc = CreateChain(docs.get(), nodes, "W");
+  // Every edit moves every node, so that the changes a watcher does not read
+  // soon exceed what the transport buffers.
+  v1::ApplyCommandsRequest all;
+  all.set_document(doc);
+  auto* m = all.add_commands()->mutable_move();
+  for (int i = 0; i < nodes; ++i) m->add_nodes(i);
+  m->mutable_translation()->set_z(0.1);
+  std::uint64_t revision = 0;
+  auto time_edits = [&](int n) {
+    std::vector<double> us;
+    for (int i = 0; i < n; ++i) {
+      v1::ApplyCommandsResponse resp;
+      auto t0 = Clock::now();
+      Check(edit_stub->ApplyCommands(As("writer").get(), all, &resp), "ApplyCommands move all");
+      us.push_back(Us(t0));
+      revision = resp.revision();
+    }
+    return Summarize(std::move(us));
+  };
+  time_edits(10);  // warm up
+  r.none = time_edits(edits);
+
+  auto ctx = As("slow", 3600);
+  v1::WatchRequest wr;
+  wr.set_id(doc);
+  auto reader = docs->Watch(ctx.get(), wr);
+  v1::WatchEvent e;
+  if (!reader->Read(&e) || !e.has_snapshot()) {
+    std::fprintf(stderr, "the watcher got no snapshot\n");
+    std::exit(1);
+  }
+  r.stalled = time_edits(edits);
+  r.latest = revision;
+  // Now read: past the queue's overflow the watcher gets a RESYNC snapshot.
+  while (r.caught_up < r.latest && reader->Read(&e)) {
+    if (e.has_snapshot()) {
+      r.resynced = r.resynced || e.snapshot().reason() == v1::Snapshot::RESYNC;
+      r.caught_up = e.snapshot().revision();
+    } else if (e.has_change()) {
+      r.caught_up = e.change().revision();
+    }
+  }
+  ctx->TryCancel();
+  reader->Finish();
+  r.after = time_edits(edits);
+  r.ran = true;
+  server.Stop();
+  return r;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string binary = SKELETONLAB_SERVER_BINARY;
   int nodes = 200'000, memory_nodes = 1'000'000, iterations = 0;
+  int watch_nodes = 2000, watch_edits = 150;
   double long_op_s = 5;
-  bool skip_memory = false, skip_isolation = false;
+  bool skip_memory = false, skip_isolation = false, skip_stalled = false;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--server-binary" && i + 1 < argc)
@@ -357,15 +443,22 @@ int main(int argc, char** argv) {
       iterations = std::atoi(argv[++i]);
     else if (a == "--long-op-seconds" && i + 1 < argc)
       long_op_s = std::atof(argv[++i]);
+    else if (a == "--watch-nodes" && i + 1 < argc)
+      watch_nodes = std::atoi(argv[++i]);
+    else if (a == "--watch-edits" && i + 1 < argc)
+      watch_edits = std::atoi(argv[++i]);
     else if (a == "--skip-memory")
       skip_memory = true;
     else if (a == "--skip-isolation")
       skip_isolation = true;
+    else if (a == "--skip-stalled-watcher")
+      skip_stalled = true;
     else {
       std::fprintf(stderr,
                    "usage: skeletonlab-isolation-bench [--server-binary PATH] [--nodes N] "
                    "[--memory-nodes N] [--smooth-iterations N] [--long-op-seconds S] "
-                   "[--skip-memory] [--skip-isolation]\n");
+                   "[--watch-nodes W] [--watch-edits E] "
+                   "[--skip-memory] [--skip-isolation] [--skip-stalled-watcher]\n");
       return 2;
     }
   }
@@ -375,6 +468,9 @@ int main(int argc, char** argv) {
   MemoryResult mem;
   if (!skip_isolation) iso = RunIsolation(binary, nodes, iterations, long_op_s);
   if (!skip_memory) mem = RunMemory(binary, memory_nodes);
+  StalledResult stalled;
+  if (!skip_stalled && watch_nodes > 0 && watch_edits > 0)
+    stalled = RunStalledWatcher(binary, watch_nodes, watch_edits);
 
   std::string json = "{";
   char buf[512];
@@ -430,6 +526,34 @@ int main(int argc, char** argv) {
                   "\"rss_after_smooth_mib\":[",
                   mem.nodes, mem.empty, mem.after_create, mem.after_open, mem.peak, final_ratio);
     json += buf + arr + "],";
+  }
+  if (stalled.ran) {
+    std::printf(
+        "stalled watcher: %d edits each moving every node of a %d-node chain (--watch-queue 16); "
+        "RESYNC %s, the watcher caught up to revision %llu of %llu\n",
+        stalled.edits, stalled.nodes, stalled.resynced ? "received" : "NOT received",
+        static_cast<unsigned long long>(stalled.caught_up),
+        static_cast<unsigned long long>(stalled.latest));
+    std::printf("  %-28s %10s %26s %22s\n", "per-edit time", "mean (us)",
+                "p50 / p99 / max (us)", "ratio mean / p50");
+    const Stats* s[3] = {&stalled.none, &stalled.stalled, &stalled.after};
+    auto ratio = [](double x, double y) { return y > 0 ? x / y : 0.0; };
+    for (int k = 0; k < 3; ++k) {
+      std::printf("  %-28s %10.0f %8.0f %8.0f %8.0f  %10.2f %6.2f\n", kStalledNames[k],
+                  s[k]->mean, s[k]->p50, s[k]->p99, s[k]->max, ratio(s[k]->mean, s[0]->mean),
+                  ratio(s[k]->p50, s[0]->p50));
+      std::snprintf(buf, sizeof buf,
+                    "\"watch_%s_mean_us\":%.1f,\"watch_%s_p50_us\":%.1f,\"watch_%s_p99_us\":%.1f,"
+                    "\"watch_%s_max_us\":%.1f,\"watch_%s_ratio_mean\":%.3f,"
+                    "\"watch_%s_ratio_p50\":%.3f,",
+                    kStalledKeys[k], s[k]->mean, kStalledKeys[k], s[k]->p50, kStalledKeys[k],
+                    s[k]->p99, kStalledKeys[k], s[k]->max, kStalledKeys[k],
+                    ratio(s[k]->mean, s[0]->mean), kStalledKeys[k], ratio(s[k]->p50, s[0]->p50));
+      json += buf;
+    }
+    std::snprintf(buf, sizeof buf, "\"watch_nodes\":%d,\"watch_edits\":%d,\"watch_resync\":%s,",
+                  stalled.nodes, stalled.edits, stalled.resynced ? "true" : "false");
+    json += buf;
   }
   if (json.back() == ',') json.pop_back();
   json += "}";

@@ -1,8 +1,8 @@
-// The mesh operations at the size SPEC section 7 names: 1 000 nodes over a
-// 100 000-face mesh, each operation under 1 s, with the spatial index built
-// once (its build time is a figure of its own), and extraction of the real
-// test meshes. Prints times and a summary against the 1 s target; this is not
-// a timed test.
+// The mesh operations at the size the README's targets name ("Measured
+// figures"): 1 000 nodes over a 100 000-face mesh, each operation under 1 s,
+// with the spatial index built once (its build time is a figure of its own),
+// and extraction of the real test meshes. Prints times and a summary against
+// the 1 s target; this is not a timed test.
 //
 // The mesh is a closed tube of radius 1 around a smooth curve 100 units long
 // (1 000 rings of 50 vertices: 100 000 faces). The skeleton is a chain of

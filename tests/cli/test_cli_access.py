@@ -1,6 +1,7 @@
 """Tokens, sharing and TLS through the command-line client, against a server
 started with an auth file (and, for TLS, a certificate made here with the
-openssl command). Skipped when this skeletonlab-server has no --auth-file."""
+openssl command). A server whose --help stops naming the access options fails
+here; only the TLS test is skipped, and only when there is no openssl command."""
 import os
 import shutil
 import subprocess
@@ -10,13 +11,11 @@ import pytest
 from conftest import SERVER, SMALL_SKEL, Cli, ServerProcess
 
 
-def server_supports(flag):
+def test_server_help_names_the_access_options():
     r = subprocess.run([SERVER, "--help"], capture_output=True, text=True)
-    return flag in r.stdout
-
-
-pytestmark = pytest.mark.skipif(not server_supports("--auth-file"),
-                                reason="this skeletonlab-server has no --auth-file")
+    assert r.returncode == 0, r.stderr
+    for flag in ("--auth-file", "--tls-cert", "--tls-key", "--tls-client-ca", "add-user"):
+        assert flag in r.stdout, "skeletonlab-server --help does not name " + flag
 
 
 def add_user(auth_file, name):
@@ -106,8 +105,7 @@ def make_certificates(d):
                                             "client.key")}
 
 
-@pytest.mark.skipif(not shutil.which("openssl") or not server_supports("--tls-cert"),
-                    reason="needs the openssl command and a server with --tls-cert")
+@pytest.mark.skipif(not shutil.which("openssl"), reason="needs the openssl command")
 def test_tls_and_client_certificates(tmp_path):
     d = str(tmp_path)
     certs = make_certificates(d)

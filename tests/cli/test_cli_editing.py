@@ -1,6 +1,7 @@
-"""skeletonlab apply (every operation of SPEC 3.1 and 3.2, and the refusals of
-those of 3.3 without a mesh), undo, redo, log, restore, select, comment,
-comments, share and run against a real server, with --json keys and values.
+"""skeletonlab apply (every node-mode and branch-mode operation, and the
+refusals of the mesh operations without a mesh: docs/architecture.md,
+"Operations"), undo, redo, log, restore, select, comment, comments, share and
+run against a real server, with --json keys and values.
 
 The test document (conftest.SMALL_SKEL), all radii 0.2:
 
@@ -488,10 +489,6 @@ def test_comments(cli, small_doc):
 def test_share(cli, small_doc):
     cli.usage("share", small_doc, "bob", "admin")
     cli.usage("share", small_doc, "bob")
-    r = cli.run("share", small_doc, "bob", "editor")
-    if r.rc == 1 and r.json["error"]["code"] == "UNIMPLEMENTED":
-        assert "not supported by this server" in r.err
-        pytest.skip("this build's API has no DocumentService.ShareDocument")
     # Without an auth file roles restrict nothing, but they are kept.
     j = cli.ok("share", small_doc, "bob", "editor")
     assert (j["document"], j["user"], j["role"]) == (small_doc, "bob", "editor")

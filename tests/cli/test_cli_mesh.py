@@ -1,9 +1,7 @@
 """skeletonlab mesh upload / attach / detach / info, check with a mesh, the
 mesh operations (fix-external, estimate-radii, recenter, align-to-mesh) and
-extract, against a real server.
-
-Mesh work is the server's newest part: where it answers UNIMPLEMENTED the test
-is skipped with that reason; everything else asserts the real behaviour."""
+extract, against a real server. Every call asserts the real behaviour: an
+UNIMPLEMENTED answer fails like any other."""
 import json
 import signal
 import subprocess
@@ -14,19 +12,8 @@ import pytest
 from conftest import CLI, data
 
 
-def skip_if_unimplemented(r):
-    if r.rc == 1:
-        try:
-            err = json.loads(r.out)["error"]
-        except ValueError:
-            return
-        if err["code"] == "UNIMPLEMENTED":
-            pytest.skip("the server answers UNIMPLEMENTED: " + err["message"])
-
-
 def ok(cli, *args, **kw):
     r = cli.run(*args, **kw)
-    skip_if_unimplemented(r)
     assert r.rc == 0, repr(r)
     return r.json
 
@@ -69,7 +56,6 @@ def test_mesh_upload_quads_and_open_meshes(cli):
 
 def test_mesh_upload_refusals(cli):
     r = cli.run("mesh", "upload", data("meshes", "garbage.off"))
-    skip_if_unimplemented(r)
     assert r.rc == 1 and r.json["error"]["code"] == "INVALID_ARGUMENT", repr(r)
     r = cli.run("mesh", "upload", data("meshes", "truncated.off"))
     assert r.rc == 1 and r.json["error"]["code"] == "INVALID_ARGUMENT", repr(r)
@@ -86,7 +72,6 @@ def test_mesh_attach_detach(cli, cube_doc):
     assert ok(cli, "mesh", "detach", doc) == {"document": doc, "mesh": None}
     assert cli.ok("info", doc)["mesh"] is None
     r = cli.run("mesh", "attach", doc, "0123456789abcdef")
-    skip_if_unimplemented(r)
     assert r.rc == 1 and r.json["error"]["code"] == "NOT_FOUND", repr(r)
 
 
@@ -130,7 +115,6 @@ def test_mesh_operation_on_open_mesh_is_refused(cli):
     doc = cli.ok("import", cli.write("cube2.skel", CUBE_SKEL))["document"]
     ok(cli, "mesh", "attach", doc, data("meshes", "open_cube.off"))
     r = cli.run("apply", doc, "fix-external")
-    skip_if_unimplemented(r)
     assert r.rc == 1, repr(r)
     err = r.json["error"]
     assert err["code"] == "FAILED_PRECONDITION" and err["reason"] == "MESH_NOT_CLOSED", repr(r)
@@ -155,9 +139,8 @@ def test_extract_ctrl_c_creates_nothing(cli):
     line = p.stderr.readline()
     if not line.startswith("progress:"):
         out, err = p.communicate(timeout=600)
-        r = type("R", (), {"rc": p.returncode, "out": out, "err": line + err})
-        skip_if_unimplemented(r)
-        pytest.fail("no progress line from extract: %s %s" % (line, err))
+        pytest.fail("no progress line from extract (exit %s): %s %s %s"
+                    % (p.returncode, line, err, out))
     p.send_signal(signal.SIGINT)
     out, err = p.communicate(timeout=120)
     assert p.returncode == 130, err

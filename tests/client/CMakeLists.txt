@@ -8,7 +8,8 @@ add_executable(client_tests
   replica_test.cc
   server_process.cc
 )
-target_link_libraries(client_tests PRIVATE skeletonlab::client skeletonlab_free_port GTest::gtest_main
+target_link_libraries(client_tests PRIVATE skeletonlab::client skeletonlab_free_port
+                      skeletonlab_testing_proto GTest::gtest_main
                       skeletonlab_warnings)
 target_compile_definitions(client_tests PRIVATE
   SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>")

@@ -8,6 +8,7 @@
 #include <thread>
 
 #include "server_process.h"
+#include "testing/chain_proto.h"
 
 namespace skeletonlab::client {
 namespace {
@@ -34,28 +35,10 @@ class ClientTest : public ::testing::Test {
     return *c;
   }
 
-  // A chain 0-1-...-(n-1) along x with radius 0.1.
-  static v1::Skeleton Chain(int n) {
-    v1::Skeleton s;
-    for (int i = 0; i < n; ++i) {
-      v1::Node* node = s.add_nodes();
-      node->set_id(i);
-      node->mutable_position()->set_x(i);
-      node->set_radius(0.1);
-      if (i > 0) {
-        v1::Link* l = s.add_links();
-        l->set_a(i - 1);
-        l->set_b(i);
-      }
-    }
-    s.set_next_id(n);
-    return s;
-  }
-
   static std::string NewChain(Client& c, int n) {
     v1::CreateDocumentRequest req;
     req.set_name("chain");
-    *req.mutable_skeleton() = Chain(n);
+    *req.mutable_skeleton() = testing::ChainProto(n, 0.1);
     auto d = c.CreateDocument(req);
     EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().ToString());
     return d.ok() ? d->id() : "";

@@ -13,6 +13,7 @@
 #include <thread>
 
 #include "server_process.h"
+#include "testing/chain_proto.h"
 
 namespace skeletonlab::client {
 namespace {
@@ -32,19 +33,7 @@ std::shared_ptr<Connection> Connect(const std::string& address, const std::strin
 std::string NewChain(Client& c, int n) {
   v1::CreateDocumentRequest req;
   req.set_name("replica-test");
-  v1::Skeleton* s = req.mutable_skeleton();
-  for (int i = 0; i < n; ++i) {
-    v1::Node* node = s->add_nodes();
-    node->set_id(i);
-    node->mutable_position()->set_x(i);
-    node->set_radius(0.1);
-    if (i > 0) {
-      v1::Link* l = s->add_links();
-      l->set_a(i - 1);
-      l->set_b(i);
-    }
-  }
-  s->set_next_id(n);
+  *req.mutable_skeleton() = testing::ChainProto(n, 0.1);
   auto d = c.CreateDocument(req);
   EXPECT_TRUE(d.ok()) << (d.ok() ? "" : d.error().ToString());
   return d.ok() ? d->id() : "";

@@ -114,7 +114,7 @@ TEST(ConformanceTest, EveryOperationHasADesktopAction) {
   }
 }
 
-std::string Run(const std::string& command) {
+std::string Capture(const std::string& command) {
   std::string out;
   std::unique_ptr<FILE, int (*)(FILE*)> pipe(popen(command.c_str(), "r"), pclose);
   if (!pipe) return out;
@@ -125,7 +125,7 @@ std::string Run(const std::string& command) {
 
 TEST(ConformanceTest, EveryOperationHasAPythonMethodWithEveryField) {
   // One line per operation method of skeletonlab.Document: "name p1 p2 ...".
-  std::string listing = Run(
+  std::string listing = Capture(
       "PYTHONPATH='" SKELETONLAB_PYTHON_DIR "' PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 -c '"
       "import inspect, skeletonlab\n"
       "for n in dir(skeletonlab.Document):\n"

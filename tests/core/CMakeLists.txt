@@ -1,5 +1,4 @@
-foreach(area graph edit io mesh ops cgal doc)
-  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${area}/CMakeLists.txt)
-    add_subdirectory(${area})
-  endif()
+# The tests of edit/ and text/ are part of core_base_tests (graph/CMakeLists.txt).
+foreach(area graph io mesh ops cgal doc)
+  add_subdirectory(${area})
 endforeach()

@@ -1,15 +1,24 @@
 # Tests of the desktop editor. desktop_tests drives real windows against a
 # skeletonlab-server process under Xvfb (Mesa's OpenGL; Qt's offscreen
-# platform has none); desktop_model_tests needs no display. They link the
-# desktop library and the client library only (no core), so they do not use
-# skeletonlab_add_test.
+# platform has none); desktop_model_tests (the model library alone) and
+# desktop_catalog_tests need no display. They link the desktop libraries and
+# the client library only (no core), so they do not use skeletonlab_add_test.
 find_package(Qt5 5.12 REQUIRED COMPONENTS Test)
 find_program(SKELETONLAB_XVFB_RUN xvfb-run)
 
 add_executable(desktop_model_tests document_mirror_test.cc)
-target_link_libraries(desktop_model_tests PRIVATE skeletonlab::desktop GTest::gtest_main
+# The model alone: its tests need no widget library.
+target_link_libraries(desktop_model_tests PRIVATE skeletonlab::desktop_model GTest::gtest_main
                       skeletonlab_warnings)
-gtest_discover_tests(desktop_model_tests DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120)
+gtest_discover_tests(desktop_model_tests TEST_PREFIX desktop. DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 120)
+
+# The action catalogue, without a window (Qt's offscreen platform).
+add_executable(desktop_catalog_tests action_catalog_test.cc)
+target_link_libraries(desktop_catalog_tests PRIVATE skeletonlab::desktop GTest::gtest
+                      skeletonlab_warnings)
+gtest_discover_tests(desktop_catalog_tests TEST_PREFIX desktop. DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
 add_executable(desktop_tests
   desktop_test.cc
@@ -25,6 +34,7 @@ target_compile_definitions(desktop_tests PRIVATE
 add_dependencies(desktop_tests skeletonlab-server skeletonlab-desktop)
 if(SKELETONLAB_XVFB_RUN)
   # One CTest entry per test, each in its own X server (-a picks a free one).
+  # Every desktop test is named desktop.*: ctest -R '^desktop\.' runs them.
   set(_desktop_cases
     ClickSelectsOnTheServerAndDeleteRemovesTheNode
     RubberBandSelectsTheNodesInside
@@ -37,12 +47,14 @@ if(SKELETONLAB_XVFB_RUN)
     TwoDesktopsSeeEachOtherAndConverge
     UndoConflictIsExplained
     HistoryPanelListsRevisionsAndRestores
+    SlideDialogIsOneUndoStep
+    GenericActionSendsItsOperation
   )
   foreach(_case ${_desktop_cases})
-    add_test(NAME DesktopTest.${_case}
+    add_test(NAME desktop.DesktopTest.${_case}
              COMMAND ${SKELETONLAB_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
                      $<TARGET_FILE:desktop_tests> --gtest_filter=DesktopTest.${_case})
-    set_tests_properties(DesktopTest.${_case} PROPERTIES TIMEOUT 180
+    set_tests_properties(desktop.DesktopTest.${_case} PROPERTIES TIMEOUT 180
                          ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1;QT_QPA_PLATFORM=xcb")
   endforeach()
 else()

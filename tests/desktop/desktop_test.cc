@@ -2,8 +2,9 @@
 // QTest events under Xvfb (Mesa's OpenGL): picking and selection, removal,
 // the step-by-step removal of a branching node, resampling through its
 // dialog, undo, a handle drag as one undo step, readable refusals, the
-// rendered node colours, the --screenshot option, and two windows (two
-// users) that see each other's edits and selections and converge.
+// rendered node colours, the --screenshot option, two windows (two users)
+// that see each other's edits and selections and converge, a slide as one
+// undo step, and the generic action of an operation without an action file.
 #include <gtest/gtest.h>
 
 #include <QApplication>
@@ -20,6 +21,8 @@
 #include <QTreeWidget>
 #include <chrono>
 
+#include "client/desktop/tools/action_context.h"
+#include "client/desktop/tools/operations.h"
 #include "client/desktop/view/dialogs.h"
 #include "desktop_test_util.h"
 
@@ -228,6 +231,50 @@ TEST_F(DesktopTest, MoveHandleDragIsOneUndoStep) {
     const v1::Node* m = FindNode(Fetch(*client_, doc_).skeleton(), 5);
     return m && m->position().x() == 2.0;
   })) << "one undo should revert the whole drag";
+}
+
+TEST_F(DesktopTest, SlideDialogIsOneUndoStep) {
+  auto w = DesktopFixture::OpenWindow(doc_);
+  ClickNode(w.get(), 2);  // the joint between 1 (y = 1) and 3 (y = 3)
+  ASSERT_TRUE(WaitFor([&] { return w->model()->selection().nodes.count(2) == 1; }));
+  std::uint64_t before = Fetch(*client_, doc_).revision();
+  Key(w.get(), Qt::Key_S);
+  auto* d = WaitForDialog<SlideDialog>(w.get(), QStringLiteral("dialog.slide"));
+  ASSERT_NE(d, nullptr);
+  EXPECT_NEAR(d->t(), 0.5, 1e-3);
+  d->SetT(0.25);
+  d->SetT(0.75);
+  d->accept();
+  auto y = [&] {
+    const v1::Node* n = FindNode(Fetch(*client_, doc_).skeleton(), 2);
+    return n ? n->position().y() : -1.0;
+  };
+  ASSERT_TRUE(WaitFor([&] { return std::abs(y() - 2.5) < 1e-6; }))
+      << w->messages()->text().toStdString();
+  Key(w.get(), Qt::Key_Z, Qt::ControlModifier);
+  ASSERT_TRUE(WaitFor([&] { return std::abs(y() - 2.0) < 1e-6; }))
+      << "one undo should revert the whole slide";
+  // The slide's steps and their undo: the document is back where it was.
+  EXPECT_GT(Fetch(*client_, doc_).revision(), before);
+}
+
+TEST_F(DesktopTest, GenericActionSendsItsOperation) {
+  auto w = DesktopFixture::OpenWindow(doc_);
+  ClickNode(w.get(), 2);  // a joint
+  ASSERT_TRUE(WaitFor([&] { return w->model()->selection().nodes.count(2) == 1; }));
+  // What an operation without an action file of its own gets: its nodes from
+  // the selection, its other fields in a form.
+  ActionSpec generic = GenericAction(*v1::FindOperation("articulation"));
+  ActionContext context(w.get());
+  generic.run(context);
+  auto* d = WaitForDialog<ParameterDialog>(w.get(), QStringLiteral("dialog.articulation"));
+  ASSERT_NE(d, nullptr);
+  EXPECT_TRUE(d->Bool(QStringLiteral("on")));  // true unless the caller says otherwise
+  d->accept();
+  ASSERT_TRUE(WaitFor([&] {
+    const v1::Node* n = FindNode(Fetch(*client_, doc_).skeleton(), 2);
+    return n && n->articulation();
+  })) << w->messages()->text().toStdString();
 }
 
 TEST_F(DesktopTest, RefusalIsShownAsReadableMessage) {

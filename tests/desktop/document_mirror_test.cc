@@ -1,6 +1,7 @@
 // DocumentMirror on hand-made snapshots and changes: kinds and their counts
 // follow the deltas, slots are reused, only what changed is marked dirty,
-// stale changes are ignored, and branches are walked as the SPEC defines them.
+// stale changes are ignored, and branches are walked as docs/architecture.md
+// ("Vocabulary") defines them.
 #include "client/desktop/model/document_mirror.h"
 
 #include <gtest/gtest.h>

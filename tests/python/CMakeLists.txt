@@ -12,6 +12,7 @@ set(SKELETONLAB_PYTHON_TESTS
   test_connection
   test_examples
   test_mesh
+  test_operations
   test_replica
 )
 

@@ -122,6 +122,15 @@ def client(server):
 
 
 @pytest.fixture
+def star(client):
+    """A star: branching node 0, arms 1-2-3 (+x), 4-5-6 (+y), 7-8-9 (+z)."""
+    nodes, links = star_nodes()
+    doc = client.create("star", nodes=nodes, links=links)
+    yield doc
+    doc.close()
+
+
+@pytest.fixture
 def connect_as(server):
     """connect_as(user) -> a client acting as `user`; closed after the test."""
     clients = []

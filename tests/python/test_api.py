@@ -12,13 +12,6 @@ from conftest import (chain_nodes, close_to, data_path, expect_replica_matches_s
                       star_nodes)
 
 
-@pytest.fixture
-def star(client):
-    """A star: branching node 0, arms 1-2-3 (+x), 4-5-6 (+y), 7-8-9 (+z)."""
-    nodes, links = star_nodes()
-    doc = client.create("star", nodes=nodes, links=links)
-    yield doc
-    doc.close()
 
 
 # ------------------------------------------------------------------ documents
@@ -317,10 +310,9 @@ def test_transform_all(star):
 def test_mesh_operations_without_mesh_fail(star):
     for call in (star.fix_external, star.estimate_radii, star.align_to_mesh,
                  lambda: star.recenter(method="sqem")):
-        with pytest.raises((skeletonlab.FailedPrecondition, skeletonlab.Unimplemented)) as info:
+        with pytest.raises(skeletonlab.FailedPrecondition) as info:
             call()
-        if isinstance(info.value, skeletonlab.FailedPrecondition):
-            assert info.value.reason == "NO_MESH"
+        assert info.value.reason == "NO_MESH"
     assert star.revision == 0
 
 
@@ -380,9 +372,9 @@ def test_nested_batches_commit_once(star):
 
 
 def test_batch_names_a_misplaced_or_unknown_parameter(star):
-    with pytest.raises(skeletonlab.InvalidArgument, match="unknown parameter.*all"):
+    with pytest.raises(skeletonlab.InvalidArgument, match="unknown parameter.*count"):
         with star.batch() as b:
-            b.smooth(all=True)  # smooth has no `all`: it smooths every branch by default
+            b.smooth(count=3)  # smooth has no `count` (resample has)
     with pytest.raises(skeletonlab.InvalidArgument, match="request_id to doc.batch"):
         with star.batch() as b:
             b.move(nodes=[3], translation=(0, 0, 1), request_id="r1")

@@ -5,8 +5,6 @@ import shutil
 import subprocess
 import sys
 
-import pytest
-
 import skeletonlab
 from conftest import data_path, examples_dir, star_nodes
 
@@ -22,8 +20,6 @@ def test_pipeline(server, client, tmp_path):
     out = tmp_path / "octopus.skel"
     result = run_example(server, "pipeline.py", data_path("meshes", "octopus.off"),
                          "--out", out, "--count", "6")
-    if result.returncode != 0 and "UNIMPLEMENTED" in result.stderr:
-        pytest.skip(f"the server answers UNIMPLEMENTED: {result.stderr.strip()}")
     assert result.returncode == 0, result.stderr
     steps = [line.split(":")[0] for line in result.stdout.splitlines()
              if not line.startswith(" ")]

@@ -1,9 +1,6 @@
 """Meshes through the Python API: upload, attach, download, the mesh
 operations (fix-external, recenter, estimate-radii, align-to-mesh, move with
-keep_inside), the check with a mesh, and extraction from a real mesh.
-
-Operations the server does not offer yet are skipped with the server's own
-answer (UNIMPLEMENTED) as the reason, never silently."""
+keep_inside), the check with a mesh, and extraction from a real mesh."""
 
 import time
 
@@ -63,15 +60,6 @@ def offset_chain(client, name, y=0.5, outside=None):
     return client.create(name, nodes=nodes, links=links)
 
 
-def mesh_op(call):
-    """Runs a mesh operation; skips the test, quoting the server, when the
-    server does not implement it yet."""
-    try:
-        return call()
-    except skeletonlab.Unimplemented as e:
-        pytest.skip(f"the server answers UNIMPLEMENTED: {e.message}")
-
-
 def test_upload_is_content_addressed_and_downloadable(client, box_path, tmp_path):
     mesh = client.upload_mesh(box_path)
     # 44 x 8 squares on the 4 long faces, 8 x 8 on the 2 ends, two triangles each.
@@ -113,7 +101,7 @@ def test_attach_and_detach(client, box_path):
 
 def test_check_with_and_without_mesh(client, box_path):
     with offset_chain(client, "check", outside=5) as doc:
-        report = mesh_op(doc.check)
+        report = doc.check()
         assert report.nodes == 11 and report.links == 10 and report.components == 1
         assert report.kinds.leaf == 2 and report.kinds.joint == 9
         assert report.leaf_ending_branches == 1 and report.ring_branches == 0
@@ -129,7 +117,7 @@ def test_check_with_and_without_mesh(client, box_path):
 def test_fix_external(client, box_path):
     with offset_chain(client, "fix", outside=5) as doc:
         doc.attach_mesh(box_path)
-        r = mesh_op(doc.fix_external)
+        r = doc.fix_external()
         assert r.changed == [5]
         assert doc.nodes[5].position.y < 1.0
         assert doc.check().nodes_outside == 0
@@ -140,7 +128,7 @@ def test_move_keep_inside(client, box_path):
     with offset_chain(client, "keep") as doc:
         doc.attach_mesh(box_path)
         with pytest.raises(skeletonlab.FailedPrecondition) as info:
-            mesh_op(lambda: doc.move(nodes=[5], translation=(0, 5, 0), keep_inside=True))
+            doc.move(nodes=[5], translation=(0, 5, 0), keep_inside=True)
         assert info.value.reason == "WOULD_LEAVE_MESH"
         doc.move(nodes=[5], translation=(0, 0.2, 0), keep_inside=True)
         assert doc.nodes[5].position.y == pytest.approx(0.7)
@@ -149,10 +137,10 @@ def test_move_keep_inside(client, box_path):
 def test_estimate_radii(client, box_path):
     with offset_chain(client, "radii") as doc:
         doc.attach_mesh(box_path)
-        mesh_op(lambda: doc.estimate_radii(nodes=[5]))
+        doc.estimate_radii(nodes=[5])
         assert doc.nodes[5].radius == pytest.approx(0.5)  # the face y = 1
         assert doc.nodes[4].radius == pytest.approx(0.1)  # not asked for
-        mesh_op(doc.estimate_radii)
+        doc.estimate_radii()
         assert doc.nodes[0].radius == pytest.approx(0.5)
         expect_replica_matches_server(doc)
 
@@ -162,7 +150,7 @@ def test_recenter(client, box_path, method):
     with offset_chain(client, f"recenter-{method}") as doc:
         doc.attach_mesh(box_path)
         passes = {"iterations": 12} if method == "iterative" else {}  # converges by passes
-        r = mesh_op(lambda: doc.recenter(method=method, nodes=list(range(2, 9)), **passes))
+        r = doc.recenter(method=method, nodes=list(range(2, 9)), **passes)
         assert r.committed and r.report.op == "recenter"
         for i in range(2, 9):
             if i in r.report.nodes:
@@ -178,8 +166,7 @@ def test_recenter_with_progress(client, box_path):
     with offset_chain(client, "recenter-progress") as doc:
         doc.attach_mesh(box_path)
         events = []
-        r = mesh_op(lambda: doc.recenter(method="iterative", rays=8, iterations=2,
-                                         progress=events.append))
+        r = doc.recenter(method="iterative", rays=8, iterations=2, progress=events.append)
         assert r.committed
         assert events and all(isinstance(e, skeletonlab.Progress) for e in events)
 
@@ -189,7 +176,7 @@ def test_align_to_mesh(client, box_path):
     links = [(i, i + 1) for i in range(10)]
     with client.create("align", nodes=nodes, links=links) as doc:
         doc.attach_mesh(box_path)
-        mesh_op(doc.align_to_mesh)
+        doc.align_to_mesh()
         xs = [n.position.x for n in doc.nodes.values()]
         centroid = [sum(n.position[k] for n in doc.nodes.values()) / 11 for k in range(3)]
         assert centroid == pytest.approx([5.0, 0.0, 0.0], abs=1e-6)
@@ -202,14 +189,14 @@ def test_mesh_operations_need_a_closed_mesh(client):
     with offset_chain(client, "open") as doc:
         doc.attach_mesh(open_cube)
         with pytest.raises(skeletonlab.FailedPrecondition):
-            mesh_op(doc.fix_external)
+            doc.fix_external()
 
 
 def test_extract_from_a_real_mesh(client):
     progress = []
     start = time.monotonic()
-    doc = mesh_op(lambda: client.extract(data_path("meshes", "cactus.off"), name="cactus",
-                                         progress=progress.append))
+    doc = client.extract(data_path("meshes", "cactus.off"), name="cactus",
+                         progress=progress.append)
     seconds = time.monotonic() - start
     print(f"extraction of cactus.off: {seconds:.1f} s, {len(doc.nodes)} nodes")
     with doc:
@@ -229,14 +216,14 @@ def test_extract_is_cancelled_by_the_progress_callback(client):
         raise KeyboardInterrupt
 
     with pytest.raises(KeyboardInterrupt):
-        mesh_op(lambda: client.extract(data_path("meshes", "octopus.off"), progress=stop))
+        client.extract(data_path("meshes", "octopus.off"), progress=stop)
     time.sleep(0.5)
     assert len(client.documents()) == before
 
 
 def test_extract_refuses_an_open_mesh(client):
     with pytest.raises(skeletonlab.FailedPrecondition):
-        mesh_op(lambda: client.extract(data_path("meshes", "open_cube.off")))
+        client.extract(data_path("meshes", "open_cube.off"))
 
 
 def test_extract_refuses_unknown_parameters(client):

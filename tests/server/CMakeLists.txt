@@ -1,5 +1,5 @@
-# Protocol tests through an in-process channel, and end-to-end tests of the
-# real server process.
+# Protocol tests through an in-process channel, end-to-end tests of the real
+# server process, and the stored undo stacks (undo_stack_mirror_test.cc).
 skeletonlab_add_test(NAME server_tests
   SOURCES
     server_test_util.cc
@@ -8,7 +8,8 @@ skeletonlab_add_test(NAME server_tests
     store_test.cc
     e2e_test.cc
     isolation_test.cc
-  LIBS skeletonlab::server)
+    undo_stack_mirror_test.cc
+  LIBS skeletonlab::server skeletonlab_testing_proto)
 target_compile_definitions(server_tests PRIVATE
   SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>")
 add_dependencies(server_tests skeletonlab-server)
@@ -26,7 +27,7 @@ skeletonlab_add_test(NAME security_tests
     tls_e2e_test.cc
     limits_e2e_test.cc
     hostile_e2e_test.cc
-  LIBS skeletonlab::server OpenSSL::Crypto)
+  LIBS skeletonlab::server skeletonlab_testing_proto OpenSSL::Crypto)
 target_compile_definitions(security_tests PRIVATE
   SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>"
   SKELETONLAB_TEST_DATA_DIR="${SKELETONLAB_TEST_DATA_DIR}")
@@ -37,7 +38,7 @@ add_dependencies(security_tests skeletonlab-server)
 # skeletonlab_test_certs.
 add_executable(skeletonlab_test_certs make_test_certs.cc test_certs.cc)
 target_link_libraries(skeletonlab_test_certs PRIVATE OpenSSL::Crypto skeletonlab_warnings)
-if(TARGET skeletonlab AND SKELETONLAB_BUILD_PYTHON AND EXISTS /usr/bin/python3)
+if(SKELETONLAB_BUILD_PYTHON AND EXISTS /usr/bin/python3)
   add_test(NAME server.clients_access
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider
             ${CMAKE_CURRENT_SOURCE_DIR}/clients_access_test.py

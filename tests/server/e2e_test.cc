@@ -1,7 +1,7 @@
 // End to end: the real skeletonlab-server process on a port. Durability across
 // kill -9 and restarts, graceful shutdown, concurrent writers and watchers whose
-// replicas converge, a stalled watcher that gets a resync without slowing the
-// writers, and a cancelled long operation that leaves no trace.
+// replicas converge, a stalled watcher that gets a resync, and a cancelled long
+// operation that leaves no trace.
 #include <gtest/gtest.h>
 #include <netinet/in.h>
 #include <signal.h>
@@ -258,7 +258,9 @@ TEST(EndToEndTest, ConcurrentWritersAndWatchersConverge) {
   }
 }
 
-TEST(EndToEndTest, StalledWatcherGetsResyncAndWritersKeepTheirSpeed) {
+// The writers' speed beside a stalled watcher is measured by
+// skeletonlab-isolation-bench (tests/bench/isolation_bench.cc), not here.
+TEST(EndToEndTest, StalledWatcherGetsResync) {
   TempDir dir;
   ServerProcess p(dir.path() + "/data", {"--watch-queue", "16"});
   constexpr int kNodes = 2000;
@@ -279,15 +281,10 @@ TEST(EndToEndTest, StalledWatcherGetsResyncAndWritersKeepTheirSpeed) {
   auto* m = all.add_commands()->mutable_move();
   for (int i = 0; i < kNodes; ++i) m->add_nodes(i);
   m->mutable_translation()->set_z(0.1);
-  auto time_edits = [&](int n) {
-    auto start = std::chrono::steady_clock::now();
-    for (int i = 0; i < n; ++i) {
-      v1::ApplyCommandsResponse resp;
-      EXPECT_TRUE(edits->ApplyCommands(As("w").get(), all, &resp).ok());
-    }
-    return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() / n;
-  };
-  double with_stalled = time_edits(150);
+  for (int i = 0; i < 150; ++i) {
+    v1::ApplyCommandsResponse resp;
+    ASSERT_TRUE(edits->ApplyCommands(As("w").get(), all, &resp).ok()) << i;
+  }
   // Now read: after the queue overflowed the watcher must see a RESYNC snapshot
   // at a revision near the latest, and be current afterwards.
   bool resynced = false;
@@ -302,10 +299,6 @@ TEST(EndToEndTest, StalledWatcherGetsResyncAndWritersKeepTheirSpeed) {
   EXPECT_EQ(revision, 150u);
   ctx->TryCancel();
   reader->Finish();
-  double without = time_edits(150);
-  // Printed, not asserted: timing is the benchmarks' business.
-  std::printf("per-edit time with a stalled watcher %.1f us, without %.1f us\n",
-              with_stalled * 1e6, without * 1e6);
 }
 
 TEST(EndToEndTest, CancelledLongOperationLeavesNoTrace) {

@@ -232,6 +232,40 @@ TEST_F(ProtocolTest, ExpectedRevisionRequestIdAndValidateOnly) {
   EXPECT_DOUBLE_EQ(XOf(Fetch(id), 0), 1.0);
 }
 
+// After a restart the server remembers no request in memory: a retry is
+// answered from the store with the first result and commits nothing.
+TEST_F(ProtocolTest, RequestIdRetryAfterRestartReturnsTheFirstResult) {
+  std::string id = CreateChain(3);
+  v1::ApplyCommandsRequest req;
+  req.set_document(id);
+  req.set_request_id("r-restart");
+  auto* m = req.add_commands()->mutable_move();
+  m->add_nodes(0);
+  m->mutable_translation()->set_x(1);
+  v1::ApplyCommandsResponse first;
+  ASSERT_TRUE(server_.edits()->ApplyCommands(As("alice").get(), req, &first).ok());
+  ASSERT_TRUE(first.committed());
+  EXPECT_EQ(first.revision(), 1u);
+  ASSERT_TRUE(Move(id, "bob", 2, 1).ok());  // revision 2: the request is not the latest
+
+  server_.Restart();
+  v1::ApplyCommandsResponse again;
+  ASSERT_TRUE(server_.edits()->ApplyCommands(As("alice").get(), req, &again).ok());
+  EXPECT_EQ(again.SerializeAsString(), first.SerializeAsString());
+  EXPECT_DOUBLE_EQ(XOf(Fetch(id), 0), 1.0);  // moved once
+  v1::ListRevisionsRequest lr;
+  lr.set_document(id);
+  v1::ListRevisionsResponse revs;
+  ASSERT_TRUE(server_.history()->ListRevisions(As("alice").get(), lr, &revs).ok());
+  EXPECT_EQ(revs.revisions(0).revision(), 2u);  // no second commit
+
+  // The id is the caller's: the same id from another user is a new request.
+  v1::ApplyCommandsResponse bobs;
+  ASSERT_TRUE(server_.edits()->ApplyCommands(As("bob").get(), req, &bobs).ok());
+  EXPECT_EQ(bobs.revision(), 3u);
+  EXPECT_DOUBLE_EQ(XOf(Fetch(id), 0), 2.0);
+}
+
 TEST_F(ProtocolTest, MergeKeyMakesOneUndoStep) {
   std::string id = CreateChain(3);
   for (int i = 0; i < 5; ++i) ASSERT_TRUE(Move(id, "alice", 0, 0.1, nullptr, "drag-1").ok());

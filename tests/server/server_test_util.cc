@@ -65,21 +65,4 @@ v1::SkeletonErrorDetail DetailOf(const grpc::Status& st) {
   return d;
 }
 
-v1::Skeleton ChainProto(int n) {
-  v1::Skeleton s;
-  for (int i = 0; i < n; ++i) {
-    v1::Node* node = s.add_nodes();
-    node->set_id(i);
-    node->mutable_position()->set_x(i);
-    node->set_radius(0.25);
-    if (i > 0) {
-      v1::Link* l = s.add_links();
-      l->set_a(i - 1);
-      l->set_b(i);
-    }
-  }
-  s.set_next_id(n);
-  return s;
-}
-
 }  // namespace skeletonlab::testing

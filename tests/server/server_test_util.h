@@ -1,5 +1,5 @@
 // Helpers for server tests: a server on a fresh data directory, stubs with a
-// user name, and status-detail decoding.
+// user name, and status-detail decoding (API skeletons: testing/chain_proto.h).
 #pragma once
 
 #include <grpcpp/grpcpp.h>
@@ -16,6 +16,7 @@
 #include "skeletonlab/v1/errors.pb.h"
 #include "skeletonlab/v1/history.grpc.pb.h"
 #include "skeletonlab/v1/meshes.grpc.pb.h"
+#include "testing/chain_proto.h"  // ChainProto
 
 namespace skeletonlab::testing {
 
@@ -68,8 +69,5 @@ std::unique_ptr<grpc::ClientContext> As(const std::string& user);
 
 // The SkeletonErrorDetail of a refusal (empty when there is none).
 v1::SkeletonErrorDetail DetailOf(const grpc::Status& st);
-
-// A chain 0-1-...-(n-1) along +x as an API skeleton.
-v1::Skeleton ChainProto(int n);
 
 }  // namespace skeletonlab::testing

@@ -13,13 +13,19 @@ target_link_libraries(skeletonlab_testing PUBLIC skeletonlab::core_base GTest::g
 
 # The real skeletons of tests/data loaded through the readers: for tests that run
 # an operation over every test skeleton. Needs the io library.
-if(TARGET skeletonlab_core_io AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/real_skeletons.cc)
-  add_library(skeletonlab_testing_real STATIC real_skeletons.cc)
-  target_link_libraries(skeletonlab_testing_real PUBLIC skeletonlab_testing skeletonlab::core_io)
-  target_compile_definitions(skeletonlab_testing_real PUBLIC SKELETONLAB_HAVE_REAL_SKELETONS=1)
-endif()
+add_library(skeletonlab_testing_real STATIC real_skeletons.cc)
+target_link_libraries(skeletonlab_testing_real PUBLIC skeletonlab_testing skeletonlab::core_io)
 
 # A free TCP port for test servers; no dependencies (the client tests and the
 # load driver link it without the core).
 add_library(skeletonlab_free_port STATIC free_port.cc)
 target_include_directories(skeletonlab_free_port PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+
+# API skeletons (ChainProto) for the server and client tests; needs the
+# generated API only (the client tests link no core).
+if(SKELETONLAB_BUILD_SERVER)
+  add_library(skeletonlab_testing_proto STATIC chain_proto.cc)
+  target_include_directories(skeletonlab_testing_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_link_libraries(skeletonlab_testing_proto PUBLIC skeletonlab::proto
+                        PRIVATE skeletonlab_warnings)
+endif()

@@ -58,8 +58,8 @@ struct LinkPairHash {
   }
 };
 
-// A branch as the SPEC defines it: a maximal chain of links whose interior
-// nodes are all joints (articulations are joints).
+// A branch as docs/architecture.md ("Vocabulary") defines it: a maximal chain
+// of links whose interior nodes are all joints (articulations are joints).
 struct BranchPath {
   std::vector<std::uint64_t> nodes;  // in chain order; a ring does not repeat its first node
   std::vector<LinkPair> links;       // every link of the branch

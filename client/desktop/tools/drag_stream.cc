@@ -1,9 +1,12 @@
 #include "client/desktop/tools/drag_stream.h"
 
 #include <QDateTime>
+#include <QPointer>
 #include <cmath>
+#include <cstdint>
 
 #include "client/desktop/model/document_model.h"
+#include "client/desktop/tools/command_parts.h"
 
 namespace skeletonlab::desktop {
 
@@ -18,12 +21,18 @@ void DragStream::Begin(Kind kind, std::vector<std::uint64_t> nodes, QVector3D pi
   ended_ = failed_ = in_flight_ = false;
   total_t_ = sent_t_ = QVector3D();
   total_q_ = sent_q_ = QQuaternion();
+  total_s_ = sent_s_ = 0;
   acks_.clear();
   commands_sent_ = 0;
   ++drags_;
   merge_key_ = "drag-" + std::to_string(QDateTime::currentMSecsSinceEpoch()) + "-" +
                std::to_string(drags_) + "-" +
                std::to_string(reinterpret_cast<std::uintptr_t>(this) & 0xffffff);
+}
+
+void DragStream::BeginSlide(std::uint64_t node, double t) {
+  Begin(Kind::kSlide, {node});
+  total_s_ = sent_s_ = t;
 }
 
 void DragStream::SetTranslation(QVector3D total) {
@@ -38,75 +47,102 @@ void DragStream::SetRotation(QQuaternion total) {
   Flush();
 }
 
+void DragStream::SetSlide(double t) {
+  if (!begun_ || ended_ || failed_) return;
+  total_s_ = t;
+  Flush();
+}
+
 void DragStream::End() {
   if (!begun_) return;
   ended_ = true;
   Flush();
+  Poll(commander_->model()->revision());
 }
 
 bool DragStream::HasRemainder() const {
-  if (kind_ == Kind::kTranslate) return (total_t_ - sent_t_).lengthSquared() > 0;
-  QQuaternion step = (total_q_ * sent_q_.conjugated()).normalized();
-  return std::abs(step.scalar()) <= 1.0f - 1e-7f;
+  switch (kind_) {
+    case Kind::kTranslate:
+      return (total_t_ - sent_t_).lengthSquared() > 0;
+    case Kind::kRotate: {
+      QQuaternion step = (total_q_ * sent_q_.conjugated()).normalized();
+      return std::abs(step.scalar()) <= 1.0f - 1e-7f;
+    }
+    case Kind::kSlide:
+      return total_s_ != sent_s_;
+  }
+  return false;
+}
+
+v1::Command DragStream::Next() const {
+  v1::Command cmd;
+  switch (kind_) {
+    case Kind::kTranslate: {
+      v1::MoveOp* m = cmd.mutable_move();
+      AddNodes(m, nodes_);
+      *m->mutable_translation() = Vec(total_t_ - sent_t_);
+      break;
+    }
+    case Kind::kRotate: {
+      // The increment that takes the sent rotation to the total one.
+      v1::TransformOp* t = cmd.mutable_transform();
+      AddNodes(t, nodes_);
+      *t->mutable_rotation() = Rotation((total_q_ * sent_q_.conjugated()).normalized());
+      *t->mutable_pivot() = Vec(pivot_);
+      break;
+    }
+    case Kind::kSlide: {
+      v1::SlideOp* s = cmd.mutable_slide();
+      s->set_node(nodes_.front());
+      s->set_t(total_s_);
+      break;
+    }
+  }
+  return cmd;
 }
 
 void DragStream::Flush() {
   if (in_flight_ || failed_ || nodes_.empty() || !HasRemainder()) return;
-  v1::Command cmd;
   QVector3D next_t = total_t_;
   QQuaternion next_q = total_q_;
-  if (kind_ == Kind::kTranslate) {
-    QVector3D step = total_t_ - sent_t_;
-    v1::MoveOp* m = cmd.mutable_move();
-    for (std::uint64_t n : nodes_) m->add_nodes(n);
-    m->mutable_translation()->set_x(step.x());
-    m->mutable_translation()->set_y(step.y());
-    m->mutable_translation()->set_z(step.z());
-  } else {
-    // The increment that takes the sent rotation to the total one.
-    QQuaternion step = (total_q_ * sent_q_.conjugated()).normalized();
-    v1::TransformOp* t = cmd.mutable_transform();
-    for (std::uint64_t n : nodes_) t->add_nodes(n);
-    v1::Quaternion* q = t->mutable_rotation()->mutable_quaternion();
-    q->set_w(step.scalar());
-    q->set_x(step.x());
-    q->set_y(step.y());
-    q->set_z(step.z());
-    t->mutable_pivot()->set_x(pivot_.x());
-    t->mutable_pivot()->set_y(pivot_.y());
-    t->mutable_pivot()->set_z(pivot_.z());
-  }
+  double next_s = total_s_;
   in_flight_ = true;
   ++commands_sent_;
   Commander::ApplyOptions o;
   o.merge_key = merge_key_;
   o.quiet = false;
-  commander_->Apply({std::move(cmd)},
-                    kind_ == Kind::kTranslate ? QStringLiteral("Move") : QStringLiteral("Rotate"),
-                    o, [this, next_t, next_q](const client::Result<v1::ApplyCommandsResponse>& r) {
-                      in_flight_ = false;
-                      if (!r.ok()) {
-                        // The server keeps what it accepted; so does the preview.
-                        failed_ = true;
-                        total_t_ = sent_t_;
-                        total_q_ = sent_q_;
-                        Poll(0);
-                        return;
-                      }
-                      sent_t_ = next_t;
-                      sent_q_ = next_q;
-                      acks_.push_back({r->revision(), next_t, next_q});
-                      Flush();
-                      // The change feed may have shown this revision before
-                      // the reply came: settle now rather than wait for a
-                      // change that has already happened.
-                      Poll(commander_->model()->revision());
-                    });
+  static const QString kLabels[] = {QStringLiteral("Move"), QStringLiteral("Rotate"),
+                                    QStringLiteral("Slide")};
+  // The stream may go before the answer comes (a closed slide dialog).
+  QPointer<DragStream> self(this);
+  commander_->Apply(
+      {Next()}, kLabels[int(kind_)], o,
+      [self, next_t, next_q, next_s](const client::Result<v1::ApplyCommandsResponse>& r) {
+        if (!self) return;
+        self->in_flight_ = false;
+        if (!r.ok()) {
+          // The server keeps what it accepted; so does the preview.
+          self->failed_ = true;
+          self->total_t_ = self->sent_t_;
+          self->total_q_ = self->sent_q_;
+          self->total_s_ = self->sent_s_;
+          self->Poll(0);
+          return;
+        }
+        self->sent_t_ = next_t;
+        self->sent_q_ = next_q;
+        self->sent_s_ = next_s;
+        self->acks_.push_back({r->revision(), next_t, next_q, next_s});
+        self->Flush();
+        // The change feed may have shown this revision before the reply came:
+        // settle now rather than wait for a change that has already happened.
+        self->Poll(self->commander_->model()->revision());
+      });
 }
 
 QMatrix4x4 DragStream::Preview(std::uint64_t mirror_revision) const {
   QMatrix4x4 m;
-  if (!begun_) return m;
+  if (!begun_ || kind_ == Kind::kSlide) return m;
   // What the mirror already shows: the latest acknowledgement it contains.
   QVector3D seen_t;
   QQuaternion seen_q;
@@ -128,6 +164,8 @@ QMatrix4x4 DragStream::Preview(std::uint64_t mirror_revision) const {
 void DragStream::Poll(std::uint64_t mirror_revision) {
   if (!begun_ || in_flight_) return;
   if (!ended_ && !failed_) return;
+  // A slide has no preview: it settles once everything is answered.
+  if (kind_ == Kind::kSlide) mirror_revision = UINT64_MAX;
   // Settled once the mirror contains the last acknowledgement (a failed drag
   // settles at once: its preview already equals what was accepted).
   if (!failed_) {

@@ -1,12 +1,14 @@
-// DragStream: a move or rotate handle drag sent to the server as a stream of
-// commands that share one merge key, so that the whole drag is one undo step.
+// DragStream: a continuous gesture sent to the server as a stream of commands
+// that share one merge key, so that the whole gesture is one undo step: a
+// move or rotate handle drag, or a joint slid with the slide dialog's slider.
 //
-// The gesture sets the drag's total motion as often as the mouse moves; the
-// stream keeps at most one command in flight and sends, whenever the last one
-// is answered, the increment between what was sent and the current total
-// (`move` for translations; `transform` with the drag's fixed pivot for
-// rotations). Intermediate positions are thereby coalesced and the server is
-// never flooded.
+// The gesture sets its total as often as the mouse moves; the stream keeps at
+// most one command in flight and sends, whenever the last one is answered,
+// what takes the server from what was sent to the current total: the
+// increment for drags (`move` for translations; `transform` with the drag's
+// fixed pivot for rotations), the newest position for a slide (`slide`, whose
+// t is absolute). Intermediate positions are thereby coalesced and the server
+// is never flooded. The commands are built with tools/command_parts.h.
 //
 // The view previews: Preview(revision) is the motion still to be seen on top
 // of the mirror at `revision`: the total minus what the server acknowledged at
@@ -33,15 +35,19 @@ namespace skeletonlab::desktop {
 class DragStream : public QObject {
   Q_OBJECT
  public:
-  enum class Kind { kTranslate, kRotate };
+  enum class Kind { kTranslate, kRotate, kSlide };
 
   explicit DragStream(Commander* commander, QObject* parent = nullptr);
 
   // Starts a drag of `nodes`; rotations turn about `pivot`.
-  void Begin(Kind kind, std::vector<std::uint64_t> nodes, QVector3D pivot);
+  void Begin(Kind kind, std::vector<std::uint64_t> nodes, QVector3D pivot = {});
+  // Starts sliding the joint `node`, now at `t`.
+  void BeginSlide(std::uint64_t node, double t);
   // The drag's total motion so far (replaces the previous total).
   void SetTranslation(QVector3D total);
   void SetRotation(QQuaternion total);
+  // The slide's position (t in [0, 1]).
+  void SetSlide(double t);
   // The mouse was released: the remainder is sent, then the stream drains.
   void End();
 
@@ -56,7 +62,7 @@ class DragStream : public QObject {
   int commands_sent() const { return commands_sent_; }
 
   // The transform to draw the dragged nodes with, over the mirror at
-  // `mirror_revision`.
+  // `mirror_revision` (the identity for a slide: the dialog shows it).
   QMatrix4x4 Preview(std::uint64_t mirror_revision) const;
   // Called when the mirror advanced: finishes the drag once it has settled.
   void Poll(std::uint64_t mirror_revision);
@@ -69,9 +75,11 @@ class DragStream : public QObject {
     std::uint64_t revision;
     QVector3D translation;
     QQuaternion rotation;
+    double slide;
   };
   void Flush();
   bool HasRemainder() const;
+  v1::Command Next() const;
 
   Commander* commander_;
   Kind kind_ = Kind::kTranslate;
@@ -81,6 +89,7 @@ class DragStream : public QObject {
   std::string merge_key_;
   QVector3D total_t_, sent_t_;
   QQuaternion total_q_, sent_q_;
+  double total_s_ = 0, sent_s_ = 0;
   std::deque<Ack> acks_;
   int commands_sent_ = 0;
   int drags_ = 0;

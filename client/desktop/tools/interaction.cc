@@ -2,6 +2,7 @@
 
 #include <cmath>
 
+#include "client/desktop/tools/command_parts.h"
 #include "client/desktop/tools/picking.h"
 
 namespace skeletonlab::desktop {
@@ -372,9 +373,7 @@ void Interaction::AddNodeAt(QPointF p) {
     op->set_anchor(anchor);
   }
   QVector3D pos = camera_->OnViewPlane(p, plane_point);
-  op->mutable_position()->set_x(pos.x());
-  op->mutable_position()->set_y(pos.y());
-  op->mutable_position()->set_z(pos.z());
+  *op->mutable_position() = Vec(pos);
   if (m.node_count() == 0) {
     // A first node gets a radius that fits the view.
     op->set_radius(camera_->WorldPerPixel(camera_->distance()) * 12);

@@ -23,6 +23,7 @@
 
 #include "client/desktop/model/error_text.h"
 #include "client/desktop/tools/operations.h"
+#include "skeletonlab/v1/catalog.h"
 
 namespace skeletonlab::desktop {
 
@@ -239,6 +240,23 @@ void ParameterDialog::AddChoice(const QString& key, const QString& label,
   form_->addRow(label, c);
 }
 
+void ParameterDialog::AddEnum(const QString& key, const QString& label,
+                              const google::protobuf::EnumDescriptor* e,
+                              const QMap<int, QString>& labels, int current) {
+  auto* c = new QComboBox;
+  for (const google::protobuf::EnumValueDescriptor* v : v1::NamedValues(e)) {
+    QString text = labels.value(v->number());
+    if (text.isEmpty()) {
+      text = QString::fromStdString(v1::ValueName(v, ' '));
+      if (!text.isEmpty()) text[0] = text[0].toUpper();
+    }
+    c->addItem(text, v->number());
+    if (v->number() == current) c->setCurrentIndex(c->count() - 1);
+  }
+  choices_[key] = c;
+  form_->addRow(label, c);
+}
+
 void ParameterDialog::AddVector(const QString& key, const QString& label, QVector3D value) {
   auto* row = new QHBoxLayout;
   std::array<QDoubleSpinBox*, 3> boxes{};
@@ -275,6 +293,9 @@ std::optional<int> ParameterDialog::OptionalInt(const QString& key) const {
 bool ParameterDialog::Bool(const QString& key) const { return bools_.value(key)->isChecked(); }
 int ParameterDialog::Choice(const QString& key) const {
   return choices_.value(key)->currentIndex();
+}
+int ParameterDialog::EnumValue(const QString& key) const {
+  return choices_.value(key)->currentData().toInt();
 }
 
 QVector3D ParameterDialog::Vector(const QString& key) const {
@@ -521,7 +542,7 @@ CheckDialog::CheckDialog(const v1::CheckReport& r, QWidget* parent) : QDialog(pa
       QStringLiteral("%1 / %2").arg(r.zero_radii()).arg(r.non_finite_radii()));
   row(QStringLiteral("Duplicate positions"), num(r.duplicate_positions()));
   row(QStringLiteral("Total length"), QString::number(r.total_length(), 'g', 6));
-  row(QStringLiteral("Centeredness (mean offset / radius)"),
+  row(QStringLiteral("Centeredness (mean offset / section radius)"),
       r.centeredness() < 0 ? QStringLiteral("no mesh") : QString::number(r.centeredness(), 'g', 4));
   html += QStringLiteral("</table>");
   text->setHtml(html);
@@ -566,13 +587,12 @@ const Gesture kGestures[] = {
 QString ShortcutTableMarkdown() {
   QString md = QStringLiteral("| action | key | menu | what it does |\n|---|---|---|---|\n");
   for (const ActionSpec& a : ActionCatalog()) {
-    if (!*a.shortcut) continue;
-    QString label = QString::fromUtf8(a.label);
+    if (a.shortcut.isEmpty()) continue;
+    QString label = a.label;
     label.remove(QStringLiteral("..."));
-    QString key = QKeySequence(QString::fromUtf8(a.shortcut)).toString(QKeySequence::NativeText);
+    QString key = QKeySequence(a.shortcut).toString(QKeySequence::NativeText);
     key.replace(QStringLiteral("|"), QStringLiteral("\\|"));
-    md += QStringLiteral("| %1 | `%2` | %3 | %4 |\n")
-              .arg(label, key, QString::fromUtf8(a.menu), QString::fromUtf8(a.tip));
+    md += QStringLiteral("| %1 | `%2` | %3 | %4 |\n").arg(label, key, a.menu, a.tip);
   }
   md += QStringLiteral("\n| gesture | mouse |\n|---|---|\n");
   for (const Gesture& g : kGestures)
@@ -598,14 +618,13 @@ ShortcutsDialog::ShortcutsDialog(QWidget* parent) : QDialog(parent) {
   for (const Gesture& g : kGestures)
     add(QString::fromUtf8(g.how), QString::fromUtf8(g.what), QString());
   for (const ActionSpec& a : ActionCatalog()) {
-    if (!*a.shortcut) continue;
-    QString label = QString::fromUtf8(a.label);
+    if (a.shortcut.isEmpty()) continue;
+    QString label = a.label;
     label.remove(QStringLiteral("..."));
     QString scope = a.scope == ActionScope::kNodeMode     ? QStringLiteral(" (node mode)")
                     : a.scope == ActionScope::kBranchMode ? QStringLiteral(" (branch mode)")
                                                           : QString();
-    add(QKeySequence(QString::fromUtf8(a.shortcut)).toString(QKeySequence::NativeText),
-        label + scope, QString::fromUtf8(a.tip));
+    add(QKeySequence(a.shortcut).toString(QKeySequence::NativeText), label + scope, a.tip);
   }
   table->resizeColumnsToContents();
   table->horizontalHeader()->setStretchLastSection(true);

@@ -31,6 +31,10 @@ class QPushButton;
 class QRadioButton;
 class QSlider;
 
+namespace google::protobuf {
+class EnumDescriptor;
+}
+
 namespace skeletonlab::desktop {
 
 // Address, user name or token, TLS files.
@@ -79,6 +83,11 @@ class ParameterDialog : public QDialog {
   void AddBool(const QString& key, const QString& label, bool value);
   void AddChoice(const QString& key, const QString& label, const QStringList& choices,
                  int current = 0);
+  // A choice among an enum's values (v1::NamedValues, in declaration order),
+  // each labelled by `labels` (by number) or by its name ("Ellipse fit");
+  // `current` is a value's number. EnumValue() reads the chosen number.
+  void AddEnum(const QString& key, const QString& label, const google::protobuf::EnumDescriptor* e,
+               const QMap<int, QString>& labels = {}, int current = 0);
   void AddVector(const QString& key, const QString& label, QVector3D value);
   void AddNote(const QString& text);
 
@@ -88,6 +97,7 @@ class ParameterDialog : public QDialog {
   std::optional<int> OptionalInt(const QString& key) const;
   bool Bool(const QString& key) const;
   int Choice(const QString& key) const;
+  int EnumValue(const QString& key) const;
   QVector3D Vector(const QString& key) const;
 
   // For tests and scripted use: sets a field by key.
@@ -172,7 +182,7 @@ class SlideDialog : public QDialog {
   QLabel* value_;
 };
 
-// The quality report of SPEC 3.4.
+// The quality report of check (docs/architecture.md, "Check and extract").
 class CheckDialog : public QDialog {
   Q_OBJECT
  public:

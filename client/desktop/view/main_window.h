@@ -1,13 +1,15 @@
 // MainWindow: the editor's window. Menus and a toolbar built from the action
-// catalogue (tools/operations.h), the viewport in the middle with the message
-// bar above it, docks for history, comments and presence, and a status bar
-// with the connection, the revision, the counts, the mode and the progress of
-// long operations.
+// catalogue (tools/operations.h; each action and its handler in one file of
+// tools/actions/), the viewport in the middle with the message bar above it,
+// docks for history, comments and presence, and a status bar with the
+// connection, the revision, the counts, the mode and the progress of long
+// operations.
 //
-// Every action gathers what it needs from the selection, asks a dialog where
-// the operation needs a choice (opened with open(): the window stays live),
-// builds the commands and hands them to the Commander. Nothing is edited
-// locally: the result arrives through the change feed.
+// A triggered action runs its handler with the window's ActionContext
+// (tools/action_context.h): it gathers what it needs from the selection, asks
+// a dialog where the operation needs a choice (opened with open(): the window
+// stays live), builds the commands and hands them to the Commander. Nothing
+// is edited locally: the result arrives through the change feed.
 //
 // Thread-safety: interface thread only.
 #pragma once
@@ -19,6 +21,7 @@
 
 #include "client/desktop/model/document_model.h"
 #include "client/desktop/model/session.h"
+#include "client/desktop/tools/action_context.h"
 #include "client/desktop/tools/commander.h"
 #include "client/desktop/view/panels.h"
 #include "client/desktop/view/viewport.h"
@@ -52,6 +55,10 @@ class MainWindow : public QMainWindow {
   QAction* action(const QString& id) const { return actions_.value(id); }
   // Runs an action by id as its menu entry would.
   void Trigger(const QString& id);
+  // A readable message above the view; `nodes` flash in it.
+  void ShowError(const QString& text, const std::vector<std::uint64_t>& nodes = {});
+  // The status bar and the title again (after a change of connection).
+  void UpdateStatus();
 
  signals:
   void ready();
@@ -65,56 +72,7 @@ class MainWindow : public QMainWindow {
   void BuildDocks();
   void BuildStatusBar();
   void UpdateActions();
-  void UpdateStatus();
   void CheckReady();
-  void ShowError(const QString& text, const std::vector<std::uint64_t>& nodes = {});
-
-  // Selection helpers.
-  std::vector<std::uint64_t> SelectedNodes() const;  // sorted
-  std::vector<LinkPair> SelectedBranches() const;
-  bool NeedNodes(std::size_t min, std::size_t max, const QString& what);
-  bool NeedBranches(const QString& what);
-  QVector3D Centroid(const std::vector<std::uint64_t>& nodes) const;
-
-  // Handlers.
-  void DoConnectDialog();
-  void DoOpenDialog();
-  void DoImport();
-  void DoExport();
-  void DoAttachMesh();
-  void DoExtract();
-  void DoPicture();
-  void DoRemove();
-  void DoRemoveBranching(std::uint64_t node);
-  void DoMidpoint();
-  void DoSlide();
-  void DoTwoNodes(const char* op);
-  void DoMerge();
-  void DoArticulation();
-  void DoSetRadius();
-  void DoScaleRadius(double factor);
-  void DoMoveBy();
-  void DoTransform();
-  void DoCopy();
-  void DoPaste(bool rotated);
-  void DoComment();
-  void DoSelectKind(v1::NodeKind kind);
-  void DoPrune();
-  void DoRemoveBranch();
-  void DoRemoveSpurious();
-  void DoResample();
-  void DoApproximate();
-  void DoSmooth();
-  void DoCleanupClusters();
-  void DoFixExternal();
-  void DoRecenter();
-  void DoEstimateRadii();
-  void DoPose();
-  void DoTransformAll();
-  void DoAlignToMesh();
-  void DoCheck();
-  // Sends a batch: skeleton-wide ones through the progress stream.
-  void Send(std::vector<v1::Command> commands, const QString& label, bool long_running);
 
   Session* session_;
   DocumentModel* model_;
@@ -125,6 +83,7 @@ class MainWindow : public QMainWindow {
   CommentsPanel* comments_;
   PresencePanel* presence_;
   ProgressPanel* progress_;
+  ActionContext context_{this};
   QMap<QString, QAction*> actions_;
   QLabel *status_connection_, *status_document_, *status_counts_, *status_mode_, *status_hover_;
   bool ready_emitted_ = false;

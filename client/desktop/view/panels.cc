@@ -17,7 +17,7 @@
 #include <QVBoxLayout>
 
 #include "client/desktop/model/error_text.h"
-#include "client/desktop/tools/operations.h"
+#include "client/desktop/tools/command_parts.h"
 
 namespace skeletonlab::desktop {
 
@@ -305,7 +305,11 @@ void PresencePanel::Rebuild() {
     if (me) text += QStringLiteral(" (you)");
     if (p.sessions > 1) text += QStringLiteral(", %1 windows").arg(p.sessions);
     if (nodes || branches)
-      text += QStringLiteral(": %1 nodes, %2 branches selected").arg(nodes).arg(branches);
+      text += QStringLiteral(": %1 %2, %3 %4 selected")
+                  .arg(nodes)
+                  .arg(nodes == 1 ? QStringLiteral("node") : QStringLiteral("nodes"))
+                  .arg(branches)
+                  .arg(branches == 1 ? QStringLiteral("branch") : QStringLiteral("branches"));
     QColor c(QString::fromStdString(p.color));
     auto* item = new QListWidgetItem(Swatch(c.isValid() ? c : QColor(Qt::gray)), text);
     list_->addItem(item);

@@ -218,7 +218,7 @@ class Document(Operations):
     def apply(self, commands: Iterable[dict], **options) -> OpResult:
         """Applies a list of operations as one batch (one revision, one undo
         step), each a dict ``{"op": "resample", "all": True, "count": 8}``
-        (operation names as in the SPEC or as method names).
+        (operation names as in the CLI, "remove-spurious", or as method names).
 
         Options: ``expected_revision`` (Aborted if the document moved on),
         ``request_id`` (a retry returns the first result), ``validate_only``
@@ -318,11 +318,7 @@ class Document(Operations):
             link_to_proto(b, req.branches.add())
         req.branch_nodes = bool(branch_nodes)
         if kind is not None:
-            key = "NODE_KIND_" + str(kind).strip().upper()
-            if key not in types_pb2.NodeKind.keys() or key.endswith("UNSPECIFIED"):
-                raise bad_parameter("kind is one of leaf, joint, branching, articulation, "
-                                    f"isolated; got {kind!r}")
-            req.kind = types_pb2.NodeKind.Value(key)
+            req.kind = enum_value(types_pb2.NodeKind, kind, "kind")
         req.all = bool(all)
         req.all_branches = bool(all_branches)
         req.none = bool(none)

@@ -19,6 +19,7 @@ import types as _types
 from typing import (Dict, Iterable, List, Mapping, NamedTuple, Optional,
                     Sequence, Tuple, Union)
 
+from skeletonlab import catalog
 from skeletonlab._proto.v1 import documents_pb2
 from skeletonlab._proto.v1 import types_pb2
 from skeletonlab.errors import bad_parameter
@@ -204,28 +205,28 @@ def rotation_to_proto(value, out) -> None:
 
 def enum_value(enum_wrapper, name, what: str, default=None) -> int:
     """An enum number from a case-insensitive name ("transfer",
-    "MERGE_MIDPOINT", "merge-midpoint") or the number itself."""
+    "MERGE_MIDPOINT", "merge-midpoint"; "leaf" for NODE_KIND_LEAF) or the
+    number itself. `enum_wrapper` is a generated enum or its EnumDescriptor;
+    the names are the descriptor's (see :func:`skeletonlab.catalog.enum_names`)."""
+    descriptor = getattr(enum_wrapper, "DESCRIPTOR", enum_wrapper)
     if name is None:
         return default if default is not None else 0
     if isinstance(name, int) and not isinstance(name, bool):
-        if name in enum_wrapper.values():
+        if name in descriptor.values_by_number:
             return name
     elif isinstance(name, str):
-        key = name.strip().upper().replace("-", "_").replace(" ", "_")
-        if key in enum_wrapper.keys() and not key.endswith("UNSPECIFIED"):
-            return enum_wrapper.Value(key)
-    choices = ", ".join(k.lower() for k in enum_wrapper.keys() if not k.endswith("UNSPECIFIED"))
+        number = catalog.enum_number(descriptor, name)
+        if number is not None:
+            return number
+    choices = ", ".join(catalog.enum_names(descriptor))
     raise bad_parameter(f"{what} is one of {choices}; got {name!r}")
 
 
 # ---------------------------------------------------------------- formats
 
-#: Skeleton file formats by name (SPEC section 5).
-FORMATS = {
-    "skel": documents_pb2.SKEL, "cg": documents_pb2.CG, "cgr": documents_pb2.CGR,
-    "cskel": documents_pb2.CSKEL, "polylines": documents_pb2.POLYLINES,
-    "swc": documents_pb2.SWC, "obj": documents_pb2.OBJ, "json": documents_pb2.JSON,
-}
+#: Skeleton file formats by name, in the order of the API's SkeletonFormat
+#: (names and file endings come from its FormatInfo options).
+FORMATS = {f.name: f.number for f in catalog.formats()}
 _FORMAT_NAMES = {v: k for k, v in FORMATS.items()}
 
 
@@ -250,12 +251,9 @@ def format_value(name, path: Optional[str] = None, required: bool = False) -> in
             return FORMATS[key]
         raise bad_parameter(f"unknown skeleton format {name!r}; one of {', '.join(FORMATS)}")
     if path is not None:
-        lower = os.path.basename(str(path)).lower()
-        if lower.endswith((".polylines.txt", ".polylines", ".cgal")):
-            return documents_pb2.POLYLINES
-        ext = os.path.splitext(lower)[1].lstrip(".")
-        if ext in FORMATS:
-            return FORMATS[ext]
+        found = catalog.format_from_path(os.path.basename(str(path)))
+        if found is not None:
+            return found.number
     if required:
         raise bad_parameter(
             f"the extension of {path!r} names no skeleton format; give format= "
@@ -588,7 +586,7 @@ class MeshData:
 
 @dataclasses.dataclass(frozen=True)
 class CheckReport:
-    """The quality report (SPEC 3.4); field names as in the API.
+    """The quality report of a document; field names as in the API.
 
     Mesh-based figures (nodes_outside, centeredness) are meaningful only
     when has_mesh is true; centeredness is -1 without a mesh.

@@ -7,6 +7,7 @@
 #include <limits>
 #include <numeric>
 
+#include "graph/topology_walk.h"
 #include "internal/seed_search.h"
 
 namespace skeletonlab {
@@ -40,60 +41,6 @@ std::string_view BranchKindName(BranchKind kind) {
   return "?";
 }
 
-namespace {
-
-// Walks from `from` through `to` and onward while the current node is a joint,
-// appending to `out` (which already holds `from`). Stops at a non-joint or when
-// it comes back to `stop`. Returns true when it returned to `stop` through joints
-// only (a ring).
-bool Walk(const Skeleton& s, NodeId from, NodeId to, NodeId stop, std::vector<NodeId>* out) {
-  NodeId prev = from;
-  NodeId cur = to;
-  for (;;) {
-    PollInterrupt();
-    out->push_back(cur);
-    if (cur == stop) return s.Degree(cur) == 2;
-    std::span<const NodeId> nb = s.Neighbors(cur);
-    if (nb.size() != 2) return false;
-    NodeId next = nb[0] == prev ? nb[1] : nb[0];
-    prev = cur;
-    cur = next;
-  }
-}
-
-void Orient(const Skeleton& s, Branch* b) {
-  std::vector<NodeId>& n = b->nodes;
-  if (b->kind == BranchKind::kRing) {
-    // n is a closed walk with n.front() == n.back(). Rotate to the smallest id.
-    n.pop_back();
-    auto min_it = std::min_element(n.begin(), n.end());
-    std::rotate(n.begin(), min_it, n.end());
-    if (n.size() > 2 && n.back() < n[1]) std::reverse(n.begin() + 1, n.end());
-    n.push_back(n.front());
-    return;
-  }
-  bool front_leaf = s.Degree(n.front()) == 1;
-  bool back_leaf = s.Degree(n.back()) == 1;
-  bool flip;
-  if (front_leaf != back_leaf) {
-    flip = front_leaf;  // start at the branching end
-  } else if (n.front() != n.back()) {
-    flip = n.back() < n.front();
-  } else {
-    // Looping: start and end at the branching node; go towards the smaller neighbour.
-    flip = n.size() > 2 && n[n.size() - 2] < n[1];
-  }
-  if (flip) std::reverse(n.begin(), n.end());
-}
-
-BranchKind Classify(const Skeleton& s, const std::vector<NodeId>& n) {
-  if (s.Degree(n.front()) == 1 || s.Degree(n.back()) == 1) return BranchKind::kLeafEnding;
-  if (n.front() == n.back()) return BranchKind::kLooping;
-  return BranchKind::kInternal;
-}
-
-}  // namespace
-
 StatusOr<Branch> BranchOf(const Skeleton& s, NodeId a, NodeId b) {
   if (!s.Contains(a) || !s.Contains(b))
     return Status::NotFound("node " + ToString(s.Contains(a) ? b : a) + " does not exist")
@@ -103,36 +50,7 @@ StatusOr<Branch> BranchOf(const Skeleton& s, NodeId a, NodeId b) {
                             ": the nodes are not linked")
         .WithReason("NOT_LINKED")
         .WithNodes({a, b});
-  Branch br;
-  // Forward from a through b.
-  std::vector<NodeId> fwd{a};
-  if (s.Degree(a) == 2) {
-    if (Walk(s, a, b, a, &fwd)) {
-      br.kind = BranchKind::kRing;
-      br.nodes = std::move(fwd);
-      Orient(s, &br);
-      return br;
-    }
-  } else {
-    Walk(s, a, b, a, &fwd);
-  }
-  // fwd = a, b, ..., end1 (end1 may be a for a looping branch).
-  if (s.Degree(a) == 2 && fwd.back() != a) {
-    // Extend backwards from a away from b.
-    std::span<const NodeId> nb = s.Neighbors(a);
-    NodeId other = nb[0] == b ? nb[1] : nb[0];
-    std::vector<NodeId> bwd{a};
-    Walk(s, a, other, fwd.back(), &bwd);
-    // bwd = a, other, ..., end0. Result: reverse(bwd) + fwd[1..].
-    std::reverse(bwd.begin(), bwd.end());
-    bwd.insert(bwd.end(), fwd.begin() + 1, fwd.end());
-    br.nodes = std::move(bwd);
-  } else {
-    br.nodes = std::move(fwd);
-  }
-  br.kind = Classify(s, br.nodes);
-  Orient(s, &br);
-  return br;
+  return internal::WalkBranch(s, a, b);
 }
 
 std::vector<Branch> Branches(const Skeleton& s) {
@@ -150,12 +68,7 @@ std::vector<Branch> Branches(const Skeleton& s) {
     std::span<const NodeId> nb = s.Neighbors(n.id);
     if (nb.size() == 2) return;
     for (NodeId next : nb) {
-      std::vector<NodeId> chain{n.id};
-      Walk(s, n.id, next, n.id, &chain);
-      Branch b;
-      b.nodes = std::move(chain);
-      b.kind = Classify(s, b.nodes);
-      Orient(s, &b);
+      Branch b = internal::BranchFromEnd(s, n.id, next);
       // Identify by the smallest-in-order pair of its two end links.
       Link key = std::min(MakeLink(b.nodes[0], b.nodes[1]),
                           MakeLink(b.nodes[b.nodes.size() - 1], b.nodes[b.nodes.size() - 2]));

@@ -1,5 +1,6 @@
-# Skeleton file formats (SPEC section 5): one reader/writer pair per format, the
-# dispatcher with format detection, and the shared import machinery.
+# Skeleton file formats (docs/architecture.md, "Formats"): one reader/writer
+# pair per format, the dispatcher with format detection, and the shared import
+# machinery.
 add_library(skeletonlab_core_io STATIC
   assembler.cc
   cg_format.cc

@@ -2,7 +2,6 @@
 
 #include <charconv>
 #include <optional>
-#include <unordered_map>
 #include <vector>
 
 #include "io/assembler.h"
@@ -213,10 +212,8 @@ std::string WriteCgImpl(const Skeleton& skeleton, bool cgr, ExportReport* report
   out += " NE:";
   AppendUint(&out, skeleton.LinkCount());
   out += '\n';
-  std::vector<NodeId> ids = skeleton.SortedIds();
-  std::unordered_map<NodeId, std::uint64_t> index;
-  index.reserve(ids.size());
-  for (NodeId id : ids) {
+  const VertexIndex index(skeleton, 1);
+  for (NodeId id : index.ids()) {
     const Node& n = skeleton.Get(id);
     out += 'v';
     for (int k = 0; k < 3; ++k) {
@@ -228,24 +225,17 @@ std::string WriteCgImpl(const Skeleton& skeleton, bool cgr, ExportReport* report
       AppendDouble(&out, n.radius);
     }
     out += '\n';
-    index.emplace(id, index.size() + 1);
   }
   for (Link l : skeleton.SortedLinks()) {
     out += "e ";
-    AppendUint(&out, index.at(l.a));
-    out += ' ';
-    AppendUint(&out, index.at(l.b));
+    index.AppendLink(l, &out);
     out += '\n';
   }
   if (report != nullptr) {
-    *report = ExportReport();
-    report->format = cgr ? SkeletonFormat::kCgr : SkeletonFormat::kCg;
-    report->nodes = skeleton.NodeCount();
-    report->links = skeleton.LinkCount();
+    BeginReport(skeleton, cgr ? SkeletonFormat::kCgr : SkeletonFormat::kCg, skeleton.LinkCount(),
+                report);
     if (!cgr) AddLostRadii(skeleton, report);
-    AddLostArticulations(skeleton, report);
-    AddLostIds(ids, report);
-    AddLostNextId(skeleton, ids, report);
+    AddLostIndexed(skeleton, index, report);
   }
   return out;
 }

@@ -1,7 +1,6 @@
 #include "skeletonlab/io/cskel_format.h"
 
 #include <cmath>
-#include <unordered_map>
 #include <vector>
 
 #include "io/assembler.h"
@@ -146,33 +145,23 @@ std::string WriteCskel(const Skeleton& skeleton, ExportReport* report) {
   out += ' ';
   AppendUint(&out, skeleton.LinkCount());
   out += '\n';
-  std::vector<NodeId> ids = skeleton.SortedIds();
-  std::unordered_map<NodeId, std::uint64_t> index;
-  index.reserve(ids.size());
-  for (NodeId id : ids) {
+  const VertexIndex index(skeleton, 0);
+  for (NodeId id : index.ids()) {
     const Vec3& p = skeleton.Get(id).position;
     for (int k = 0; k < 3; ++k) {
       if (k > 0) out += ' ';
       AppendDouble(&out, p[k]);
     }
     out += '\n';
-    index.emplace(id, index.size());
   }
   for (Link l : skeleton.SortedLinks()) {
-    AppendUint(&out, index.at(l.a));
-    out += ' ';
-    AppendUint(&out, index.at(l.b));
+    index.AppendLink(l, &out);
     out += " 0 0 0 0\n";
   }
   if (report != nullptr) {
-    *report = ExportReport();
-    report->format = SkeletonFormat::kCskel;
-    report->nodes = skeleton.NodeCount();
-    report->links = skeleton.LinkCount();
+    BeginReport(skeleton, SkeletonFormat::kCskel, skeleton.LinkCount(), report);
     AddLostRadii(skeleton, report);
-    AddLostArticulations(skeleton, report);
-    AddLostIds(ids, report);
-    AddLostNextId(skeleton, ids, report);
+    AddLostIndexed(skeleton, index, report);
   }
   return out;
 }

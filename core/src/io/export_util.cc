@@ -2,7 +2,28 @@
 
 #include <string>
 
+#include "io/text_scan.h"
+
 namespace skeletonlab::io_internal {
+
+void BeginReport(const Skeleton& s, SkeletonFormat format, std::size_t links_written,
+                 ExportReport* report) {
+  *report = ExportReport();
+  report->format = format;
+  report->nodes = s.NodeCount();
+  report->links = links_written;
+}
+
+VertexIndex::VertexIndex(const Skeleton& s, std::uint64_t base) : ids_(s.SortedIds()) {
+  index_.reserve(ids_.size());
+  for (NodeId id : ids_) index_.emplace(id, index_.size() + base);
+}
+
+void VertexIndex::AppendLink(Link l, std::string* out) const {
+  AppendUint(out, (*this)[l.a]);
+  *out += ' ';
+  AppendUint(out, (*this)[l.b]);
+}
 
 void AddLostRadii(const Skeleton& s, ExportReport* report) {
   std::size_t n = 0;
@@ -38,6 +59,12 @@ void AddLostIds(const std::vector<NodeId>& order, ExportReport* report) {
     report->lost.push_back({"node ids", changed,
                             "the format numbers nodes in file order from 0: " +
                                 std::to_string(changed) + " nodes read back under other ids"});
+}
+
+void AddLostIndexed(const Skeleton& s, const VertexIndex& index, ExportReport* report) {
+  AddLostArticulations(s, report);
+  AddLostIds(index.ids(), report);
+  AddLostNextId(s, index.ids(), report);
 }
 
 }  // namespace skeletonlab::io_internal

@@ -1,12 +1,40 @@
-// Helpers the writers share to fill ExportReport::lost. Internal.
+// Helpers the writers share: the start of every export report, the numbering
+// of the formats that refer to vertices by index, and the items of
+// ExportReport::lost. Internal.
 #pragma once
 
+#include <cstddef>
+#include <cstdint>
+#include <string>
+#include <unordered_map>
 #include <vector>
 
 #include "skeletonlab/graph/skeleton.h"
 #include "skeletonlab/io/report.h"
 
 namespace skeletonlab::io_internal {
+
+// The start of every writer's report: resets `*report` and records the format,
+// the node count and the number of links written (`links_written`).
+void BeginReport(const Skeleton& s, SkeletonFormat format, std::size_t links_written,
+                 ExportReport* report);
+
+// The nodes of a skeleton as a format with vertex indices numbers them: in
+// increasing id order, from `base` (0 or 1). O(n log n).
+class VertexIndex {
+ public:
+  VertexIndex(const Skeleton& s, std::uint64_t base);
+  // The nodes in file order (s.SortedIds()).
+  const std::vector<NodeId>& ids() const { return ids_; }
+  // REQUIRES: id is a node of the skeleton.
+  std::uint64_t operator[](NodeId id) const { return index_.at(id); }
+  // Appends "A B", the indices of the link's two nodes.
+  void AppendLink(Link l, std::string* out) const;
+
+ private:
+  std::vector<NodeId> ids_;
+  std::unordered_map<NodeId, std::uint64_t> index_;
+};
 
 // "radii" when any node has a non-zero radius.
 void AddLostRadii(const Skeleton& s, ExportReport* report);
@@ -18,5 +46,8 @@ void AddLostNextId(const Skeleton& s, const std::vector<NodeId>& sorted_ids, Exp
 // "node ids" for formats that number nodes in file order from 0, when the
 // nodes written in `order` do not already have the ids 0, 1, 2, ...
 void AddLostIds(const std::vector<NodeId>& order, ExportReport* report);
+// What every format that writes `index` loses besides the radii: articulation
+// flags, node ids and the next id.
+void AddLostIndexed(const Skeleton& s, const VertexIndex& index, ExportReport* report);
 
 }  // namespace skeletonlab::io_internal

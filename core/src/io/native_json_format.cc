@@ -3,6 +3,7 @@
 #include <vector>
 
 #include "io/assembler.h"
+#include "io/export_util.h"
 #include "io/json.h"
 #include "io/text_scan.h"
 
@@ -360,12 +361,8 @@ std::string WriteNativeJson(const Skeleton& skeleton, const DocumentExtras* extr
     }
   }
   out += "]}\n";
-  if (report != nullptr) {
-    *report = ExportReport();
-    report->format = SkeletonFormat::kNativeJson;
-    report->nodes = skeleton.NodeCount();
-    report->links = skeleton.LinkCount();
-  }
+  if (report != nullptr)
+    io_internal::BeginReport(skeleton, SkeletonFormat::kNativeJson, skeleton.LinkCount(), report);
   return out;
 }
 

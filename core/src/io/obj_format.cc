@@ -1,6 +1,5 @@
 #include "skeletonlab/io/obj_format.h"
 
-#include <unordered_map>
 #include <vector>
 
 #include "io/assembler.h"
@@ -91,12 +90,10 @@ std::string WriteObj(const Skeleton& skeleton, ExportReport* report) {
   out += " vertices, ";
   AppendUint(&out, skeleton.LinkCount());
   out += " segments\n";
-  std::vector<NodeId> ids = skeleton.SortedIds();
-  std::unordered_map<NodeId, std::uint64_t> index;  // 1-based OBJ index
-  index.reserve(ids.size());
+  const VertexIndex index(skeleton, 1);  // 1-based OBJ index
   std::vector<Vec3> positions;
-  positions.reserve(ids.size());
-  for (NodeId id : ids) {
+  positions.reserve(index.ids().size());
+  for (NodeId id : index.ids()) {
     const Vec3& p = skeleton.Get(id).position;
     out += 'v';
     for (int k = 0; k < 3; ++k) {
@@ -104,7 +101,6 @@ std::string WriteObj(const Skeleton& skeleton, ExportReport* report) {
       AppendDouble(&out, p[k]);
     }
     out += '\n';
-    index.emplace(id, index.size() + 1);
     positions.push_back(p);
   }
   std::size_t links = 0;
@@ -112,20 +108,15 @@ std::string WriteObj(const Skeleton& skeleton, ExportReport* report) {
     out += 'l';
     for (NodeId id : b.nodes) {
       out += ' ';
-      AppendUint(&out, index.at(id));
+      AppendUint(&out, index[id]);
     }
     out += '\n';
     links += b.LinkCount();
   }
   if (report != nullptr) {
-    *report = ExportReport();
-    report->format = SkeletonFormat::kObj;
-    report->nodes = skeleton.NodeCount();
-    report->links = links;
+    BeginReport(skeleton, SkeletonFormat::kObj, links, report);
     AddLostRadii(skeleton, report);
-    AddLostArticulations(skeleton, report);
-    AddLostIds(ids, report);
-    AddLostNextId(skeleton, ids, report);
+    AddLostIndexed(skeleton, index, report);
     AddLostWelds(positions, report);
   }
   return out;

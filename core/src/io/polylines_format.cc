@@ -88,10 +88,7 @@ std::string WritePolylines(const Skeleton& skeleton, ExportReport* report) {
     out += '\n';
   }
   if (report != nullptr) {
-    *report = ExportReport();
-    report->format = SkeletonFormat::kPolylines;
-    report->nodes = skeleton.NodeCount();
-    report->links = links;
+    BeginReport(skeleton, SkeletonFormat::kPolylines, links, report);
     AddLostRadii(skeleton, report);
     AddLostArticulations(skeleton, report);
     AddLostIds(order, report);

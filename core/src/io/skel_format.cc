@@ -4,6 +4,7 @@
 #include <vector>
 
 #include "io/assembler.h"
+#include "io/export_util.h"
 #include "io/text_scan.h"
 
 namespace skeletonlab {
@@ -243,12 +244,8 @@ std::string WriteSkel(const Skeleton& skeleton, ExportReport* report) {
     AppendUint(&out, Value(skeleton.next_id()));
     out += '\n';
   }
-  if (report != nullptr) {
-    *report = ExportReport();
-    report->format = SkeletonFormat::kSkel;
-    report->nodes = skeleton.NodeCount();
-    report->links = skeleton.LinkCount();
-  }
+  if (report != nullptr)
+    io_internal::BeginReport(skeleton, SkeletonFormat::kSkel, skeleton.LinkCount(), report);
   return out;
 }
 

@@ -204,10 +204,7 @@ std::string WriteSwc(const Skeleton& skeleton, ExportReport* report) {
   }
 
   if (report != nullptr) {
-    *report = ExportReport();
-    report->format = SkeletonFormat::kSwc;
-    report->nodes = skeleton.NodeCount();
-    report->links = tree_links;
+    BeginReport(skeleton, SkeletonFormat::kSwc, tree_links, report);
     std::size_t loops = skeleton.LinkCount() - tree_links;
     if (loops > 0)
       report->lost.push_back({"links closing loops", loops,

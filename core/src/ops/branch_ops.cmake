@@ -1,5 +1,5 @@
-# Branch-mode operations (SPEC 3.2), pose and transform-all (SPEC 3.3), and the
-# polyline algorithms they share (algo/).
+# Branch-mode operations (docs/architecture.md, "Branch mode"), pose and
+# transform-all ("Skeleton-wide"), and the polyline algorithms they share (algo/).
 list(APPEND SKELETONLAB_BRANCH_OPS_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/../algo/polyline.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/../algo/catmull_rom.cc

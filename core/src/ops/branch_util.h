@@ -15,6 +15,7 @@
 #include <unordered_set>
 #include <vector>
 
+#include "graph/topology_walk.h"
 #include "skeletonlab/algo/polyline.h"
 #include "skeletonlab/edit/edit_builder.h"
 #include "skeletonlab/graph/topology.h"
@@ -24,86 +25,12 @@
 namespace skeletonlab::ops::internal {
 
 // ---------------------------------------------------------------------------
-// Branch walking with the orientation rules of graph/topology.h (BranchOf).
+// Branch walking: graph/topology's walker (graph/topology_walk.h), the one
+// BranchOf uses, so a branch read from an EditBuilder has exactly the nodes and
+// orientation BranchOf gives on a Skeleton.
 
-// Walks from `from` through `to` and onward through joints, appending to `out`
-// (which holds `from`). Stops at a non-joint or on coming back to `stop`.
-// Returns true when it came back to `stop` and `stop` is a joint (a ring).
-template <typename Graph>
-bool WalkChain(const Graph& g, NodeId from, NodeId to, NodeId stop, std::vector<NodeId>* out) {
-  NodeId prev = from;
-  NodeId cur = to;
-  for (;;) {
-    out->push_back(cur);
-    if (cur == stop) return g.Degree(cur) == 2;
-    std::span<const NodeId> nb = g.Neighbors(cur);
-    if (nb.size() != 2) return false;
-    NodeId next = nb[0] == prev ? nb[1] : nb[0];
-    prev = cur;
-    cur = next;
-  }
-}
-
-template <typename Graph>
-void OrientBranch(const Graph& g, Branch* b) {
-  std::vector<NodeId>& n = b->nodes;
-  if (b->kind == BranchKind::kRing) {
-    n.pop_back();
-    auto min_it = std::min_element(n.begin(), n.end());
-    std::rotate(n.begin(), min_it, n.end());
-    if (n.size() > 2 && n.back() < n[1]) std::reverse(n.begin() + 1, n.end());
-    n.push_back(n.front());
-    return;
-  }
-  bool front_leaf = g.Degree(n.front()) == 1;
-  bool back_leaf = g.Degree(n.back()) == 1;
-  bool flip;
-  if (front_leaf != back_leaf) {
-    flip = front_leaf;
-  } else if (n.front() != n.back()) {
-    flip = n.back() < n.front();
-  } else {
-    flip = n.size() > 2 && n[n.size() - 2] < n[1];
-  }
-  if (flip) std::reverse(n.begin(), n.end());
-}
-
-// The branch through the link a-b, exactly as BranchOf gives it on a Skeleton.
-// REQUIRES: g.HasLink(a, b).
-template <typename Graph>
-Branch WalkBranch(const Graph& g, NodeId a, NodeId b) {
-  SKL_CHECK(g.HasLink(a, b));
-  Branch br;
-  std::vector<NodeId> fwd{a};
-  bool ring = WalkChain(g, a, b, a, &fwd);
-  if (ring && g.Degree(a) == 2) {
-    br.kind = BranchKind::kRing;
-    br.nodes = std::move(fwd);
-    OrientBranch(g, &br);
-    return br;
-  }
-  if (g.Degree(a) == 2 && fwd.back() != a) {
-    std::span<const NodeId> nb = g.Neighbors(a);
-    NodeId other = nb[0] == b ? nb[1] : nb[0];
-    std::vector<NodeId> bwd{a};
-    WalkChain(g, a, other, fwd.back(), &bwd);
-    std::reverse(bwd.begin(), bwd.end());
-    bwd.insert(bwd.end(), fwd.begin() + 1, fwd.end());
-    br.nodes = std::move(bwd);
-  } else {
-    br.nodes = std::move(fwd);
-  }
-  const std::vector<NodeId>& n = br.nodes;
-  if (g.Degree(n.front()) == 1 || g.Degree(n.back()) == 1) {
-    br.kind = BranchKind::kLeafEnding;
-  } else if (n.front() == n.back()) {
-    br.kind = BranchKind::kLooping;
-  } else {
-    br.kind = BranchKind::kInternal;
-  }
-  OrientBranch(g, &br);
-  return br;
-}
+// The branch through the link a-b of `g`. REQUIRES: g.HasLink(a, b).
+using skeletonlab::internal::WalkBranch;
 
 // Whether the branch's ends are the same node or it is a ring (its node list
 // repeats its first node at the end).
@@ -217,10 +144,11 @@ StatusOr<std::size_t> KeepSubset(EditBuilder& b, std::span<const NodeId> chain,
 // ---------------------------------------------------------------------------
 // Branch removal (remove-branch, remove-spurious).
 
-// Removes `branch` (as currently in `b`) following SPEC 3.2 remove-branch and
-// stores in `survivor` the node that remains where the branch was attached (the
-// branching end, or the merged node). FAILED_PRECONDITION (RING) for a ring and
-// (WHOLE_COMPONENT) for a chain between two leaves.
+// Removes `branch` (as currently in `b`) following remove-branch
+// (docs/architecture.md, "Branch mode") and stores in `survivor` the node that
+// remains where the branch was attached (the branching end, or the merged
+// node). FAILED_PRECONDITION (RING) for a ring and (WHOLE_COMPONENT) for a
+// chain between two leaves.
 Status RemoveBranchInto(EditBuilder& b, const Branch& branch, InternalBranchPolicy policy,
                         NodeId* survivor);
 

@@ -1,5 +1,6 @@
-# Operations with the document's mesh (SPEC 3.3) and check (SPEC 3.4). They use
-# the SurfaceQuery interface only, never CGAL; the fits they share live in algo/.
+# Operations with the document's mesh and check (docs/architecture.md,
+# "Skeleton-wide" and "Check and extract"). They use the SurfaceQuery interface
+# only, never CGAL; the fits they share live in algo/.
 list(APPEND SKELETONLAB_MESH_OPS_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/../algo/ellipse_fit.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/../algo/sqem.cc

@@ -101,8 +101,11 @@ StatusOr<OpResult> RemoveNodes(const Skeleton& s, const RemoveNodesParams& p) {
     return Status::FailedPrecondition(
                std::string(detached.size() == 1 ? "removing branching node "
                                                 : "removing branching nodes ") +
-               JoinIds(detached) + " with DETACH would split the skeleton into more components (" +
-               st.message() + "); " + advice)
+               JoinIds(detached) + " with DETACH would split the skeleton into more components" +
+               (st.nodes().size() == 2 ? " (nodes " + ToString(st.nodes()[0]) + " and " +
+                                             ToString(st.nodes()[1]) + " would be disconnected)"
+                                       : std::string()) +
+               "; " + advice)
         .WithReason("WOULD_SPLIT")
         .WithNodes(named);
   }

@@ -17,7 +17,8 @@ std::vector<Point> Line(int n) {
   return pts;
 }
 
-// Regression (SPEC 8): Douglas-Peucker crashed on a straight branch.
+// Regression (docs/architecture.md, "The original tool's defects"):
+// Douglas-Peucker crashed on a straight branch.
 TEST(DouglasPeuckerTest, StraightPolylineKeepsOnlyItsEnds) {
   EXPECT_EQ(DouglasPeucker(Line(9), 0.0), (Indices{0, 8}));
   EXPECT_EQ(DouglasPeucker(Line(10), 1e-9), (Indices{0, 9}));

@@ -1,13 +1,8 @@
 # CGAL-backed code on real and generated meshes: the surface index, extraction,
 # and the mesh operations end to end on a real index.
-if(TARGET skeletonlab_core_cgal)
-  skeletonlab_add_test(NAME core_cgal_tests
-    SOURCES
-      surface_query_test.cc
-      extract_test.cc
-      mesh_ops_test.cc
-    LIBS skeletonlab::core_cgal skeletonlab::core_ops)
-  if(TARGET skeletonlab_testing_real)
-    target_link_libraries(core_cgal_tests PRIVATE skeletonlab_testing_real)
-  endif()
-endif()
+skeletonlab_add_test(NAME core_cgal_tests
+  SOURCES
+    surface_query_test.cc
+    extract_test.cc
+    mesh_ops_test.cc
+  LIBS skeletonlab::core_cgal skeletonlab::core_ops skeletonlab_testing_real)

@@ -18,9 +18,7 @@
 #include "skeletonlab/ops/move.h"
 #include "skeletonlab/ops/recenter.h"
 #include "testing/test_util.h"
-#ifdef SKELETONLAB_HAVE_REAL_SKELETONS
 #include "testing/real_skeletons.h"
-#endif
 
 namespace skeletonlab {
 namespace {
@@ -247,7 +245,6 @@ TEST(MeshOpsOnMeshesTest, EstimateRadiiOnATube) {
   });
 }
 
-#ifdef SKELETONLAB_HAVE_REAL_SKELETONS
 TEST(MeshOpsOnMeshesTest, AlignsTheCactusSkeletonToItsMesh) {
   // cactus.skel and cactus.off come from different tools, in different
   // orientations and scales.
@@ -267,7 +264,6 @@ TEST(MeshOpsOnMeshesTest, AlignsTheCactusSkeletonToItsMesh) {
   EXPECT_GT(inside_after, inside_before);
   EXPECT_GT(inside_after, s.NodeCount() / 2);
 }
-#endif
 
 }  // namespace
 }  // namespace skeletonlab

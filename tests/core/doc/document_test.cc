@@ -193,7 +193,8 @@ TEST(DocumentTest, UndoAndRedoOfEveryKindOfEdit) {
   EXPECT_GT(checked, 60);
 }
 
-// The SPEC's rule, step by step: alice moves node 3, bob moves node 3.
+// The conflict rule (docs/architecture.md, "Undo and conflicts"), step by step:
+// alice moves node 3, bob moves node 3.
 TEST(DocumentTest, UndoConflictNamesTheNodeWhoAndWhen) {
   Document doc(MakeChain(6));
   const Skeleton original = doc.skeleton();

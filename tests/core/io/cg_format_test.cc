@@ -126,7 +126,8 @@ TEST(ReadCgTest, MissingHeaderIsAcceptedAndReported) {
   EXPECT_EQ(r.report.Count(repair_kind::kHeaderRepaired), 1u);
 }
 
-// SPEC section 8: the original .cg loader read garbage coordinates.
+// Regression (docs/architecture.md, "The original tool's defects"): the
+// original .cg loader read garbage coordinates.
 TEST(ReadCgTest, RegressionCoordinatesAreReadExactly) {
   ImportResult r = Cg("# D:3 NV:2 NE:1\nv -1.25e-3 7.5 123456.789\nv 0.1 0.2 0.3\ne 1 2\n");
   EXPECT_EQ(r.skeleton.Get(NodeId{0}).position, Vec3(-1.25e-3, 7.5, 123456.789));

@@ -20,7 +20,8 @@ TEST(ReadCskelTest, ReadsVerticesAndEdgeRecordsIgnoringFloatsAndLists) {
       ReadTextFile(testing::TestDataPath("skeletons/quirks/cskel_basic.cskel"));
   ASSERT_OK(text);
   ImportResult r = MustRead(ReadCskel, *text);
-  // SPEC section 8: the original loader read garbage coordinates.
+  // Regression (docs/architecture.md, "The original tool's defects"): the
+  // original loader read garbage coordinates.
   EXPECT_EQ(r.skeleton,
             Build({{0, 0, 0, 0, 0}, {1, 1.5, 0, 0, 0}, {2, 3, 0, 0, 0}, {3, 3, 1.25, 0, 0}},
                   {{0, 1}, {1, 2}, {2, 3}}))

@@ -175,8 +175,9 @@ TEST(SkelRoundTripTest, KeepsIdsRadiiFlagsAndNextIdOfEveryTestSkeleton) {
   }
 }
 
-// SPEC section 8: the original tool wrote a wrong node count (nodes were lost on
-// reload) and did not save articulation flags.
+// Regression (docs/architecture.md, "The original tool's defects"): the original
+// tool wrote a wrong node count (nodes were lost on reload) and did not save
+// articulation flags.
 TEST(SkelRoundTripTest, RegressionCountAndArticulationsAfterDeletions) {
   Skeleton s = testing::MakeHuman();  // articulations at 4, 7, 12, 15
   // Delete a hand and a foot: ids become sparse, next_id stays 17.

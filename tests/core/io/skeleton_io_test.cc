@@ -120,7 +120,8 @@ TEST(ReadSkeletonTest, WeldToleranceReachesPolylinesAndObj) {
   EXPECT_EQ(obj->report.Count(repair_kind::kDuplicateLinks), 1u);
 }
 
-// SPEC section 8: a missing or empty file crashed the original tool.
+// Regression (docs/architecture.md, "The original tool's defects"): a missing
+// or empty file crashed the original tool.
 TEST(ReadSkeletonFileTest, RegressionMissingAndEmptyFiles) {
   StatusOr<ImportResult> missing = ReadSkeletonFile(TempPath("does_not_exist.skel"));
   EXPECT_CODE(missing, kNotFound);

@@ -74,7 +74,8 @@ TEST(ApproximateTest, ExplicitTolerance) {
   EXPECT_EQ(RemovedIds(r->edit), Ids({1, 3}));  // exactly on the chords
 }
 
-// Regression (SPEC 8): Douglas-Peucker crashed on a straight branch.
+// Regression (docs/architecture.md, "The original tool's defects"):
+// Douglas-Peucker crashed on a straight branch.
 TEST(ApproximateTest, StraightBranchKeepsItsEnds) {
   Skeleton s = MakeChain(9);
   StatusOr<OpResult> r = Approximate(s, {});

@@ -62,7 +62,8 @@ TEST(ArticulationTest, RefusesBadNodeLists) {
   EXPECT_EQ(r.status().nodes(), Ids({3}));
 }
 
-// SPEC section 8: articulation toggles were not undoable in the original tool.
+// Regression (docs/architecture.md, "The original tool's defects"):
+// articulation toggles were not undoable in the original tool.
 TEST(ArticulationTest, ApplyValidateUndoOfTogglesOnEveryTestSkeleton) {
   for (const NamedSkeleton& named : NodeOpsCorpus()) {
     const Skeleton& s = named.skeleton;

@@ -13,9 +13,7 @@
 #include "skeletonlab/graph/skeleton.h"
 #include "skeletonlab/graph/topology.h"
 #include "testing/test_skeletons.h"
-#ifdef SKELETONLAB_HAVE_REAL_SKELETONS
 #include "testing/real_skeletons.h"
-#endif
 
 namespace skeletonlab::testing::branchops {
 
@@ -27,14 +25,9 @@ inline std::vector<NodeId> Ids(std::initializer_list<std::uint64_t> ids) {
   return out;
 }
 
-// The hand-made skeletons, and the real ones of the test data when the readers
-// are built.
+// The hand-made skeletons, and the real ones of the test data.
 inline std::vector<NamedSkeleton> Corpus() {
-#ifdef SKELETONLAB_HAVE_REAL_SKELETONS
   return AllTestSkeletons();
-#else
-  return HandMadeSkeletons();
-#endif
 }
 
 // The nodes of the chain that starts at leaf `start`, in order (for chains and

@@ -4,20 +4,13 @@
 #include <vector>
 
 #include "testing/test_skeletons.h"
-#ifdef SKELETONLAB_HAVE_REAL_SKELETONS
 #include "testing/real_skeletons.h"
-#endif
 
 namespace skeletonlab::testing {
 
-// Every test skeleton: the hand-made ones, and the real ones when the readers
-// are built.
+// Every test skeleton: the hand-made ones, and the real ones.
 inline std::vector<NamedSkeleton> MeshOpsTestSkeletons() {
-#ifdef SKELETONLAB_HAVE_REAL_SKELETONS
   return AllTestSkeletons();
-#else
-  return HandMadeSkeletons();
-#endif
 }
 
 // The mean of the node positions. REQUIRES: !s.empty().

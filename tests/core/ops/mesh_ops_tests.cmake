@@ -1,6 +1,6 @@
-# Tests of the operations with the document's mesh (SPEC 3.3) and check
-# (SPEC 3.4), on the exact analytic surfaces of testing/fake_surfaces.h; part of
-# core_ops_tests.
+# Tests of the operations with the document's mesh and check
+# (docs/architecture.md, "Skeleton-wide" and "Check and extract"), on the exact
+# analytic surfaces of testing/fake_surfaces.h; part of core_ops_tests.
 list(APPEND SKELETONLAB_MESH_OPS_TESTS
   ${CMAKE_CURRENT_SOURCE_DIR}/fix_external_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/recenter_test.cc

@@ -127,7 +127,8 @@ TEST(MoveTest, EditOfAOneNodeMoveDoesNotGrowWithTheSkeleton) {
   EXPECT_EQ(r->edit.changed_nodes[0].after.position, Vec3(100000, 1, 0));
 }
 
-// SPEC section 8: moves were not undoable in the original tool.
+// Regression (docs/architecture.md, "The original tool's defects"): moves were
+// not undoable in the original tool.
 TEST(MoveTest, ApplyValidateUndoOnEveryTestSkeleton) {
   for (const NamedSkeleton& named : NodeOpsCorpus()) {
     const Skeleton& s = named.skeleton;

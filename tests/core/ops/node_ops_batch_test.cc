@@ -1,6 +1,7 @@
-// SPEC section 8: batches were not undoable in the original tool. A batch is
-// the composition of its operations' edits, each computed on the result of the
-// previous one; the composed edit must apply, validate and undo exactly.
+// Regression (docs/architecture.md, "The original tool's defects"): batches
+// were not undoable in the original tool. A batch is the composition of its
+// operations' edits, each computed on the result of the previous one; the
+// composed edit must apply, validate and undo exactly.
 #include <gtest/gtest.h>
 
 #include "node_ops_test_util.h"

@@ -8,9 +8,7 @@
 
 #include "skeletonlab/graph/skeleton.h"
 #include "testing/test_skeletons.h"
-#ifdef SKELETONLAB_HAVE_REAL_SKELETONS
 #include "testing/real_skeletons.h"
-#endif
 
 namespace skeletonlab::testing {
 
@@ -31,14 +29,9 @@ inline Node MakeNode(std::uint64_t id, const Vec3& p, double r, bool articulatio
   return n;
 }
 
-// The hand-made skeletons and, when the readers exist, the real ones of the
-// test data after them.
+// The hand-made skeletons and the real ones of the test data after them.
 inline std::vector<NamedSkeleton> NodeOpsCorpus() {
-#ifdef SKELETONLAB_HAVE_REAL_SKELETONS
   return AllTestSkeletons();
-#else
-  return HandMadeSkeletons();
-#endif
 }
 
 // Up to `count` ids of `s` spread evenly over its sorted ids (all of them when

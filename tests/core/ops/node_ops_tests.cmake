@@ -1,4 +1,5 @@
-# Tests of the node-mode operations (SPEC 3.1), part of core_ops_tests.
+# Tests of the node-mode operations (docs/architecture.md, "Node mode"), part of
+# core_ops_tests.
 list(APPEND SKELETONLAB_NODE_OPS_TESTS
   ${CMAKE_CURRENT_SOURCE_DIR}/add_node_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/move_test.cc

@@ -22,7 +22,8 @@ std::vector<NodeId> RemovedIds(const Edit& e) {
   return out;
 }
 
-// Regression (SPEC 8): deleting a branch removed at most one node.
+// Regression (docs/architecture.md, "The original tool's defects"): deleting a
+// branch removed at most one node.
 TEST(RemoveBranchTest, LeafEndingRemovesEveryNodeButTheBranchingEnd) {
   Skeleton s = MakeHuman();
   RemoveBranchParams p;
@@ -107,7 +108,8 @@ TEST(RemoveBranchTest, InternalBranchOfOneLink) {
   EXPECT_EQ(after.Degree(N(0)), 4u);
 }
 
-// Regression (SPEC 8): collapsing a looping branch crashed.
+// Regression (docs/architecture.md, "The original tool's defects"): collapsing
+// a looping branch crashed.
 TEST(RemoveBranchTest, LoopingRemovesTheInteriorAndKeepsTheBranchingNode) {
   Skeleton s = MakeLasso();  // loop 0-1-2-3-0, tail 0-4-5
   RemoveBranchParams p;

@@ -136,6 +136,10 @@ TEST(RemoveNodesTest, RefusesWhenSkeletonWouldSplit) {
   EXPECT_EQ(r.status().reason(), "WOULD_SPLIT");
   EXPECT_NE(r.status().message().find("TRANSFER"), std::string::npos) << r.status().message();
   EXPECT_EQ(r.status().nodes(), Ids({0, 1, 2}));
+  // The message says "would split" once, and names the nodes torn apart.
+  const std::string& m = r.status().message();
+  EXPECT_EQ(m.find("split"), m.rfind("split")) << m;
+  EXPECT_NE(m.find("(nodes 1 and 2 would be disconnected)"), std::string::npos) << m;
 }
 
 TEST(RemoveNodesTest, RefusesWhenALoopWouldBeLeftApart) {

@@ -94,8 +94,8 @@ TEST(RemoveSpuriousTest, InternalBranchesMergeAtTheMidpointAndTheMovedNodeIsRech
   EXPECT_TRUE(after.HasLink(N(0), N(5)));
 }
 
-// Regression (SPEC 8): spurious-branch removal created duplicate links and
-// split skeletons.
+// Regression (docs/architecture.md, "The original tool's defects"):
+// spurious-branch removal created duplicate links and split skeletons.
 TEST(RemoveSpuriousTest, ParallelShortPathsLeaveNoDuplicateLinkAndNoSplit) {
   // 0 and 1 joined by two short paths 0-2-1 and 0-3-1, each with a long tail.
   Skeleton s = Build({{0, 0, 0, 0, 0.5},

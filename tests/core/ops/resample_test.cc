@@ -333,9 +333,9 @@ TEST(ResampleTest, RefusesOversizedResults) {
   EXPECT_CODE(Resample(s, p), kResourceExhausted);
 }
 
-// Regression (SPEC 8): branches were built only from branching nodes, so a
-// plain chain, a ring and the stretch between an articulation and a leaf had
-// no branch.
+// Regression (docs/architecture.md, "The original tool's defects"): branches
+// were built only from branching nodes, so a plain chain, a ring and the
+// stretch between an articulation and a leaf had no branch.
 TEST(ResampleTest, ChainsRingsAndArticulationToLeafStretchesAreBranches) {
   ResampleParams p;
   p.mode = ResampleMode::kPercentage;

@@ -109,7 +109,8 @@ TEST(SetRadiusTest, RefusesBadNodeLists) {
   EXPECT_EQ(r.status().nodes(), Ids({4}));
 }
 
-// SPEC section 8: radius edits were not undoable in the original tool.
+// Regression (docs/architecture.md, "The original tool's defects"): radius
+// edits were not undoable in the original tool.
 TEST(SetRadiusTest, ApplyValidateUndoOnEveryTestSkeleton) {
   for (const NamedSkeleton& named : NodeOpsCorpus()) {
     const Skeleton& s = named.skeleton;

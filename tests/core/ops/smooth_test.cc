@@ -83,8 +83,8 @@ TEST(SmoothTest, EndsAndArticulationsStay) {
   EXPECT_TRUE(r->edit.empty());
 }
 
-// Regression (SPEC 8): smoothing did nothing when any branch had fewer than 3
-// nodes.
+// Regression (docs/architecture.md, "The original tool's defects"): smoothing
+// did nothing when any branch had fewer than 3 nodes.
 TEST(SmoothTest, ShortBranchesDoNotStopTheOthers) {
   // Branching node 0 with a one-link arm 0-1, another 0-2, and a bent arm 0-3-4.
   Skeleton s =

@@ -112,7 +112,8 @@ TEST(TransformTest, RefusesMalformedParametersNamingTheNodes) {
   EXPECT_EQ(r.status().nodes(), Ids({5}));
 }
 
-// SPEC section 8: rotations were not undoable in the original tool.
+// Regression (docs/architecture.md, "The original tool's defects"): rotations
+// were not undoable in the original tool.
 TEST(TransformTest, ApplyValidateUndoOnEveryTestSkeleton) {
   for (const NamedSkeleton& named : NodeOpsCorpus()) {
     const Skeleton& s = named.skeleton;

@@ -65,9 +65,10 @@ TEST(UnlinkTest, RefusesTheSameNodeAndUnknownNodes) {
   EXPECT_EQ(r.status().nodes(), Ids({8}));
 }
 
-// SPEC section 8: link deletion was not undoable in the original tool. Every
-// link either unlinks (and undoes exactly) or is a bridge whose removal would
-// add a component, checked here by brute force.
+// Regression (docs/architecture.md, "The original tool's defects"): link
+// deletion was not undoable in the original tool. Every link either unlinks
+// (and undoes exactly) or is a bridge whose removal would add a component,
+// checked here by brute force.
 TEST(UnlinkTest, ApplyValidateUndoOnEveryLinkOfEveryTestSkeleton) {
   for (const NamedSkeleton& named : NodeOpsCorpus()) {
     const Skeleton& s = named.skeleton;

@@ -1,7 +1,7 @@
-// Centripetal Catmull-Rom curves through a polyline's vertices, and
-// arc-length resampling along them: the smooth variant of `resample`
-// (SPEC 3.2), for super-sampling a branch into a smooth curve that passes
-// through its original nodes.
+// Centripetal Catmull-Rom curves through a polyline's vertices, and arc-length
+// resampling along them: the smooth variant of `resample`
+// (docs/architecture.md, "Branch mode"), for super-sampling a branch into a
+// smooth curve that passes through its original nodes.
 //
 // Centripetal parametrization (alpha = 0.5, Barry-Goldman evaluation): no
 // cusps or self-intersections within a segment, and the curve interpolates

@@ -1,5 +1,5 @@
 // Laplacian smoothing of a polyline's vertices (and optionally their radii):
-// the `smooth` operation of SPEC 3.2 on one branch.
+// the `smooth` operation (docs/architecture.md, "Branch mode") on one branch.
 //
 // Each iteration moves every free vertex towards the mean of its two
 // neighbours by `strength`: p_i <- p_i + strength * ((p_{i-1} + p_{i+1}) / 2 -

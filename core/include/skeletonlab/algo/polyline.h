@@ -1,6 +1,6 @@
 // Polylines with a radius per vertex: arc length, distances, and arc-length
-// resampling of positions and radii (the resampling of SPEC 3.2 `resample`,
-// paper section 4.3.4).
+// resampling of positions and radii (the resampling of `resample`,
+// docs/architecture.md, "Branch mode"; paper section 4.3.4).
 //
 // Pure functions on plain arrays: `points[i]` is vertex i (model units) and,
 // where given, `radii[i]` its ball radius (model units, >= 0). Nothing here

@@ -1,5 +1,6 @@
-// Polyline simplification that keeps a subset of the original vertices: the
-// two `approximate` methods of SPEC 3.2 (paper section 4.3.5).
+// Polyline simplification that keeps a subset of the original vertices: the two
+// `approximate` methods (docs/architecture.md, "Branch mode"; paper
+// section 4.3.5).
 //
 // Pure functions on plain arrays. Each returns the indices of the vertices it
 // keeps, sorted, always including the first and the last. `min_interior` asks

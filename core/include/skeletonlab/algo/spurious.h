@@ -1,4 +1,5 @@
-// Spurious-branch detection (SPEC 3.2 `remove-spurious`, 3.4 `check`; paper
+// Spurious-branch detection (`remove-spurious` and `check`,
+// docs/architecture.md, "Branch mode" and "Check and extract"; paper
 // section 4.3.3): a branch is spurious when the zones of influence (balls) of
 // its two end nodes intersect.
 //

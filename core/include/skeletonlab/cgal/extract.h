@@ -1,6 +1,6 @@
-// extract (SPEC 3.4): a new skeleton from a closed mesh, by CGAL's
-// mean-curvature-flow skeletonization (Tagliasacchi et al. 2012), with radii
-// estimated from the surface.
+// extract (docs/architecture.md, "Check and extract"): a new skeleton from a
+// closed mesh, by CGAL's mean-curvature-flow skeletonization (Tagliasacchi et
+// al. 2012), with radii estimated from the surface.
 //
 // Each connected component of the mesh is contracted on its own (CGAL requires
 // one component), one contraction step at a time: contract_geometry,

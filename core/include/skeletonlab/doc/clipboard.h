@@ -1,5 +1,5 @@
-// Per-user clipboards, independent of documents (SPEC 3.1: paste works across
-// documents).
+// Per-user clipboards, independent of documents (docs/architecture.md, "Node
+// mode": paste works across documents).
 //
 // ClipboardStore<T> keeps one value per user; UserClipboards is the one the
 // server keeps, of what the `copy` operation produced (ops::Clipboard: the

@@ -1,6 +1,7 @@
 // The document: a skeleton, its revision number, every user's undo history and
-// selection, and who changed each node last. Committing an edit is the only
-// way to change the skeleton (SPEC section 4, DESIGN section 1).
+// selection, and who changed each node last. Committing an edit is the only way
+// to change the skeleton (docs/architecture.md, "Layers" and "Undo and
+// conflicts").
 //
 // Revisions. A document starts at the revision it is given (0 for a new or
 // imported document). Every Commit, CommitBatch, Undo and Redo that succeeds

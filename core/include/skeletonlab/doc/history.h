@@ -10,8 +10,9 @@
 //
 // Reverting a step (undo, or redo of an undo) is allowed when every node and
 // link the step touched still holds the values the step left, whoever touched
-// it in between (SPEC section 4). FindDifferences lists every way the current
-// skeleton departs from that, in O(size of the step).
+// it in between (docs/architecture.md, "Undo and conflicts"). FindDifferences
+// lists every way the current skeleton departs from that, in O(size of the
+// step).
 #pragma once
 
 #include <cstddef>

@@ -9,9 +9,9 @@
 //          node of a kind), kAllNodes, which address the node set; kBranches
 //          (branch references), kAllBranches, which address the branch set; kNone,
 //          which empties both sets (the mode is ignored).
-// Kinds are those of the SPEC: leaf, joint (every node with two links, flagged
-// or not, as topology.h's CountKinds counts them), branching, articulation (a
-// flagged joint), isolated.
+// Kinds are those of docs/architecture.md ("Vocabulary"): leaf, joint (every
+// node with two links, flagged or not, as topology.h's CountKinds counts them),
+// branching, articulation (a flagged joint), isolated.
 //
 // A branch is in the branch set when any one of its links is (a link names its
 // branch); kBranches stores the branch's own reference (Branch::Reference), and

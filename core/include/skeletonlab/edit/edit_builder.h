@@ -4,8 +4,8 @@
 // recorded so far, mutations are recorded, and Finish() returns the edit (the
 // effect, normalized). It copies nothing up front, so a local operation costs
 // only what it touches. Finish() also clears the articulation flag of every node
-// the edit leaves with a degree other than 2 (SPEC section 2), so that change is
-// part of the operation's delta.
+// the edit leaves with a degree other than 2 (docs/architecture.md,
+// "Vocabulary"), so that change is part of the operation's delta.
 //
 //   EditBuilder b(skeleton);
 //   NodeId m = b.AddNode(position, radius);

@@ -1,10 +1,10 @@
 // Topology of a skeleton: node kinds, branches, components and loops.
 //
-// Vocabulary (SPEC section 2): a leaf has one link, a joint two, a branching
-// node three or more, an isolated node none. Articulation is a flag on joints,
-// not a kind. A branch is a maximal chain of links whose interior nodes are all
-// joints; articulations lie inside branches. Every link belongs to exactly one
-// branch, so any link names its branch.
+// Vocabulary (docs/architecture.md, "Vocabulary"): a leaf has one link, a joint
+// two, a branching node three or more, an isolated node none. Articulation is a
+// flag on joints, not a kind. A branch is a maximal chain of links whose
+// interior nodes are all joints; articulations lie inside branches. Every link
+// belongs to exactly one branch, so any link names its branch.
 //
 // Costs: per-node and per-branch queries are local (O(degree), O(branch
 // length)); whole-skeleton queries are O(nodes + links), never quadratic.

@@ -1,5 +1,5 @@
-// Skeleton file formats (SPEC section 5): their names, file extensions, and
-// detection of a file's format from its content and its name.
+// Skeleton file formats (docs/architecture.md, "Formats"): their names, file
+// extensions, and detection of a file's format from its content and its name.
 //
 //   skel       Livesu `.skel`: header line, node count, `id x y z r valence n1 .. nk`.
 //   cg         Tagliasacchi `.cg`: `# D:3 NV:n NE:m`, `v x y z`, `e a b` (1-based;

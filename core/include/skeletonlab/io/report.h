@@ -77,9 +77,9 @@ struct ImportReport {
   std::string Summary() const;
 };
 
-// A review comment of a document (SPEC section 4), carried by the native JSON
-// format so that the server can round-trip it. A plain value; core gives it no
-// behaviour.
+// A review comment of a document (docs/architecture.md, "Selections, presence
+// and comments"), carried by the native JSON format so that the server can
+// round-trip it. A plain value; core gives it no behaviour.
 struct DocumentComment {
   enum class Anchor { kDocument, kNode, kBranch };
 

@@ -1,7 +1,7 @@
-// Reading and writing skeletons in any format of SPEC section 5: format
-// detection, and one entry point that dispatches to the format's reader or
-// writer (io/skel_format.h, io/cg_format.h, io/cskel_format.h,
-// io/polylines_format.h, io/swc_format.h, io/obj_format.h,
+// Reading and writing skeletons in any format of docs/architecture.md
+// ("Formats"): format detection, and one entry point that dispatches to the
+// format's reader or writer (io/skel_format.h, io/cg_format.h,
+// io/cskel_format.h, io/polylines_format.h, io/swc_format.h, io/obj_format.h,
 // io/native_json_format.h, whose headers describe each format and its repairs).
 //
 // Every import returns the skeleton and an ImportReport (counts, components,

@@ -1,4 +1,5 @@
-// add-node (SPEC 3.1, paper 4.1): a new node linked to an existing anchor node.
+// add-node (docs/architecture.md, "Node mode"; paper 4.1): a new node linked to
+// an existing anchor node.
 //
 // Parameters:
 //   anchor    the node the new node is linked to. Without an anchor a node can

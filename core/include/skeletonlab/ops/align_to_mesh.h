@@ -1,7 +1,7 @@
-// align-to-mesh (SPEC 3.3): an initial alignment of the whole skeleton to the
-// document's mesh, a starting point for manual alignment (paper task A6): the
-// skeleton is moved, rotated and uniformly scaled so that its centroid,
-// principal axes and extent match the mesh's.
+// align-to-mesh (docs/architecture.md, "Skeleton-wide"): an initial alignment
+// of the whole skeleton to the document's mesh, a starting point for manual
+// alignment (paper task A6): the skeleton is moved, rotated and uniformly
+// scaled so that its centroid, principal axes and extent match the mesh's.
 //
 // The mesh's moments are those of the solid it bounds, integrated exactly
 // along a grid of 64 x 64 rays across its bounding box (so any SurfaceQuery

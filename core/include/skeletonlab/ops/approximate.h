@@ -1,6 +1,6 @@
-// approximate (SPEC 3.2, paper 4.3.5): lowers the number of nodes of branches
-// by keeping a subset of their original nodes (unlike resample, no node moves
-// and no node is added).
+// approximate (docs/architecture.md, "Branch mode"; paper 4.3.5): lowers the
+// number of nodes of branches by keeping a subset of their original nodes
+// (unlike resample, no node moves and no node is added).
 //
 // Each branch is cut at its fixed nodes (its ends, its articulations, and for a
 // ring without articulations its first node), which are always kept; each

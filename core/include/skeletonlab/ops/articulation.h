@@ -1,5 +1,5 @@
-// articulation (SPEC 3.1, paper 3.1): marks joints as articulations (elbows,
-// knees) or clears the mark.
+// articulation (docs/architecture.md, "Node mode"; paper 3.1): marks joints as
+// articulations (elbows, knees) or clears the mark.
 //
 // Parameters:
 //   nodes  the nodes to change (distinct, at least one).

@@ -1,5 +1,5 @@
-// check (SPEC 3.4): the quality report of a skeleton, read-only, with or
-// without the document's mesh.
+// check (docs/architecture.md, "Check and extract"): the quality report of a
+// skeleton, read-only, with or without the document's mesh.
 //
 // Without a mesh: counts of nodes per kind and of branches per kind,
 // components, loops, total length; spurious candidates (the branches

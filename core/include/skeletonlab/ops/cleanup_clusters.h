@@ -1,5 +1,6 @@
-// cleanup-clusters (SPEC 3.2): thins the clusters of nodes crowded around
-// branching nodes, the usual debris of automatic extraction.
+// cleanup-clusters (docs/architecture.md, "Branch mode"): thins the clusters of
+// nodes crowded around branching nodes, the usual debris of automatic
+// extraction.
 //
 // From every branching node B, each of its branches is walked outward; the
 // joints met while they are crowded around B, distance(B, joint) < scale x

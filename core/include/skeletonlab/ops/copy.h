@@ -1,5 +1,5 @@
-// copy (SPEC 3.1, paper 4.2.3): the induced subgraph of a connected node set,
-// for a later paste (possibly into another document).
+// copy (docs/architecture.md, "Node mode"; paper 4.2.3): the induced subgraph
+// of a connected node set, for a later paste (possibly into another document).
 //
 // Parameters:
 //   nodes   the nodes to copy (distinct, at least one; connected through links

@@ -1,6 +1,6 @@
-// estimate-radii (SPEC 3.3): every given node's radius becomes its distance to
-// the closest point of the document's mesh (the largest ball centred there
-// that the surface does not cut).
+// estimate-radii (docs/architecture.md, "Skeleton-wide"): every given node's
+// radius becomes its distance to the closest point of the document's mesh (the
+// largest ball centred there that the surface does not cut).
 //
 // Parameters:
 //   nodes  the nodes to update; empty: all nodes.

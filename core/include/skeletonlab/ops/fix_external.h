@@ -1,5 +1,6 @@
-// fix-external (SPEC 3.3, paper 4.4.1): moves every node that lies outside the
-// document's mesh to the inside; afterwards no node is outside.
+// fix-external (docs/architecture.md, "Skeleton-wide"; paper 4.4.1): moves
+// every node that lies outside the document's mesh to the inside; afterwards no
+// node is outside.
 //
 // A node N outside the mesh, whose closest face F has outward normal n_F and
 // distance d, moves to N - (d + epsilon) n_F (the paper's formula). Where that

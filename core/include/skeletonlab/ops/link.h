@@ -1,4 +1,5 @@
-// link (SPEC 3.1, paper 4.2.4): creates a link between two nodes.
+// link (docs/architecture.md, "Node mode"; paper 4.2.4): creates a link between
+// two nodes.
 //
 // Parameters:
 //   a, b  two distinct nodes that are not linked (they may be in different

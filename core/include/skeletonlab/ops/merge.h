@@ -1,4 +1,5 @@
-// merge (SPEC 3.1, paper 4.2.4): node b is merged into node a.
+// merge (docs/architecture.md, "Node mode"; paper 4.2.4): node b is merged into
+// node a.
 //
 // Parameters:
 //   a, b      two distinct nodes that are not linked (they may be in different

@@ -1,4 +1,5 @@
-// midpoint (SPEC 3.1, paper 4.2.1): a new node halfway along the link a-b.
+// midpoint (docs/architecture.md, "Node mode"; paper 4.2.1): a new node halfway
+// along the link a-b.
 //
 // Parameters:
 //   a, b  two linked nodes, in either order.

@@ -1,4 +1,5 @@
-// move (SPEC 3.1, paper 4.1): translates a set of nodes.
+// move (docs/architecture.md, "Node mode"; paper 4.1): translates a set of
+// nodes.
 //
 // Parameters:
 //   nodes        the nodes to move (distinct, at least one).

@@ -1,4 +1,5 @@
-// paste (SPEC 3.1, paper 4.2.3 and fig. 3): inserts a clipboard into a skeleton.
+// paste (docs/architecture.md, "Node mode"; paper 4.2.3 and fig. 3): inserts a
+// clipboard into a skeleton.
 //
 // Parameters:
 //   clipboard    what copy made (from this document or another one).

@@ -1,6 +1,7 @@
-// pose (SPEC 3.3, paper 4.4.4): rotates the end part of a leaf-ending branch
-// rigidly about a pivot, keeping the distances and relative positions of the
-// nodes in between (posing a limb about its articulations).
+// pose (docs/architecture.md, "Skeleton-wide"; paper 4.4.4): rotates the end
+// part of a leaf-ending branch rigidly about a pivot, keeping the distances and
+// relative positions of the nodes in between (posing a limb about its
+// articulations).
 //
 // With the branch running from its branching end N_0 to its leaf N_n and the
 // chosen node N_i (an articulation or the leaf), the pivot N_l is the nearest

@@ -1,6 +1,7 @@
-// prune (SPEC 3.2, paper 4.3.1): shortens a leaf-ending branch by removing its
-// leaf; the next node of the branch becomes the leaf (a branch of one link
-// disappears, and its branching end loses that link).
+// prune (docs/architecture.md, "Branch mode"; paper 4.3.1): shortens a
+// leaf-ending branch by removing its leaf; the next node of the branch becomes
+// the leaf (a branch of one link disappears, and its branching end loses that
+// link).
 //
 // Parameters:
 //   branch  any link of a leaf-ending branch.

@@ -1,4 +1,5 @@
-// remove-branch (SPEC 3.2, paper 4.3.2): removes a whole branch.
+// remove-branch (docs/architecture.md, "Branch mode"; paper 4.3.2): removes a
+// whole branch.
 //
 //   leaf-ending  every node but the branching end is removed.
 //   internal     the interior nodes are removed and the two branching ends are
@@ -17,7 +18,8 @@
 // off its branching node, so the number of components never grows.
 //
 // Parameters:
-//   branch           any link of the branch (SPEC "branch reference" A-B).
+//   branch           any link of the branch (a branch reference A-B,
+//                    docs/architecture.md "Vocabulary").
 //   internal_policy  only used for internal branches. Default MERGE_MIDPOINT.
 // The report names the removed branch and gives removed_nodes; its nodes are
 // the node left where the branch was (branching end or merged node).

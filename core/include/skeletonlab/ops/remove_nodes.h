@@ -1,5 +1,5 @@
-// remove (SPEC 3.1, paper 4.2.2): removes nodes, as a sequence of single
-// removals in the order given, atomic as a whole.
+// remove (docs/architecture.md, "Node mode"; paper 4.2.2): removes nodes, as a
+// sequence of single removals in the order given, atomic as a whole.
 //
 // Each step looks at the node's links at that point of the sequence:
 //   isolated  removed.

@@ -1,8 +1,8 @@
-// remove-spurious (SPEC 3.2, paper 4.3.3): removes every branch whose two end
-// balls intersect, distance(ends) < scale x (r1 + r2), as remove-branch with
-// MERGE_MIDPOINT, shortest first (length = sum of its link lengths, ties by
-// reference link), repeated on the branches that the removals create or change
-// until none is left.
+// remove-spurious (docs/architecture.md, "Branch mode"; paper 4.3.3): removes
+// every branch whose two end balls intersect, distance(ends) <
+// scale x (r1 + r2), as remove-branch with MERGE_MIDPOINT, shortest first
+// (length = sum of its link lengths, ties by reference link), repeated on the
+// branches that the removals create or change until none is left.
 //
 // Candidates are leaf-ending branches with a branching end, and internal
 // branches. Looping branches (whose two ends are one node, so the test says

@@ -1,6 +1,6 @@
-// resample (SPEC 3.2, paper 4.3.4): gives branches a new number of nodes,
-// spread uniformly by arc length, with positions and radii interpolated from
-// the original nodes.
+// resample (docs/architecture.md, "Branch mode"; paper 4.3.4): gives branches a
+// new number of nodes, spread uniformly by arc length, with positions and radii
+// interpolated from the original nodes.
 //
 // A branch is cut at its fixed nodes (its ends, its articulations, and for a
 // ring without articulations its first node, which anchors it); fixed nodes

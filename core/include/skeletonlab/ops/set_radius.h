@@ -1,4 +1,5 @@
-// set-radius (SPEC 3.1, paper 4.1): changes the ball radius of a set of nodes.
+// set-radius (docs/architecture.md, "Node mode"; paper 4.1): changes the ball
+// radius of a set of nodes.
 //
 // Parameters:
 //   nodes  the nodes to change (distinct, at least one).

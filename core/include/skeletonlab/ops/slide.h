@@ -1,5 +1,5 @@
-// slide (SPEC 3.1, paper 4.2.1): a constrained move of a joint along the segment
-// between its two neighbours.
+// slide (docs/architecture.md, "Node mode"; paper 4.2.1): a constrained move of
+// a joint along the segment between its two neighbours.
 //
 // Parameters:
 //   joint  a node with exactly two links.

@@ -1,5 +1,5 @@
-// smooth (SPEC 3.2): Laplacian smoothing of the joints of branches, and
-// optionally of their radii (algo/laplacian.h).
+// smooth (docs/architecture.md, "Branch mode"): Laplacian smoothing of the
+// joints of branches, and optionally of their radii (algo/laplacian.h).
 //
 // Each iteration moves every free joint towards the mean of its two
 // neighbours by `strength`. Ends (leaves, branching nodes) and articulations

@@ -1,4 +1,5 @@
-// transform (SPEC 3.1, paper 4.1): a rigid motion of a set of nodes.
+// transform (docs/architecture.md, "Node mode"; paper 4.1): a rigid motion of a
+// set of nodes.
 //
 // Every node's position p becomes  R (p - pivot) + pivot + translation.
 // Parameters:

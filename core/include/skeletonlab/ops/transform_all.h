@@ -1,5 +1,5 @@
-// transform-all (SPEC 3.3): moves the whole skeleton by a similarity, e.g. to
-// align it to a mesh by hand (paper task A6).
+// transform-all (docs/architecture.md, "Skeleton-wide"): moves the whole
+// skeleton by a similarity, e.g. to align it to a mesh by hand (paper task A6).
 //
 // Every node's position p becomes  pivot + scale R (p - pivot) + translation,
 // and its radius  scale x radius (the balls scale with the skeleton). Links

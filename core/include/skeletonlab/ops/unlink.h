@@ -1,5 +1,5 @@
-// unlink (SPEC 3.1, paper 4.2.4): breaks the link between two nodes, unless that
-// would increase the number of components.
+// unlink (docs/architecture.md, "Node mode"; paper 4.2.4): breaks the link
+// between two nodes, unless that would increase the number of components.
 //
 // Parameters:
 //   a, b  two linked nodes, in either order.

@@ -1,0 +1,138 @@
+#include "document_comments.h"
+
+#include <algorithm>
+#include <cstdlib>
+#include <unordered_map>
+
+#include "convert/convert.h"
+#include "convert/text.h"
+
+namespace skeletonlab::server {
+
+Status DocumentComments::Load(const std::string& id, const std::string& blob) {
+  v1::Comment c;
+  if (!ParseStored(blob, &c))
+    return Status(StatusCode::kDataLoss, "a stored comment is unreadable");
+  if (id.size() > 1)
+    next_ = std::max<std::uint64_t>(next_, std::strtoull(id.c_str() + 1, nullptr, 10) + 1);
+  comments_[id] = std::move(c);
+  return Status::Ok();
+}
+
+Status DocumentComments::CheckNew(const v1::AddCommentRequest& r) {
+  if (r.text().empty())
+    return Status::InvalidArgument("a comment needs text").WithReason("EMPTY_TEXT");
+  if (r.text().size() > 10000)
+    return Status::InvalidArgument("a comment holds at most 10000 characters")
+        .WithReason("TOO_LONG");
+  return Status::Ok();
+}
+
+StatusOr<v1::Comment> DocumentComments::Add(const std::string& user, const v1::AddCommentRequest& r,
+                                            const Skeleton& s, std::uint64_t revision,
+                                            std::int64_t now_ms) {
+  v1::Comment c;
+  if (r.has_node()) {
+    const Node* n = s.Find(NodeId{r.node()});
+    if (n == nullptr)
+      return Status::NotFound("unknown node " + std::to_string(r.node()))
+          .WithReason("UNKNOWN_NODE")
+          .WithNodes({NodeId{r.node()}});
+    c.set_node(r.node());
+    ToProto(n->position, c.mutable_position());
+  } else if (r.has_branch()) {
+    NodeId a{r.branch().a()}, b{r.branch().b()};
+    if (!s.HasLink(a, b))
+      return Status::NotFound("no branch " + std::to_string(r.branch().a()) + "-" +
+                              std::to_string(r.branch().b()))
+          .WithReason("UNKNOWN_BRANCH")
+          .WithNodes({a, b});
+    ToProto(MakeLink(a, b), c.mutable_branch());
+    ToProto(0.5 * (s.Get(a).position + s.Get(b).position), c.mutable_position());
+  }
+  c.set_id("c" + std::to_string(next_++));
+  c.set_author(user);
+  c.set_text(r.text());
+  c.set_create_time_ms(now_ms);
+  c.set_update_time_ms(now_ms);
+  c.set_revision(revision);
+  comments_[c.id()] = c;
+  return c;
+}
+
+StatusOr<v1::Comment> DocumentComments::Update(const std::string& user, const std::string& id,
+                                               const std::optional<std::string>& text,
+                                               std::optional<bool> resolved, std::uint64_t revision,
+                                               std::int64_t now_ms, v1::CommentEvent::Kind* kind) {
+  auto it = comments_.find(id);
+  if (it == comments_.end())
+    return Status::NotFound("no comment " + id).WithReason("UNKNOWN_COMMENT");
+  if (text) {
+    if (it->second.author() != user)
+      return Status::PermissionDenied("only " + it->second.author() +
+                                      " can edit the text of comment " + id);
+    if (text->empty())
+      return Status::InvalidArgument("a comment needs text").WithReason("EMPTY_TEXT");
+    it->second.set_text(*text);
+  }
+  *kind = v1::CommentEvent::EDITED;
+  if (resolved) {
+    it->second.set_resolved(*resolved);
+    *kind = *resolved ? v1::CommentEvent::RESOLVED : v1::CommentEvent::REOPENED;
+  }
+  it->second.set_update_time_ms(now_ms);
+  it->second.set_revision(revision);
+  return it->second;
+}
+
+StatusOr<v1::Comment> DocumentComments::Delete(const std::string& user, const std::string& id,
+                                               const std::string& owner) {
+  auto it = comments_.find(id);
+  if (it == comments_.end())
+    return Status::NotFound("no comment " + id).WithReason("UNKNOWN_COMMENT");
+  if (it->second.author() != user && user != owner)
+    return Status::PermissionDenied("only " + it->second.author() +
+                                    " or the document's owner can delete comment " + id);
+  v1::Comment c = std::move(it->second);
+  comments_.erase(it);
+  return c;
+}
+
+std::vector<std::pair<std::string, Vec3>> DocumentComments::Moved(const Edit& edit) const {
+  std::vector<std::pair<std::string, Vec3>> out;
+  if (comments_.empty()) return out;
+  std::unordered_map<NodeId, Vec3> moved;
+  for (const Node& n : edit.removed_nodes) moved[n.id] = n.position;
+  for (const NodeChange& c : edit.changed_nodes) moved[c.after.id] = c.after.position;
+  for (const auto& [cid, c] : comments_) {
+    if (!c.has_node()) continue;
+    auto it = moved.find(NodeId{c.node()});
+    if (it != moved.end()) out.emplace_back(cid, it->second);
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> DocumentComments::Move(
+    const std::vector<std::pair<std::string, Vec3>>& moved) {
+  std::vector<std::pair<std::string, std::string>> rows;
+  for (const auto& [cid, position] : moved) {
+    auto it = comments_.find(cid);
+    if (it == comments_.end()) continue;
+    ToProto(position, it->second.mutable_position());
+    rows.emplace_back(cid, Blob(it->second));
+  }
+  return rows;
+}
+
+std::vector<v1::Comment> DocumentComments::List(bool include_resolved) const {
+  std::vector<v1::Comment> out;
+  for (const auto& [id, c] : comments_)
+    if (include_resolved || !c.resolved()) out.push_back(c);
+  std::sort(out.begin(), out.end(), [](const v1::Comment& a, const v1::Comment& b) {
+    return a.create_time_ms() < b.create_time_ms() ||
+           (a.create_time_ms() == b.create_time_ms() && a.id() < b.id());
+  });
+  return out;
+}
+
+}  // namespace skeletonlab::server

@@ -1,0 +1,176 @@
+// The action catalogue (tools/operations.h) without a window: every action
+// keeps its id, label, menu, place, shortcut, mode and toolbar entry; every
+// operation of the descriptor has its action, with the descriptor's group
+// and summary; the formats in the import tooltip are the descriptor's.
+#include <gtest/gtest.h>
+
+#include <QGuiApplication>
+#include <set>
+
+#include "client/desktop/tools/operations.h"
+#include "skeletonlab/v1/catalog.h"
+
+namespace skeletonlab::desktop {
+namespace {
+
+struct Expected {
+  const char* id;
+  const char* label;
+  const char* menu;
+  const char* shortcut;
+  ActionScope scope;
+  bool toolbar;
+  bool checkable;
+};
+
+// The menus as the tests and the users know them, in menu order.
+const Expected kExpected[] = {
+    {"file.connect", "Connect to server...", "File", "", ActionScope::kAlways, false, false},
+    {"file.open", "Open document...", "File", "Ctrl+O", ActionScope::kAlways, true, false},
+    {"file.import", "Import skeleton...", "File", "Ctrl+I", ActionScope::kAlways, true, false},
+    {"file.export", "Export...", "File", "Ctrl+E", ActionScope::kAlways, false, false},
+    {"file.attach_mesh", "Attach mesh...", "File", "Ctrl+U", ActionScope::kAlways, false, false},
+    {"file.extract", "New from mesh (extract)...", "File", "Ctrl+N", ActionScope::kAlways, false, false},
+    {"file.picture", "Save picture...", "File", "Ctrl+P", ActionScope::kAlways, false, false},
+    {"file.quit", "Quit", "File", "Ctrl+Q", ActionScope::kAlways, false, false},
+    {"edit.undo", "Undo", "Edit", "Ctrl+Z", ActionScope::kAlways, true, false},
+    {"edit.redo", "Redo", "Edit", "Ctrl+Y", ActionScope::kAlways, true, false},
+    {"edit.undo_selection", "Undo selection", "Edit", "Shift+Z", ActionScope::kAlways, false, false},
+    {"edit.redo_selection", "Redo selection", "Edit", "Shift+Y", ActionScope::kAlways, false, false},
+    {"copy", "Copy", "Edit", "Ctrl+C", ActionScope::kNodeMode, false, false},
+    {"paste", "Paste", "Edit", "Ctrl+V", ActionScope::kNodeMode, false, false},
+    {"paste.rotated", "Paste rotated...", "Edit", "Alt+V", ActionScope::kNodeMode, false, false},
+    {"comment.add", "Add comment...", "Edit", "Shift+C", ActionScope::kAlways, false, false},
+    {"select.all", "Select all", "Select", "Ctrl+A", ActionScope::kAlways, false, false},
+    {"select.none", "Select none", "Select", "Esc", ActionScope::kAlways, false, false},
+    {"select.leaves", "Select leaves", "Select", "", ActionScope::kAlways, false, false},
+    {"select.branching", "Select branching nodes", "Select", "", ActionScope::kAlways, false, false},
+    {"select.articulations", "Select articulations", "Select", "", ActionScope::kAlways, false, false},
+    {"mode.node", "Node mode", "View", "N", ActionScope::kAlways, true, true},
+    {"mode.branch", "Branch mode", "View", "B", ActionScope::kAlways, true, true},
+    {"mode.toggle", "Switch mode", "View", "Tab", ActionScope::kAlways, false, false},
+    {"handle.none", "Select tool", "View", "Q", ActionScope::kAlways, true, true},
+    {"handle.move", "Move handle", "View", "W", ActionScope::kAlways, true, true},
+    {"handle.rotate", "Rotate handle", "View", "E", ActionScope::kAlways, true, true},
+    {"view.front", "Front view", "View", "1", ActionScope::kAlways, true, false},
+    {"view.side", "Side view", "View", "2", ActionScope::kAlways, true, false},
+    {"view.top", "Top view", "View", "3", ActionScope::kAlways, true, false},
+    {"view.fit", "Fit", "View", "F", ActionScope::kAlways, true, false},
+    {"view.balls", "Show balls", "View", "O", ActionScope::kAlways, true, true},
+    {"view.mesh", "Show mesh", "View", "H", ActionScope::kAlways, true, true},
+    {"view.wireframe", "Mesh as wireframe", "View", "Shift+H", ActionScope::kAlways, false, true},
+    {"add-node", "Add node", "Node", "A", ActionScope::kNodeMode, true, true},
+    {"remove", "Remove", "Node", "Del", ActionScope::kNodeMode, true, false},
+    {"midpoint", "Midpoint", "Node", "I", ActionScope::kNodeMode, true, false},
+    {"slide", "Slide...", "Node", "S", ActionScope::kNodeMode, true, false},
+    {"link", "Link", "Node", "L", ActionScope::kNodeMode, true, false},
+    {"unlink", "Unlink", "Node", "U", ActionScope::kNodeMode, true, false},
+    {"merge", "Merge...", "Node", "M", ActionScope::kNodeMode, true, false},
+    {"articulation", "Articulation", "Node", "J", ActionScope::kNodeMode, true, false},
+    {"set-radius", "Set radius...", "Node", "R", ActionScope::kNodeMode, true, false},
+    {"radius.grow", "Grow radius", "Node", "]", ActionScope::kNodeMode, false, false},
+    {"radius.shrink", "Shrink radius", "Node", "[", ActionScope::kNodeMode, false, false},
+    {"move", "Move by...", "Node", "G", ActionScope::kNodeMode, false, false},
+    {"transform", "Transform...", "Node", "T", ActionScope::kNodeMode, false, false},
+    {"prune", "Prune", "Branch", "P", ActionScope::kBranchMode, true, false},
+    {"remove-branch", "Remove branch", "Branch", "Del", ActionScope::kBranchMode, true, false},
+    {"remove-spurious", "Remove spurious...", "Branch", "X", ActionScope::kBranchMode, true, false},
+    {"resample", "Resample...", "Branch", "S", ActionScope::kBranchMode, true, false},
+    {"approximate", "Approximate...", "Branch", "D", ActionScope::kBranchMode, true, false},
+    {"smooth", "Smooth...", "Branch", "Shift+S", ActionScope::kBranchMode, true, false},
+    {"cleanup-clusters", "Clean up clusters...", "Branch", "C", ActionScope::kBranchMode, false, false},
+    {"fix-external", "Fix external nodes...", "Skeleton", "Alt+F", ActionScope::kAlways, true, false},
+    {"recenter", "Recenter...", "Skeleton", "Alt+R", ActionScope::kAlways, true, false},
+    {"estimate-radii", "Estimate radii", "Skeleton", "Alt+E", ActionScope::kAlways, false, false},
+    {"pose", "Pose...", "Skeleton", "Alt+P", ActionScope::kNodeMode, false, false},
+    {"transform-all", "Transform all...", "Skeleton", "Alt+T", ActionScope::kAlways, false, false},
+    {"align-to-mesh", "Align to mesh", "Skeleton", "Alt+A", ActionScope::kAlways, false, false},
+    {"check", "Check...", "Skeleton", "Alt+C", ActionScope::kAlways, true, false},
+    {"help.shortcuts", "Shortcuts", "Help", "F1", ActionScope::kAlways, false, false},
+};
+
+TEST(ActionCatalogTest, EveryActionKeepsItsIdLabelMenuShortcutAndPlace) {
+  const std::vector<ActionSpec>& catalog = ActionCatalog();
+  ASSERT_EQ(catalog.size(), std::size(kExpected));
+  for (std::size_t i = 0; i < catalog.size(); ++i) {
+    const ActionSpec& a = catalog[i];
+    const Expected& e = kExpected[i];
+    SCOPED_TRACE(e.id);
+    EXPECT_EQ(a.id.toStdString(), e.id);
+    EXPECT_EQ(a.label.toStdString(), e.label);
+    EXPECT_EQ(a.menu.toStdString(), e.menu);
+    EXPECT_EQ(a.shortcut.toStdString(), e.shortcut);
+    EXPECT_EQ(a.scope, e.scope);
+    EXPECT_EQ(a.toolbar, e.toolbar);
+    EXPECT_EQ(a.checkable, e.checkable);
+    EXPECT_FALSE(a.tip.isEmpty());
+    EXPECT_TRUE(static_cast<bool>(a.run)) << "no handler";
+    if (a.checkable) {
+      EXPECT_TRUE(static_cast<bool>(a.checked)) << "no state";
+    }
+  }
+}
+
+TEST(ActionCatalogTest, MenusComeInMenuBarOrder) {
+  std::vector<QString> seen;
+  for (const ActionSpec& a : ActionCatalog())
+    if (seen.empty() || seen.back() != a.menu) seen.push_back(a.menu);
+  EXPECT_EQ(seen, ActionMenus());
+}
+
+TEST(ActionCatalogTest, EveryOperationHasItsActionFromTheDescriptor) {
+  // Every action has a desktop tooltip (its own, which speaks of the
+  // selection, or the operation's summary when its file gives none); none
+  // names a CLI option.
+  for (const v1::Operation& op : v1::Operations()) {
+    SCOPED_TRACE(op.name());
+    const ActionSpec* a = FindAction(op.name());
+    ASSERT_NE(a, nullptr) << "the desktop has no action";
+    EXPECT_EQ(a->operation, &op);
+    if (a->menu != QLatin1String("Edit")) {
+      const char* menu = op.info.group() == v1::OPERATION_GROUP_NODE     ? "Node"
+                         : op.info.group() == v1::OPERATION_GROUP_BRANCH ? "Branch"
+                                                                         : "Skeleton";
+      EXPECT_EQ(a->menu.toStdString(), menu);
+    }
+    EXPECT_FALSE(a->tip.isEmpty());
+    EXPECT_FALSE(a->tip.contains(QStringLiteral("--"))) << a->tip.toStdString();
+  }
+  // The second actions of an operation name it.
+  EXPECT_EQ(FindAction("paste.rotated")->operation, v1::FindOperation("paste"));
+  EXPECT_EQ(FindAction("radius.grow")->operation, v1::FindOperation("set-radius"));
+  EXPECT_EQ(FindAction("check")->operation, nullptr);
+  EXPECT_EQ(FindAction("no-such-action"), nullptr);
+}
+
+TEST(ActionCatalogTest, AnOperationWithoutAnActionFileGetsAGenericOne) {
+  for (const v1::Operation& op : v1::Operations()) {
+    SCOPED_TRACE(op.name());
+    ActionSpec a = GenericAction(op);
+    EXPECT_EQ(a.id.toStdString(), op.name());
+    EXPECT_EQ(a.operation, &op);
+    EXPECT_FALSE(a.label.isEmpty());
+    EXPECT_TRUE(static_cast<bool>(a.run));
+  }
+  EXPECT_EQ(GenericAction(*v1::FindOperation("align-to-mesh")).label, QStringLiteral("Align to mesh"));
+  EXPECT_EQ(GenericAction(*v1::FindOperation("cleanup-clusters")).label,
+            QStringLiteral("Cleanup clusters..."));
+}
+
+TEST(ActionCatalogTest, TheImportTooltipNamesTheDescriptorsFormats) {
+  const ActionSpec* a = FindAction("file.import");
+  ASSERT_NE(a, nullptr);
+  for (v1::SkeletonFormat f : v1::Formats())
+    EXPECT_TRUE(a->tip.contains(QString::fromStdString(v1::FormatName(f)))) << v1::FormatName(f);
+  EXPECT_EQ(ActionTooltip(*FindAction("remove")).left(13), QStringLiteral("Remove (Del):"));
+}
+
+}  // namespace
+}  // namespace skeletonlab::desktop
+
+int main(int argc, char** argv) {
+  ::testing::InitGoogleTest(&argc, argv);
+  if (qEnvironmentVariableIsEmpty("QT_QPA_PLATFORM")) qputenv("QT_QPA_PLATFORM", "offscreen");
+  QGuiApplication app(argc, argv);
+  return RUN_ALL_TESTS();
+}
