@@ -498,6 +498,14 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
     response.set_committed(false);
     return response;
   }
+  if (result.edit.empty()) {
+    // Nothing to change (a copy; nothing outside the mesh): no revision and
+    // no undo step; the reply carries the reports and the current revision.
+    response.set_revision(doc_.revision());
+    response.set_committed(false);
+    if (copied->has_value()) shared_->clipboards->Put(user, **copied);
+    return response;
+  }
   StatusOr<PreparedCommit> prepared =
       doc_.PrepareCommit(user, std::move(result.edit), op, request.merge_key());
   if (!prepared.ok()) return refusal(prepared.status());

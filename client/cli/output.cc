@@ -320,6 +320,11 @@ std::string IdList(const std::vector<std::uint64_t>& ids, std::size_t max) {
   return out;
 }
 
+bool DeltaEmpty(const v1::Delta& d) {
+  return d.added_nodes_size() == 0 && d.removed_nodes_size() == 0 && d.changed_nodes_size() == 0 &&
+         d.added_links_size() == 0 && d.removed_links_size() == 0;
+}
+
 std::string DeltaSummary(const v1::Delta& d) {
   std::vector<std::uint64_t> added, removed, changed;
   for (const v1::Node& n : d.added_nodes()) added.push_back(n.id());

@@ -47,6 +47,8 @@ Json ErrorJson(const client::Error& e);
 
 // Human-readable forms.
 std::string DeltaSummary(const v1::Delta& d);  // "+2 nodes (12, 13), -1 node (4), ..."
+// Whether the delta changes nothing.
+bool DeltaEmpty(const v1::Delta& d);
 std::string WatchEventLine(const v1::WatchEvent& e);
 std::string IdList(const std::vector<std::uint64_t>& ids, std::size_t max = 20);
 void PrintTable(std::ostream& out, const std::vector<std::string>& headers,

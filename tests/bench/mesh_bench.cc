@@ -140,12 +140,18 @@ void BM_Recenter(benchmark::State& state) {
   ops::RecenterParams p;
   p.method = static_cast<ops::RecenterMethod>(state.range(0));
   std::size_t no_answer = 0;
+  double passes = 0;
   Timed(state, MethodName(p.method), [&] {
     StatusOr<OpResult> r = ops::Recenter(scene.skeleton, p, *scene.surface);
-    if (r.ok()) no_answer = r->report.nodes.size();
+    if (r.ok()) {
+      no_answer = r->report.nodes.size();
+      for (const auto& [name, value] : r->report.values)
+        if (name == "passes") passes = value;
+    }
   });
   state.SetLabel(MethodName(p.method));
   state.counters["no_answer"] = double(no_answer);
+  state.counters["passes"] = passes;
 }
 
 void BM_CheckWithMesh(benchmark::State& state) {

@@ -142,9 +142,13 @@ def test_remove_refused_would_split(cli, small_doc):
 
 def test_copy_paste(cli, small_doc):
     before, _ = nodes_of(cli, small_doc)
+    rev = cli.ok("info", small_doc)["revision"]
     j = cli.ok("apply", small_doc, "copy", "--nodes", "4,5,6", "--source", "4")
-    # Copy changes no node (the server still counts a revision for it).
+    # Copy changes no node, and an empty result is not a revision.
     assert (j["added"], j["removed"], j["changed"], j["added_links"]) == ([], [], [], [])
+    assert j["committed"] is False and j["revision"] == rev
+    r = cli.run("apply", small_doc, "copy", "--nodes", "4,5,6", "--source", "4", json_out=False)
+    assert r.rc == 0 and "nothing changed (revision %d)" % rev in r.out, repr(r)
     j = cli.ok("apply", small_doc, "paste", "--destination", "0")
     assert len(j["added"]) == 2  # the copies of 5 and 6; 4 merges into 0
     nodes, links = nodes_of(cli, small_doc)
@@ -330,6 +334,9 @@ def test_dry_run_commits_nothing(cli, small_doc):
     j = cli.ok("apply", small_doc, "remove", "--nodes", "5", "--dry-run")
     assert j["committed"] is False and j["removed"] == [5] and j["revision"] == 0
     assert cli.ok("info", small_doc)["nodes"] == 7
+    # The text says which revision the edit would make.
+    r = cli.run("apply", small_doc, "remove", "--nodes", "5", "--dry-run", json_out=False)
+    assert r.rc == 0 and "stays at revision 0; committing would make revision 1" in r.out, repr(r)
 
 
 def test_expect_revision(cli, small_doc):

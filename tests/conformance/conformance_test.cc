@@ -38,8 +38,9 @@ TEST(ConformanceTest, EveryCommandCaseIsInTheDescriptor) {
       // A field without a comment has no help text, unless it is the second
       // of a pair (a, b) sharing one option.
       if (v1::ParamOf(f).cli_name().empty() || i == 0 ||
-          v1::ParamOf(o.message->field(i - 1)).cli_name() != v1::ParamOf(f).cli_name())
+          v1::ParamOf(o.message->field(i - 1)).cli_name() != v1::ParamOf(f).cli_name()) {
         EXPECT_FALSE(v1::CommentOf(f).empty()) << f->full_name() << " has no comment";
+      }
     }
   }
 }
@@ -96,10 +97,12 @@ TEST(ConformanceTest, EveryOperationHasACliEntryWithEveryField) {
         auto it = options.find(name);
         ASSERT_NE(it, options.end()) << "no --" << name << " for " << f->full_name();
         EXPECT_FALSE(it->second->help.empty()) << "--" << name << " has no help";
-        if (f->enum_type() != nullptr)
-          for (const pb::EnumValueDescriptor* v : v1::NamedValues(f->enum_type()))
+        if (f->enum_type() != nullptr) {
+          for (const pb::EnumValueDescriptor* v : v1::NamedValues(f->enum_type())) {
             EXPECT_NE(it->second->value.find(v1::ValueName(v)), std::string::npos)
                 << "--" << name << " does not name " << v->full_name();
+          }
+        }
       }
     }
     EXPECT_NE(cli::OperationHelp(*spec).find(o.summary), std::string::npos);

@@ -160,8 +160,10 @@ def test_remove_transfer_needs_a_target(star):
 
 
 def test_copy_and_paste(star):
+    before = star.revision
     r = star.copy(nodes=[7, 8, 9], source=7)
     assert r.delta.empty and r.report.op == "copy"  # changes no document
+    assert not r.committed and r.revision == before  # and is not a revision
     r = star.paste(destination=3)
     assert len(r.added) == 2
     positions = sorted(star.nodes[n].position for n in r.added)

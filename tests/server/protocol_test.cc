@@ -114,6 +114,48 @@ TEST_F(ProtocolTest, ApplyUndoRedo) {
   EXPECT_EQ(DetailOf(st).reason(), "NOTHING_TO_REDO");
 }
 
+TEST_F(ProtocolTest, AnEmptyResultCommitsNothing) {
+  std::string id = CreateChain(4);
+  ASSERT_TRUE(Move(id, "alice", 2, 1.5).ok());  // revision 1
+  // remove-spurious with scale 0 finds nothing; a copy changes no document.
+  v1::ApplyCommandsRequest req;
+  req.set_document(id);
+  req.add_commands()->mutable_remove_spurious()->set_scale(0);
+  v1::ApplyCommandsResponse r;
+  ASSERT_TRUE(server_.edits()->ApplyCommands(As("alice").get(), req, &r).ok());
+  EXPECT_FALSE(r.committed());
+  EXPECT_EQ(r.revision(), 1u);
+  ASSERT_EQ(r.reports_size(), 1);
+  EXPECT_EQ(r.reports(0).op(), "remove-spurious");
+  v1::ApplyCommandsRequest copy;
+  copy.set_document(id);
+  copy.add_commands()->mutable_copy()->add_nodes(0);
+  copy.mutable_commands(0)->mutable_copy()->add_nodes(1);
+  copy.mutable_commands(0)->mutable_copy()->set_source(0);
+  ASSERT_TRUE(server_.edits()->ApplyCommands(As("alice").get(), copy, &r).ok());
+  EXPECT_FALSE(r.committed());
+  EXPECT_EQ(r.revision(), 1u);
+  // No revision was written and undo undoes the move, the last real change.
+  v1::GetDocumentRequest get;
+  get.set_id(id);
+  v1::GetDocumentResponse doc;
+  ASSERT_TRUE(server_.documents()->GetDocument(As("alice").get(), get, &doc).ok());
+  EXPECT_EQ(doc.document().revision(), 1u);
+  v1::UndoRequest undo;
+  undo.set_document(id);
+  v1::UndoResponse ur;
+  ASSERT_TRUE(server_.edits()->Undo(As("alice").get(), undo, &ur).ok());
+  EXPECT_EQ(ur.op(), "move");
+  EXPECT_EQ(ur.revision(), 2u);
+  // The copy still filled the clipboard.
+  v1::ApplyCommandsRequest paste;
+  paste.set_document(id);
+  paste.add_commands()->mutable_paste()->set_destination(3);
+  ASSERT_TRUE(server_.edits()->ApplyCommands(As("alice").get(), paste, &r).ok());
+  EXPECT_TRUE(r.committed());
+  EXPECT_EQ(r.delta().added_nodes_size(), 1);
+}
+
 TEST_F(ProtocolTest, UndoConflictNamesNodeUserAndRevision) {
   std::string id = CreateChain(4);
   ASSERT_TRUE(Move(id, "alice", 1, 1).ok());  // revision 1

@@ -55,6 +55,9 @@ int SendBatch(Context& ctx, const v1::ApplyCommandsRequest& req, bool long_runni
   }
   if (req.validate_only())
     *ctx.out << "dry run, nothing committed (the document stays at revision " << r->revision()
+             << (DeltaEmpty(r->delta()) ? std::string("; committing would change nothing")
+                                        : "; committing would make revision " +
+                                              std::to_string(r->revision() + 1))
              << "): ";
   else if (!r->committed())
     *ctx.out << "nothing changed (revision " << r->revision() << "): ";
