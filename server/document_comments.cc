@@ -19,14 +19,21 @@ Status DocumentComments::Load(const std::string& id, const std::string& blob) {
   return Status::Ok();
 }
 
-Status DocumentComments::CheckNew(const v1::AddCommentRequest& r) {
-  if (r.text().empty())
+namespace {
+
+// The rules of a comment's text, for a new comment and an edited one.
+Status CheckText(const std::string& text) {
+  if (text.empty())
     return Status::InvalidArgument("a comment needs text").WithReason("EMPTY_TEXT");
-  if (r.text().size() > 10000)
+  if (text.size() > 10000)
     return Status::InvalidArgument("a comment holds at most 10000 characters")
         .WithReason("TOO_LONG");
   return Status::Ok();
 }
+
+}  // namespace
+
+Status DocumentComments::CheckNew(const v1::AddCommentRequest& r) { return CheckText(r.text()); }
 
 StatusOr<v1::Comment> DocumentComments::Add(const std::string& user, const v1::AddCommentRequest& r,
                                             const Skeleton& s, std::uint64_t revision,
@@ -71,8 +78,7 @@ StatusOr<v1::Comment> DocumentComments::Update(const std::string& user, const st
     if (it->second.author() != user)
       return Status::PermissionDenied("only " + it->second.author() +
                                       " can edit the text of comment " + id);
-    if (text->empty())
-      return Status::InvalidArgument("a comment needs text").WithReason("EMPTY_TEXT");
+    SKL_RETURN_IF_ERROR(CheckText(*text));
     it->second.set_text(*text);
   }
   *kind = v1::CommentEvent::EDITED;

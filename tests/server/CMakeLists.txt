@@ -24,6 +24,7 @@ skeletonlab_add_test(NAME security_tests
     test_certs.cc
     auth_test.cc
     access_e2e_test.cc
+    revocation_e2e_test.cc
     tls_e2e_test.cc
     limits_e2e_test.cc
     hostile_e2e_test.cc

@@ -406,6 +406,12 @@ TEST_F(ProtocolTest, SelectionAndComments) {
   edit.set_text("changed");
   EXPECT_EQ(server_.collaboration()->EditComment(As("alice").get(), edit, &c).error_code(),
             grpc::StatusCode::PERMISSION_DENIED);
+  // An edited text keeps the rules of a new one.
+  edit.set_text(std::string(10001, 'x'));
+  v1::Comment unchanged;
+  grpc::Status too_long = server_.collaboration()->EditComment(As("bob").get(), edit, &unchanged);
+  EXPECT_EQ(too_long.error_code(), grpc::StatusCode::INVALID_ARGUMENT);
+  EXPECT_EQ(DetailOf(too_long).reason(), "TOO_LONG");
   v1::ResolveCommentRequest res;
   res.set_document(id);
   res.set_comment(c.id());

@@ -7,9 +7,13 @@
 #include <grpcpp/grpcpp.h>
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <chrono>
 #include <memory>
+#include <mutex>
+#include <set>
 #include <string>
+#include <thread>
 #include <vector>
 
 #include "server_test_util.h"
@@ -140,5 +144,49 @@ class RawConnection {
 // A closed tube mesh along +x (length 4, radius 0.5) as OFF text, with about
 // 2 x segments x (points + 1) faces.
 std::string TubeOff(int points = 9, int segments = 12);
+
+// A change feed read on a thread of its own, for tests that end streams.
+struct Feed {
+  std::unique_ptr<grpc::ClientContext> ctx;
+  std::unique_ptr<grpc::ClientReader<v1::WatchEvent>> reader;
+  std::thread thread;
+  std::mutex mu;
+  std::vector<v1::WatchEvent> events;
+  grpc::Status status;
+  std::atomic<bool> done{false};
+  void Start(v1::DocumentService::Stub* stub, std::unique_ptr<grpc::ClientContext> c,
+             const std::string& doc) {
+    ctx = std::move(c);
+    ctx->set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(120));
+    v1::WatchRequest req;
+    req.set_id(doc);
+    reader = stub->Watch(ctx.get(), req);
+    thread = std::thread([this] {
+      v1::WatchEvent e;
+      while (reader->Read(&e)) {
+        std::lock_guard lock(mu);
+        events.push_back(e);
+      }
+      status = reader->Finish();
+      done = true;
+    });
+  }
+  bool WaitDone(std::chrono::seconds timeout) {
+    auto until = std::chrono::steady_clock::now() + timeout;
+    while (!done && std::chrono::steady_clock::now() < until)
+      std::this_thread::sleep_for(std::chrono::milliseconds(20));
+    return done;
+  }
+  ~Feed() {
+    if (ctx) ctx->TryCancel();
+    if (thread.joinable()) thread.join();
+  }
+};
+
+inline std::set<std::string> PresentUsers(const v1::PresenceUpdate& p) {
+  std::set<std::string> users;
+  for (const auto& u : p.presence()) users.insert(u.user());
+  return users;
+}
 
 }  // namespace skeletonlab::testing

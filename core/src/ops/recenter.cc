@@ -329,13 +329,15 @@ StatusOr<OpResult> Recenter(const Skeleton& s, const RecenterParams& p,
         no_answer.insert(id);
       }
     }
-    // The largest shift of this pass, relative to the node's radius.
-    double largest = 0;
+    // The mean shift of this pass, relative to each node's radius. (Not the
+    // largest: where nodes are dense and noisy, a few next to nodes without
+    // an answer keep sliding along the tube while the rest have settled.)
+    double shifts = 0;
     for (const auto& [id, a] : answers) {
       double radius = std::max({a.radius, work.RadiusOf(id), 1e-12});
-      largest = std::max(largest, (a.centre - work.PositionOf(id)).norm() / radius);
+      shifts += (a.centre - work.PositionOf(id)).norm() / radius;
     }
-    converged = largest < p.convergence;
+    converged = answers.empty() || shifts / static_cast<double>(answers.size()) < p.convergence;
     for (const auto& [id, a] : answers)
       work.Set(id, a.centre, p.update_radii ? std::optional<double>(a.radius) : std::nullopt);
 

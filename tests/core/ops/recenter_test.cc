@@ -120,7 +120,8 @@ double ReportValue(const OpResult& r, const std::string& name) {
 TEST(RecenterTest, ByDefaultIterativeIteratesUntilTheNodesAreCentred) {
   // A straight tube with a noisy skeleton: every joint off the axis by up to
   // 0.4 radii in a different direction. One pass leaves half of each offset;
-  // the default keeps passing until a pass moves no node by 1% of its radius.
+  // the default keeps passing until a pass moves the nodes by less than 1% of
+  // their radius on average.
   CylinderSurface cylinder(Vec3(0, 0, 0), Vec3(0, 0, 12), 2.0);
   std::vector<NodeSpec> nodes;
   std::vector<std::pair<std::uint64_t, std::uint64_t>> links;

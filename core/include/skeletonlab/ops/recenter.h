@@ -14,8 +14,8 @@
 //                  previous pass left. On a circular section the midpoints
 //                  of a node at offset d average to d / 2, so one pass
 //                  removes only half of an offset: by default passes repeat
-//                  until the largest shift of a pass is below `convergence`
-//                  x the node's radius (at most `max_passes`); `iterations`
+//                  until the mean shift of a pass is below `convergence` x
+//                  the nodes' radii (at most `max_passes`); `iterations`
 //                  N >= 1 makes exactly N passes instead.
 //   ELLIPSE_FIT    the plane's section of the mesh, its connected component
 //                  nearest to the node, the vertices and segment midpoints of
