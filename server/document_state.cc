@@ -282,7 +282,8 @@ Status DocumentState::EnsureTopStepLoaded(const std::string& user, int stack) {
 Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const std::string& op,
                               const std::string& kind, const std::string& request_id,
                               const std::string& response,
-                              const std::function<Status()>& stop) {
+                              const std::function<Status()>& stop,
+                              std::optional<std::uint64_t> of_revision) {
   // Everything here reads doc_ without state_mu_: this is the only writer
   // (command_mu_), and readers only read.
   const std::string user = prepared.user;
@@ -303,6 +304,7 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
   rec.revision.op = op;
   rec.revision.kind = kind;
   rec.revision.summary = Summary(edit);
+  rec.revision.of_revision = of_revision;
   auto event = std::make_shared<v1::WatchEvent>();
   v1::Change* change = event->mutable_change();
   change->set_revision(prepared.revision);
@@ -549,9 +551,10 @@ StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool
   *r.mutable_delta() = delta.message;
   r.set_step_revision(p->step_revision);
   r.set_op(p->op);
+  const std::uint64_t step_revision = p->step_revision;
   SKL_RETURN_IF_ERROR(Persist(std::move(p).value(), std::move(delta), undo ? "undo" : "redo",
                               undo ? "undo" : "redo", {}, {},
-                              StopCheck(call, "nothing was committed")));
+                              StopCheck(call, "nothing was committed"), step_revision));
   return r;
 }
 
@@ -606,7 +609,7 @@ StatusOr<v1::RestoreRevisionResponse> DocumentState::Restore(const std::string& 
   r.set_revision(p.revision);
   *r.mutable_delta() = delta.message;
   SKL_RETURN_IF_ERROR(Persist(std::move(p), std::move(delta), "restore", "restore", {}, {},
-                              StopCheck(call, "nothing was committed")));
+                              StopCheck(call, "nothing was committed"), revision));
   return r;
 }
 
@@ -708,6 +711,7 @@ StatusOr<v1::ListRevisionsResponse> DocumentState::ListRevisions(
     r->set_op(it->op);
     r->set_kind(it->kind);
     r->set_summary(it->summary);
+    if (it->of_revision) r->set_of_revision(*it->of_revision);
     if (req.include_deltas()) r->mutable_delta()->ParseFromString(it->delta);
   }
   if (from > 0) out.set_next_page_token(std::to_string(from - 1));

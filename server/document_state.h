@@ -201,9 +201,12 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // the call's interruption check), then applies it to memory and publishes
   // it. `delta` is CommitDelta(prepared.edit). REQUIRES: command_mu_ held, and
   // `prepared` prepared against doc_ as it is.
+  // `of_revision`: for an undo, redo or restore, the revision it undid,
+  // redid or restored (the revision log names it).
   Status Persist(PreparedCommit prepared, CommitDelta delta, const std::string& op,
                  const std::string& kind, const std::string& request_id,
-                 const std::string& response, const std::function<Status()>& stop);
+                 const std::string& response, const std::function<Status()>& stop,
+                 std::optional<std::uint64_t> of_revision = std::nullopt);
   void PublishPresence();
   void PublishComment(v1::CommentEvent::Kind kind, const v1::Comment& c, const std::string& user);
   v1::Selection SelectionOf(const std::string& user) const;  // REQUIRES: state_mu_ held

@@ -236,7 +236,8 @@ Json RevisionJson(const v1::Revision& r) {
               {"time_ms", r.time_ms()},
               {"op", r.op()},
               {"kind", r.kind()},
-              {"summary", r.summary()}};
+              {"summary", r.summary()},
+              {"of_revision", r.has_of_revision() ? Json(r.of_revision()) : Json(nullptr)}};
 }
 
 namespace {

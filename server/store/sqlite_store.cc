@@ -24,7 +24,9 @@ namespace {
 //   1  the first
 //   2  documents: the listing's counts besides nodes, and counts_revision, the
 //      revision they are of (NULL: never counted)
-constexpr int kSchemaVersion = 2;
+//   3  revisions: of_revision, the revision an undo, redo or restore undid,
+//      redid or restored (NULL for the others, and for rows of version 2)
+constexpr int kSchemaVersion = 3;
 
 // The schema of kSchemaVersion, for a new store. Every statement is also
 // harmless on a store already at this version (IF NOT EXISTS).
@@ -42,7 +44,7 @@ CREATE TABLE IF NOT EXISTS documents(
 CREATE TABLE IF NOT EXISTS revisions(
   doc TEXT NOT NULL, revision INTEGER NOT NULL, author TEXT NOT NULL, time INTEGER NOT NULL,
   op TEXT NOT NULL, kind TEXT NOT NULL, summary TEXT NOT NULL, delta BLOB NOT NULL,
-  PRIMARY KEY(doc, revision)) WITHOUT ROWID;
+  of_revision INTEGER, PRIMARY KEY(doc, revision)) WITHOUT ROWID;
 CREATE TABLE IF NOT EXISTS snapshots(
   doc TEXT NOT NULL, revision INTEGER NOT NULL, skeleton BLOB NOT NULL,
   PRIMARY KEY(doc, revision)) WITHOUT ROWID;
@@ -90,6 +92,10 @@ ALTER TABLE documents ADD COLUMN branching INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE documents ADD COLUMN articulation INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE documents ADD COLUMN isolated INTEGER NOT NULL DEFAULT 0;
 ALTER TABLE documents ADD COLUMN counts_revision INTEGER;
+)sql"},
+    // Older undo, redo and restore rows do not say what they undid.
+    {3, R"sql(
+ALTER TABLE revisions ADD COLUMN of_revision INTEGER;
 )sql"},
 };
 
@@ -650,8 +656,8 @@ class SqliteStore final : public Store {
   }
 
   Status InsertRevision(const std::string& doc, const RevisionRow& r) {
-    Stmt& q = S("INSERT INTO revisions(doc,revision,author,time,op,kind,summary,delta) "
-                "VALUES(?,?,?,?,?,?,?,?)");
+    Stmt& q = S("INSERT INTO revisions(doc,revision,author,time,op,kind,summary,delta,"
+                "of_revision) VALUES(?,?,?,?,?,?,?,?,?)");
     q.BindText(1, doc);
     q.Bind(2, static_cast<std::int64_t>(r.revision));
     q.BindText(3, r.author);
@@ -660,6 +666,11 @@ class SqliteStore final : public Store {
     q.BindText(6, r.kind);
     q.BindText(7, r.summary);
     q.Bind(8, r.delta);
+    if (r.of_revision) {
+      q.Bind(9, static_cast<std::int64_t>(*r.of_revision));
+    } else {
+      sqlite3_bind_null(q.get(), 9);
+    }
     return Done(q);
   }
 
@@ -747,7 +758,7 @@ class SqliteStore final : public Store {
                                                      std::uint64_t to) {
     std::vector<RevisionRow> out;
     if (from > to) return out;
-    Stmt& q = S("SELECT revision,author,time,op,kind,summary,delta FROM revisions "
+    Stmt& q = S("SELECT revision,author,time,op,kind,summary,delta,of_revision FROM revisions "
                 "WHERE doc=? AND revision>=? AND revision<=? ORDER BY revision");
     q.BindText(1, doc);
     q.Bind(2, static_cast<std::int64_t>(from));
@@ -762,6 +773,8 @@ class SqliteStore final : public Store {
       r.kind = q.Text(4);
       r.summary = q.Text(5);
       r.delta = q.Blob(6);
+      if (sqlite3_column_type(q.get(), 7) != SQLITE_NULL)
+        r.of_revision = static_cast<std::uint64_t>(q.Int(7));
       out.push_back(std::move(r));
     }
     q.Reset();

@@ -61,6 +61,8 @@ struct RevisionRow {
   std::string kind;  // "edit", "undo", "redo", "restore", "import", "create"
   std::string summary;
   std::string delta;  // serialized skeletonlab.v1.Delta
+  // undo, redo, restore: the revision undone, redone or restored.
+  std::optional<std::uint64_t> of_revision;
 };
 
 // One change to a user's undo or redo stack. Stacks are ordered by seq.

@@ -409,7 +409,8 @@ def test_log(cli, small_doc):
     for r in revs:
         assert {"revision", "author", "time", "op", "kind"} <= set(r)
     assert [r["revision"] for r in revs] == [3, 2, 1, 0]
-    assert (revs[0]["author"], revs[0]["kind"]) == ("bob", "undo")
+    assert (revs[0]["author"], revs[0]["kind"], revs[0]["of_revision"]) == ("bob", "undo", 2)
+    assert revs[1]["of_revision"] is None
     assert (revs[1]["author"], revs[1]["op"], revs[1]["kind"]) == ("bob", "remove", "edit")
     assert (revs[2]["author"], revs[2]["op"]) == ("alice", "move")
     assert revs[3]["kind"] == "import"
@@ -417,6 +418,7 @@ def test_log(cli, small_doc):
     assert [r["revision"] for r in cli.ok("log", small_doc, "--limit", "2")["revisions"]] == [3, 2]
     r = cli.run("log", small_doc, json_out=False)
     assert r.rc == 0 and "alice" in r.out and "REVISION" in r.out
+    assert "undo of revision 2 (remove)" in r.out, r.out
 
 
 def test_restore(cli, small_doc):
@@ -426,7 +428,10 @@ def test_restore(cli, small_doc):
     assert j["revision"] == 2 and sorted(j["added"]) == [5, 6]
     info = cli.ok("info", small_doc)
     assert (info["nodes"], info["links"], info["revision"]) == (7, 6, 2)
-    assert cli.ok("log", small_doc)["revisions"][0]["kind"] == "restore"
+    top = cli.ok("log", small_doc)["revisions"][0]
+    assert (top["kind"], top["of_revision"]) == ("restore", 0)
+    r = cli.run("log", small_doc, json_out=False)
+    assert "restore of revision 0 (import)" in r.out, r.out
     err, r = cli.refused("restore", small_doc, "99", code="NOT_FOUND")
     cli.usage("restore", small_doc, "last")
 

@@ -598,6 +598,7 @@ def test_history_and_restore(star):
     revisions = star.history()
     assert [r.revision for r in revisions] == [3, 2, 1, 0]
     assert [r.kind for r in revisions] == ["undo", "edit", "edit", "create"]
+    assert [r.of_revision for r in revisions] == [2, None, None, None]  # the prune undone
     assert revisions[2].op == "move" and revisions[2].author == "local"
     assert revisions[0].time.year >= 2024
     assert len(star.history(limit=2)) == 2
@@ -606,7 +607,7 @@ def test_history_and_restore(star):
     old = star.skeleton(revision=1)
     r = star.restore(1)
     assert r.revision == 4
-    assert star.history()[0].kind == "restore"
+    assert (star.history()[0].kind, star.history()[0].of_revision) == ("restore", 1)
     assert dict(star.nodes) == dict(old.nodes)
     with pytest.raises(skeletonlab.NotFound):
         star.restore(99)

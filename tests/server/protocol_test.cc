@@ -634,7 +634,7 @@ TEST(ProtocolUpgradeTest, ListingOfASchemaOneStoreIsRepairedAtStart) {
     TestServer server(data);
     shapes = MakeShapes(server);
   }
-  // The documents table as schema 1 had it, and its version.
+  // The documents and revisions tables as schema 1 had them, and its version.
   sqlite3* db = nullptr;
   ASSERT_EQ(sqlite3_open((data + "/skeletonlab.db").c_str(), &db), SQLITE_OK);
   char* err = nullptr;
@@ -648,6 +648,7 @@ INSERT INTO documents_v1
   SELECT id, name, owner, create_time, update_time, revision, mesh, nodes FROM documents;
 DROP TABLE documents;
 ALTER TABLE documents_v1 RENAME TO documents;
+ALTER TABLE revisions DROP COLUMN of_revision;
 UPDATE meta SET value='1' WHERE key='schema_version';
 COMMIT;
 )sql",

@@ -170,8 +170,24 @@ TEST(StoreTest, SchemaOneIsUpgradedInPlaceAndItsRowsAwaitTheirCounts) {
     auto loaded = (*s)->LoadDocument("d1");
     ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
     EXPECT_EQ(loaded->row.counts, SomeCounts());
+    // Version 3: old revisions do not say what they undid; new ones do.
+    auto revs = (*s)->Revisions("d1", 0, 2);
+    ASSERT_TRUE(revs.ok());
+    ASSERT_EQ(revs->size(), 3u);
+    EXPECT_FALSE(revs->back().of_revision.has_value());
+    server::CommitRecord undo;
+    undo.document = "d1";
+    undo.revision.revision = 3;
+    undo.revision.kind = undo.revision.op = "undo";
+    undo.revision.of_revision = 2;
+    undo.nodes = 3;
+    ASSERT_TRUE((*s)->Commit(undo).ok());
+    revs = (*s)->Revisions("d1", 3, 3);
+    ASSERT_TRUE(revs.ok());
+    ASSERT_EQ(revs->size(), 1u);
+    EXPECT_EQ(revs->front().of_revision, std::optional<std::uint64_t>(2));
   }
-  EXPECT_EQ(SchemaVersion(db), "2");
+  EXPECT_EQ(SchemaVersion(db), "3");
   auto again = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
   ASSERT_TRUE(again.ok()) << again.status().ToString();
   auto rows = (*again)->ListDocuments();
@@ -248,10 +264,10 @@ TEST(StoreTest, NewerSchemaIsLeftUntouched) {
   TempDir dir;
   std::string db = dir.path() + "/skeletonlab.db";
   Sql(db, kSchemaV1);
-  Sql(db, "UPDATE meta SET value='3' WHERE key='schema_version'");
+  Sql(db, "UPDATE meta SET value='4' WHERE key='schema_version'");
   auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
   EXPECT_EQ(s.status().code(), StatusCode::kFailedPrecondition);
-  EXPECT_EQ(SchemaVersion(db), "3");
+  EXPECT_EQ(SchemaVersion(db), "4");
   // No column of version 2 was added.
   Sql(db, "INSERT INTO documents VALUES('d2', 'x', 'bob', 1, 1, 0, '', 0)");
 }

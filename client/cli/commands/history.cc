@@ -1,5 +1,6 @@
 // History commands: the log, restore, and the live change feed.
 #include <algorithm>
+#include <map>
 #include <cctype>
 #include <cstdio>
 #include <fstream>
@@ -40,10 +41,21 @@ int RunLog(Context& ctx, const ParsedArgs& a) {
     PrintJson(ctx, Json{{"document", req.document()}, {"revisions", list}});
     return kExitOk;
   }
+  // An undo, redo or restore names the revision it acted on, and that
+  // revision's operation when the listing holds it.
+  std::map<std::uint64_t, std::string> ops;
+  for (const v1::Revision& r : revisions) ops[r.revision()] = r.op();
   std::vector<std::vector<std::string>> rows;
-  for (const v1::Revision& r : revisions)
+  for (const v1::Revision& r : revisions) {
+    std::string op = r.op();
+    if (r.has_of_revision()) {
+      op = r.kind() + " of revision " + std::to_string(r.of_revision());
+      auto it = ops.find(r.of_revision());
+      if (it != ops.end()) op += " (" + it->second + ")";
+    }
     rows.push_back({std::to_string(r.revision()), FormatTime(r.time_ms()), r.author(), r.kind(),
-                    r.op(), r.summary()});
+                    op, r.summary()});
+  }
   PrintTable(*ctx.out, {"REVISION", "TIME", "AUTHOR", "KIND", "OP", "SUMMARY"}, rows);
   return kExitOk;
 }

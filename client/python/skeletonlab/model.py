@@ -698,6 +698,8 @@ class Revision:
         op: operation names of the batch joined by "+".
         summary: "+1 node, -2 links".
         delta: the Delta, when asked for (include_deltas), else None.
+        of_revision: for an undo or redo, the revision whose step it undid
+            or redid; for a restore, the revision it restored; else None.
     """
 
     revision: int
@@ -707,6 +709,7 @@ class Revision:
     kind: str
     summary: str
     delta: Optional[Delta]
+    of_revision: Optional[int] = None
 
     @property
     def time(self) -> datetime.datetime:
@@ -717,7 +720,8 @@ class Revision:
     def from_proto(cls, r, with_delta: bool) -> "Revision":
         """Converts the API message (private to the package)."""
         return cls(r.revision, r.author, r.time_ms, r.op, r.kind, r.summary,
-                   Delta.from_proto(r.delta) if with_delta else None)
+                   Delta.from_proto(r.delta) if with_delta else None,
+                   r.of_revision if r.HasField("of_revision") else None)
 
 
 @dataclasses.dataclass(frozen=True)
