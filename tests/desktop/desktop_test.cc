@@ -439,6 +439,12 @@ TEST_F(DesktopTest, HistoryPanelListsRevisionsAndRestores) {
   w->history()->RestoreSelected();
   ASSERT_TRUE(WaitFor([&] { return w->model()->mirror().Has(9); }));
   EXPECT_TRUE(HasNode(Fetch(*client_, doc_).skeleton(), 9));
+  // Read from the server, the restore's row names the revision it restored.
+  w->history()->Reload();
+  ASSERT_TRUE(WaitFor([&] {
+    return tree->topLevelItemCount() >= 3 &&
+           tree->topLevelItem(0)->text(2).startsWith(QStringLiteral("restore of "));
+  })) << tree->topLevelItem(0)->text(2).toStdString();
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 #include <QToolButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
+#include <map>
 
 #include "client/desktop/model/error_text.h"
 #include "client/desktop/tools/command_parts.h"
@@ -77,12 +78,23 @@ void HistoryPanel::Reload() {
         if (!r.ok()) return;
         tree_->clear();
         newest_ = 0;
+        // An undo, redo or restore names the revision it acted on (and that
+        // revision's operation when the list holds it).
+        std::map<std::uint64_t, std::string> ops;
+        for (const v1::Revision& rev : r->revisions()) ops[rev.revision()] = rev.op();
         // Newest first, as the server sends them.
         for (const v1::Revision& rev : r->revisions()) {
+          QString op = QString::fromStdString(rev.op());
+          if (rev.has_of_revision()) {
+            op = QStringLiteral("%1 of %2")
+                     .arg(QString::fromStdString(rev.kind()))
+                     .arg(rev.of_revision());
+            auto it = ops.find(rev.of_revision());
+            if (it != ops.end()) op += QStringLiteral(" (%1)").arg(QString::fromStdString(it->second));
+          }
           auto* item = new QTreeWidgetItem(
-              {QString::number(rev.revision()), QString::fromStdString(rev.author()),
-               QString::fromStdString(rev.op()), TimeText(rev.time_ms()),
-               QString::fromStdString(rev.summary())});
+              {QString::number(rev.revision()), QString::fromStdString(rev.author()), op,
+               TimeText(rev.time_ms()), QString::fromStdString(rev.summary())});
           item->setData(0, Qt::UserRole, QVariant::fromValue<qulonglong>(rev.revision()));
           tree_->addTopLevelItem(item);
           newest_ = std::max<std::uint64_t>(newest_, rev.revision());
