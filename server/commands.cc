@@ -82,12 +82,15 @@ bool IsLongRunning(const Command& c) {
 StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
                                    std::shared_ptr<std::optional<ops::Clipboard>> copied) {
   BoundCommand b;
-  b.op = OpName(c);
-  b.long_running = IsLongRunning(c);
-  if (const v1::Operation* op = v1::OperationOf(c); op && op->info.needs_mesh()) {
-    SKL_ASSIGN_OR_RETURN(BoundCommand mesh, BindMeshCommand(c, b.op, env.surface));
-    mesh.long_running = b.long_running;
-    return mesh;
+  const v1::Operation* op = v1::OperationOf(c);
+  if (op != nullptr) {
+    b.op = op->name();
+    b.long_running = op->info.long_running();
+    if (op->info.needs_mesh()) {
+      SKL_ASSIGN_OR_RETURN(BoundCommand mesh, BindMeshCommand(c, b.op, env.surface));
+      mesh.long_running = b.long_running;
+      return mesh;
+    }
   }
   switch (c.op_case()) {
     case Command::kAddNode: {

@@ -364,19 +364,22 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
                                                recent_.front()->change().delta().ByteSizeLong());
       recent_.pop_front();
     }
-    if (!request_id.empty()) {
-      recent_requests_[{user, request_id}] = response;
-      request_order_.emplace_back(user, request_id);
-      while (request_order_.size() > 1000) {
-        recent_requests_.erase(request_order_.front());
-        request_order_.pop_front();
-      }
-    }
+    if (!request_id.empty()) RememberRequestLocked(user, request_id, response);
     comment_rows = comments_.Move(moved_comments);
   }
   for (const auto& [cid, blob] : comment_rows) shared_->store->PutComment(id_, cid, blob).ok();
   hub_.Publish(event);
   return Status::Ok();
+}
+
+void DocumentState::RememberRequestLocked(const std::string& user, const std::string& request_id,
+                                          const std::string& response) {
+  recent_requests_[{user, request_id}] = response;
+  request_order_.emplace_back(user, request_id);
+  while (request_order_.size() > 1000) {
+    recent_requests_.erase(request_order_.front());
+    request_order_.pop_front();
+  }
 }
 
 StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
@@ -506,6 +509,12 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
     response.set_revision(doc_.revision());
     response.set_committed(false);
     if (copied->has_value()) shared_->clipboards->Put(user, **copied);
+    // A retry gets this answer, not a new computation against a document
+    // that may have changed since (kept in memory: no revision holds it).
+    if (!rid.empty()) {
+      std::unique_lock lock(state_mu_);
+      RememberRequestLocked(user, rid, response.SerializeAsString());
+    }
     return response;
   }
   StatusOr<PreparedCommit> prepared =
@@ -603,6 +612,13 @@ StatusOr<v1::RestoreRevisionResponse> DocumentState::Restore(const std::string& 
   }
   Edit edit = Diff(doc_.skeleton(), target);
   edit.next_id = NodeId{0};  // ids never go back; the current next id stays
+  if (edit.empty()) {
+    // The document already holds that skeleton: like any empty result, this
+    // commits nothing (the reply's revision is the current one).
+    v1::RestoreRevisionResponse r;
+    r.set_revision(doc_.revision());
+    return r;
+  }
   SKL_ASSIGN_OR_RETURN(PreparedCommit p, doc_.PrepareCommit(user, std::move(edit), "restore"));
   CommitDelta delta(p.edit);
   v1::RestoreRevisionResponse r;

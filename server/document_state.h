@@ -207,6 +207,10 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
                  const std::string& kind, const std::string& request_id,
                  const std::string& response, const std::function<Status()>& stop,
                  std::optional<std::uint64_t> of_revision = std::nullopt);
+  // Keeps a request id's reply for retries (REQUIRES: state_mu_ held
+  // exclusively); the oldest of more than 1000 are forgotten.
+  void RememberRequestLocked(const std::string& user, const std::string& request_id,
+                             const std::string& response);
   void PublishPresence();
   void PublishComment(v1::CommentEvent::Kind kind, const v1::Comment& c, const std::string& user);
   v1::Selection SelectionOf(const std::string& user) const;  // REQUIRES: state_mu_ held

@@ -128,6 +128,7 @@ Status Registry::Delete(const std::string& id, const std::string& user) {
   {
     std::lock_guard lock(mu_);
     loaded_.erase(id);
+    RebalanceHistoryLocked();  // the others share what it held
   }
   doc->CloseWatchers();
   return Status::Ok();

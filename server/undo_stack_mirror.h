@@ -10,9 +10,9 @@
 // go in bulk (one StackChange::kDeleteThrough per kStaleRows dropped steps
 // instead of one deletion per commit), and a loader keeps only a stack's
 // newest steps (Document::RestoreHistory), so the stale rows are the oldest.
-// (A gap: once an undo leaves a stack with stale rows shorter than full, a
-// loader takes some stale rows for live ones; the disabled test in
-// tests/server/undo_stack_mirror_test.cc shows it.)
+// A pop deletes a stack's stale rows at once: the stack is no longer full,
+// and a loader keeping the newest rows up to the depth would take them for
+// live ones.
 //
 // A commit's changes are computed on a copy (Mirror), written with the commit
 // and adopted (Adopt) only once the commit is durable: a refused or failed

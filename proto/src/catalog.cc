@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cctype>
+#include <unordered_map>
 
 // The serialized FileDescriptorSet of proto/skeletonlab/v1/*.proto with their
 // comments (protoc --include_source_info), generated at build time.
@@ -96,10 +97,14 @@ const Operation* FindOperation(std::string_view name) {
 }
 
 const Operation* OperationOf(const Command& command) {
-  if (command.op_case() == Command::OP_NOT_SET) return nullptr;
-  for (const Operation& op : Operations())
-    if (op.field->number() == static_cast<int>(command.op_case())) return &op;
-  return nullptr;
+  // By field number: every command of every batch looks its operation up.
+  static const std::unordered_map<int, const Operation*> kByNumber = [] {
+    std::unordered_map<int, const Operation*> m;
+    for (const Operation& op : Operations()) m[op.field->number()] = &op;
+    return m;
+  }();
+  auto it = kByNumber.find(static_cast<int>(command.op_case()));
+  return it == kByNumber.end() ? nullptr : it->second;
 }
 
 const ParamInfo& ParamOf(const pb::FieldDescriptor* field) {

@@ -432,6 +432,12 @@ def test_restore(cli, small_doc):
     assert (top["kind"], top["of_revision"]) == ("restore", 0)
     r = cli.run("log", small_doc, json_out=False)
     assert "restore of revision 0 (import)" in r.out, r.out
+    # Restoring what the document already holds commits nothing.
+    j = cli.ok("restore", small_doc, "2")
+    assert j["revision"] == 2 and j["added"] == [] and j["removed"] == []
+    assert cli.ok("info", small_doc)["revision"] == 2
+    r = cli.run("restore", small_doc, "0", json_out=False)
+    assert r.rc == 0 and "nothing changed: revision 2 already holds revision 0" in r.out, repr(r)
     err, r = cli.refused("restore", small_doc, "99", code="NOT_FOUND")
     cli.usage("restore", small_doc, "last")
 

@@ -12,8 +12,6 @@ from conftest import (chain_nodes, close_to, data_path, expect_replica_matches_s
                       star_nodes)
 
 
-
-
 # ------------------------------------------------------------------ documents
 
 def test_connect_uses_environment_and_reports_health(server, monkeypatch):
@@ -604,10 +602,15 @@ def test_history_and_restore(star):
     assert len(star.history(limit=2)) == 2
     with_deltas = star.history(include_deltas=True)
     assert with_deltas[2].delta.changed == [3]
-    old = star.skeleton(revision=1)
+    # The undo brought back revision 1's skeleton: restoring it changes
+    # nothing and is not a revision.
     r = star.restore(1)
+    assert r.revision == 3 and r.delta.empty
+    assert len(star.history()) == 4
+    old = star.skeleton(revision=0)
+    r = star.restore(0)
     assert r.revision == 4
-    assert (star.history()[0].kind, star.history()[0].of_revision) == ("restore", 1)
+    assert (star.history()[0].kind, star.history()[0].of_revision) == ("restore", 0)
     assert dict(star.nodes) == dict(old.nodes)
     with pytest.raises(skeletonlab.NotFound):
         star.restore(99)

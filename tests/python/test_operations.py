@@ -41,8 +41,6 @@ def ops():
     return Recorder()
 
 
-
-
 def expected_parameters(field):
     """[(name, default)] from the field's python_signature, read independently."""
     info = field.GetOptions().Extensions[options_pb2.operation]

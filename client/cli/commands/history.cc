@@ -70,6 +70,9 @@ int RunRestore(Context& ctx, const ParsedArgs& a) {
     Json j{{"revision", r->revision()}, {"restored", req.revision()}};
     AddDeltaJson(r->delta(), &j);
     PrintJson(ctx, j);
+  } else if (DeltaEmpty(r->delta())) {
+    *ctx.out << "nothing changed: revision " << r->revision() << " already holds revision "
+             << req.revision() << "'s skeleton\n";
   } else {
     *ctx.out << "revision " << r->revision() << ": restored revision " << req.revision() << "; "
              << DeltaSummary(r->delta()) << "\n";

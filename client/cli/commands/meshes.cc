@@ -32,6 +32,14 @@ void PrintMeshHuman(Context& ctx, const v1::Mesh& m) {
            << "\n";
 }
 
+// A mesh as --json or as text.
+void PrintMesh(Context& ctx, const v1::Mesh& m) {
+  if (ctx.json)
+    PrintJson(ctx, MeshJson(m));
+  else
+    PrintMeshHuman(ctx, m);
+}
+
 // Also accepts the mesh as a file, which is uploaded first.
 bool LooksLikeMeshId(const std::string& s) {
   return s.size() >= 8 && std::all_of(s.begin(), s.end(), [](char c) {
@@ -55,10 +63,7 @@ client::Result<std::string> MeshArgument(Context& ctx, const std::string& arg,
 int RunMeshUpload(Context& ctx, const ParsedArgs& a) {
   auto r = Upload(ctx, a.positionals[0]);
   if (!r.ok()) return Refused(ctx, r.error());
-  if (ctx.json)
-    PrintJson(ctx, MeshJson(*r));
-  else
-    PrintMeshHuman(ctx, *r);
+  PrintMesh(ctx, *r);
   return kExitOk;
 }
 
@@ -104,10 +109,7 @@ int RunMeshInfo(Context& ctx, const ParsedArgs& a) {
   if (!a.positionals.empty()) req.set_mesh(a.positionals[0]);
   auto r = ctx.client->GetMesh(req, ctx.Call());
   if (!r.ok()) return Refused(ctx, r.error());
-  if (ctx.json)
-    PrintJson(ctx, MeshJson(*r));
-  else
-    PrintMeshHuman(ctx, *r);
+  PrintMesh(ctx, *r);
   return kExitOk;
 }
 

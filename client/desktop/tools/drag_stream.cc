@@ -121,8 +121,10 @@ void DragStream::Flush() {
         if (!self) return;
         self->in_flight_ = false;
         if (!r.ok()) {
-          // The server keeps what it accepted; so does the preview.
-          self->failed_ = true;
+          // The server keeps what it accepted; so does the preview. A drag
+          // stops there; a slide dialog stays open, so the next position of
+          // its slider is sent again (as before the streamers were one).
+          if (self->kind_ != Kind::kSlide) self->failed_ = true;
           self->total_t_ = self->sent_t_;
           self->total_q_ = self->sent_q_;
           self->total_s_ = self->sent_s_;

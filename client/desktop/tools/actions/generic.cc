@@ -139,6 +139,10 @@ std::vector<v1::Command> Commands(ActionContext& c, const v1::Operation& op,
   bool per_branch = false;
   for (int i = 0; i < m->field_count(); ++i)
     if (IsLink(m->field(i)) && !m->field(i)->is_repeated()) per_branch = true;
+  if (per_branch && branches.empty()) {
+    c.NeedBranches(what);
+    return {};
+  }
   std::vector<v1::Command> out;
   for (std::size_t b = 0; b < (per_branch ? branches.size() : 1); ++b) {
     v1::Command cmd;

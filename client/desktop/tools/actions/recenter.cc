@@ -21,7 +21,12 @@ void Run(ActionContext& c) {
   d->AddOptionalInt(QStringLiteral("rays"), QStringLiteral("Rays (iterative)"), 16, 2, 4096,
                     QStringLiteral("default (16)"));
   d->AddOptionalInt(QStringLiteral("iterations"), QStringLiteral("Iterations (iterative)"), 1, 1,
-                    1000, QStringLiteral("default (1)"));
+                    1000, QStringLiteral("default (until converged)"));
+  d->AddOptionalDouble(QStringLiteral("convergence"),
+                       QStringLiteral("Converged below (x radius, iterative)"), 0.01, 0, 1,
+                       QStringLiteral("default (0.01)"), 4);
+  d->AddOptionalInt(QStringLiteral("max_passes"), QStringLiteral("At most passes (iterative)"), 100,
+                    1, 100000, QStringLiteral("default (100)"));
   d->AddOptionalDouble(QStringLiteral("z"), QStringLiteral("Z-score limit (SQEM)"), 1.96, 0, 100,
                        QStringLiteral("default (1.96)"), 3);
   d->AddBool(QStringLiteral("radii"), QStringLiteral("Update radii"), true);
@@ -35,6 +40,8 @@ void Run(ActionContext& c) {
     if (!n.empty() && d->Choice(QStringLiteral("scope")) == 0) AddNodes(op, n);
     if (auto r = d->OptionalInt(QStringLiteral("rays"))) op->set_rays(std::uint32_t(*r));
     if (auto i = d->OptionalInt(QStringLiteral("iterations"))) op->set_iterations(std::uint32_t(*i));
+    if (auto v = d->OptionalDouble(QStringLiteral("convergence"))) op->set_convergence(*v);
+    if (auto m = d->OptionalInt(QStringLiteral("max_passes"))) op->set_max_passes(std::uint32_t(*m));
     if (auto z = d->OptionalDouble(QStringLiteral("z"))) op->set_z_score_limit(*z);
     op->set_update_radii(d->Bool(QStringLiteral("radii")));
     op->set_protect_branching_zones(d->Bool(QStringLiteral("protect")));
