@@ -2,6 +2,7 @@
 
 #include "convert/convert.h"
 #include "skeletonlab/ops/add_node.h"
+#include "skeletonlab/ops/annotate.h"
 #include "skeletonlab/ops/approximate.h"
 #include "skeletonlab/ops/articulation.h"
 #include "skeletonlab/ops/cleanup_clusters.h"
@@ -213,9 +214,36 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
       b.run = Bind(p, ops::SetArticulation);
       break;
     }
+    case Command::kSetType: {
+      ops::SetTypeParams p;
+      p.nodes = Ids(c.set_type().nodes());
+      p.type = c.set_type().type();
+      b.run = Bind(p, ops::SetType);
+      break;
+    }
+    case Command::kTag:
+    case Command::kUntag: {
+      const bool add = c.op_case() == Command::kTag;
+      ops::TagParams p;
+      p.nodes = Ids(add ? c.tag().nodes() : c.untag().nodes());
+      p.tag = add ? c.tag().tag() : c.untag().tag();
+      p.add = add;
+      b.run = Bind(p, ops::SetTag);
+      break;
+    }
+    case Command::kLock:
+    case Command::kUnlock: {
+      const bool lock = c.op_case() == Command::kLock;
+      ops::LockParams p;
+      p.nodes = Ids(lock ? c.lock().nodes() : c.unlock().nodes());
+      p.locked = lock;
+      b.run = Bind(p, ops::SetLock);
+      break;
+    }
     case Command::kPrune: {
       ops::PruneParams p;
       SKL_ASSIGN_OR_RETURN(p.branch, Branch(c, c.prune().branch(), c.prune().has_branch()));
+      p.protect = ProtectionFromProto(c.prune().has_protect_types(), c.prune().protect_types());
       b.run = Bind(p, ops::Prune);
       break;
     }
@@ -228,6 +256,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
                           : m.policy() == v1::RemoveBranchOp::KEEP_END
                               ? ops::InternalBranchPolicy::kKeepEnd
                               : ops::InternalBranchPolicy::kMergeMidpoint;
+      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
       b.run = Bind(p, ops::RemoveBranch);
       break;
     }
@@ -236,6 +265,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
       ops::RemoveSpuriousParams p;
       SKL_ASSIGN_OR_RETURN(p.branches, Links(m.branches()));
       if (m.has_scale()) p.scale = m.scale();
+      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
       b.run = Bind(p, ops::RemoveSpurious);
       break;
     }
@@ -263,6 +293,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
               .WithReason("NO_TARGET");
       }
       p.curve = m.smooth_curve() ? ops::ResampleCurve::kCatmullRom : ops::ResampleCurve::kPolyline;
+      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
       b.run = Bind(p, ops::Resample);
       break;
     }
@@ -277,6 +308,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
                      : ops::ApproximateMethod::kDouglasPeucker;
       if (m.has_tolerance()) p.tolerance = m.tolerance();
       if (m.has_scale()) p.scale = m.scale();
+      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
       b.run = Bind(p, ops::Approximate);
       break;
     }
@@ -287,12 +319,14 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
       if (m.has_iterations()) p.iterations = static_cast<int>(m.iterations());
       if (m.has_strength()) p.strength = m.strength();
       p.radii = m.radii();
+      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
       b.run = Bind(p, ops::Smooth);
       break;
     }
     case Command::kCleanupClusters: {
       ops::CleanupClustersParams p;
       if (c.cleanup_clusters().has_scale()) p.scale = c.cleanup_clusters().scale();
+      p.protect = ProtectionFromProto(c.cleanup_clusters().has_protect_types(), c.cleanup_clusters().protect_types());
       b.run = Bind(p, ops::CleanupClusters);
       break;
     }

@@ -42,6 +42,16 @@ void FillCounts(const Skeleton& s, v1::Document* d) {
   kc->set_branching(k.branching);
   kc->set_articulation(k.articulation);
   kc->set_isolated(k.isolated);
+  // Annotations: nodes per type (only the types present), per tag, locked.
+  auto* types = d->mutable_types();
+  auto* tags = d->mutable_tags();
+  std::uint64_t locked = 0;
+  s.ForEachNode([&](const Node& n) {
+    ++(*types)[n.type];
+    for (const std::string& t : n.tags.items()) ++(*tags)[t];
+    locked += n.locked ? 1 : 0;
+  });
+  d->set_locked(locked);
 }
 
 // After a large operation the allocator keeps the freed pages (a 1 000 000-node

@@ -32,11 +32,12 @@ StatusOr<SelectionRequest> SelectionRequestOf(const v1::SetSelectionRequest& r) 
     default: req.mode = SelectMode::kReplace; break;
   }
   int targets = (r.nodes_size() > 0) + (r.branches_size() > 0) +
-                (r.kind() != v1::NODE_KIND_UNSPECIFIED) + r.all() + r.all_branches() + r.none();
+                (r.kind() != v1::NODE_KIND_UNSPECIFIED) + r.all() + r.all_branches() + r.none() +
+                r.has_type() + !r.tag().empty();
   if (targets > 1)
     return Status::InvalidArgument(
-               "a selection request names one target: nodes, branches, a kind, all, "
-               "all branches or none")
+               "a selection request names one target: nodes, branches, a kind, a type, a tag, "
+               "all, all branches or none")
         .WithReason("SEVERAL_TARGETS");
   if (r.none() || targets == 0) {
     req.target = SelectTarget::kNone;
@@ -59,6 +60,12 @@ StatusOr<SelectionRequest> SelectionRequestOf(const v1::SetSelectionRequest& r) 
       case v1::NODE_KIND_ISOLATED: req.kind = SelectKind::kIsolated; break;
       default: return Status::InvalidArgument("unknown node kind").WithReason("BAD_KIND");
     }
+  } else if (r.has_type()) {
+    req.target = SelectTarget::kType;
+    req.type = r.type();
+  } else if (!r.tag().empty()) {
+    req.target = SelectTarget::kTag;
+    req.tag = r.tag();
   } else if (r.all()) {
     req.target = SelectTarget::kAllNodes;
   } else {

@@ -3,6 +3,7 @@
 #include <algorithm>
 
 #include "skeletonlab/graph/validate.h"
+#include "skeletonlab/io/report.h"
 #include "skeletonlab/text/utf8.h"
 
 namespace skeletonlab::server {
@@ -21,6 +22,9 @@ Node FromProto(const v1::Node& n) {
   out.position = FromProto(n.position());
   out.radius = n.radius();
   out.articulation = n.articulation();
+  out.type = n.type();
+  out.locked = n.locked();
+  if (n.tags_size() > 0) out.tags = TagSet(std::vector<std::string>(n.tags().begin(), n.tags().end()));
   return out;
 }
 
@@ -29,6 +33,16 @@ void ToProto(const Node& n, v1::Node* out) {
   ToProto(n.position, out->mutable_position());
   out->set_radius(n.radius);
   out->set_articulation(n.articulation);
+  if (n.type != kUndefinedType) out->set_type(n.type);
+  for (const std::string& t : n.tags.items()) out->add_tags(t);
+  if (n.locked) out->set_locked(true);
+}
+
+Protection ProtectionFromProto(bool has, const v1::TypeSet& types) {
+  if (!has) return Protection{};
+  Protection p = Protection::LocksOnly();
+  p.types.assign(types.types().begin(), types.types().end());
+  return p;
 }
 
 void ToProto(const Link& l, v1::Link* out) {
@@ -83,9 +97,15 @@ void ToProto(const Skeleton& s, v1::Skeleton* out) {
   s.ForEachNode([&](const Node& n) { ToProto(n, out->add_nodes()); });
   s.ForEachLink([&](Link l) { ToProto(l, out->add_links()); });
   out->set_next_id(Value(s.next_id()));
+  if (!s.header().empty()) out->set_header(s.header());
 }
 
 StatusOr<Skeleton> FromProto(const v1::Skeleton& in) {
+  if (in.header().size() > kMaxHeaderBytes)
+    return Status::InvalidArgument("the skeleton's header is " + std::to_string(in.header().size()) +
+                                   " bytes long, more than the " +
+                                   std::to_string(kMaxHeaderBytes) + " a document keeps")
+        .WithReason("HEADER_TOO_LONG");
   Skeleton s;
   s.Reserve(static_cast<std::size_t>(in.nodes_size()));
   for (const v1::Node& n : in.nodes()) {
@@ -111,6 +131,7 @@ StatusOr<Skeleton> FromProto(const v1::Skeleton& in) {
     s.SetNode(node);
   }
   s.ReserveIdsBelow(NodeId{in.next_id()});
+  s.set_header(in.header());
   return s;
 }
 
@@ -119,6 +140,7 @@ void ToProto(const OpReport& r, std::string_view op, v1::OpReport* out) {
   out->set_summary(r.summary);
   for (NodeId n : r.nodes) out->add_nodes(Value(n));
   for (const Link& l : r.branches) ToProto(l, out->add_branches());
+  for (NodeId n : r.kept) out->add_kept(Value(n));
   for (const auto& [name, value] : r.values) {
     v1::NamedValue* nv = out->add_values();
     nv->set_name(name);

@@ -25,6 +25,10 @@ void ToProto(const Vec3& v, v1::Vec3* out);
 Node FromProto(const v1::Node& n);
 void ToProto(const Node& n, v1::Node* out);
 
+// An automatic operation's `protect_types`: unset (has == false) is the
+// default (somas); a set TypeSet, empty included, is exactly its types.
+Protection ProtectionFromProto(bool has, const v1::TypeSet& types);
+
 void ToProto(const Link& l, v1::Link* out);
 // INVALID_ARGUMENT for a self-link; the ends are put in order.
 StatusOr<Link> FromProto(const v1::Link& l);

@@ -15,6 +15,8 @@ StatusOr<OpResult> RunCommand(const BatchCommand& command, const Skeleton& s) {
     // Ids are the one resource an edit consumes from the document itself:
     // running out is a refusal of the command, never a wrapped id.
     if (r.ok()) SKL_RETURN_IF_ERROR(CheckIdRoom(r->edit));
+    // A locked node keeps its place whatever the command (edit.h, CheckLocks).
+    if (r.ok()) SKL_RETURN_IF_ERROR(CheckLocks(r->edit));
     return r;
   } catch (const Interrupted& i) {
     return i.status;  // cancelled, past its deadline, shutting down, over budget

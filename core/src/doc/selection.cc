@@ -177,6 +177,16 @@ StatusOr<SelectionStep> Selection::Apply(const Skeleton& s, const SelectionReque
       apply_nodes(r);
       break;
     }
+    case SelectTarget::kType:
+    case SelectTarget::kTag: {
+      std::unordered_set<NodeId> r;
+      const bool by_type = request.target == SelectTarget::kType;
+      s.ForEachNode([&](const Node& n) {
+        if (by_type ? n.type == request.type : n.tags.contains(request.tag)) r.insert(n.id);
+      });
+      apply_nodes(r);
+      break;
+    }
     case SelectTarget::kAllNodes: {
       std::unordered_set<NodeId> r;
       r.reserve(s.NodeCount());

@@ -157,6 +157,27 @@ Status CheckIdRoom(const Edit& e) {
   return Status::Ok();
 }
 
+Status CheckLocks(const Edit& e) {
+  std::vector<NodeId> locked;
+  for (const Node& n : e.removed_nodes)
+    if (n.locked) locked.push_back(n.id);
+  for (const NodeChange& c : e.changed_nodes)
+    if (c.before.locked && !c.before.SameGeometry(c.after)) locked.push_back(c.before.id);
+  if (locked.empty()) return Status::Ok();
+  std::sort(locked.begin(), locked.end());
+  std::string list;
+  for (std::size_t i = 0; i < locked.size() && i < 10; ++i)
+    list += (i ? ", " : "") + ToString(locked[i]);
+  if (locked.size() > 10) list += ", ...";
+  const bool one = locked.size() == 1;
+  return Status::FailedPrecondition(
+             std::string(one ? "node " : "nodes ") + list + (one ? " is" : " are") +
+             " locked: the edit would move, resize or remove " + (one ? "it" : "them") +
+             " (unlock first)")
+      .WithReason("NODE_LOCKED")
+      .WithNodes(std::move(locked));
+}
+
 Edit Inverse(const Edit& e) {
   Edit inv;
   inv.added_nodes = e.removed_nodes;

@@ -47,7 +47,8 @@ EditBuilder::Entry& EditBuilder::Touch(NodeId id) {
   return over_.emplace(id, std::move(e)).first->second;
 }
 
-NodeId EditBuilder::AddNode(const Vec3& position, double radius, bool articulation) {
+NodeId EditBuilder::AddNode(const Vec3& position, double radius, bool articulation,
+                            std::uint32_t type) {
   PollInterrupt();
   NodeId id = next_id_;
   if (Value(id) >= kNodeIdLimit) past_id_limit_ = true;
@@ -65,6 +66,7 @@ NodeId EditBuilder::AddNode(const Vec3& position, double radius, bool articulati
   n.position = position;
   n.radius = radius;
   n.articulation = articulation;
+  n.type = type;
   e.node = n;
   over_[id] = std::move(e);
   return id;
@@ -94,6 +96,12 @@ void EditBuilder::SetRadius(NodeId id, double r) {
 void EditBuilder::SetArticulation(NodeId id, bool on) {
   Node n = Get(id);
   n.articulation = on;
+  SetNode(n);
+}
+
+void EditBuilder::SetType(NodeId id, std::uint32_t type) {
+  Node n = Get(id);
+  n.type = type;
   SetNode(n);
 }
 

@@ -13,6 +13,9 @@ std::string ToString(const Node& n) {
   os.precision(17);
   os << "node " << Value(n.id) << " (" << n.position.x() << ", " << n.position.y() << ", "
      << n.position.z() << ") r=" << n.radius << (n.articulation ? " articulation" : "");
+  if (n.type != kUndefinedType) os << " type=" << n.type;
+  if (!n.tags.empty()) os << " tags=[" << n.tags.Join() << "]";
+  if (n.locked) os << " locked";
   return os.str();
 }
 
@@ -29,6 +32,18 @@ Status ValidateNodeValues(const Node& n) {
     return Status::InvalidArgument("node " + ToString(n.id) + " has a negative radius")
         .WithReason("NEGATIVE_RADIUS")
         .WithNodes({n.id});
+  if (n.tags.size() > kMaxTagsPerNode)
+    return Status::InvalidArgument("node " + ToString(n.id) + " has more than " +
+                                   std::to_string(kMaxTagsPerNode) + " tags")
+        .WithReason("BAD_TAG")
+        .WithNodes({n.id});
+  for (const std::string& t : n.tags.items()) {
+    Status st = ValidateTag(t);
+    if (!st.ok())
+      return Status::InvalidArgument("node " + ToString(n.id) + ": " + st.message())
+          .WithReason("BAD_TAG")
+          .WithNodes({n.id});
+  }
   return Status::Ok();
 }
 

@@ -8,6 +8,7 @@ add_library(skeletonlab_core_io STATIC
   export_util.cc
   file.cc
   format.cc
+  header_text.cc
   json.cc
   native_json_format.cc
   obj_format.cc

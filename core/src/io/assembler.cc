@@ -79,6 +79,17 @@ Status SkeletonAssembler::AddNode(const Node& node, std::int64_t line) {
     AppendDouble(&m, node.radius);
     return LineError(line, kNegativeRadius, std::move(m));
   }
+  if (!node.tags.empty()) {
+    if (node.tags.size() > kMaxTagsPerNode)
+      return LineError(line, kBadTag,
+                       "node " + ToString(node.id) + " has " + std::to_string(node.tags.size()) +
+                           " tags, more than " + std::to_string(kMaxTagsPerNode))
+          .WithNodes({node.id});
+    for (const std::string& tag : node.tags.items())
+      if (Status st = ValidateTag(tag); !st.ok())
+        return LineError(line, kBadTag, "node " + ToString(node.id) + ": " + st.message())
+            .WithNodes({node.id});
+  }
   if (Value(node.id) >= kNodeIdLimit)
     return IdsExhaustedError(line, "node id " + ToString(node.id) +
                                        " leaves no room for new nodes: ids must be below 2^62 (" +
@@ -286,6 +297,46 @@ StatusOr<ImportResult> SkeletonAssembler::Finish(SkeletonFormat format, const Op
   }
   std::vector<FlagRequest>().swap(articulations_);
 
+  // Annotations given apart from the nodes.
+  auto missing_annotation = [&](std::int64_t line) {
+    log_->Add(repair_kind::kMissingNodeAnnotations,
+              "types, tags or locks given to nodes that do not exist, dropped", line);
+  };
+  for (const TypeRequest& t : types_) {
+    std::uint32_t i = index.Find(t.id);
+    if (i == kNone32) {
+      missing_annotation(t.line);
+      continue;
+    }
+    nodes_[i].type = t.type;
+  }
+  for (const TagRequest& t : tags_) {
+    std::uint32_t i = index.Find(t.id);
+    if (i == kNone32) {
+      missing_annotation(t.line);
+      continue;
+    }
+    TagSet& tags = nodes_[i].tags;
+    if (tags.insert(t.tag) && tags.size() > kMaxTagsPerNode) {
+      Status s = LineError(t.line, kBadTag,
+                           "node " + ToString(nodes_[i].id) + " has more than " +
+                               std::to_string(kMaxTagsPerNode) + " tags");
+      s.WithNodes({nodes_[i].id});
+      return s;
+    }
+  }
+  for (const FlagRequest& f : locks_) {
+    std::uint32_t i = index.Find(f.id);
+    if (i == kNone32) {
+      missing_annotation(f.line);
+      continue;
+    }
+    nodes_[i].locked = true;
+  }
+  std::vector<TypeRequest>().swap(types_);
+  std::vector<TagRequest>().swap(tags_);
+  std::vector<FlagRequest>().swap(locks_);
+
   // Isolated nodes and zero radii.
   std::size_t isolated = 0, zero = 0;
   for (std::size_t i = 0; i < n; ++i) {
@@ -316,7 +367,7 @@ StatusOr<ImportResult> SkeletonAssembler::Finish(SkeletonFormat format, const Op
   Skeleton& s = result.skeleton;
   s.Reserve(n);
   for (const Node& node : nodes_) {
-    Status st = s.AddNode(node);
+    Status st = s.AddNode(node);  // values checked by AddNode() above
     SKL_CHECK(st.ok());
   }
   for (auto [lo, hi] : unique) {

@@ -6,7 +6,9 @@
 
 #include <cstdint>
 #include <optional>
+#include <string>
 #include <string_view>
+#include <utility>
 #include <vector>
 
 #include "io/populated_vector.h"
@@ -53,10 +55,12 @@ class SkeletonAssembler {
   // Capacity hints; capped by the caller to what the input can hold.
   void Reserve(std::size_t nodes, std::size_t link_requests);
 
-  // Adds a node. INVALID_ARGUMENT (with `line`) for non-finite values or a
-  // negative radius, RESOURCE_EXHAUSTED (IDS_EXHAUSTED) for an id not below
-  // kNodeIdLimit. A repeated id is refused by Finish() (DUPLICATE_ID, with the
-  // line of the later node).
+  // Adds a node with its values and annotations (type, tags, lock).
+  // INVALID_ARGUMENT (with `line`) for non-finite values, a negative radius or
+  // bad tags (BAD_TAG: ValidateTag, more than kMaxTagsPerNode),
+  // RESOURCE_EXHAUSTED (IDS_EXHAUSTED) for an id not below kNodeIdLimit. A
+  // repeated id is refused by Finish() (DUPLICATE_ID, with the line of the
+  // later node).
   Status AddNode(const Node& node, std::int64_t line);
 
   // Asks for link a-b (node ids), resolved in Finish().
@@ -70,16 +74,29 @@ class SkeletonAssembler {
   void RequestArticulation(std::uint64_t id, std::int64_t line) {
     articulations_.push_back({id, line});
   }
+  // Annotations a file gives apart from the node records (`.skel` extension
+  // lines), applied in Finish() on top of the node's own: a later type
+  // replaces an earlier one, tags add up. Requests for nodes that do not exist
+  // are dropped and reported (MISSING_NODE_ANNOTATIONS). REQUIRES: `tag`
+  // passes ValidateTag.
+  void RequestType(std::uint64_t id, std::uint32_t type, std::int64_t line) {
+    types_.push_back({id, line, type});
+  }
+  void RequestTag(std::uint64_t id, std::string tag, std::int64_t line) {
+    tags_.push_back({id, line, std::move(tag)});
+  }
+  void RequestLock(std::uint64_t id, std::int64_t line) { locks_.push_back({id, line}); }
   // The next id the file records (native JSON, `.skel` extension line).
   void RequestNextId(std::uint64_t next, std::int64_t line) {
     next_id_ = next;
     next_id_line_ = line;
   }
 
-  // Resolves links and flags, notes isolated nodes and zero radii, builds the
-  // skeleton and its report (format, counts, components, the log's items).
-  // RESOURCE_EXHAUSTED (IDS_EXHAUSTED, the line of the request) for a next id
-  // above kNodeIdLimit.
+  // Resolves links, flags and annotations, notes isolated nodes and zero radii,
+  // builds the skeleton and its report (format, counts, components, the log's
+  // items). RESOURCE_EXHAUSTED (IDS_EXHAUSTED, the line of the request) for a
+  // next id above kNodeIdLimit; INVALID_ARGUMENT (BAD_TAG, the line of the
+  // request) when tag requests give a node more than kMaxTagsPerNode tags.
   // Everything but the final Skeleton is computed on dense indices: no hash
   // lookups for dense ids, no comparison sort of the links. O(n + m) expected.
   StatusOr<ImportResult> Finish(SkeletonFormat format, const Options& options);
@@ -94,6 +111,16 @@ class SkeletonAssembler {
     std::uint64_t id;
     std::int64_t line;
   };
+  struct TypeRequest {
+    std::uint64_t id;
+    std::int64_t line;
+    std::uint32_t type;
+  };
+  struct TagRequest {
+    std::uint64_t id;
+    std::int64_t line;
+    std::string tag;
+  };
   static std::uint32_t ClampLine(std::int64_t line) {
     return static_cast<std::uint32_t>(line < 0 ? 0 : (line > 0xffffffffll ? 0xffffffffll : line));
   }
@@ -103,6 +130,9 @@ class SkeletonAssembler {
   PopulatedVector<std::uint32_t> node_lines_;
   PopulatedVector<LinkRequest> links_;
   std::vector<FlagRequest> articulations_;
+  std::vector<TypeRequest> types_;
+  std::vector<TagRequest> tags_;
+  std::vector<FlagRequest> locks_;
   std::optional<std::uint64_t> next_id_;
   std::int64_t next_id_line_ = 0;
 };

@@ -40,6 +40,16 @@ class VertexIndex {
 void AddLostRadii(const Skeleton& s, ExportReport* report);
 // "articulation flags" when any node has one.
 void AddLostArticulations(const Skeleton& s, ExportReport* report);
+// "tags" (nodes with tags) and "locks" (locked nodes), each when any node has
+// one: formats that keep types only (SWC).
+void AddLostTags(const Skeleton& s, ExportReport* report);
+void AddLostLocks(const Skeleton& s, ExportReport* report);
+// "types" (nodes whose type is not 0), "tags" and "locks", each when any node
+// has one, in one pass: formats that hold no annotations.
+void AddLostAnnotations(const Skeleton& s, ExportReport* report);
+// "header" when the skeleton has one (Skeleton::header), for formats that do
+// not write it.
+void AddLostHeader(const Skeleton& s, ExportReport* report);
 // "next id" when next_id() is above the largest id + 1 (a reload would give an
 // id that was already given once). `sorted_ids`: s.SortedIds().
 void AddLostNextId(const Skeleton& s, const std::vector<NodeId>& sorted_ids, ExportReport* report);
@@ -47,7 +57,7 @@ void AddLostNextId(const Skeleton& s, const std::vector<NodeId>& sorted_ids, Exp
 // nodes written in `order` do not already have the ids 0, 1, 2, ...
 void AddLostIds(const std::vector<NodeId>& order, ExportReport* report);
 // What every format that writes `index` loses besides the radii: articulation
-// flags, node ids and the next id.
+// flags, annotations (types, tags, locks), the header, node ids and the next id.
 void AddLostIndexed(const Skeleton& s, const VertexIndex& index, ExportReport* report);
 
 }  // namespace skeletonlab::io_internal

@@ -400,7 +400,8 @@ bool Literal(const char*& p, const char* end, std::string_view lit) {
 
 }  // namespace
 
-bool JsonReader::TryCanonicalNode(std::uint64_t* id, double xyzr[4], bool* articulation) {
+bool JsonReader::TryCanonicalNode(std::uint64_t* id, double xyzr[4], bool* articulation,
+                                  std::uint32_t* type, bool* locked) {
   SkipSpace();
   const char* p = text_.data() + pos_;
   const char* end = text_.data() + text_.size();
@@ -411,13 +412,19 @@ bool JsonReader::TryCanonicalNode(std::uint64_t* id, double xyzr[4], bool* artic
     if (!Literal(p, end, kKeys[k])) return false;
     if (!(p = CanonicalNumber(p, end, &xyzr[k]))) return false;
   }
-  if (Literal(p, end, ",\"articulation\":true}")) {
-    *articulation = true;
-  } else if (Literal(p, end, ",\"articulation\":false}") || Literal(p, end, "}")) {
-    *articulation = false;
-  } else {
-    return false;
+  bool flag = Literal(p, end, ",\"articulation\":true");
+  if (!flag) Literal(p, end, ",\"articulation\":false");
+  std::uint64_t t = 0;
+  if (Literal(p, end, ",\"type\":")) {
+    if (p >= end || *p == '-' || !(p = CanonicalNumber(p, end, &t)) || t > 0xffffffffu)
+      return false;
   }
+  bool lock = Literal(p, end, ",\"locked\":true");
+  if (!lock) Literal(p, end, ",\"locked\":false");
+  if (!Literal(p, end, "}")) return false;
+  *articulation = flag;
+  *type = static_cast<std::uint32_t>(t);
+  *locked = lock;
   pos_ = static_cast<std::size_t>(p - text_.data());
   return true;
 }

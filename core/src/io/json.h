@@ -57,12 +57,16 @@ class JsonReader {
 
   // Fast paths for the exact text the native writer produces. Each tries to
   // read, at the current position (after whitespace), one canonical value:
-  //   {"id":N,"x":X,"y":Y,"z":Z,"r":R,"articulation":B}   (node)
-  //   [A,B]                                               (link)
+  //   {"id":N,"x":X,"y":Y,"z":Z,"r":R,"articulation":B,"type":T,"locked":L}
+  //                          (node; articulation, type and locked optional,
+  //                          absent ones false / 0; a node with tags is not
+  //                          canonical)
+  //   [A,B]                  (link)
   // On success the value is consumed and true returned; otherwise nothing is
   // consumed and the caller reads the value with the general calls above (which
   // also produce the errors). Numbers follow JSON's grammar.
-  bool TryCanonicalNode(std::uint64_t* id, double xyzr[4], bool* articulation);
+  bool TryCanonicalNode(std::uint64_t* id, double xyzr[4], bool* articulation, std::uint32_t* type,
+                        bool* locked);
   bool TryCanonicalPair(std::uint64_t* a, std::uint64_t* b);
 
  private:

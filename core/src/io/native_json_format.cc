@@ -1,9 +1,11 @@
 #include "skeletonlab/io/native_json_format.h"
 
+#include <limits>
 #include <vector>
 
 #include "io/assembler.h"
 #include "io/export_util.h"
+#include "io/header_text.h"
 #include "io/json.h"
 #include "io/text_scan.h"
 
@@ -24,6 +26,34 @@ void Ignored(RepairLog* log, JsonReader& json) {
   log->Add(repair_kind::kIgnoredFields, "unknown members, skipped", json.line());
 }
 
+// A node's "tags": an array of strings, each a valid tag (BAD_TAG with its
+// line otherwise), at most kMaxTagsPerNode once repeats are merged.
+Status ReadTags(JsonReader& json, TagSet* tags) {
+  json.Peek();
+  const std::int64_t line = json.line();
+  SKL_RETURN_IF_ERROR(json.BeginArray());
+  std::vector<std::string> items;
+  bool more;
+  while (true) {
+    SKL_RETURN_IF_ERROR(json.NextElement(&more));
+    if (!more) break;
+    json.Peek();
+    const std::int64_t at = json.line();
+    std::string tag;
+    SKL_RETURN_IF_ERROR(json.ReadString(&tag));
+    if (Status st = ValidateTag(tag); !st.ok())
+      return io_internal::LineError(at, io_internal::kBadTag, st.message());
+    items.push_back(std::move(tag));
+  }
+  TagSet set(std::move(items));
+  if (set.size() > kMaxTagsPerNode)
+    return io_internal::LineError(line, io_internal::kBadTag,
+                                  "a node with " + std::to_string(set.size()) +
+                                      " tags, more than " + std::to_string(kMaxTagsPerNode));
+  *tags = std::move(set);
+  return Status::Ok();
+}
+
 Status ReadNode(JsonReader& json, SkeletonAssembler* out, RepairLog* log) {
   json.Peek();  // to the node's first character
   const std::int64_t line = json.line();
@@ -32,7 +62,7 @@ Status ReadNode(JsonReader& json, SkeletonAssembler* out, RepairLog* log) {
     std::uint64_t id;
     double v[4];
     bool flag;
-    if (json.TryCanonicalNode(&id, v, &flag)) {
+    if (json.TryCanonicalNode(&id, v, &flag, &node.type, &node.locked)) {
       node.id = NodeId{id};
       node.position = Vec3(v[0], v[1], v[2]);
       node.radius = v[3];
@@ -68,6 +98,20 @@ Status ReadNode(JsonReader& json, SkeletonAssembler* out, RepairLog* log) {
       seen |= 16;
     } else if (key == "articulation") {
       SKL_RETURN_IF_ERROR(json.ReadBool(&articulation));
+    } else if (key == "type") {
+      json.Peek();
+      const std::int64_t at = json.line();
+      std::uint64_t type;
+      SKL_RETURN_IF_ERROR(json.ReadUint(&type));
+      if (type > std::numeric_limits<std::uint32_t>::max())
+        return io_internal::LineError(
+            at, io_internal::kParseError,
+            "the node type " + std::to_string(type) + " is above 4294967295");
+      node.type = static_cast<std::uint32_t>(type);
+    } else if (key == "tags") {
+      SKL_RETURN_IF_ERROR(ReadTags(json, &node.tags));
+    } else if (key == "locked") {
+      SKL_RETURN_IF_ERROR(json.ReadBool(&node.locked));
     } else {
       Ignored(log, json);
       SKL_RETURN_IF_ERROR(json.SkipValue());
@@ -196,6 +240,7 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
   assembler.Reserve(ids, ids);
   JsonReader json(content);
   DocumentExtras extras;
+  std::string header;
   bool has_format = false, has_nodes = false;
   SKL_RETURN_IF_ERROR(json.BeginObject());
   bool more;
@@ -228,6 +273,12 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
       const std::int64_t line = json.line();
       SKL_RETURN_IF_ERROR(json.ReadString(&extras.name));
       SKL_RETURN_IF_ERROR(CheckUtf8(extras.name, line, "the document name"));
+    } else if (key == "header") {
+      json.Peek();
+      const std::int64_t line = json.line();
+      SKL_RETURN_IF_ERROR(json.ReadString(&header));
+      SKL_RETURN_IF_ERROR(CheckUtf8(header, line, "the header"));
+      CapHeader(&header, line, &log);
     } else if (key == "next_id") {
       json.Peek();
       const std::int64_t line = json.line();
@@ -275,6 +326,7 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
   SKL_ASSIGN_OR_RETURN(ImportResult result,
                        assembler.Finish(SkeletonFormat::kNativeJson, SkeletonAssembler::Options{}));
   result.extras = std::move(extras);
+  result.skeleton.set_header(std::move(header));
   return result;
 }
 
@@ -282,11 +334,16 @@ std::string WriteNativeJson(const Skeleton& skeleton, const DocumentExtras* extr
                             ExportReport* report) {
   using namespace io_internal;
   std::string out;
-  out.reserve(skeleton.NodeCount() * 176 + skeleton.LinkCount() * 28 + 256);
+  out.reserve(skeleton.NodeCount() * 176 + skeleton.LinkCount() * 28 + skeleton.header().size() +
+              256);
   out += "{\"format\":\"skeletonlab\",\"version\":1,\"name\":";
   AppendJsonString(&out, extras ? std::string_view(extras->name) : std::string_view());
   out += ",\"next_id\":";
   AppendUint(&out, Value(skeleton.next_id()));
+  if (!skeleton.header().empty()) {
+    out += ",\n\"header\":";
+    AppendJsonString(&out, skeleton.header());
+  }
   out += ",\n\"nodes\":[";
   bool first = true;
   for (NodeId id : skeleton.SortedIds()) {
@@ -302,7 +359,23 @@ std::string WriteNativeJson(const Skeleton& skeleton, const DocumentExtras* extr
     AppendDouble(&out, n.position.z());
     out += ",\"r\":";
     AppendDouble(&out, n.radius);
-    out += n.articulation ? ",\"articulation\":true}" : ",\"articulation\":false}";
+    out += n.articulation ? ",\"articulation\":true" : ",\"articulation\":false";
+    if (n.type != kUndefinedType) {
+      out += ",\"type\":";
+      AppendUint(&out, n.type);
+    }
+    if (n.locked) out += ",\"locked\":true";
+    if (!n.tags.empty()) {
+      out += ",\"tags\":[";
+      bool first_tag = true;
+      for (const std::string& t : n.tags.items()) {
+        if (!first_tag) out += ',';
+        first_tag = false;
+        AppendJsonString(&out, t);
+      }
+      out += ']';
+    }
+    out += '}';
   }
   out += "],\n\"links\":[";
   first = true;

@@ -91,6 +91,8 @@ std::string WritePolylines(const Skeleton& skeleton, ExportReport* report) {
     BeginReport(skeleton, SkeletonFormat::kPolylines, links, report);
     AddLostRadii(skeleton, report);
     AddLostArticulations(skeleton, report);
+    AddLostAnnotations(skeleton, report);
+    AddLostHeader(skeleton, report);
     AddLostIds(order, report);
     std::vector<NodeId> sorted = skeleton.SortedIds();
     AddLostNextId(skeleton, sorted, report);

@@ -1,15 +1,35 @@
 #include "skeletonlab/io/swc_format.h"
 
 #include <algorithm>
+#include <limits>
 #include <unordered_map>
 #include <vector>
 
 #include "io/assembler.h"
 #include "io/export_util.h"
+#include "io/header_text.h"
 #include "io/text_scan.h"
 
 namespace skeletonlab {
 namespace {
+
+// The two comment lines the writer puts after the header, without their '#'.
+// The reader leaves them out of the header, so that a write and a read give
+// back the header that was written.
+constexpr std::string_view kWriterMarkPrefix = " SWC written by SkeletonLab: ";
+constexpr std::string_view kWriterMarkSuffix = " samples";
+constexpr std::string_view kColumnsLine = " id type x y z radius parent";
+
+bool IsWriterMark(std::string_view comment) {
+  if (comment.size() <= kWriterMarkPrefix.size() + kWriterMarkSuffix.size() ||
+      comment.substr(0, kWriterMarkPrefix.size()) != kWriterMarkPrefix ||
+      comment.substr(comment.size() - kWriterMarkSuffix.size()) != kWriterMarkSuffix)
+    return false;
+  std::string_view count =
+      comment.substr(kWriterMarkPrefix.size(),
+                     comment.size() - kWriterMarkPrefix.size() - kWriterMarkSuffix.size());
+  return std::all_of(count.begin(), count.end(), [](char c) { return c >= '0' && c <= '9'; });
+}
 
 struct Sample {
   std::uint64_t id;
@@ -47,16 +67,35 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
   RepairLog log;
   SkeletonAssembler assembler(&log);
 
-  // Pass 1: every sample, in file order.
+  // Pass 1: every sample, in file order, and the header: the comment lines
+  // before the first sample.
   std::vector<Sample> samples;
   samples.reserve(CappedReserve(content.size() / 40, content.size(), 1));
+  HeaderBuilder header(&log);
+  bool in_header = true;
+  bool after_mark = false;  // the previous header line was the writer's mark
   LineReader lines(content);
   std::string_view text;
   std::uint64_t max_id = 0;
   while (lines.Next(&text)) {
     std::size_t hash = text.find('#');
-    if (hash != std::string_view::npos) text = text.substr(0, hash);
+    if (hash != std::string_view::npos) {
+      std::string_view comment = WithoutCarriageReturn(text.substr(hash + 1));
+      text = text.substr(0, hash);
+      if (in_header && Trim(text).empty()) {
+        const bool mark = IsWriterMark(comment);
+        if (!mark && !(after_mark && comment == kColumnsLine))
+          header.AddLine(comment, lines.line_number());
+        after_mark = mark;
+        continue;
+      }
+      log.Add(repair_kind::kCommentsDropped,
+              "comments after the first sample, not kept (the header keeps the comment lines "
+              "before it)",
+              lines.line_number());
+    }
     if (Trim(text).empty()) continue;
+    in_header = false;
     Sample s;
     bool extra = false;
     SKL_RETURN_IF_ERROR(ReadSample(text, lines.line_number(), &s, &extra));
@@ -72,24 +111,27 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
   std::unordered_map<std::uint64_t, std::uint32_t> first;  // id -> its first sample
   first.reserve(samples.size());
   std::vector<std::size_t> repeats;
-  std::size_t typed = 0;
-  std::int64_t typed_line = 0;
+  auto make_node = [&](std::uint64_t id, const Sample& s) {
+    Node node;
+    node.id = NodeId{id};
+    node.position = s.position;
+    node.radius = s.radius;
+    if (s.type >= 0 && s.type <= std::numeric_limits<std::uint32_t>::max()) {
+      node.type = static_cast<std::uint32_t>(s.type);
+    } else {
+      log.Add(repair_kind::kTypesCleared,
+              "sample types below 0 or above 4294967295, set to 0 (undefined)", s.line, NodeId{id});
+    }
+    return node;
+  };
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Sample& s = samples[i];
-    if (s.type != 0 && typed++ == 0) typed_line = s.line;
     if (!first.emplace(s.id, static_cast<std::uint32_t>(i)).second) {
       repeats.push_back(i);
       continue;
     }
-    Node node;
-    node.id = NodeId{s.id};
-    node.position = s.position;
-    node.radius = s.radius;
-    SKL_RETURN_IF_ERROR(assembler.AddNode(node, s.line));
+    SKL_RETURN_IF_ERROR(assembler.AddNode(make_node(s.id, s), s.line));
   }
-  if (typed > 0)
-    log.Add(repair_kind::kIgnoredFields, "sample types (column 2) are not kept", typed_line,
-            std::nullopt, typed);
 
   // Repeated ids: identical repeats are dropped, differing ones get new ids
   // above every id of the file.
@@ -106,11 +148,7 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
       log.Add(repair_kind::kRepeatedIds, message, s.line, NodeId{s.id});
       continue;
     }
-    Node node;
-    node.id = NodeId{fresh};
-    node.position = s.position;
-    node.radius = s.radius;
-    SKL_RETURN_IF_ERROR(assembler.AddNode(node, s.line));
+    SKL_RETURN_IF_ERROR(assembler.AddNode(make_node(fresh, s), s.line));
     log.Add(repair_kind::kRepeatedIds, message, s.line, NodeId{fresh});
     kept_repeats.emplace_back(fresh, i);
     ++fresh;
@@ -153,16 +191,27 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
   options.missing_kind = repair_kind::kMissingParents;
   options.missing_message =
       "parents that are not samples of the file: links dropped, samples made roots";
-  return assembler.Finish(SkeletonFormat::kSwc, options);
+  SKL_ASSIGN_OR_RETURN(ImportResult result, assembler.Finish(SkeletonFormat::kSwc, options));
+  result.skeleton.set_header(header.Take());
+  return result;
 }
 
 std::string WriteSwc(const Skeleton& skeleton, ExportReport* report) {
   using namespace io_internal;
   std::string out;
-  out.reserve(64 + skeleton.NodeCount() * 128);
-  out += "# SWC written by SkeletonLab: ";
+  out.reserve(64 + skeleton.header().size() + skeleton.NodeCount() * 128);
+  ForEachHeaderLine(skeleton.header(), [&](std::string_view line) {
+    out += '#';
+    out += line;
+    out += '\n';
+  });
+  out += '#';
+  out += kWriterMarkPrefix;
   AppendUint(&out, skeleton.NodeCount());
-  out += " samples\n# id type x y z radius parent\n";
+  out += kWriterMarkSuffix;
+  out += "\n#";
+  out += kColumnsLine;
+  out += '\n';
 
   std::vector<NodeId> ids = skeleton.SortedIds();
   std::unordered_map<NodeId, std::uint64_t> parent;  // visited; value unused for roots
@@ -173,7 +222,8 @@ std::string WriteSwc(const Skeleton& skeleton, ExportReport* report) {
   auto emit = [&](NodeId id, std::int64_t parent_id) {
     const Node& n = skeleton.Get(id);
     AppendUint(&out, Value(id));
-    out += " 0";
+    out += ' ';
+    AppendUint(&out, n.type);
     for (double v : {n.position.x(), n.position.y(), n.position.z(), n.radius}) {
       out += ' ';
       AppendDouble(&out, v);
@@ -211,6 +261,8 @@ std::string WriteSwc(const Skeleton& skeleton, ExportReport* report) {
                               "SWC is a forest: " + std::to_string(loops) +
                                   " links that close loops were not written"});
     AddLostArticulations(skeleton, report);
+    AddLostTags(skeleton, report);
+    AddLostLocks(skeleton, report);
     AddLostNextId(skeleton, ids, report);
   }
   return out;

@@ -25,6 +25,7 @@ inline constexpr char kEmptyFile[] = "EMPTY_FILE";
 inline constexpr char kDuplicateId[] = "DUPLICATE_ID";
 inline constexpr char kUnknownFormat[] = "UNKNOWN_FORMAT";
 inline constexpr char kBadUtf8[] = "BAD_UTF8";
+inline constexpr char kBadTag[] = "BAD_TAG";  // graph/annotations.h: ValidateTag
 // Reason of the RESOURCE_EXHAUSTED import error for ids past kNodeIdLimit.
 inline constexpr char kIdsExhausted[] = "IDS_EXHAUSTED";
 

@@ -28,7 +28,9 @@ StatusOr<OpResult> AddNode(const Skeleton& s, const AddNodeParams& p) {
         .WithReason("NEGATIVE_RADIUS");
 
   EditBuilder b(s);
-  NodeId id = b.AddNode(p.position, radius == 0 ? 0.0 : radius);
+  // The new node belongs to its anchor's branch: it takes the anchor's type.
+  const std::uint32_t type = p.anchor ? s.Get(*p.anchor).type : kUndefinedType;
+  NodeId id = b.AddNode(p.position, radius == 0 ? 0.0 : radius, false, type);
   if (p.anchor) b.AddLink(*p.anchor, id);
   OpResult out;
   out.edit = b.Finish();

@@ -42,8 +42,11 @@ StatusOr<OpResult> Approximate(const Skeleton& s, const ApproximateParams& p) {
   std::size_t removed = 0;
   std::vector<algo::Point> points;
   std::vector<double> radii;
+  std::vector<NodeId> kept_nodes;
   for (const Branch& br : branches) {
-    internal::BranchPlan plan = internal::PlanBranch(b, br);
+    internal::BranchPlan plan = internal::PlanBranch(b, br, &p.protect);
+    kept_nodes.insert(kept_nodes.end(), plan.protected_interior.begin(),
+                      plan.protected_interior.end());
     internal::Geometry(b, plan.nodes, &points, &radii);
     const double tolerance =
         dp ? (p.tolerance ? *p.tolerance : DefaultTolerance(plan, points, radii)) : 0.0;
@@ -63,6 +66,7 @@ StatusOr<OpResult> Approximate(const Skeleton& s, const ApproximateParams& p) {
   }
   OpResult out;
   out.edit = b.Finish();
+  out.report.kept = SortedUnique(std::move(kept_nodes));
   const std::size_t nodes_before = tally.count();
   const std::size_t nodes_after = nodes_before - removed;
   out.report.summary = std::string("approximated ") + std::to_string(branches.size()) +

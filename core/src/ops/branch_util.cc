@@ -62,9 +62,13 @@ Status ReplaceInterior(EditBuilder& b, std::span<const NodeId> chain,
   }
   if (m > q) {
     NodeId prev = q == 0 ? first : old[q - 1];
+    // New nodes take the branch's type: that of the interior node they follow,
+    // or with no interior left, that of the ends (NewNodeType).
+    const std::uint32_t type =
+        q == 0 ? NewNodeType(b.Get(first), b.Get(last)) : b.Get(old[q - 1]).type;
     b.RemoveLink(prev, last);
     for (std::size_t i = q; i < m; ++i) {
-      NodeId id = b.AddNode(samples[i].position, samples[i].radius);
+      NodeId id = b.AddNode(samples[i].position, samples[i].radius, false, type);
       b.AddLink(prev, id);
       prev = id;
     }
@@ -147,6 +151,54 @@ Status RemoveBranchInto(EditBuilder& b, const Branch& branch, InternalBranchPoli
     }
   }
   return Status::Internal("unknown branch kind");
+}
+
+ProtectedRemoval PlanProtectedRemoval(const EditBuilder& b, const Branch& branch,
+                                      InternalBranchPolicy policy, const Protection& protect) {
+  ProtectedRemoval out;
+  out.policy = policy;
+  auto guarded = [&](NodeId id) { return IsProtected(b.Get(id), protect); };
+  auto check = [&](NodeId id) {
+    if (guarded(id)) out.blocked.push_back(id);
+  };
+  switch (branch.kind) {
+    case BranchKind::kRing:
+      break;  // RemoveBranchInto refuses it
+    case BranchKind::kLeafEnding:
+      for (std::size_t i = 1; i < branch.nodes.size(); ++i) check(branch.nodes[i]);
+      break;
+    case BranchKind::kLooping:
+      for (NodeId id : branch.Interior()) check(id);
+      break;
+    case BranchKind::kInternal: {
+      for (NodeId id : branch.Interior()) check(id);
+      const bool start = guarded(branch.front()), end = guarded(branch.back());
+      if (out.blocked.empty() && policy == InternalBranchPolicy::kMergeMidpoint && start != end)
+        out.policy = start ? InternalBranchPolicy::kKeepStart : InternalBranchPolicy::kKeepEnd;
+      if (start && out.policy != InternalBranchPolicy::kKeepStart) out.blocked.push_back(branch.front());
+      if (end && out.policy != InternalBranchPolicy::kKeepEnd) out.blocked.push_back(branch.back());
+      break;
+    }
+  }
+  out.blocked = SortedUnique(std::move(out.blocked));
+  return out;
+}
+
+Status ProtectedRefusal(const EditBuilder& b, std::span<const NodeId> blocked, const char* what) {
+  std::vector<NodeId> ids(blocked.begin(), blocked.end());
+  const bool locked = std::any_of(ids.begin(), ids.end(), [&](NodeId id) { return b.Get(id).locked; });
+  const bool one = ids.size() == 1;
+  std::string message = std::string(what) + " would remove or move " + (one ? "node " : "nodes ") +
+                        JoinIds(ids) + ", which " + (one ? "is " : "are ");
+  if (locked)
+    message += "locked (unlock first)";
+  else
+    message += std::string(one ? "a " : "") + "protected type" + (one ? "" : "s") +
+               " (type " + std::to_string(b.Get(ids.front()).type) +
+               "; pass protect_types without it to allow this)";
+  return Status::FailedPrecondition(message)
+      .WithReason(locked ? "NODE_LOCKED" : "NODE_PROTECTED")
+      .WithNodes(std::move(ids));
 }
 
 }  // namespace skeletonlab::ops::internal

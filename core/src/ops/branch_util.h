@@ -95,6 +95,9 @@ struct BranchPlan {
   std::size_t node_count = 0;   // distinct nodes
   std::size_t fixed_count = 0;  // distinct fixed nodes
   std::vector<NodeId> fixed;    // the distinct fixed nodes, in chain order
+  // The interior nodes that are fixed only because they are protected (locked
+  // or of a protected type): what the operation's report lists as kept.
+  std::vector<NodeId> protected_interior;
 
   // The fewest distinct nodes the branch can keep: fixed plus required.
   std::size_t MinimumCount() const;
@@ -106,9 +109,10 @@ struct BranchPlan {
 // Plans `branch`, whose nodes must all exist in `g` with the branch's links.
 // `g` is consulted for the articulation flags and, for an internal branch
 // without articulations, for a link between its two ends that another branch
-// (or an earlier step of the same operation) makes.
+// (or an earlier step of the same operation) makes. With `protect`, protected
+// nodes (IsProtected) are fixed nodes too.
 template <typename Graph>
-BranchPlan PlanBranch(const Graph& g, const Branch& branch);
+BranchPlan PlanBranch(const Graph& g, const Branch& branch, const Protection* protect = nullptr);
 
 // Positions and radii of `nodes` in `g`.
 template <typename Graph>
@@ -152,10 +156,33 @@ StatusOr<std::size_t> KeepSubset(EditBuilder& b, std::span<const NodeId> chain,
 Status RemoveBranchInto(EditBuilder& b, const Branch& branch, InternalBranchPolicy policy,
                         NodeId* survivor);
 
+// Protection of a branch removal: the policy to remove `branch` with and the
+// protected nodes (IsProtected under `protect`) that the removal would still
+// remove or move (`blocked`, empty when the removal may go ahead). An internal
+// branch removed with MERGE_MIDPOINT whose one end only is protected (and no
+// interior node) merges into that end instead (KEEP_START or KEEP_END), so
+// that the protected end stays where it is.
+struct ProtectedRemoval {
+  InternalBranchPolicy policy = InternalBranchPolicy::kMergeMidpoint;
+  std::vector<NodeId> blocked;
+};
+ProtectedRemoval PlanProtectedRemoval(const EditBuilder& b, const Branch& branch,
+                                      InternalBranchPolicy policy, const Protection& protect);
+
+// The refusal of an explicit removal that `blocked` (non-empty) stops:
+// FAILED_PRECONDITION, reason NODE_LOCKED when one of them is locked, else
+// NODE_PROTECTED (a protected type), naming them; `what` is the operation
+// ("remove-branch").
+Status ProtectedRefusal(const EditBuilder& b, std::span<const NodeId> blocked, const char* what);
+
 // ---------------------------------------------------------------------------
 
 template <typename Graph>
-BranchPlan PlanBranch(const Graph& g, const Branch& branch) {
+BranchPlan PlanBranch(const Graph& g, const Branch& branch, const Protection* protect) {
+  auto is_protected = [&](NodeId id) {
+    return protect != nullptr && IsProtected(g.Get(id), *protect);
+  };
+  auto is_fixed = [&](NodeId id) { return g.Get(id).articulation || is_protected(id); };
   BranchPlan plan;
   plan.nodes = branch.nodes;
   const bool closed = IsClosed(branch);
@@ -164,13 +191,16 @@ BranchPlan PlanBranch(const Graph& g, const Branch& branch) {
   if (branch.kind == BranchKind::kRing) {
     // Start at the first articulation, if any, so that the anchor is a fixed node.
     n.pop_back();
-    auto it = std::find_if(n.begin(), n.end(), [&](NodeId id) { return g.Get(id).articulation; });
+    auto it = std::find_if(n.begin(), n.end(), is_fixed);
     if (it != n.end()) std::rotate(n.begin(), it, n.end());
     n.push_back(n.front());
   }
   std::vector<std::size_t> fixed_idx{0};
-  for (std::size_t i = 1; i + 1 < n.size(); ++i)
-    if (g.Get(n[i]).articulation) fixed_idx.push_back(i);
+  for (std::size_t i = 1; i + 1 < n.size(); ++i) {
+    if (!is_fixed(n[i])) continue;
+    fixed_idx.push_back(i);
+    if (!g.Get(n[i]).articulation) plan.protected_interior.push_back(n[i]);
+  }
   fixed_idx.push_back(n.size() - 1);
   for (std::size_t k = 0; k + 1 < fixed_idx.size(); ++k) {
     BranchPlan::Stretch st;

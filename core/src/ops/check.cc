@@ -128,6 +128,43 @@ std::vector<NodeId> Duplicates(const Skeleton& s, double tolerance) {
   return out;
 }
 
+// Somas: connected groups of type-1 nodes, each named by its node of largest
+// radius (smallest id among equals); for a typed skeleton, the components
+// with no soma or several, each named by its smallest id.
+void CheckSomas(const Skeleton& s, const ComponentLabels& labels, CheckReport* r) {
+  std::unordered_set<NodeId> seen;
+  std::vector<std::size_t> somas_per_component(labels.count, 0);
+  std::vector<NodeId> smallest(labels.count, NodeId{~std::uint64_t{0}});
+  for (NodeId id : s.SortedIds()) {
+    const Node& n = s.Get(id);
+    if (n.type != kUndefinedType) r->typed = true;
+    std::uint32_t c = labels.label.at(id);
+    smallest[c] = std::min(smallest[c], id);
+    if (n.type != kSomaType || !seen.insert(id).second) continue;
+    NodeId best = id;
+    std::vector<NodeId> stack{id};
+    while (!stack.empty()) {
+      NodeId x = stack.back();
+      stack.pop_back();
+      const Node& nx = s.Get(x);
+      const Node& nb = s.Get(best);
+      if (nx.radius > nb.radius || (nx.radius == nb.radius && x < best)) best = x;
+      for (NodeId y : s.Neighbors(x))
+        if (s.Get(y).type == kSomaType && seen.insert(y).second) stack.push_back(y);
+    }
+    r->somas.push_back(best);
+    ++somas_per_component[c];
+  }
+  std::sort(r->somas.begin(), r->somas.end());
+  if (!r->typed) return;
+  for (std::size_t c = 0; c < labels.count; ++c) {
+    if (somas_per_component[c] == 0) r->components_without_soma.push_back(smallest[c]);
+    if (somas_per_component[c] > 1) r->components_with_several_somas.push_back(smallest[c]);
+  }
+  std::sort(r->components_without_soma.begin(), r->components_without_soma.end());
+  std::sort(r->components_with_several_somas.begin(), r->components_with_several_somas.end());
+}
+
 }  // namespace
 
 StatusOr<CheckReport> Check(const Skeleton& s, const CheckParams& p,
@@ -189,6 +226,7 @@ StatusOr<CheckReport> Check(const Skeleton& s, const CheckParams& p,
     }
   }
   r.duplicate_nodes = Duplicates(s, p.duplicate_tolerance * BoundingBoxDiagonal(s));
+  CheckSomas(s, labels, &r);
 
   if (surface_or_null == nullptr) return r;
   const SurfaceQuery& surface = *surface_or_null;

@@ -23,6 +23,7 @@ StatusOr<OpResult> CleanupClusters(const Skeleton& s, const CleanupClustersParam
   std::vector<algo::Point> points;
   std::vector<double> radii;
   std::vector<std::uint8_t> crowded;
+  std::vector<NodeId> kept_nodes;
   for (const Branch& br : Branches(s)) {
     if (br.kind == BranchKind::kRing || br.nodes.size() < 3) continue;
     const std::size_t n = br.nodes.size();
@@ -37,6 +38,11 @@ StatusOr<OpResult> CleanupClusters(const Skeleton& s, const CleanupClustersParam
       for (std::ptrdiff_t i = from + step; i > 0 && i < std::ptrdiff_t(n) - 1; i += step) {
         const Node& j = s.Get(br.nodes[std::size_t(i)]);
         if (j.articulation) break;
+        if (IsProtected(j, p.protect)) {
+          if ((j.position - centre.position).norm() < p.scale * (centre.radius + j.radius))
+            kept_nodes.push_back(j.id);
+          break;
+        }
         if (!((j.position - centre.position).norm() < p.scale * (centre.radius + j.radius))) break;
         crowded[std::size_t(i)] = 1;
         marked = true;
@@ -49,7 +55,7 @@ StatusOr<OpResult> CleanupClusters(const Skeleton& s, const CleanupClustersParam
     walk(0, 1);
     walk(std::ptrdiff_t(n) - 1, -1);
     if (!any) continue;
-    internal::BranchPlan plan = internal::PlanBranch(b, br);
+    internal::BranchPlan plan = internal::PlanBranch(b, br, &p.protect);
     internal::Geometry(b, plan.nodes, &points, &radii);
     for (const auto& st : plan.stretches) {
       std::vector<std::size_t> kept;
@@ -66,6 +72,7 @@ StatusOr<OpResult> CleanupClusters(const Skeleton& s, const CleanupClustersParam
   }
   OpResult out;
   out.edit = b.Finish();
+  out.report.kept = SortedUnique(std::move(kept_nodes));
   std::sort(thinned_at.begin(), thinned_at.end());
   thinned_at.erase(std::unique(thinned_at.begin(), thinned_at.end()), thinned_at.end());
   out.report.nodes = thinned_at;

@@ -87,9 +87,28 @@ Status RequireFinite(double x, const char* what) {
   return Status::InvalidArgument(std::string(what) + " is not finite").WithReason("NON_FINITE");
 }
 
+std::vector<NodeId> SortedUnique(std::vector<NodeId> ids) {
+  std::sort(ids.begin(), ids.end());
+  ids.erase(std::unique(ids.begin(), ids.end()), ids.end());
+  return ids;
+}
+
+std::uint32_t NewNodeType(const Node& a, const Node& b) {
+  if (a.type == b.type) return a.type;
+  if (a.type == kSomaType && b.type != kUndefinedType) return b.type;
+  return a.type;
+}
+
 void MergeInto(EditBuilder& builder, NodeId a, NodeId b) {
   SKL_CHECK(a != b && builder.Contains(a) && builder.Contains(b));
   std::vector<NodeId> inherited(builder.Neighbors(b).begin(), builder.Neighbors(b).end());
+  // `a` keeps its type, or takes b's when it has none, and gains b's tags.
+  Node merged = builder.Get(a);
+  const Node& gone = builder.Get(b);
+  if (merged.type == kUndefinedType) merged.type = gone.type;
+  for (const std::string& t : gone.tags.items())
+    if (merged.tags.size() < kMaxTagsPerNode) merged.tags.insert(t);
+  if (!(merged == builder.Get(a))) builder.SetNode(merged);
   builder.RemoveNode(b);
   for (NodeId n : inherited)
     if (n != a && !builder.HasLink(a, n)) builder.AddLink(a, n);

@@ -54,9 +54,14 @@ StatusOr<OpResult> FixExternal(const Skeleton& s, const FixExternalParams& p,
   EditBuilder b(s);
   std::vector<NodeId> moved, stuck;
   double max_shift = 0;
+  std::vector<NodeId> kept;
   for (NodeId id : s.SortedIds()) {
     const Vec3& position = s.Get(id).position;
     if (surface.IsInside(position)) continue;
+    if (IsProtected(s.Get(id), p.protect)) {  // stays outside, reported
+      kept.push_back(id);
+      continue;
+    }
     std::optional<Vec3> inside = MoveInside(position, epsilon, surface);
     if (!inside) {
       stuck.push_back(id);
@@ -79,6 +84,7 @@ StatusOr<OpResult> FixExternal(const Skeleton& s, const FixExternalParams& p,
                            : "moved " + std::to_string(moved.size()) +
                                  (moved.size() == 1 ? " node" : " nodes") + " inside the mesh";
   out.report.nodes = moved;
+  out.report.kept = std::move(kept);
   out.report.values = {
       {"moved", static_cast<double>(moved.size())}, {"max_shift", max_shift}, {"epsilon", epsilon}};
   return out;

@@ -11,7 +11,8 @@ StatusOr<OpResult> Midpoint(const Skeleton& s, const MidpointParams& p) {
   const Node& a = s.Get(p.a);
   const Node& b = s.Get(p.b);
   EditBuilder builder(s);
-  NodeId m = builder.AddNode(0.5 * (a.position + b.position), 0.5 * (a.radius + b.radius));
+  NodeId m = builder.AddNode(0.5 * (a.position + b.position), 0.5 * (a.radius + b.radius), false,
+                             NewNodeType(a, b));
   builder.RemoveLink(p.a, p.b);
   builder.AddLink(p.a, m);
   builder.AddLink(m, p.b);

@@ -33,7 +33,13 @@ StatusOr<OpResult> Paste(const Skeleton& s, const PasteParams& p) {
                                      " would land on a non-finite position")
           .WithReason("NON_FINITE")
           .WithNodes({p.destination});
-    NodeId id = b.AddNode(position, n.radius, n.articulation);
+    NodeId id = b.AddNode(position, n.radius, n.articulation, n.type);
+    if (!n.tags.empty() || n.locked) {  // copied as they are, lock included
+      Node pasted = b.Get(id);
+      pasted.tags = n.tags;
+      pasted.locked = n.locked;
+      b.SetNode(pasted);
+    }
     new_id.emplace(n.id, id);
     added.push_back(id);
   }

@@ -2,6 +2,7 @@
 
 #include <string>
 
+#include "ops/branch_util.h"
 #include "skeletonlab/edit/edit_builder.h"
 #include "skeletonlab/graph/topology.h"
 #include "skeletonlab/ops/common.h"
@@ -32,6 +33,7 @@ StatusOr<OpResult> Prune(const Skeleton& s, const PruneParams& p) {
   }
   const NodeId next = s.Neighbors(leaf)[0];
   EditBuilder b(s);
+  if (IsProtected(s.Get(leaf), p.protect)) return internal::ProtectedRefusal(b, {&leaf, 1}, "prune");
   b.RemoveNode(leaf);
   OpResult out;
   out.edit = b.Finish();

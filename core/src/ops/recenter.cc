@@ -302,6 +302,14 @@ StatusOr<OpResult> Recenter(const Skeleton& s, const RecenterParams& p,
     SKL_RETURN_IF_ERROR(RequireDistinctNonEmpty(selected, "nodes"));
     SKL_RETURN_IF_ERROR(RequireNodes(s, selected));
   }
+  // Protected nodes (locked, protected types) stay where they are; as
+  // unselected nodes they anchor the interpolation of branching zones.
+  std::vector<NodeId> kept_nodes;
+  std::erase_if(selected, [&](NodeId id) {
+    if (!IsProtected(s.Get(id), p.protect)) return false;
+    kept_nodes.push_back(id);
+    return true;
+  });
   std::unordered_set<NodeId> is_selected(selected.begin(), selected.end());
 
   std::unordered_set<NodeId> protected_nodes;
@@ -391,6 +399,7 @@ StatusOr<OpResult> Recenter(const Skeleton& s, const RecenterParams& p,
 
   OpResult out;
   out.edit = b.Finish();
+  out.report.kept = std::move(kept_nodes);
   out.report.summary =
       "recentred " + std::to_string(recentred) + (recentred == 1 ? " node" : " nodes");
   if (iterative)

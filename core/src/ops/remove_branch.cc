@@ -11,10 +11,14 @@ namespace skeletonlab::ops {
 StatusOr<OpResult> RemoveBranch(const Skeleton& s, const RemoveBranchParams& p) {
   SKL_ASSIGN_OR_RETURN(Branch branch, RequireBranch(s, p.branch));
   EditBuilder b(s);
+  internal::ProtectedRemoval plan =
+      internal::PlanProtectedRemoval(b, branch, p.internal_policy, p.protect);
+  if (!plan.blocked.empty()) return internal::ProtectedRefusal(b, plan.blocked, "remove-branch");
   NodeId survivor{};
-  SKL_RETURN_IF_ERROR(internal::RemoveBranchInto(b, branch, p.internal_policy, &survivor));
+  SKL_RETURN_IF_ERROR(internal::RemoveBranchInto(b, branch, plan.policy, &survivor));
   OpResult out;
   out.edit = b.Finish();
+  if (plan.policy != p.internal_policy) out.report.kept = {survivor};
   const std::size_t removed = out.edit.removed_nodes.size();
   out.report.summary = "removed " + std::string(BranchKindName(branch.kind)) + " branch " +
                        ToString(branch.Reference()) + " (" + std::to_string(removed) +

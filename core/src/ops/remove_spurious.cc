@@ -84,6 +84,7 @@ StatusOr<OpResult> RemoveSpurious(const Skeleton& s, const RemoveSpuriousParams&
 
   std::vector<Link> removed;
   std::vector<NodeId> survivors;
+  std::vector<NodeId> kept_nodes;
   while (!queue.empty()) {
     Entry e = queue.top();
     queue.pop();
@@ -102,9 +103,16 @@ StatusOr<OpResult> RemoveSpurious(const Skeleton& s, const RemoveSpuriousParams&
         name = MakeLink(br.nodes[i], br.nodes[i + 1]);
         break;
       }
+    internal::ProtectedRemoval plan =
+        internal::PlanProtectedRemoval(b, br, InternalBranchPolicy::kMergeMidpoint, p.protect);
+    if (!plan.blocked.empty()) {  // kept, with its protected nodes
+      kept_nodes.insert(kept_nodes.end(), plan.blocked.begin(), plan.blocked.end());
+      continue;
+    }
+    if (plan.policy != InternalBranchPolicy::kMergeMidpoint)
+      kept_nodes.push_back(plan.policy == InternalBranchPolicy::kKeepStart ? br.front() : br.back());
     NodeId survivor{};
-    SKL_RETURN_IF_ERROR(
-        internal::RemoveBranchInto(b, br, InternalBranchPolicy::kMergeMidpoint, &survivor));
+    SKL_RETURN_IF_ERROR(internal::RemoveBranchInto(b, br, plan.policy, &survivor));
     removed.push_back(name);
     survivors.push_back(survivor);
     // A merged node moved, so every branch at it changed; otherwise the branches
@@ -118,6 +126,7 @@ StatusOr<OpResult> RemoveSpurious(const Skeleton& s, const RemoveSpuriousParams&
 
   OpResult out;
   out.edit = b.Finish();
+  out.report.kept = SortedUnique(std::move(kept_nodes));
   std::sort(survivors.begin(), survivors.end());
   survivors.erase(std::unique(survivors.begin(), survivors.end()), survivors.end());
   for (NodeId id : survivors)

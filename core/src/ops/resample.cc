@@ -62,8 +62,11 @@ StatusOr<OpResult> Resample(const Skeleton& s, const ResampleParams& p) {
   std::int64_t change = 0;  // nodes after minus nodes before
   std::vector<algo::Point> points, stretch_points;
   std::vector<double> radii, stretch_radii;
+  std::vector<NodeId> kept_nodes;
   for (const Branch& br : branches) {
-    internal::BranchPlan plan = internal::PlanBranch(b, br);
+    internal::BranchPlan plan = internal::PlanBranch(b, br, &p.protect);
+    kept_nodes.insert(kept_nodes.end(), plan.protected_interior.begin(),
+                      plan.protected_interior.end());
     internal::Geometry(b, plan.nodes, &points, &radii);
     const std::size_t k = plan.stretches.size();
     std::vector<double> lengths(k);
@@ -149,6 +152,7 @@ StatusOr<OpResult> Resample(const Skeleton& s, const ResampleParams& p) {
   const std::size_t nodes_after = std::size_t(std::int64_t(nodes_before) + change);
   OpResult out;
   out.edit = b.Finish();
+  out.report.kept = SortedUnique(std::move(kept_nodes));
   out.report.summary = "resampled " + std::to_string(branches.size()) +
                        (branches.size() == 1 ? " branch: " : " branches: ") +
                        std::to_string(nodes_before) + " -> " + std::to_string(nodes_after) +

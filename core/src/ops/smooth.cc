@@ -31,6 +31,7 @@ StatusOr<OpResult> Smooth(const Skeleton& s, const SmoothParams& p) {
   std::vector<algo::Point> points;
   std::vector<double> radii;
   std::vector<std::uint8_t> fixed;
+  std::vector<NodeId> kept_nodes;
   for (const Branch& br : branches) {
     const bool ring = br.kind == BranchKind::kRing;
     // A ring is a closed polyline without its repeated first node; every other
@@ -39,7 +40,13 @@ StatusOr<OpResult> Smooth(const Skeleton& s, const SmoothParams& p) {
     if (nodes.size() < 3) continue;
     internal::Geometry(b, nodes, &points, &radii);
     fixed.assign(nodes.size(), 0);
-    for (std::size_t i = 0; i < nodes.size(); ++i) fixed[i] = s.Get(nodes[i]).articulation;
+    for (std::size_t i = 0; i < nodes.size(); ++i) {
+      const Node& n = s.Get(nodes[i]);
+      const bool is_protected = IsProtected(n, p.protect);
+      fixed[i] = n.articulation || is_protected;
+      const bool end = !ring && (i == 0 || i + 1 == nodes.size());
+      if (is_protected && !n.articulation && !end) kept_nodes.push_back(n.id);
+    }
     options.closed = ring;
     std::vector<algo::Point> before = points;
     algo::LaplacianSmooth(points, p.radii ? std::span<double>(radii) : std::span<double>(), fixed,
@@ -56,6 +63,7 @@ StatusOr<OpResult> Smooth(const Skeleton& s, const SmoothParams& p) {
   }
   OpResult out;
   out.edit = b.Finish();
+  out.report.kept = SortedUnique(std::move(kept_nodes));
   out.report.summary = "smoothed " + std::to_string(branches.size()) +
                        (branches.size() == 1 ? " branch" : " branches") + ", " +
                        std::to_string(moved) + (moved == 1 ? " node" : " nodes") + " moved";

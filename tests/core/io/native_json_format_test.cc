@@ -34,6 +34,91 @@ TEST(NativeJsonRoundTripTest, LosesNothingForEveryTestSkeleton) {
   }
 }
 
+TEST(NativeJsonRoundTripTest, KeepsTypesTagsLocksAndHeader) {
+  for (const auto& [name, plain] : testing::AllTestSkeletons()) {
+    Skeleton original = testing::Annotated(plain);
+    ExportReport report;
+    std::string text = WriteNativeJson(original, nullptr, &report);
+    EXPECT_TRUE(report.lost.empty()) << report.Summary();
+    ImportResult back = Json(text);
+    EXPECT_EQ(back.skeleton, original) << name << Skeleton::Describe(original, back.skeleton);
+    testing::ExpectSameAnnotations(original, back.skeleton, name);
+    EXPECT_EQ(back.skeleton.header(), original.header()) << name;
+    EXPECT_EQ(back.skeleton.next_id(), original.next_id()) << name;
+    EXPECT_EQ(WriteNativeJson(back.skeleton), text) << name;
+  }
+  // Defaults are not written: a plain skeleton's text has no annotation members.
+  std::string plain = WriteNativeJson(testing::MakeHuman());
+  for (const char* member : {"\"type\"", "\"tags\"", "\"locked\"", "\"header\""})
+    EXPECT_EQ(plain.find(member), std::string::npos) << member;
+}
+
+TEST(ReadNativeJsonTest, ReadsAnnotationsInAnyFormAndMergesRepeatedTags) {
+  ImportResult r = Json(
+      "{\"format\":\"skeletonlab\",\"header\":\"a\\nb \\u00e9\",\"nodes\":[\n"
+      // The canonical form, with a type and a lock (the reader's fast path).
+      "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1,\"articulation\":false,\"type\":1,"
+      "\"locked\":true},\n"
+      // Explicit defaults.
+      "{\"id\":1,\"x\":1,\"y\":0,\"z\":0,\"r\":1,\"type\":0,\"locked\":false,\"tags\":[]},\n"
+      // Any order, escapes, repeats.
+      "{\"tags\":[\"z last\",\"caf\\u00e9\",\"z last\"],\"locked\":true,\"type\":4294967295,"
+      "\"id\":2,\"x\":2,\"y\":0,\"z\":0,\"r\":1}],\n"
+      "\"links\":[[0,1],[1,2]]}");
+  EXPECT_EQ(r.skeleton.header(), "a\nb \xC3\xA9");
+  const Node& n0 = r.skeleton.Get(NodeId{0});
+  EXPECT_EQ(n0.type, 1u);
+  EXPECT_TRUE(n0.locked);
+  EXPECT_TRUE(n0.tags.empty());
+  const Node& n1 = r.skeleton.Get(NodeId{1});
+  EXPECT_EQ(n1.type, 0u);
+  EXPECT_FALSE(n1.locked);
+  EXPECT_TRUE(n1.tags.empty());
+  const Node& n2 = r.skeleton.Get(NodeId{2});
+  EXPECT_EQ(n2.type, 4294967295u);
+  EXPECT_TRUE(n2.locked);
+  EXPECT_EQ(n2.tags, (TagSet{"caf\xC3\xA9", "z last"}));
+  EXPECT_EQ(r.report.Find(repair_kind::kIgnoredFields), nullptr);
+}
+
+TEST(ReadNativeJsonTest, RefusesBadTagsAndTypesWithLineNumbers) {
+  const std::string head = "{\"format\":\"skeletonlab\",\n\"nodes\":[\n";
+  auto node = [](const std::string& members) {
+    return "{\"id\":0,\"x\":0,\"y\":0,\"z\":0,\"r\":1," + members + "}]}";
+  };
+  JsonInvalid(head + node("\"tags\":[\" padded\"]"), 3, "BAD_TAG");
+  JsonInvalid(head + node("\"tags\":[\"\"]"), 3, "BAD_TAG");
+  JsonInvalid(head + node("\"tags\":[\"ok\",\n\"tab\\there\"]"), 4, "BAD_TAG");
+  JsonInvalid(head + node("\"tags\":[\"" + std::string(65, 'x') + "\"]"), 3, "BAD_TAG");
+  JsonInvalid(head + node("\"tags\":[\"caf\xE9\"]"), 3, "BAD_TAG");  // not UTF-8
+  std::string many = "\"tags\":[";
+  for (int i = 0; i < 33; ++i) many += (i ? ",\"t" : "\"t") + std::to_string(i) + "\"";
+  JsonInvalid(head + node(many + "]"), 3, "BAD_TAG");
+  JsonInvalid(head + node("\"tags\":\"ends\""), 3, "PARSE_ERROR");
+  JsonInvalid(head + node("\"tags\":[1]"), 3, "PARSE_ERROR");
+  JsonInvalid(head + node("\"type\":4294967296"), 3, "PARSE_ERROR");
+  JsonInvalid(head + node("\"type\":-1"), 3, "PARSE_ERROR");
+  JsonInvalid(head + node("\"type\":1.5"), 3, "PARSE_ERROR");
+  JsonInvalid(head + node("\"locked\":1"), 3, "PARSE_ERROR");
+  // 32 distinct tags are fine, and repeats do not count.
+  std::string thirty_two = "\"tags\":[\"t0\"";
+  for (int i = 0; i < 32; ++i) thirty_two += ",\"t" + std::to_string(i) + "\"";
+  EXPECT_EQ(Json(head + node(thirty_two + "]")).skeleton.Get(NodeId{0}).tags.size(), 32u);
+}
+
+TEST(ReadNativeJsonTest, HeaderMustBeUtf8AndIsCutAtItsLimit) {
+  JsonInvalid("{\"format\":\"skeletonlab\",\n\"header\":\"caf\xE9\",\"nodes\":[]}", 2, "BAD_UTF8");
+  std::string long_header;
+  for (int i = 0; i < 2000; ++i) long_header += std::string(40, 'h') + "\\n";
+  ImportResult r =
+      Json("{\"format\":\"skeletonlab\",\"nodes\":[],\n\"header\":\"" + long_header + "\"}");
+  EXPECT_EQ(r.skeleton.header().size(), kMaxHeaderBytes);
+  const Repair* cut = r.report.Find(repair_kind::kHeaderCut);
+  ASSERT_NE(cut, nullptr);
+  EXPECT_EQ(cut->lines, std::vector<std::int64_t>{2});
+  EXPECT_GT(cut->count, 0u);
+}
+
 TEST(NativeJsonRoundTripTest, KeepsNextIdNameAndComments) {
   Skeleton s = testing::MakeHuman();
   s.ReserveIdsBelow(NodeId{1000});

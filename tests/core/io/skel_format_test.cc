@@ -194,7 +194,11 @@ TEST(SkelRoundTripTest, RegressionCountAndArticulationsAfterDeletions) {
   s.SetNode(n15);
   ASSERT_OK(Validate(s));
   // An isolated node with a high id.
-  ASSERT_OK(s.AddNode(Node{NodeId{40}, Vec3(5, 5, 5), 0.1, false}));
+  Node isolated;
+  isolated.id = NodeId{40};
+  isolated.position = Vec3(5, 5, 5);
+  isolated.radius = 0.1;
+  ASSERT_OK(s.AddNode(isolated));
 
   std::string text = WriteSkel(s);
   // Line 2 is the true count.
@@ -235,6 +239,102 @@ TEST(ReadSkelTest, ExtensionLinesAreCheckedAndFlagsOnNonJointsCleared) {
   ImportResult low = MustRead(base + "NEXT_ID 1\n");
   EXPECT_EQ(low.skeleton.next_id(), NodeId{3});
   EXPECT_EQ(low.report.Count(repair_kind::kNextIdRaised), 1u);
+}
+
+TEST(SkelRoundTripTest, KeepsTypesTagsLocksAndHeaderOfEveryTestSkeleton) {
+  for (const auto& [name, plain] : testing::AllTestSkeletons()) {
+    Skeleton original = testing::Annotated(plain);
+    ExportReport report;
+    std::string text = WriteSkel(original, &report);
+    EXPECT_TRUE(report.lost.empty()) << name << ": " << report.Summary();
+    ImportResult back = MustRead(text);
+    EXPECT_EQ(back.skeleton, original) << name << "\n"
+                                       << Skeleton::Describe(original, back.skeleton);
+    testing::ExpectSameAnnotations(original, back.skeleton, name);
+    EXPECT_EQ(back.skeleton.header(), original.header()) << name;
+    EXPECT_EQ(back.skeleton.next_id(), original.next_id()) << name;
+    for (const Repair& rep : back.report.repairs)
+      EXPECT_TRUE(rep.kind == repair_kind::kLinksListedTwice ||
+                  rep.kind == repair_kind::kIsolatedNodes || rep.kind == repair_kind::kZeroRadii)
+          << name << ": " << back.report.Summary();
+    EXPECT_EQ(WriteSkel(back.skeleton), text) << name;
+  }
+}
+
+TEST(SkelRoundTripTest, AnnotationLinesAfterTheRecords) {
+  Skeleton s = testing::MakeChain(3);
+  for (std::uint64_t id : {0, 1, 2}) {
+    Node n = s.Get(NodeId{id});
+    n.type = id == 1 ? 0 : 3;
+    n.locked = id == 2;
+    if (id != 1) n.tags = TagSet{"to check", "100%"};
+    if (id == 2) n.tags.insert("caf\xC3\xA9");
+    s.SetNode(n);
+  }
+  s.set_header(" one\n\n two  ");
+  std::string text = WriteSkel(s);
+  const std::string records = std::string(kHeader) +
+                              "3\n"
+                              "0 0 0 0 0.25 1 1\n"
+                              "1 1 0 0 0.25 2 0 2\n"
+                              "2 2 0 0 0.25 1 1\n";
+  EXPECT_EQ(text, records +
+                      "TYPE 3 2 0 2\n"
+                      "TAG 100%25 2 0 2\n"
+                      "TAG caf\xC3\xA9 1 2\n"
+                      "TAG to%20check 2 0 2\n"
+                      "LOCKED 1 2\n"
+                      "HEADER  one\n"
+                      "HEADER\n"
+                      "HEADER  two  \n");
+  ImportResult back = MustRead(text);
+  EXPECT_EQ(back.skeleton, s) << Skeleton::Describe(s, back.skeleton);
+  EXPECT_EQ(back.skeleton.header(), s.header());
+  // Other readers stop after the records: the same file without these lines
+  // is the same skeleton without its annotations.
+  ImportResult bare = MustRead(records);
+  EXPECT_EQ(bare.skeleton, testing::MakeChain(3));
+}
+
+TEST(ReadSkelTest, AnnotationLinesAreCheckedAndMissingNodesReported) {
+  std::string base = std::string(kHeader) + "2\n0 0 0 0 1 1 1\n1 1 0 0 1 1 0\n";
+  ImportResult r = MustRead(base +
+                            "TYPE 2 1 0\n"
+                            "TYPE 4 2 0 9\n"  // a later type wins; 9 is no node
+                            "TAG a%2Fb%25 1 1\n"
+                            "TAG a%2fb%25 1 1\n"  // the same tag: merged
+                            "TAG x 1 7\n"
+                            "LOCKED 2 1 8\r\n"
+                            "HEADER \xFFx\r\n");
+  EXPECT_EQ(r.skeleton.Get(NodeId{0}).type, 4u);
+  EXPECT_EQ(r.skeleton.Get(NodeId{1}).type, 0u);
+  EXPECT_EQ(r.skeleton.Get(NodeId{1}).tags, (TagSet{"a/b%"}));
+  EXPECT_TRUE(r.skeleton.Get(NodeId{1}).locked);
+  EXPECT_FALSE(r.skeleton.Get(NodeId{0}).locked);
+  EXPECT_EQ(r.skeleton.header(), "\\xFFx");
+  EXPECT_EQ(r.report.Count(repair_kind::kHeaderEscaped), 1u);
+  const Repair* missing = r.report.Find(repair_kind::kMissingNodeAnnotations);
+  ASSERT_NE(missing, nullptr);
+  EXPECT_EQ(missing->count, 3u);
+  EXPECT_EQ(missing->lines, (std::vector<std::int64_t>{6, 9, 10}));
+
+  ExpectInvalidAt(base + "TYPE 2 2 0\n", 5, "COUNT_MISMATCH");
+  ExpectInvalidAt(base + "TYPE 4294967296 1 0\n", 5, "PARSE_ERROR");
+  ExpectInvalidAt(base + "TYPE -1 1 0\n", 5, "PARSE_ERROR");
+  ExpectInvalidAt(base + "TYPE\n", 5, "PARSE_ERROR");
+  ExpectInvalidAt(base + "LOCKED 1 x\n", 5, "PARSE_ERROR");
+  ExpectInvalidAt(base + "TAG\n", 5, "PARSE_ERROR");
+  ExpectInvalidAt(base + "TAG a%2 1 0\n", 5, "PARSE_ERROR");
+  ExpectInvalidAt(base + "TAG a%zz 1 0\n", 5, "PARSE_ERROR");
+  ExpectInvalidAt(base + "TAG %20padded 1 0\n", 5, "BAD_TAG");
+  ExpectInvalidAt(base + "TAG a%09b 1 0\n", 5, "BAD_TAG");  // a tab
+  ExpectInvalidAt(base + "TAG " + std::string(65, 'x') + " 1 0\n", 5, "BAD_TAG");
+  std::string many;
+  for (int i = 0; i < 33; ++i) many += "TAG t" + std::to_string(i) + " 1 0\n";
+  ExpectInvalidAt(base + many, 37, "BAD_TAG");  // the 33rd tag of node 0
+  // Annotation lines among the records: the count was wrong.
+  ExpectInvalidAt(std::string(kHeader) + "2\n0 0 0 0 1 0\nTYPE 1 1 0\n", 4, "COUNT_MISMATCH");
+  ExpectInvalidAt(std::string(kHeader) + "2\n0 0 0 0 1 0\nHEADER x\n", 4, "COUNT_MISMATCH");
 }
 
 TEST(ReadSkelTest, RefusesIdsThatLeaveNoRoomForNewNodes) {

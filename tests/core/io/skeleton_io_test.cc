@@ -4,7 +4,9 @@
 #include <unistd.h>
 
 #include <filesystem>
+#include <map>
 #include <random>
+#include <string>
 
 #include "core/io/io_test_util.h"
 #include "skeletonlab/graph/topology.h"
@@ -175,6 +177,48 @@ TEST(WriteSkeletonTest, OtherFormatsReportLostComments) {
   EXPECT_TRUE(report.Lost("name"));
   WriteSkeleton(testing::MakeChain(2), SkeletonFormat::kNativeJson, &report, &extras);
   EXPECT_TRUE(report.lost.empty());
+}
+
+TEST(WriteSkeletonTest, EveryFormatKeepsOrReportsTypesTagsLocksAndTheHeader) {
+  const Skeleton s = testing::Annotated(testing::MakeHuman());
+  const std::size_t typed = 7, tagged = 6, locked = 2, header_lines = 4;
+  for (SkeletonFormat f : kAllSkeletonFormats) {
+    const bool lossless = FormatIsLossless(f);
+    const bool swc = f == SkeletonFormat::kSwc;
+    ExportReport report;
+    std::string text = WriteSkeleton(s, f, &report);
+    EXPECT_EQ(report.Lost("types"), !lossless && !swc) << FormatName(f);
+    EXPECT_EQ(report.Lost("tags"), !lossless) << FormatName(f);
+    EXPECT_EQ(report.Lost("locks"), !lossless) << FormatName(f);
+    EXPECT_EQ(report.Lost("header"), !lossless && !swc) << FormatName(f);
+    std::map<std::string, std::size_t> counts = testing::LostCounts(report);
+    if (!lossless && !swc) {
+      EXPECT_EQ(counts["types"], typed) << report.Summary();
+      EXPECT_EQ(counts["header"], header_lines) << report.Summary();
+    }
+    if (!lossless) {
+      EXPECT_EQ(counts["tags"], tagged) << report.Summary();
+      EXPECT_EQ(counts["locks"], locked) << report.Summary();
+    }
+    ImportOptions o;
+    o.format = f;
+    StatusOr<ImportResult> back = ReadSkeleton(text, o);
+    ASSERT_OK(back);
+    if (lossless) {
+      EXPECT_EQ(back->skeleton, s) << FormatName(f) << Skeleton::Describe(s, back->skeleton);
+      EXPECT_EQ(back->skeleton.header(), s.header()) << FormatName(f);
+    } else if (swc) {
+      EXPECT_EQ(back->skeleton.header(), s.header());
+    } else {
+      EXPECT_EQ(back->skeleton.header(), "") << FormatName(f);
+    }
+
+    // Without annotations nothing of them is reported.
+    ExportReport plain;
+    WriteSkeleton(testing::MakeHuman(), f, &plain);
+    for (const char* what : {"types", "tags", "locks", "header"})
+      EXPECT_FALSE(plain.Lost(what)) << FormatName(f) << ": " << what;
+  }
 }
 
 // Every hand-made quirk file reads through detection (name and content), gives

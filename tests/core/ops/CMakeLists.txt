@@ -9,4 +9,4 @@ include(${CMAKE_CURRENT_SOURCE_DIR}/mesh_ops_tests.cmake)
 skeletonlab_add_test(NAME core_ops_tests
   SOURCES ${SKELETONLAB_NODE_OPS_TESTS} ${SKELETONLAB_BRANCH_OPS_TESTS}
           ${SKELETONLAB_MESH_OPS_TESTS}
-  LIBS skeletonlab::core_ops skeletonlab_testing_real)
+  LIBS skeletonlab::core_ops skeletonlab::core_doc skeletonlab_testing_real)

@@ -66,7 +66,9 @@ TEST(EstimateRadiiTest, EveryTestSkeleton) {
     const Vec3 centre = MeanPosition(named.skeleton) + Vec3(0.1, 0.2, 0.3);
     const double radius = BoundingBoxDiagonal(named.skeleton) + 1.0;
     SphereSurface sphere(centre, radius);
-    StatusOr<OpResult> r = EstimateRadii(named.skeleton, EstimateRadiiParams{}, sphere);
+    EstimateRadiiParams every;
+    every.protect = Protection::LocksOnly();  // somas too (annotations_test.cc)
+    StatusOr<OpResult> r = EstimateRadii(named.skeleton, every, sphere);
     ASSERT_OK(r);
     Skeleton after;
     ASSERT_TRUE(ApplyValidateUndo(named.skeleton, r->edit, &after));

@@ -14,6 +14,7 @@ list(APPEND SKELETONLAB_NODE_OPS_TESTS
   ${CMAKE_CURRENT_SOURCE_DIR}/link_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/unlink_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/articulation_test.cc
+  ${CMAKE_CURRENT_SOURCE_DIR}/annotations_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/node_ops_batch_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/rotation_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/fake_surfaces_test.cc

@@ -130,6 +130,9 @@ TEST(PruneTest, ApplyValidateUndoOnEveryLeafEndingBranch) {
     for (const Branch& br : Branches(s)) {
       PruneParams p;
       p.branch = br.Reference();
+      // The neuron's soma is protected by default (annotations_test.cc): here
+      // every leaf is pruned.
+      p.protect = Protection::LocksOnly();
       StatusOr<OpResult> r = Prune(s, p);
       if (br.kind != BranchKind::kLeafEnding) {
         EXPECT_CODE(r, kFailedPrecondition);

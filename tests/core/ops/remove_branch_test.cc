@@ -178,6 +178,7 @@ TEST(RemoveBranchTest, ApplyValidateUndoOnEveryBranchWithEveryPolicy) {
         RemoveBranchParams p;
         p.branch = br.Reference();
         p.internal_policy = policy;
+        p.protect = Protection::LocksOnly();  // somas too (annotations_test.cc)
         StatusOr<OpResult> r = RemoveBranch(s, p);
         bool whole = br.kind == BranchKind::kRing ||
                      (br.kind == BranchKind::kLeafEnding && s.Degree(br.front()) == 1);

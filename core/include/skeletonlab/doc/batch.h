@@ -55,7 +55,8 @@ StatusOr<BatchResult> RunBatch(Skeleton* working, std::span<const BatchCommand> 
 // Runs one command against `s`: INVALID_ARGUMENT (EMPTY_COMMAND) for an empty
 // function, INTERNAL for an exception escaping it, RESOURCE_EXHAUSTED
 // (IDS_EXHAUSTED) when its edit would give an id past kNodeIdLimit (see
-// CheckIdRoom in edit.h), else its own result.
+// CheckIdRoom in edit.h), FAILED_PRECONDITION (NODE_LOCKED) when its edit
+// would move, resize or remove a locked node (CheckLocks), else its own result.
 StatusOr<OpResult> RunCommand(const BatchCommand& command, const Skeleton& s);
 
 // Prefixes "command i: " to a command's error, keeping its details.

@@ -6,7 +6,8 @@
 //   mode   kReplace (the addressed set becomes the request's set), kAdd, kRemove,
 //          kToggle (symmetric difference);
 //   target kNodes (ids), kBranchNodes (the nodes of the given branches), kKind (every
-//          node of a kind), kAllNodes, which address the node set; kBranches
+//          node of a kind), kType (every node of an SWC type), kTag (every node
+//          carrying a tag), kAllNodes, which address the node set; kBranches
 //          (branch references), kAllBranches, which address the branch set; kNone,
 //          which empties both sets (the mode is ignored).
 // Kinds are those of docs/architecture.md ("Vocabulary"): leaf, joint (every
@@ -38,7 +39,9 @@
 #pragma once
 
 #include <cstddef>
+#include <cstdint>
 #include <deque>
+#include <string>
 #include <unordered_set>
 #include <vector>
 
@@ -50,7 +53,18 @@
 namespace skeletonlab {
 
 enum class SelectMode { kReplace, kAdd, kRemove, kToggle };
-enum class SelectTarget { kNodes, kBranchNodes, kKind, kAllNodes, kBranches, kAllBranches, kNone };
+// kType: every node of one SWC type; kTag: every node carrying one tag.
+enum class SelectTarget {
+  kNodes,
+  kBranchNodes,
+  kKind,
+  kAllNodes,
+  kBranches,
+  kAllBranches,
+  kNone,
+  kType,
+  kTag
+};
 enum class SelectKind { kLeaf, kJoint, kBranching, kArticulation, kIsolated };
 
 struct SelectionRequest {
@@ -59,6 +73,8 @@ struct SelectionRequest {
   std::vector<NodeId> nodes;            // kNodes (duplicates are harmless)
   std::vector<Link> branches;           // kBranchNodes, kBranches: any link of each branch
   SelectKind kind = SelectKind::kLeaf;  // kKind
+  std::uint32_t type = 0;               // kType
+  std::string tag;                      // kTag
 };
 
 // The change one request (or one undo or redo) made, each list sorted.

@@ -24,7 +24,7 @@ struct NodeChange {
 struct Edit {
   std::vector<Node> added_nodes;         // values after
   std::vector<Node> removed_nodes;       // values before (their links are in removed_links)
-  std::vector<NodeChange> changed_nodes;  // position, radius and flag changes
+  std::vector<NodeChange> changed_nodes;  // value changes: geometry, flags, annotations
   std::vector<Link> added_links;
   std::vector<Link> removed_links;
   // The skeleton's next_id() after the edit; ids never go back, so an edit that
@@ -68,6 +68,15 @@ Status Apply(const Edit& e, Skeleton* s);
 // of CheckApplicable, so that a stored history from before the limit still
 // replays. O(added nodes).
 Status CheckIdRoom(const Edit& e);
+
+// FAILED_PRECONDITION (reason NODE_LOCKED, naming the nodes) when `e` removes a
+// node that is locked, or changes the position or radius of one (a node whose
+// `before` is locked): the refusal of an explicit edit of a locked node.
+// Changes of its annotations, flags and links are allowed (unlock is one).
+// RunCommand (doc/batch.h) checks every command's edit with it; automatic
+// operations avoid locked nodes themselves, so for them it is a safety net.
+// O(removed + changed nodes).
+Status CheckLocks(const Edit& e);
 
 // The edit that undoes `e`: added and removed swap, before and after swap. The
 // inverse keeps next_id: ids are never given back.

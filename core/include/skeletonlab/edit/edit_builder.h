@@ -44,12 +44,16 @@ class EditBuilder {
   // A new node with the next id, no links. Never fails: past kNodeIdLimit (a
   // base whose next id is near 2^64) it still gives a fresh id, and the edit
   // is refused by CheckIdRoom (edit.h) when its command runs.
-  NodeId AddNode(const Vec3& position, double radius, bool articulation = false);
-  // Replaces position, radius and flag. REQUIRES: Contains(node.id).
+  // `type` is the new node's SWC type: operations give new nodes the type of
+  // the branch they go into (NewNodeType in ops/common.h).
+  NodeId AddNode(const Vec3& position, double radius, bool articulation = false,
+                 std::uint32_t type = kUndefinedType);
+  // Replaces the node's values. REQUIRES: Contains(node.id).
   void SetNode(const Node& node);
   void SetPosition(NodeId id, const Vec3& p);
   void SetRadius(NodeId id, double r);
   void SetArticulation(NodeId id, bool on);
+  void SetType(NodeId id, std::uint32_t type);
   // REQUIRES: both exist, distinct, not linked.
   void AddLink(NodeId a, NodeId b);
   // REQUIRES: linked.

@@ -1,5 +1,6 @@
-// The skeleton graph: nodes with a position, a ball radius and an articulation
-// flag, joined by undirected links.
+// The skeleton graph: nodes with a position, a ball radius, an articulation
+// flag and their annotations (type, tags, lock: graph/annotations.h), joined by
+// undirected links.
 //
 // Lookup by id is O(1) (hash map to a slot), neighbour access is O(degree).
 // Node ids are stable: the skeleton never renumbers, and `next_id()` only grows,
@@ -15,8 +16,10 @@
 #include <span>
 #include <string>
 #include <unordered_map>
+#include <utility>
 #include <vector>
 
+#include "skeletonlab/graph/annotations.h"
 #include "skeletonlab/graph/ids.h"
 #include "skeletonlab/status.h"
 
@@ -30,16 +33,29 @@ struct Node {
   Vec3 position = Vec3::Zero();
   double radius = 0.0;        // ball radius, model units, >= 0
   bool articulation = false;  // only meaningful (and only allowed) on joints
+  bool locked = false;        // explicit edits refused, automatic ones keep it
+  std::uint32_t type = kUndefinedType;  // SWC structure type
+  TagSet tags;
 
   friend bool operator==(const Node& x, const Node& y) {
     return x.id == y.id && x.position == y.position && x.radius == y.radius &&
-           x.articulation == y.articulation;
+           x.articulation == y.articulation && x.locked == y.locked && x.type == y.type &&
+           x.tags == y.tags;
   }
+  // Position and radius equal (what a lock keeps).
+  bool SameGeometry(const Node& o) const { return position == o.position && radius == o.radius; }
 };
+
+// Whether an automatic operation must keep `n` as it is under `p`: locked, or
+// of a protected type.
+inline bool IsProtected(const Node& n, const Protection& p) {
+  return n.locked || p.ProtectsType(n.type);
+}
 
 std::string ToString(const Node& n);
 
-// OK when the position is finite and the radius finite and >= 0.
+// OK when the position is finite, the radius finite and >= 0, and the tags
+// valid (ValidateTag, at most kMaxTagsPerNode).
 Status ValidateNodeValues(const Node& n);
 
 class Skeleton;
@@ -104,6 +120,12 @@ class Skeleton {
   // The id the next new node receives. Only grows.
   NodeId next_id() const { return next_id_; }
 
+  // The comment lines of the file it came from (an SWC header), without their
+  // comment marker, joined by '\n'; empty when none. Edits never change it;
+  // exports to formats with comments write it back. Not part of operator==.
+  const std::string& header() const { return header_; }
+  void set_header(std::string header) { header_ = std::move(header); }
+
   // Calls f(const Node&) for every node, in internal (slot) order.
   template <typename F>
   void ForEachNode(F&& f) const {
@@ -137,7 +159,7 @@ class Skeleton {
   // REQUIRES: values valid (see ValidateNodeValues), next_id() below
   // kNodeIdLimit (a skeleton being built from nothing).
   NodeId AddNewNode(const Vec3& position, double radius);
-  // Replaces position, radius and flag. REQUIRES: Contains(node.id).
+  // Replaces the node's values (all but the id). REQUIRES: Contains(node.id).
   void SetNode(const Node& node);
   // REQUIRES: Contains(id) and Degree(id) == 0.
   void RemoveNode(NodeId id);
@@ -170,6 +192,7 @@ class Skeleton {
   std::unordered_map<NodeId, std::uint32_t> index_;
   std::size_t link_count_ = 0;
   NodeId next_id_{0};
+  std::string header_;
 };
 
 }  // namespace skeletonlab

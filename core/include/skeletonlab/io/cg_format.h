@@ -37,9 +37,10 @@ StatusOr<ImportResult> ReadCg(std::string_view content);
 StatusOr<ImportResult> ReadCgr(std::string_view content);
 
 // `# D:3 NV NE`, nodes in id order, 1-based edges. Loses radii, articulation
-// flags, ids other than 0.. and the next id; `report` lists what applies.
+// flags, types, tags, locks, the header, ids other than 0.. and the next id;
+// `report` lists what applies.
 std::string WriteCg(const Skeleton& skeleton, ExportReport* report = nullptr);
-// `# D:4 NV NE` and `v x y z r`: keeps radii.
+// `# D:4 NV NE` and `v x y z r`: keeps radii, loses the rest as WriteCg.
 std::string WriteCgr(const Skeleton& skeleton, ExportReport* report = nullptr);
 
 }  // namespace skeletonlab

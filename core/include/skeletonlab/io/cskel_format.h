@@ -25,7 +25,8 @@ namespace skeletonlab {
 StatusOr<ImportResult> ReadCskel(std::string_view content);
 
 // Nodes in id order, records `a b 0 0 0 0`. Loses radii, articulation flags,
-// ids other than 0.. and the next id; `report` lists what applies.
+// types, tags, locks, the header, ids other than 0.. and the next id; `report`
+// lists what applies.
 std::string WriteCskel(const Skeleton& skeleton, ExportReport* report = nullptr);
 
 }  // namespace skeletonlab

@@ -9,9 +9,11 @@
 //              records (0-based). No radii.
 //   polylines  CGAL polylines: `n x1 y1 z1 .. xn yn zn` per line; points shared
 //              between polylines are welded by coordinate. No radii.
-//   swc        SWC: `id type x y z radius parent`, `#` comments, parent -1 = root.
+//   swc        SWC: `id type x y z radius parent`, `#` comments (the leading ones
+//              are the header), parent -1 = root. Keeps types; no tags or locks.
 //   obj        OBJ polyline: `v x y z` and `l i j ..` lines (1-based). No radii.
-//   json       the native, lossless document (ids, radii, flags, next id, comments).
+//   json       the native, lossless document (ids, radii, flags, types, tags,
+//              locks, next id, header, name, comments).
 #pragma once
 
 #include <optional>
@@ -57,7 +59,8 @@ std::optional<SkeletonFormat> FormatFromName(std::string_view name);
 std::optional<SkeletonFormat> FormatFromFileName(std::string_view file_name);
 
 // Which formats a Skeleton can be written to in full: `.skel` and native JSON
-// keep ids, radii and articulation flags; the others report what they lose.
+// keep ids, radii, articulation flags, types, tags, locks, the next id and the
+// header; the others report what they lose.
 bool FormatIsLossless(SkeletonFormat format);
 
 }  // namespace skeletonlab

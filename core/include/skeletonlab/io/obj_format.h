@@ -33,9 +33,9 @@ StatusOr<ImportResult> ReadObj(std::string_view content,
                                std::optional<double> weld_tolerance = std::nullopt);
 
 // `v` per node in id order, one `l` polyline per branch. For other viewers:
-// loses radii, articulation flags, ids other than 0.., the next id, and
-// distinct nodes closer than the default weld tolerance; `report` lists what
-// applies.
+// loses radii, articulation flags, types, tags, locks, the header, ids other
+// than 0.., the next id, and distinct nodes closer than the default weld
+// tolerance; `report` lists what applies.
 std::string WriteObj(const Skeleton& skeleton, ExportReport* report = nullptr);
 
 }  // namespace skeletonlab

@@ -30,9 +30,10 @@ StatusOr<ImportResult> ReadPolylines(std::string_view content,
                                      std::optional<double> weld_tolerance = std::nullopt);
 
 // One record per branch (rings and loops end where they start), `1 x y z` per
-// isolated node. Loses radii, articulation flags, ids other than 0.. in order
-// of appearance, the next id, and distinct nodes closer than the default weld
-// tolerance (they merge on reload); `report` lists what applies. An empty
+// isolated node. Loses radii, articulation flags, types, tags, locks, the
+// header, ids other than 0.. in order of appearance, the next id, and distinct
+// nodes closer than the default weld tolerance (they merge on reload); `report`
+// lists what applies. An empty
 // skeleton gives an empty text (reported: readers refuse empty files).
 std::string WritePolylines(const Skeleton& skeleton, ExportReport* report = nullptr);
 

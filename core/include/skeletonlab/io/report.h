@@ -37,8 +37,14 @@ inline constexpr std::string_view kIgnoredRecords = "IGNORED_RECORDS";       // 
 inline constexpr std::string_view kRepeatedIds = "REPEATED_IDS";             // SWC
 inline constexpr std::string_view kMissingParents = "MISSING_PARENTS";       // SWC: made roots
 inline constexpr std::string_view kArticulationCleared = "ARTICULATION_CLEARED";
-inline constexpr std::string_view kNextIdRaised = "NEXT_ID_RAISED";  // native JSON
-inline constexpr std::string_view kNoRadii = "NO_RADII";             // radii set to 0
+inline constexpr std::string_view kNextIdRaised = "NEXT_ID_RAISED";       // native JSON
+inline constexpr std::string_view kNoRadii = "NO_RADII";                  // radii set to 0
+inline constexpr std::string_view kTypesCleared = "TYPES_CLEARED";        // SWC: set to 0
+inline constexpr std::string_view kCommentsDropped = "COMMENTS_DROPPED";  // SWC: not the header
+inline constexpr std::string_view kHeaderEscaped = "HEADER_ESCAPED";      // bytes as \xNN
+inline constexpr std::string_view kHeaderCut = "HEADER_CUT";              // past kMaxHeaderBytes
+inline constexpr std::string_view kMissingNodeAnnotations =
+    "MISSING_NODE_ANNOTATIONS";  // .skel: dropped
 // Notes: nothing changed.
 inline constexpr std::string_view kIsolatedNodes = "ISOLATED_NODES";  // kept
 inline constexpr std::string_view kLinksListedTwice = "LINKS_LISTED_TWICE";
@@ -104,6 +110,12 @@ struct DocumentExtras {
   std::vector<DocumentComment> comments;
 };
 
+// The most a file's header (Skeleton::header: an SWC file's comment lines, the
+// `HEADER` lines of `.skel`, the "header" of native JSON) keeps: the header
+// travels in every reply that carries the skeleton. Longer ones are cut at a
+// character boundary (HEADER_CUT).
+inline constexpr std::size_t kMaxHeaderBytes = 64 * 1024;
+
 struct ImportOptions {
   // Forces the format; nullopt = detect from the content and the file name.
   std::optional<SkeletonFormat> format;
@@ -121,8 +133,9 @@ struct ImportResult {
 
 struct ExportReport {
   struct Loss {
-    std::string what;       // "radii", "articulation flags", "node ids", "next id",
-                            // "links closing loops", "comments", ...
+    std::string what;       // "radii", "articulation flags", "types", "tags", "locks",
+                            // "header", "node ids", "next id", "links closing loops",
+                            // "comments", ...
     std::size_t count = 0;  // nodes, links or comments affected
     std::string message;    // one line for people
   };

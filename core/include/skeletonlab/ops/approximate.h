@@ -2,7 +2,9 @@
 // number of nodes of branches by keeping a subset of their original nodes
 // (unlike resample, no node moves and no node is added).
 //
-// Each branch is cut at its fixed nodes (its ends, its articulations, and for a
+// Each branch is cut at its fixed nodes (its ends, its articulations, its
+// protected nodes (`protect`: locked, somas by default; listed in the
+// report's kept), and for a
 // ring without articulations its first node), which are always kept; each
 // stretch between two of them is simplified on its own with `method`:
 //   DOUGLAS_PEUCKER  keeps the node farthest from the chord of its stretch while
@@ -53,6 +55,7 @@ struct ApproximateParams {
   ApproximateMethod method = ApproximateMethod::kDouglasPeucker;
   std::optional<double> tolerance;  // DOUGLAS_PEUCKER, model units; default see above
   double scale = 1.0;               // RADIUS_DISTANCE
+  Protection protect;               // protected nodes are fixed nodes too
 };
 
 StatusOr<OpResult> Approximate(const Skeleton& s, const ApproximateParams& p);

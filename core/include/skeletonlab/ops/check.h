@@ -62,6 +62,15 @@ struct CheckReport {
   // Nodes that duplicate the position of a node with a smaller id.
   std::vector<NodeId> duplicate_nodes;
 
+  // Somas (docs/architecture.md, "Types, tags and locks"): connected groups
+  // of type-1 nodes, each named by its node of largest radius, increasing.
+  // For a typed skeleton (some node has a type), the components that have no
+  // soma or several, each named by its smallest id: findings.
+  bool typed = false;
+  std::vector<NodeId> somas;
+  std::vector<NodeId> components_without_soma;
+  std::vector<NodeId> components_with_several_somas;
+
   bool has_mesh = false;
   bool mesh_closed = false;           // nodes_outside is meaningful only then
   std::vector<NodeId> outside_nodes;  // increasing ids

@@ -29,6 +29,7 @@ namespace skeletonlab::ops {
 
 struct CleanupClustersParams {
   double scale = 0.85;  // x (r_B + r_joint); >= 0
+  Protection protect;  // locked nodes and these types are kept as they are (listed in kept)
 };
 
 StatusOr<OpResult> CleanupClusters(const Skeleton& s, const CleanupClustersParams& p);

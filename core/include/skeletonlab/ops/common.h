@@ -27,13 +27,23 @@ StatusOr<Branch> RequireBranch(const Skeleton& s, Link reference);
 Status RequireFinite(const Vec3& v, const char* what);
 Status RequireFinite(double x, const char* what);
 
+// `ids` sorted, each once (for OpReport::kept and node lists).
+std::vector<NodeId> SortedUnique(std::vector<NodeId> ids);
+
 // "3, 5, 8": ids for messages.
 std::string JoinIds(std::span<const NodeId> ids);
 
+// The type of a node an operation creates between two nodes `a` and `b`
+// (midpoint, a resampled stretch without interior nodes): the type both share,
+// else the first one's, unless that is a soma (type 1) and the other is typed:
+// a new node between a soma and a dendrite belongs to the dendrite.
+std::uint32_t NewNodeType(const Node& a, const Node& b);
+
 // Merges node `b` into node `a` inside `builder`: `a` inherits every link of
 // `b` (links that would duplicate an existing link of `a`, or would be the link
-// a-b itself, are dropped), then `b` is removed. The position and radius of `a`
-// are left to the caller. REQUIRES: a != b, both exist in the builder.
+// a-b itself, are dropped), then `b` is removed. `a` keeps its type, or takes
+// b's when its own is 0, and gains b's tags (up to kMaxTagsPerNode). The
+// position and radius of `a` are left to the caller. REQUIRES: a != b, both exist in the builder.
 void MergeInto(EditBuilder& builder, NodeId a, NodeId b);
 
 }  // namespace skeletonlab::ops

@@ -28,6 +28,7 @@ namespace skeletonlab::ops {
 
 struct EstimateRadiiParams {
   std::vector<NodeId> nodes;  // empty: all nodes
+  Protection protect;  // locked nodes and these types are kept as they are (listed in kept)
 };
 
 StatusOr<OpResult> EstimateRadii(const Skeleton& s, const EstimateRadiiParams& p,

@@ -35,6 +35,7 @@ namespace skeletonlab::ops {
 
 struct FixExternalParams {
   std::optional<double> epsilon;  // model units; default 1e-3 x mesh bounding-box diagonal
+  Protection protect;  // locked nodes and these types are kept as they are (listed in kept)
 };
 
 StatusOr<OpResult> FixExternal(const Skeleton& s, const FixExternalParams& p,

@@ -22,9 +22,13 @@ struct OpReport {
   std::vector<Link> branches;
   // Named figures in snake_case, e.g. {"removed_branches", 3}, {"max_shift", 0.02}.
   std::vector<std::pair<std::string, double>> values;
+  // Nodes an automatic operation left as they are because they are protected
+  // (locked, or of a protected type) where it would have changed them.
+  std::vector<NodeId> kept;
 
   bool empty() const {
-    return summary.empty() && nodes.empty() && branches.empty() && values.empty();
+    return summary.empty() && nodes.empty() && branches.empty() && values.empty() &&
+           kept.empty();
   }
 };
 

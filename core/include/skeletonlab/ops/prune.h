@@ -31,6 +31,7 @@ namespace skeletonlab::ops {
 struct PruneParams {
   Link branch;                 // any link of the branch
   std::optional<NodeId> leaf;  // see above
+  Protection protect;  // locked nodes and these types are kept as they are (listed in kept)
 };
 
 StatusOr<OpResult> Prune(const Skeleton& s, const PruneParams& p);

@@ -99,6 +99,7 @@ struct RecenterParams {
   double z_score_limit = 1.96;  // SQEM: outlier filter
   bool update_radii = true;
   bool protect_branching_zones = false;
+  Protection protect;  // locked nodes and these types are kept as they are (listed in kept)
 };
 
 StatusOr<OpResult> Recenter(const Skeleton& s, const RecenterParams& p,

@@ -43,6 +43,7 @@ enum class InternalBranchPolicy { kMergeMidpoint, kKeepStart, kKeepEnd };
 struct RemoveBranchParams {
   Link branch;  // any link of the branch
   InternalBranchPolicy internal_policy = InternalBranchPolicy::kMergeMidpoint;
+  Protection protect;  // locked nodes and these types are kept as they are (listed in kept)
 };
 
 StatusOr<OpResult> RemoveBranch(const Skeleton& s, const RemoveBranchParams& p);

@@ -39,6 +39,7 @@ namespace skeletonlab::ops {
 struct RemoveSpuriousParams {
   std::vector<Link> branches;  // empty: every branch
   double scale = 1.0;          // x (r1 + r2); >= 0
+  Protection protect;  // locked nodes and these types are kept as they are (listed in kept)
 };
 
 StatusOr<OpResult> RemoveSpurious(const Skeleton& s, const RemoveSpuriousParams& p);

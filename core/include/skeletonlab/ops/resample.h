@@ -66,6 +66,7 @@ struct ResampleParams {
   double spacing = 0;       // kSpacing: model units
   double percentage = 100;  // kPercentage: percent of the current count
   ResampleCurve curve = ResampleCurve::kPolyline;
+  Protection protect;  // locked nodes and these types are kept as they are (listed in kept)
 };
 
 StatusOr<OpResult> Resample(const Skeleton& s, const ResampleParams& p);

@@ -40,6 +40,7 @@ struct SmoothParams {
   int iterations = 3;          // 1 .. kMaxSmoothIterations
   double strength = 0.5;       // (0, 1]
   bool radii = false;          // also smooth radii
+  Protection protect;  // locked nodes and these types are kept as they are (listed in kept)
 };
 
 StatusOr<OpResult> Smooth(const Skeleton& s, const SmoothParams& p);
