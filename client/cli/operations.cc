@@ -1,6 +1,7 @@
 #include "operations.h"
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <map>
 #include <set>
@@ -29,6 +30,21 @@ std::string OptionName(const FD* f) {
 
 bool IsMessage(const FD* f, const pb::Descriptor* d) {
   return f->cpp_type() == FD::CPPTYPE_MESSAGE && f->message_type() == d;
+}
+
+std::string TrimmedLower(const std::string& s) {
+  std::size_t a = s.find_first_not_of(" \t\r\n");
+  if (a == std::string::npos) return "";
+  std::size_t b = s.find_last_not_of(" \t\r\n");
+  std::string out = s.substr(a, b - a + 1);
+  for (char& c : out) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  return out;
+}
+
+// "none" (or nothing, as an empty recipe list gives) for an empty TypeSet.
+bool IsNone(const std::string& s) {
+  std::string t = TrimmedLower(s);
+  return t.empty() || t == "none";
 }
 
 // Setters of one field of the operation's message, by reflection.
@@ -157,6 +173,18 @@ std::vector<OpOption> OptionsOf(const v1::Operation* op, const FD* f,
       return out;
     }
     case FD::CPPTYPE_UINT32:
+      if (!info.value_names().empty()) {
+        // A number whose values have names (Node.type): --type soma, --type 7.
+        const pb::EnumDescriptor* e =
+            pb::DescriptorPool::generated_pool()->FindEnumTypeByName(info.value_names());
+        if (e == nullptr || f->is_repeated()) break;
+        std::string placeholder = info.placeholder().empty() ? "N" : info.placeholder();
+        out.push_back({{name, placeholder, help + "; names: " + NamedNumberList(e)},
+                       [fd, what, e](Cmd* c, const std::string& v) {
+                         fd.R(c)->SetUInt32(fd.Msg(c), fd.f, ParseNamedNumber(v, e, what));
+                       }});
+        return out;
+      }
       out.push_back({{name, "N", help}, [fd, what](Cmd* c, const std::string& v) {
                        std::uint64_t n = ParseUint(v, what);
                        if (n > 0xffffffffu) throw UsageError(what + ": " + v + " is too large");
@@ -169,6 +197,15 @@ std::vector<OpOption> OptionsOf(const v1::Operation* op, const FD* f,
         placeholder = std::string(1, static_cast<char>(std::toupper(static_cast<unsigned char>(name[0]))));
       out.push_back({{name, placeholder, help}, [fd, what](Cmd* c, const std::string& v) {
                        fd.R(c)->SetDouble(fd.Msg(c), fd.f, ParseDouble(v, what));
+                     }});
+      return out;
+    }
+    case FD::CPPTYPE_STRING: {
+      if (f->is_repeated() || f->type() == FD::TYPE_BYTES) break;
+      std::string placeholder = info.placeholder().empty() ? "TEXT" : info.placeholder();
+      out.push_back({{name, placeholder, help}, [fd, what](Cmd* c, const std::string& v) {
+                       if (v.empty()) throw UsageError(what + ": needs a value");
+                       fd.R(c)->SetString(fd.Msg(c), fd.f, v);
                      }});
       return out;
     }
@@ -194,6 +231,21 @@ std::vector<OpOption> OptionsOf(const v1::Operation* op, const FD* f,
         return out;
       }
       if (IsMessage(f, v1::Rotation::descriptor()) && !f->is_repeated()) return RotationOptions(fd);
+      if (IsMessage(f, v1::TypeSet::descriptor()) && !f->is_repeated()) {
+        // --protect-types 1,axon (numbers or NodeType names) or none: the set
+        // is given (and empty), which is not the same as leaving it out.
+        const pb::EnumDescriptor* e = v1::NodeType_descriptor();
+        out.push_back({{name, "LIST",
+                        help + "; LIST: comma-separated numbers or names (" + NamedNumberList(e) +
+                            "), or none"},
+                       [fd, what, e](Cmd* c, const std::string& v) {
+                         auto* set = static_cast<v1::TypeSet*>(fd.Sub(c));
+                         set->clear_types();
+                         if (IsNone(v)) return;
+                         for (std::uint32_t t : ParseNamedNumbers(v, e, what)) set->add_types(t);
+                       }});
+        return out;
+      }
       if (IsMessage(f, v1::Link::descriptor()) && !f->is_repeated()) {
         out.push_back({{name, "A-B", help}, [fd, what](Cmd* c, const std::string& v) {
                          SetLink(fd.Sub(c), ParseLink(v, what));
@@ -409,10 +461,12 @@ std::string JsonToText(const nlohmann::json& v, const std::string& what, bool fl
       if (!out.empty()) out += ",";
       if (item.is_number()) {
         out += item.dump();
+      } else if (item.is_string()) {  // a name in a list of node types
+        out += item.get<std::string>();
       } else if (item.is_array() && item.size() == 2 && item[0].is_number() && item[1].is_number()) {
         out += item[0].dump() + "-" + item[1].dump();
       } else {
-        throw UsageError(what + ": list items must be numbers or [a, b] pairs");
+        throw UsageError(what + ": list items must be numbers, names or [a, b] pairs");
       }
     }
     return out;
@@ -421,6 +475,60 @@ std::string JsonToText(const nlohmann::json& v, const std::string& what, bool fl
 }
 
 }  // namespace
+
+std::uint32_t ParseNamedNumber(const std::string& s, const pb::EnumDescriptor* names,
+                               const std::string& what) {
+  std::string t = TrimmedLower(s);
+  if (!t.empty() && std::all_of(t.begin(), t.end(),
+                                [](char c) { return std::isdigit(static_cast<unsigned char>(c)); })) {
+    std::uint64_t n = ParseUint(t, what);
+    if (n > 0xffffffffu) throw UsageError(what + ": " + s + " is too large");
+    return static_cast<std::uint32_t>(n);
+  }
+  std::replace(t.begin(), t.end(), '_', '-');
+  std::string list;
+  for (int i = 0; i < names->value_count(); ++i) {
+    const pb::EnumValueDescriptor* v = names->value(i);
+    if (v1::ValueName(v) == t) return static_cast<std::uint32_t>(v->number());
+    list += (list.empty() ? "" : ", ") + v1::ValueName(v);
+  }
+  throw UsageError(what + ": '" + s + "' is neither a number nor one of " + list);
+}
+
+std::vector<std::uint32_t> ParseNamedNumbers(const std::string& s, const pb::EnumDescriptor* names,
+                                             const std::string& what) {
+  std::vector<std::uint32_t> out;
+  std::size_t at = 0;
+  for (;;) {
+    std::size_t end = s.find(',', at);
+    std::string item = s.substr(at, end == std::string::npos ? std::string::npos : end - at);
+    if (TrimmedLower(item).empty())
+      throw UsageError(what + ": '" + s + "' has an empty item (give numbers or names, such as 1,axon)");
+    out.push_back(ParseNamedNumber(item, names, what));
+    if (end == std::string::npos) break;
+    at = end + 1;
+  }
+  return out;
+}
+
+std::string NumberName(std::uint32_t n, const pb::EnumDescriptor* names) {
+  if (n > 0x7fffffffu) return "";
+  const pb::EnumValueDescriptor* v = names->FindValueByNumber(static_cast<int>(n));
+  return v == nullptr ? "" : v1::ValueName(v);
+}
+
+std::string NamedNumberList(const pb::EnumDescriptor* names) {
+  std::string out;
+  for (int i = 0; i < names->value_count(); ++i)
+    out += (out.empty() ? "" : ", ") + std::to_string(names->value(i)->number()) + " " +
+           v1::ValueName(names->value(i));
+  return out;
+}
+
+std::string NumberWithName(std::uint32_t n, const pb::EnumDescriptor* names) {
+  std::string name = NumberName(n, names);
+  return std::to_string(n) + (name.empty() ? "" : " " + name);
+}
 
 const std::vector<OpSpec>& Operations() {
   static const std::vector<OpSpec> kOps = [] {

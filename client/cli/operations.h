@@ -1,12 +1,16 @@
 // The operations `skeletonlab apply DOC OP` knows, derived from the operation
 // descriptor (proto/skeletonlab/v1/operations.proto and options.proto): every
 // field of an operation's message becomes options by its type (node ids,
-// vectors, rotations, branches, enum choices, numbers, flags), with the help
-// text from the field's comment. The same table reads recipe entries for
+// vectors, rotations, branches, enum choices, numbers, strings, flags,
+// node-type sets), with the help text from the field's comment. A number whose
+// (param).value_names names an enum (Node.type's "skeletonlab.v1.NodeType")
+// takes the enum's names too (`--type soma`, `--type 7`); a TypeSet field
+// (`protect_types`) is a list of such numbers or names, or `none`. The same table reads recipe entries for
 // `run` ({"op": "move", "nodes": [3], "translation": [0, 0, 1]}), whose keys
 // are the option names ("keep-inside" or "keep_inside").
 #pragma once
 
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -45,6 +49,25 @@ struct OpSpec {
   // throws UsageError.
   std::function<void(const ParsedArgs&, v1::Command*)> validate;
 };
+
+// Numbers with names: the values of an enum (a field's (param).value_names,
+// the node types of TypeSet and `select --type`), 0 included, written as
+// `ValueName` does ("basal-dendrite"). Numbers without a name are valid too.
+//
+// A number, or a value's name (case-insensitive, '-' or '_' between words).
+// Throws UsageError naming `what`.
+std::uint32_t ParseNamedNumber(const std::string& s, const ::google::protobuf::EnumDescriptor* names,
+                               const std::string& what);
+// A comma-separated list of them ("1,axon,7").
+std::vector<std::uint32_t> ParseNamedNumbers(const std::string& s,
+                                             const ::google::protobuf::EnumDescriptor* names,
+                                             const std::string& what);
+// The value's name ("soma"), or "" for a number without one.
+std::string NumberName(std::uint32_t n, const ::google::protobuf::EnumDescriptor* names);
+// "0 undefined, 1 soma, 2 axon, ..." for help texts.
+std::string NamedNumberList(const ::google::protobuf::EnumDescriptor* names);
+// "1 soma", or "7" for a number without a name.
+std::string NumberWithName(std::uint32_t n, const ::google::protobuf::EnumDescriptor* names);
 
 // Every operation, in the descriptor's order.
 const std::vector<OpSpec>& Operations();

@@ -45,6 +45,13 @@ Json LinksJson(const R& links) {
   return a;
 }
 
+template <typename R>
+Json StringsJson(const R& strings) {
+  Json a = Json::array();
+  for (const std::string& t : strings) a.push_back(t);
+  return a;
+}
+
 Json Vec3Json(const v1::Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
 std::string Plural(std::size_t n, const char* one, const char* many) {
@@ -74,7 +81,10 @@ Json NodeJson(const v1::Node& n) {
               {"y", n.position().y()},
               {"z", n.position().z()},
               {"radius", n.radius()},
-              {"articulation", n.articulation()}};
+              {"articulation", n.articulation()},
+              {"type", n.type()},
+              {"tags", StringsJson(n.tags())},
+              {"locked", n.locked()}};
 }
 
 void AddDeltaJson(const v1::Delta& d, Json* out) {
@@ -96,7 +106,8 @@ Json ReportJson(const v1::OpReport& r) {
               {"summary", r.summary()},
               {"nodes", IdsJson(r.nodes())},
               {"branches", LinksJson(r.branches())},
-              {"values", std::move(values)}};
+              {"values", std::move(values)},
+              {"kept", IdsJson(r.kept())}};
 }
 
 Json KindsJson(const v1::KindCounts& k) {
@@ -126,7 +137,32 @@ Json DocumentJson(const v1::Document& d) {
   j["shares"] = std::move(shares);
   j["created"] = d.create_time_ms() ? Json(FormatTime(d.create_time_ms())) : Json(nullptr);
   j["updated"] = d.update_time_ms() ? Json(FormatTime(d.update_time_ms())) : Json(nullptr);
+  // Nodes per type (keys the type numbers as strings, in numeric order) and
+  // per tag (in name order), only those present; locked nodes.
+  Json types = Json::object();
+  for (const auto& [type, n] : SortedTypeCounts(d)) types[std::to_string(type)] = n;
+  j["types"] = std::move(types);
+  Json tags = Json::object();
+  for (const auto& [tag, n] : SortedTagCounts(d)) tags[tag] = n;
+  j["tags"] = std::move(tags);
+  j["locked"] = d.locked();
   return j;
+}
+
+std::vector<std::pair<std::uint32_t, std::uint64_t>> SortedTypeCounts(const v1::Document& d) {
+  std::vector<std::pair<std::uint32_t, std::uint64_t>> out;
+  for (const auto& [type, n] : d.types())
+    if (n > 0) out.emplace_back(type, n);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::pair<std::string, std::uint64_t>> SortedTagCounts(const v1::Document& d) {
+  std::vector<std::pair<std::string, std::uint64_t>> out;
+  for (const auto& [tag, n] : d.tags())
+    if (n > 0) out.emplace_back(tag, n);
+  std::sort(out.begin(), out.end());
+  return out;
 }
 
 Json ImportJson(const v1::ImportDocumentResponse& r) {
@@ -187,6 +223,13 @@ Json CheckJson(const v1::CheckReport& r) {
   j["duplicate_positions"] = r.duplicate_positions();
   j["total_length"] = r.total_length();
   j["centeredness"] = r.has_mesh() && r.centeredness() >= 0 ? Json(r.centeredness()) : Json(nullptr);
+  // Somas (each named by its node of largest radius) and, for a typed
+  // skeleton, the components without one or with several (each named by its
+  // smallest node id).
+  j["typed"] = r.typed();
+  j["somas"] = IdsJson(r.somas());
+  j["components_without_soma"] = IdsJson(r.components_without_soma());
+  j["components_with_several_somas"] = IdsJson(r.components_with_several_somas());
   return j;
 }
 
@@ -466,6 +509,13 @@ std::string ErrorText(const client::Error& e, const std::string& address) {
            "skeletonlab restore) or edit them directly";
   else if (r == "NOT_A_JOINT")
     hint = "this needs joints (nodes with exactly two links)";
+  else if (r == "BAD_TAG")
+    hint = "a tag is 1 to 64 bytes of UTF-8 without control characters or a leading or "
+           "trailing space";
+  else if (r == "TOO_MANY_TAGS")
+    hint = "a node holds at most 32 tags: untag some first";
+  else if (r == "NODE_LOCKED")
+    hint = "those nodes are locked: `skeletonlab apply DOC unlock --nodes IDS` unlocks them";
   else if (r == "CLIPBOARD_EMPTY")
     hint = "copy something first: skeletonlab apply DOC copy --nodes IDS --source ID";
   if (!hint.empty()) out << "hint: " << hint << "\n";

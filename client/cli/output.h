@@ -6,6 +6,7 @@
 #include <cstdint>
 #include <ostream>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "client/cpp/client.h"
@@ -28,12 +29,16 @@ const std::vector<std::string>& FormatNames();
 
 // Pieces of the --json objects.
 Json LinkJson(const v1::Link& l);  // [a, b]
-Json NodeJson(const v1::Node& n);  // {"id", "x", "y", "z", "radius", "articulation"}
+// {"id", "x", "y", "z", "radius", "articulation", "type", "tags", "locked"}
+Json NodeJson(const v1::Node& n);
 // Adds "added", "removed", "changed" (node ids) and "added_links", "removed_links".
 void AddDeltaJson(const v1::Delta& d, Json* out);
 Json ReportJson(const v1::OpReport& r);
 Json KindsJson(const v1::KindCounts& k);
 Json DocumentJson(const v1::Document& d);  // the keys of `info`
+// Document.types and .tags without zero counts, sorted by type and by tag.
+std::vector<std::pair<std::uint32_t, std::uint64_t>> SortedTypeCounts(const v1::Document& d);
+std::vector<std::pair<std::string, std::uint64_t>> SortedTagCounts(const v1::Document& d);
 Json ImportJson(const v1::ImportDocumentResponse& r);
 Json CheckJson(const v1::CheckReport& r);
 Json MeshJson(const v1::Mesh& m);

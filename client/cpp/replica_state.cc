@@ -11,6 +11,9 @@ ReplicaNode ToReplicaNode(const v1::Node& n) {
   r.z = n.position().z();
   r.radius = n.radius();
   r.articulation = n.articulation();
+  r.type = n.type();
+  r.tags.assign(n.tags().begin(), n.tags().end());
+  r.locked = n.locked();
   return r;
 }
 
@@ -99,6 +102,7 @@ ReplicaState::Outcome ReplicaState::Feed(const v1::WatchEvent& event,
       d.mesh = s.document().mesh();
       d.revision = s.revision();
       d.next_id = s.skeleton().next_id();
+      d.header = s.skeleton().header();
       d.has_snapshot = true;
       d.nodes.reserve(s.skeleton().nodes_size());
       d.adjacency.reserve(s.skeleton().nodes_size());

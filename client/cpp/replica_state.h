@@ -29,6 +29,12 @@ struct ReplicaNode {
   double x = 0, y = 0, z = 0;
   double radius = 0;
   bool articulation = false;
+  // The SWC structure type (v1::Node.type: 0 undefined, 1 soma, ...; names in
+  // v1::NodeType), the tags (sorted and unique, as the server keeps them) and
+  // the lock (explicit edits refuse to move, resize or remove the node).
+  std::uint32_t type = 0;
+  std::vector<std::string> tags;
+  bool locked = false;
   bool operator==(const ReplicaNode&) const = default;
 };
 
@@ -60,6 +66,9 @@ struct ReplicaData {
   std::string mesh;  // attached mesh id, empty when none
   std::uint64_t revision = 0;
   std::uint64_t next_id = 0;
+  // The skeleton's header (v1::Skeleton.header: the imported file's comment
+  // lines), as of the last snapshot.
+  std::string header;
   bool has_snapshot = false;  // false until the first snapshot arrived
   std::unordered_map<std::uint64_t, ReplicaNode> nodes;
   // Neighbours of every node (an entry for each node, possibly empty).

@@ -322,7 +322,9 @@ def test_mesh_operations_need_a_mesh(cli, small_doc, op):
 def test_every_operation_has_help(cli):
     r = cli.run("apply", "--help", json_out=False, server=False)
     names = [l.split()[0] for l in r.out.splitlines() if l.startswith("  ")]
-    assert len(names) == 26
+    assert len(names) == 31  # 26, and set-type, tag, untag, lock, unlock
+    for name in ("set-type", "tag", "untag", "lock", "unlock"):
+        assert name in names
     for name in names:
         h = cli.run("apply", "DOC", name, "--help", json_out=False, server=False)
         assert h.rc == 0 and ("apply DOC " + name) in h.out

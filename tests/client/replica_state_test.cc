@@ -251,5 +251,47 @@ TEST(ReplicaStateTest, CommentsAndPresence) {
   EXPECT_EQ(events[0].kind, ReplicaEvent::Kind::kPresence);
 }
 
+TEST(ReplicaStateTest, CarriesTypesTagsAndLocks) {
+  ReplicaState s;
+  std::vector<ReplicaEvent> events;
+  v1::WatchEvent snap = Snapshot(1);
+  v1::Node* soma = snap.mutable_snapshot()->mutable_skeleton()->mutable_nodes(0);
+  soma->set_type(v1::SOMA);
+  soma->add_tags("centre");
+  soma->set_locked(true);
+  snap.mutable_snapshot()->mutable_skeleton()->set_header("source: test\nunits: um");
+  ASSERT_EQ(s.Feed(snap, &events), Outcome::kApplied);
+  const ReplicaData& d = s.data();
+  EXPECT_EQ(d.header, "source: test\nunits: um");
+  EXPECT_EQ(d.nodes.at(0).type, 1u);
+  EXPECT_EQ(d.nodes.at(0).tags, (std::vector<std::string>{"centre"}));
+  EXPECT_TRUE(d.nodes.at(0).locked);
+  EXPECT_EQ(d.nodes.at(1).type, 0u);
+  EXPECT_TRUE(d.nodes.at(1).tags.empty());
+  EXPECT_FALSE(d.nodes.at(1).locked);
+
+  // A set-type and tag of node 2 arrives as a changed node.
+  v1::WatchEvent e;
+  v1::Change* c = e.mutable_change();
+  c->set_revision(2);
+  c->set_op("set-type");
+  v1::NodeChange* ch = c->mutable_delta()->add_changed_nodes();
+  *ch->mutable_before() = MakeNode(2, 2.0);
+  *ch->mutable_after() = MakeNode(2, 2.0);
+  ch->mutable_after()->set_type(7);
+  ch->mutable_after()->add_tags("ends");
+  ch->mutable_after()->add_tags("uncertain");
+  events.clear();
+  ASSERT_EQ(s.Feed(e, &events), Outcome::kApplied);
+  EXPECT_EQ(d.nodes.at(2).type, 7u);
+  EXPECT_EQ(d.nodes.at(2).tags, (std::vector<std::string>{"ends", "uncertain"}));
+  ASSERT_EQ(events.size(), 1u);
+  ASSERT_EQ(events[0].changed_nodes.size(), 1u);
+  EXPECT_EQ(events[0].changed_nodes[0].second.type, 7u);
+  ReplicaNode untagged = d.nodes.at(2);
+  untagged.tags.clear();
+  EXPECT_NE(untagged, d.nodes.at(2));  // the annotations take part in ==
+}
+
 }  // namespace
 }  // namespace skeletonlab::client

@@ -103,11 +103,63 @@ TEST(ConformanceTest, EveryOperationHasACliEntryWithEveryField) {
                 << "--" << name << " does not name " << v->full_name();
           }
         }
+        // A number with value names (Node.type) and a TypeSet list their
+        // names in the help.
+        const pb::EnumDescriptor* names = nullptr;
+        if (!v1::ParamOf(f).value_names().empty()) {
+          names = pb::DescriptorPool::generated_pool()->FindEnumTypeByName(
+              v1::ParamOf(f).value_names());
+          ASSERT_NE(names, nullptr) << f->full_name() << ": value_names \""
+                                    << v1::ParamOf(f).value_names() << "\" names no enum";
+        } else if (f->message_type() == v1::TypeSet::descriptor()) {
+          names = v1::NodeType_descriptor();
+        }
+        if (names != nullptr) {
+          for (int k = 0; k < names->value_count(); ++k)
+            EXPECT_NE(it->second->help.find(v1::ValueName(names->value(k))), std::string::npos)
+                << "--" << name << " does not name " << names->value(k)->full_name();
+        }
       }
     }
     EXPECT_NE(cli::OperationHelp(*spec).find(o.summary), std::string::npos);
     EXPECT_NE(cli::OperationList().find(o.name()), std::string::npos);
   }
+}
+
+// The field types the node annotations brought: a number with value names,
+// a string, and a TypeSet (unset, empty, or listed by number and name).
+TEST(ConformanceTest, TheCliReadsValueNamesStringsAndTypeSets) {
+  auto build = [](const std::string& op, std::vector<std::pair<std::string, std::string>> opts) {
+    cli::ParsedArgs a;
+    for (const auto& [name, value] : opts) a.Add(name, value);
+    const cli::OpSpec* spec = cli::FindOperation(op);
+    EXPECT_NE(spec, nullptr) << op;
+    return spec ? cli::BuildCommand(*spec, a) : v1::Command();
+  };
+  EXPECT_EQ(build("set-type", {{"nodes", "1"}, {"type", "soma"}}).set_type().type(), 1u);
+  EXPECT_EQ(build("set-type", {{"nodes", "1"}, {"type", "Basal_Dendrite"}}).set_type().type(), 3u);
+  EXPECT_EQ(build("set-type", {{"nodes", "1"}, {"type", "undefined"}}).set_type().type(), 0u);
+  EXPECT_EQ(build("set-type", {{"nodes", "1"}, {"type", "42"}}).set_type().type(), 42u);
+  EXPECT_THROW(build("set-type", {{"nodes", "1"}, {"type", "tentacle"}}), cli::UsageError);
+  EXPECT_EQ(build("tag", {{"nodes", "1"}, {"tag", "check me"}}).tag().tag(), "check me");
+  EXPECT_THROW(build("tag", {{"nodes", "1"}}), cli::UsageError);  // required
+  EXPECT_FALSE(build("smooth", {{"all", "true"}}).smooth().has_protect_types());
+  v1::Command none = build("smooth", {{"all", "true"}, {"protect-types", "none"}});
+  EXPECT_TRUE(none.smooth().has_protect_types());
+  EXPECT_EQ(none.smooth().protect_types().types_size(), 0);
+  v1::Command some = build("prune", {{"branch", "1-2"}, {"protect-types", "soma, 2,end-point,9"}});
+  EXPECT_EQ(std::vector<std::uint32_t>(some.prune().protect_types().types().begin(),
+                                       some.prune().protect_types().types().end()),
+            (std::vector<std::uint32_t>{1, 2, 6, 9}));
+  EXPECT_THROW(build("prune", {{"branch", "1-2"}, {"protect-types", "1,,2"}}), cli::UsageError);
+  v1::Command recipe = cli::BuildCommandFromJson(
+      nlohmann::json{{"op", "resample"}, {"all", true}, {"count", 4}, {"protect_types", nlohmann::json::array({"soma", 4})}},
+      "operation 1");
+  EXPECT_EQ(recipe.resample().protect_types().types_size(), 2);
+  recipe = cli::BuildCommandFromJson(
+      nlohmann::json{{"op", "smooth"}, {"protect-types", nlohmann::json::array()}}, "operation 1");
+  EXPECT_TRUE(recipe.smooth().has_protect_types());
+  EXPECT_EQ(recipe.smooth().protect_types().types_size(), 0);
 }
 
 TEST(ConformanceTest, EveryOperationHasADesktopAction) {

@@ -7,6 +7,7 @@ if(NOT SKELETONLAB_BUILD_PYTHON)
 endif()
 
 set(SKELETONLAB_PYTHON_TESTS
+  test_annotations
   test_api
   test_collaboration
   test_connection

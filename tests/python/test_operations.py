@@ -123,9 +123,46 @@ HAND_WRITTEN = {
 }
 
 
-@pytest.mark.parametrize("name", sorted(HAND_WRITTEN))
+# Operations and parameters added since, pinned the same way: the node
+# annotations, and protect_types= at the end of every automatic operation.
+ADDED_SINCE = {
+    "set_type": "nodes, type",
+    "tag": "nodes, tag",
+    "untag": "nodes, tag",
+    "lock": "nodes",
+    "unlock": "nodes",
+    "prune": "branch, protect_types=None",
+    "remove_branch": "branch, policy='merge_midpoint', protect_types=None",
+    "remove_spurious": "branches=None, scale=None, branch=None, all=False, protect_types=None",
+    "resample": ("branch=None, count=None, spacing=None, percentage=None, all=False, "
+                 "branches=None, smooth_curve=False, protect_types=None"),
+    "approximate": ("branch=None, method='douglas_peucker', tolerance=None, scale=None, "
+                    "all=False, branches=None, protect_types=None"),
+    "smooth": ("branches=None, iterations=None, strength=None, radii=False, branch=None, "
+               "all=False, protect_types=None"),
+    "cleanup_clusters": "scale=None, protect_types=None",
+    "fix_external": "epsilon=None, protect_types=None",
+    "recenter": ("method='iterative', nodes=None, rays=None, iterations=None, "
+                 "z_score_limit=None, update_radii=None, protect_branching_zones=False, "
+                 "convergence=None, max_passes=None, protect_types=None"),
+    "estimate_radii": "nodes=None, protect_types=None",
+}
+
+# Every automatic operation: those with a protect_types field.
+PROTECTING = sorted(f.name for f in COMMAND_FIELDS
+                    if "protect_types" in f.message_type.fields_by_name)
+
+
+def test_the_automatic_operations_are_pinned():
+    assert PROTECTING == sorted(n for n, s in ADDED_SINCE.items() if "protect_types" in s)
+
+
+@pytest.mark.parametrize("name", sorted(set(HAND_WRITTEN) | set(ADDED_SINCE)))
 def test_the_methods_keep_their_earlier_signatures(name):
-    earlier = list(inspect.signature(eval(f"lambda self, {HAND_WRITTEN[name]}: 0")).parameters
+    pinned = ADDED_SINCE.get(name, HAND_WRITTEN.get(name))
+    if name in HAND_WRITTEN and name in ADDED_SINCE:  # the later pin extends the earlier
+        assert ADDED_SINCE[name].startswith(HAND_WRITTEN[name]) or not HAND_WRITTEN[name]
+    earlier = list(inspect.signature(eval(f"lambda self, {pinned}: 0")).parameters
                    .values())
     now = list(inspect.signature(getattr(Document, name)).parameters.values())
     assert now[-1].kind == inspect.Parameter.VAR_KEYWORD and now[-1].name == "options"
@@ -312,6 +349,129 @@ def test_command_by_kebab_or_snake_name(ops):
     for bad in ("no-such-op", "command", "_submit"):
         with pytest.raises(skeletonlab.InvalidArgument, match="unknown operation"):
             ops.command(bad)
+
+
+def test_annotation_commands_from_python_values(ops):
+    c = ops.set_type([1, 2], "soma")
+    assert list(c.set_type.nodes) == [1, 2] and c.set_type.type == types_pb2.SOMA
+    for name in ("basal_dendrite", "basal-dendrite", "BASAL_DENDRITE", " Basal Dendrite "):
+        assert ops.set_type(3, name).set_type.type == types_pb2.BASAL_DENDRITE
+    assert ops.set_type(3, "undefined").set_type.type == 0
+    assert ops.set_type(3, 7).set_type.type == 7  # custom types have no name
+    assert ops.set_type(nodes=[4], type=2) == ops.set_type([4], "axon")
+    c = ops.tag([5], "ends")
+    assert list(c.tag.nodes) == [5] and c.tag.tag == "ends"
+    assert ops.untag(5, "ends").untag.tag == "ends"
+    assert list(ops.lock([1, 2]).lock.nodes) == [1, 2]
+    assert list(ops.unlock(3).unlock.nodes) == [3]
+    assert ops.command("set-type", nodes=[1], type="soma").set_type.type == 1
+
+
+def test_protect_types_values(ops):
+    # None: unset, the server's default (somas).
+    assert not ops.prune("1-2").prune.HasField("protect_types")
+    assert not ops.smooth(all=True, protect_types=None).smooth.HasField("protect_types")
+    # [] / () / "none": set and empty, locked nodes only.
+    for none in ([], (), "none", "NONE"):
+        c = ops.smooth(all=True, protect_types=none)
+        assert c.smooth.HasField("protect_types") and list(c.smooth.protect_types.types) == []
+    c = ops.resample(all=True, count=4, protect_types=[1, "axon", "basal-dendrite", 9])
+    assert list(c.resample.protect_types.types) == [1, 2, 3, 9]
+    assert list(ops.fix_external(protect_types="soma").fix_external.protect_types.types) == [1]
+    assert list(ops.estimate_radii(protect_types=2).estimate_radii.protect_types.types) == [2]
+    c = ops.cleanup_clusters(protect_types=types_pb2.TypeSet(types=[4]))
+    assert list(c.cleanup_clusters.protect_types.types) == [4]
+    c = ops.command("remove-spurious", **{"protect-types": ["soma"]})
+    assert list(c.remove_spurious.protect_types.types) == [1]
+    c = ops.recenter(protect_types=[])
+    assert c.recenter.HasField("protect_types")
+
+
+@pytest.mark.parametrize("call", [
+    lambda o: o.set_type([1], "tentacle"),
+    lambda o: o.set_type([1], -1),
+    lambda o: o.set_type([1], 2 ** 32),
+    lambda o: o.set_type([1], 1.5),
+    lambda o: o.set_type([1], True),
+    lambda o: o.set_type([], "soma"),
+    lambda o: o.tag([1], None),
+    lambda o: o.tag([1], 5),
+    lambda o: o.lock(None),
+    lambda o: o.smooth(all=True, protect_types=["tentacle"]),
+    lambda o: o.smooth(all=True, protect_types=[1.5]),
+    lambda o: o.prune("1-2", protect_types=-1),
+], ids=lambda c: None)
+def test_bad_annotation_values_give_bad_parameter(ops, call):
+    with pytest.raises(skeletonlab.InvalidArgument) as info:
+        call(ops)
+    assert info.value.reason == "BAD_PARAMETER"
+    assert ops.sent == []
+
+
+def test_help_names_the_node_types():
+    text = " ".join(inspect.getdoc(Document.set_type).split())
+    for name in ("'soma' (1)", "'basal_dendrite' (3)", "'undefined' (0)"):
+        assert name in text, text
+    text = " ".join(inspect.getdoc(Document.smooth).split())
+    assert "protect_types:" in text and "'soma'" in text and "[] for none" in text
+
+
+def test_node_values():
+    n = skeletonlab.Node(4, (1, 2, 3), 0.5)
+    assert (n.type, n.tags, n.locked, n.degree, n.kind) == (0, (), False, None, None)
+    assert n.type_name == "undefined"
+    assert skeletonlab.Node(4, (1, 2, 3), 0.5, type=1).type_name == "soma"
+    assert skeletonlab.Node(4, (1, 2, 3), 0.5, type=7).type_name == ""
+    kinds = [skeletonlab.Node(1, (0, 0, 0), 1.0, degree=d).kind for d in range(5)]
+    assert kinds == ["isolated", "leaf", "joint", "branching", "branching"]
+    # The degree is derived: it takes no part in == and hash.
+    a = skeletonlab.Node(1, (0, 0, 0), 1.0, False, 2, ("x",), True, 3)
+    b = skeletonlab.Node(1, (0, 0, 0), 1.0, False, 2, ("x",), True)
+    assert a == b and not (a != b) and hash(a) == hash(b) and {a: 1}[b] == 1
+    assert a != b._replace(locked=False) and a != b._replace(tags=())
+    assert a != b._replace(type=3)
+    # The fields keep their order; the new ones come after articulation.
+    assert skeletonlab.Node._fields == ("id", "position", "radius", "articulation", "type",
+                                        "tags", "locked", "degree")
+    assert skeletonlab.NODE_TYPES == {"undefined": 0, "soma": 1, "axon": 2,
+                                      "basal_dendrite": 3, "apical_dendrite": 4,
+                                      "fork_point": 5, "end_point": 6}
+
+
+def test_nodes_to_proto_carry_annotations():
+    from skeletonlab.model import node_from_proto, node_to_proto
+    out = types_pb2.Node()
+    node_to_proto((3, (1, 2, 3), 0.5, False, "axon", ["b", "a", "b"], True), out)
+    assert (out.type, list(out.tags), out.locked) == (2, ["a", "b"], True)
+    out = types_pb2.Node()
+    node_to_proto({"id": 3, "position": (0, 0, 0), "type": 1, "tags": ["t"]}, out)
+    assert (out.type, list(out.tags), out.locked) == (1, ["t"], False)
+    back = node_from_proto(out, 2)
+    assert back.tags == ("t",) and back.degree == 2 and back.kind == "joint"
+    with pytest.raises(skeletonlab.InvalidArgument):
+        node_to_proto((3, (0, 0, 0), 0.5, False, 0, "not-a-list"), types_pb2.Node())
+
+
+def test_reports_documents_and_checks_carry_the_new_fields():
+    from skeletonlab._proto.v1 import editing_pb2
+    r = editing_pb2.ApplyCommandsResponse(revision=3, committed=True)
+    r.reports.add(op="smooth", kept=[4, 2])
+    r.reports.add(op="resample", kept=[2, 7])
+    result = skeletonlab.OpResult.from_proto(r)
+    assert result.reports[0].kept == [4, 2] and result.kept == [4, 2, 7]
+    assert skeletonlab.Report("move", "", [], [], {}).kept == []  # the old arguments still do
+    d = documents_pb2.Document(id="d", locked=2)
+    d.types[1] = 1
+    d.types[0] = 30
+    d.tags["ends"] = 3
+    info = skeletonlab.DocumentInfo.from_proto(d)
+    assert info.types == {0: 30, 1: 1} and list(info.types) == [0, 1]
+    assert info.tags == {"ends": 3} and info.locked == 2
+    c = editing_pb2.CheckReport(typed=True, somas=[5], components_without_soma=[9],
+                                components_with_several_somas=[])
+    check = skeletonlab.CheckReport.from_proto(c)
+    assert check.typed and check.somas == [5] and check.components_without_soma == [9]
+    assert check.components_with_several_somas == []
 
 
 # ------------------------------------------------------------------ enums and formats

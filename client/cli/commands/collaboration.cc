@@ -22,14 +22,15 @@ int RunSelect(Context& ctx, const ParsedArgs& a) {
   hist.set_document(doc);
   Result<v1::Selection> r = Error::Make(grpc::StatusCode::INTERNAL, "no selection call");
   int targets = a.Has("nodes") + (a.Has("branches") || a.Has("branch")) + a.Has("kind") +
-                a.Has("all") + a.Has("all-branches") + a.Has("none");
+                a.Has("all") + a.Has("all-branches") + a.Has("none") + a.Has("type") +
+                a.Has("tag");
   int history = a.Has("undo") + a.Has("redo");
   int modes = a.Has("add") + a.Has("remove") + a.Has("toggle");
   if (history > 1 || (history && (targets || modes)))
     throw UsageError("select: --undo and --redo go alone");
   if (targets > 1)
-    throw UsageError("select: give one target: --nodes, --branch, --kind, --all, --all-branches "
-                     "or --none");
+    throw UsageError("select: give one target: --nodes, --branch, --kind, --type, --tag, --all, "
+                     "--all-branches or --none");
   if (modes > 1) throw UsageError("select: give one of --add, --remove, --toggle");
   if (a.Has("branch-nodes") && !(a.Has("branches") || a.Has("branch")))
     throw UsageError("select: --branch-nodes goes with --branch");
@@ -64,6 +65,12 @@ int RunSelect(Context& ctx, const ParsedArgs& a) {
       req.set_kind(kKinds[ParseChoice(a.Get("kind"),
                                       {"leaf", "joint", "branching", "articulation", "isolated"},
                                       "--kind")]);
+    }
+    if (a.Has("type"))
+      req.set_type(ParseNamedNumber(a.Get("type"), v1::NodeType_descriptor(), "--type"));
+    if (a.Has("tag")) {
+      if (a.Get("tag").empty()) throw UsageError("select: --tag needs a tag name");
+      req.set_tag(a.Get("tag"));
     }
     req.set_all(a.Has("all"));
     req.set_all_branches(a.Has("all-branches"));
@@ -217,6 +224,10 @@ std::vector<CommandSpec> CollaborationCommands() {
                           {"branches", "A-B[,C-D...]", "the same as --branch", true},
                           {"branch-nodes", "", "with --branch: select the branches' nodes"},
                           {"kind", "K", "every leaf, joint, branching, articulation or isolated node"},
+                          {"type", "TYPE",
+                           "every node of this SWC type, a number or a name; names: " +
+                               NamedNumberList(v1::NodeType_descriptor())},
+                          {"tag", "NAME", "every node that carries this tag"},
                           {"all", "", "every node"},
                           {"all-branches", "", "every branch"},
                           {"none", "", "clear the selection"},

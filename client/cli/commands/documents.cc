@@ -149,6 +149,16 @@ void PrintDocumentHuman(Context& ctx, const v1::Document& d, std::uint64_t revis
       {"mesh", d.mesh().empty() ? "none" : d.mesh()},
       {"owner", d.owner() + (d.role().empty() ? "" : " (your role: " + d.role() + ")")},
   };
+  // Nodes per SWC type ("0 undefined: 3613, 1 soma: 1") and per tag, locked nodes.
+  std::string types, tags;
+  for (const auto& [type, n] : SortedTypeCounts(d))
+    types += (types.empty() ? "" : ", ") + NumberWithName(type, v1::NodeType_descriptor()) + ": " +
+             std::to_string(n);
+  for (const auto& [tag, n] : SortedTagCounts(d))
+    tags += (tags.empty() ? "" : ", ") + tag + ": " + std::to_string(n);
+  rows.push_back({"types", types.empty() ? "none" : types});
+  rows.push_back({"tags", tags.empty() ? "none" : tags});
+  rows.push_back({"locked", std::to_string(d.locked())});
   if (d.update_time_ms()) rows.push_back({"updated", FormatTime(d.update_time_ms())});
   for (const auto& r : rows) *ctx.out << r[0] << std::string(12 - r[0].size(), ' ') << r[1] << "\n";
 }
@@ -226,7 +236,17 @@ int RunCheck(Context& ctx, const ParsedArgs& a) {
       {"total length", FormatNumber(c.total_length())},
       {"centeredness", c.has_mesh() && c.centeredness() >= 0 ? FormatNumber(c.centeredness())
                                                              : "- (no mesh)"},
+      {"typed", c.typed() ? "yes" : "no (no node has an SWC type)"},
+      {"somas", std::to_string(c.somas_size()) + (c.somas_size() ? " (" + ids(c.somas()) + ")" : "")},
   };
+  // A typed skeleton's components should have one soma each: the others are
+  // findings, named by their smallest node id.
+  auto finding = [&](const auto& r) {
+    if (!c.typed()) return std::string("- (untyped)");
+    return std::to_string(r.size()) + (r.empty() ? "" : " (" + ids(r) + ")");
+  };
+  rows.push_back({"components without soma", finding(c.components_without_soma())});
+  rows.push_back({"components with several somas", finding(c.components_with_several_somas())});
   PrintTable(*ctx.out, {"CHECK", "VALUE"}, rows);
   return kExitOk;
 }
@@ -294,13 +314,18 @@ std::vector<CommandSpec> DocumentCommands() {
                           {"revision", "R", "a past revision (default: the current one)"}}),
                2, 2, RunExport, nullptr});
   c.push_back({"list", "", "the documents you can see", "", WithHelp({}), 0, 0, RunList, nullptr});
-  c.push_back({"info", "DOC", "a document's counts, kinds and mesh", "",
+  c.push_back({"info", "DOC", "a document's counts, kinds and mesh",
+               "Also the nodes per SWC type (by number and name) and per tag, and how many\n"
+               "nodes are locked.",
                WithHelp({{"revision", "R", "as of a past revision"}}), 1, 1, RunInfo, nullptr});
   c.push_back({"check", "DOC", "the quality report (read-only; uses the mesh when attached)",
                "With a mesh, centeredness is the mean, over the joints and leaves whose\n"
                "plane cuts a closed section of the mesh, of the node's distance from that\n"
                "section's centroid divided by its equivalent radius sqrt(area / pi): 0 is\n"
-               "perfectly centred, 1 one section radius off. The node's radius plays no part.",
+               "perfectly centred, 1 one section radius off. The node's radius plays no part.\n"
+               "A typed skeleton (some node has an SWC type) should have one soma (a connected\n"
+               "group of type-1 nodes) per component: components without one or with several\n"
+               "are listed by their smallest node id, and each soma by its largest node.",
                WithHelp({{"revision", "R", "check a past revision"}}), 1, 1, RunCheck, nullptr});
   c.push_back({"create", "", "create an empty document", "",
                WithHelp({{"name", "N", "its name (default untitled)"}}), 0, 0, RunCreate, nullptr});

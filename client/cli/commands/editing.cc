@@ -5,6 +5,7 @@
 #include <fstream>
 #include <iostream>
 #include <optional>
+#include <set>
 #include <sstream>
 
 #include "commands/common.h"
@@ -48,8 +49,16 @@ int SendBatch(Context& ctx, const v1::ApplyCommandsRequest& req, bool long_runni
     AddDeltaJson(r->delta(), &j);
     if (single && r->reports_size() == 1) j["report"] = ReportJson(r->reports(0));
     Json reports = Json::array();
-    for (const v1::OpReport& rep : r->reports()) reports.push_back(ReportJson(rep));
+    // The nodes kept because locked or protected, of every report, once each.
+    Json kept = Json::array();
+    std::set<std::uint64_t> seen;
+    for (const v1::OpReport& rep : r->reports()) {
+      reports.push_back(ReportJson(rep));
+      for (std::uint64_t id : rep.kept())
+        if (seen.insert(id).second) kept.push_back(id);
+    }
     j["reports"] = std::move(reports);
+    j["kept"] = std::move(kept);
     PrintJson(ctx, j);
     return kExitOk;
   }
@@ -84,6 +93,11 @@ int SendBatch(Context& ctx, const v1::ApplyCommandsRequest& req, bool long_runni
       }
       *ctx.out << "\n";
     }
+    if (rep.kept_size())
+      *ctx.out << "  kept " << rep.kept_size()
+               << (rep.kept_size() == 1 ? " protected node: " : " protected nodes: ")
+               << IdList(std::vector<std::uint64_t>(rep.kept().begin(), rep.kept().end()), 30)
+               << "\n";
   }
   return kExitOk;
 }

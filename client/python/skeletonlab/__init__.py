@@ -23,7 +23,7 @@ from skeletonlab.errors import (Aborted, AlreadyExists, Cancelled, Conflict, Dat
                                 InvalidArgument, NotFound, OutOfRange, PermissionDenied,
                                 ResourceExhausted, Unauthenticated, Unavailable,
                                 Unimplemented, Unknown)
-from skeletonlab.model import (FORMATS, AxisAngle, ChangeEvent, CheckReport, Comment,
+from skeletonlab.model import (FORMATS, NODE_TYPES, AxisAngle, ChangeEvent, CheckReport, Comment,
                                CommentEvent, Delta, DocumentInfo, ExportReport,
                                HeartbeatEvent, ImportRepair, ImportReport, Kinds, LinkSet,
                                Mesh, MeshData, Node, OpResult, Presence, PresenceEvent,
@@ -34,6 +34,7 @@ __version__ = "0.1.0"
 
 __all__ = [
     "connect", "Client", "Document", "Batch", "Watch", "DEFAULT_ADDRESS", "FORMATS",
+    "NODE_TYPES",
     # values
     "Vec3", "Node", "AxisAngle", "Quaternion", "Delta", "Report", "OpResult",
     "UndoResult", "RestoreResult", "Kinds", "DocumentInfo", "ImportRepair",

@@ -21,16 +21,19 @@ import keyword
 from typing import Dict, List, Optional, Tuple
 
 from google.protobuf import descriptor_pb2
+from google.protobuf import descriptor_pool
 
 from skeletonlab._proto import api_descriptor
 from skeletonlab._proto.v1 import documents_pb2
 from skeletonlab._proto.v1 import operations_pb2
 from skeletonlab._proto.v1 import options_pb2
+from skeletonlab._proto.v1 import types_pb2
 
 __all__ = [
     "Operation", "Param", "Format", "operations", "find_operation", "comment",
     "enum_names", "enum_number", "enum_name", "real_oneof", "formats",
-    "format_by_name", "format_by_number", "format_from_path",
+    "format_by_name", "format_by_number", "format_from_path", "find_enum",
+    "named_numbers", "node_types",
 ]
 
 # Field numbers of descriptor.proto, as they appear in SourceCodeInfo paths.
@@ -172,6 +175,32 @@ def enum_name(enum, number: int, sep: str = "_") -> str:
     return _short(enum, v.name).lower().replace("_", sep)
 
 
+def find_enum(full_name: str):
+    """The EnumDescriptor of the API's enum with this full name
+    ("skeletonlab.v1.NodeType"), or None."""
+    try:
+        return descriptor_pool.Default().FindEnumTypeByName(str(full_name))
+    except KeyError:
+        return None
+
+
+def named_numbers(enum) -> Dict[str, int]:
+    """The names of numbers that have names, such as the SWC node types
+    (``ParamInfo.value_names``): every value of the enum, 0 included, by its
+    lower-case name with words joined by "_", in declaration order
+    ({"undefined": 0, "soma": 1, ..., "basal_dendrite": 3, ...}). The numbers
+    are not limited to these: 7 and up are custom node types."""
+    enum = _descriptor_of(enum)
+    return {v.name.lower(): v.number for v in enum.values}
+
+
+def node_types() -> Dict[str, int]:
+    """The named SWC node types (``NodeType``): {"undefined": 0, "soma": 1,
+    "axon": 2, "basal_dendrite": 3, "apical_dendrite": 4, "fork_point": 5,
+    "end_point": 6}."""
+    return named_numbers(types_pb2.NodeType)
+
+
 # ---------------------------------------------------------------- operations
 
 @dataclasses.dataclass(frozen=True)
@@ -197,6 +226,14 @@ class Param:
     def python_name(self) -> str:
         """The Python parameter's name."""
         return self.name + "_" if keyword.iskeyword(self.name) else self.name
+
+    @property
+    def value_names(self):
+        """The EnumDescriptor whose values name this number's values (the
+        field's ``value_names``, such as NodeType for ``set_type``'s
+        ``type``), or None."""
+        name = self.info.value_names
+        return find_enum(name) if name else None
 
 
 @dataclasses.dataclass(frozen=True)

@@ -222,8 +222,10 @@ class Client:
 
         Args:
             name: the document's name.
-            nodes: Nodes, tuples (id, (x, y, z), radius[, articulation]) or
-                mappings with those keys; or a dict id -> Node.
+            nodes: Nodes, tuples (id, (x, y, z), radius[, articulation[, type[,
+                tags[, locked]]]]) or mappings with those keys; or a dict
+                id -> Node. A type is a number or a name ("soma"); tags are a
+                list of str.
             links: pairs (a, b) of node ids.
             next_id: the first id new nodes get (default: above every id).
         """

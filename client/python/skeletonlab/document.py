@@ -26,8 +26,8 @@ from skeletonlab.model import (CheckReport, Comment, Delta, DocumentInfo, Export
                                ImportReport, Mesh, OpResult, Presence,
                                RestoreResult, Revision, Selection, SkeletonState,
                                UndoResult, enum_value, event_from_proto, format_name,
-                               format_value, link_to_proto, node_ids, read_revision,
-                               skeleton_from_proto)
+                               format_value, link_to_proto, node_ids, node_type,
+                               read_revision, skeleton_from_proto)
 from skeletonlab.operations import Operations
 from skeletonlab.replica import Replica
 
@@ -107,7 +107,8 @@ class Document(Operations):
 
     @property
     def nodes(self):
-        """The replica's nodes: a read-only mapping id -> Node at one revision."""
+        """The replica's nodes: a read-only mapping id -> Node at one revision
+        (each with its type, tags, lock and degree, so ``doc.nodes[3].kind``)."""
         return self.live().state().nodes
 
     @property
@@ -304,12 +305,15 @@ class Document(Operations):
 
     def select(self, nodes=None, branches=None, *, mode: str = "replace",
                branch_nodes: bool = False, kind: Optional[str] = None, all: bool = False,
-               all_branches: bool = False, none: bool = False) -> Selection:
+               all_branches: bool = False, none: bool = False, type=None,
+               tag: Optional[str] = None) -> Selection:
         """Changes the caller's selection (one selection step, seen by others
         as presence). Exactly one target: `nodes`, `branches` (to the branch
         selection, or with `branch_nodes` every node of them), `kind` ("leaf",
-        "joint", "branching", "articulation", "isolated"), `all` nodes,
-        `all_branches`, or `none`. `mode`: "replace", "add", "remove", "toggle".
+        "joint", "branching", "articulation", "isolated"), `type` (every node
+        of an SWC type: a number, or a name such as "soma"), `tag` (every node
+        carrying the tag), `all` nodes, `all_branches`, or `none`. `mode`:
+        "replace", "add", "remove", "toggle".
         """
         req = collaboration_pb2.SetSelectionRequest(document=self.id)
         req.mode = enum_value(collaboration_pb2.SetSelectionRequest.Mode, mode, "mode")
@@ -319,6 +323,12 @@ class Document(Operations):
         req.branch_nodes = bool(branch_nodes)
         if kind is not None:
             req.kind = enum_value(types_pb2.NodeKind, kind, "kind")
+        if type is not None:
+            req.type = node_type(type, "type")
+        if tag is not None:
+            if not isinstance(tag, str) or not tag:
+                raise bad_parameter(f"tag is a non-empty str, got {tag!r}")
+            req.tag = tag
         req.all = bool(all)
         req.all_branches = bool(all_branches)
         req.none = bool(none)

@@ -30,7 +30,7 @@ __all__ = [
     "ImportReport", "ExportReport", "Mesh", "MeshData", "CheckReport",
     "Selection", "Presence", "Comment", "Revision", "Progress",
     "SkeletonState", "LinkSet", "SnapshotEvent", "ChangeEvent",
-    "PresenceEvent", "CommentEvent", "HeartbeatEvent", "FORMATS",
+    "PresenceEvent", "CommentEvent", "HeartbeatEvent", "FORMATS", "NODE_TYPES",
 ]
 
 Link = Tuple[int, int]
@@ -44,14 +44,74 @@ class Vec3(NamedTuple):
     z: float
 
 
+#: The node kinds by degree (number of links): see :attr:`Node.kind`.
+_KIND_BY_DEGREE = ("isolated", "leaf", "joint")
+
+
 class Node(NamedTuple):
-    """A skeleton node: stable id, position, ball radius (>= 0) and the
-    articulation flag (only ever set on joints)."""
+    """A skeleton node: stable id, position, ball radius (>= 0), the
+    articulation flag (only ever set on joints) and its annotations.
+
+    Attributes:
+        type: the SWC structure type, an int (0 undefined, 1 soma, 2 axon,
+            3 basal dendrite, 4 apical dendrite, 5 fork point, 6 end point,
+            7 and up custom; :attr:`type_name` gives the name).
+        tags: the node's tags, a tuple of str, sorted and unique as the
+            server keeps them (``"ends" in node.tags``).
+        locked: explicit edits that would move, resize or remove the node are
+            refused (FailedPrecondition, reason NODE_LOCKED); automatic
+            operations leave it as it is.
+        degree: the number of links at the node in the skeleton it was read
+            with (``doc.nodes``, ``doc.snapshot()``, ``doc.skeleton()``, a
+            snapshot event), kept current by the replica as links come and
+            go; None where no skeleton is at hand (the nodes of a Delta, a
+            Node made by hand).
+
+    ``degree`` is derived, not a value of the node: it takes no part in
+    ``==`` and ``hash`` (a Node made by hand equals the replica's node with
+    the same values).
+    """
 
     id: int
     position: Vec3
     radius: float
     articulation: bool = False
+    type: int = 0
+    tags: Tuple[str, ...] = ()
+    locked: bool = False
+    degree: Optional[int] = None
+
+    @property
+    def kind(self) -> Optional[str]:
+        """The node's kind by its degree, as the server's selections and
+        counts name it: "isolated" (no link), "leaf" (one), "joint" (two;
+        an articulation is a joint with its flag set) or "branching" (three
+        or more). None when the degree is not known (see ``degree``)."""
+        d = self.degree
+        if d is None:
+            return None
+        return _KIND_BY_DEGREE[d] if d < len(_KIND_BY_DEGREE) else "branching"
+
+    @property
+    def type_name(self) -> str:
+        """The name of the node's SWC type ("soma", "basal_dendrite"; the
+        names of NodeType), "" for a custom type (7 and up)."""
+        return _NODE_TYPE_NAMES.get(self.type, "")
+
+    def _values(self):
+        return tuple.__getitem__(self, slice(0, 7))
+
+    def __eq__(self, other):
+        if isinstance(other, Node):
+            return self._values() == other._values()
+        return tuple.__eq__(self, other)
+
+    def __ne__(self, other):
+        equal = self.__eq__(other)
+        return equal if equal is NotImplemented else not equal
+
+    def __hash__(self):
+        return hash(self._values())
 
 
 class AxisAngle(NamedTuple):
@@ -93,27 +153,42 @@ def vec3_to_proto(value, out=None, what="a vector"):
     return out
 
 
-def node_from_proto(n) -> Node:
-    """A Node from a types_pb2.Node."""
+def node_from_proto(n, degree: Optional[int] = None) -> Node:
+    """A Node from a types_pb2.Node (with its degree when known)."""
     return Node(n.id, Vec3(n.position.x, n.position.y, n.position.z), n.radius,
-                n.articulation)
+                n.articulation, n.type, tuple(n.tags), n.locked, degree)
 
 
 def node_to_proto(node, out) -> None:
     """Fills a types_pb2.Node from a Node, a tuple (id, position, radius
-    [, articulation]) or a mapping with those keys."""
+    [, articulation[, type[, tags[, locked]]]]) or a mapping with those keys
+    (a type is a number or a name such as "soma"; tags are a list of str)."""
     if isinstance(node, Mapping):
         node = Node(node["id"], node["position"], node.get("radius", 0.0),
-                    node.get("articulation", False))
+                    node.get("articulation", False), node.get("type", 0),
+                    node.get("tags", ()), node.get("locked", False))
     try:
         nid, position, radius, *rest = node
     except (TypeError, ValueError):
         raise bad_parameter(
-            f"a node is (id, (x, y, z), radius[, articulation]), got {node!r}") from None
+            f"a node is (id, (x, y, z), radius[, articulation[, type[, tags[, locked]]]]), "
+            f"got {node!r}") from None
     out.id = _node_id(nid)
     vec3_to_proto(position, out.position, "a node position")
     out.radius = float(radius)
     out.articulation = bool(rest[0]) if rest else False
+    if len(rest) > 1:
+        out.type = node_type(rest[1], "a node's type")
+    if len(rest) > 2:
+        tags = rest[2]
+        if isinstance(tags, str) or not isinstance(tags, collections.abc.Iterable):
+            raise bad_parameter(f"a node's tags are a list of str, got {tags!r}")
+        tags = list(tags)
+        if not all(isinstance(t, str) for t in tags):
+            raise bad_parameter(f"a node's tags are a list of str, got {tags!r}")
+        out.tags.extend(sorted(set(tags)))
+    if len(rest) > 3:
+        out.locked = bool(rest[3])
 
 
 def _node_id(value) -> int:
@@ -220,6 +295,50 @@ def enum_value(enum_wrapper, name, what: str, default=None) -> int:
             return number
     choices = ", ".join(catalog.enum_names(descriptor))
     raise bad_parameter(f"{what} is one of {choices}; got {name!r}")
+
+
+def named_number(enum, value, what: str) -> int:
+    """A number whose values have names (``ParamInfo.value_names``, such as
+    the SWC node types of NodeType): an int (0 to 2**32 - 1, named or not),
+    or a value's name, case-insensitive, with "_", "-" or " " between words
+    ("soma", "basal_dendrite", "Basal-Dendrite"). 0's name counts too
+    ("undefined")."""
+    names = catalog.named_numbers(enum)
+    if isinstance(value, str):
+        key = value.strip().lower().replace("-", "_").replace(" ", "_")
+        if key in names:
+            return names[key]
+    elif not isinstance(value, (bool, bytes, float)):
+        try:
+            number = int(value)
+        except (TypeError, ValueError):
+            number = None
+        if number is not None and number == value and 0 <= number < 2 ** 32:
+            return number
+    choices = ", ".join(f"{name!r} ({number})" for name, number in names.items())
+    raise bad_parameter(f"{what} is a non-negative integer or one of {choices}; got {value!r}")
+
+
+def node_type(value, what: str = "type") -> int:
+    """An SWC node type number from a number or a NodeType name ("soma")."""
+    return named_number(types_pb2.NodeType, value, what)
+
+
+#: The named SWC node types (NodeType): {"undefined": 0, "soma": 1, ...};
+#: 7 and up are custom and have no name.
+NODE_TYPES = catalog.node_types()
+_NODE_TYPE_NAMES = {number: name for name, number in NODE_TYPES.items()}
+
+
+def type_set(value, what: str = "protect_types") -> List[int]:
+    """The node types of a TypeSet parameter (``protect_types``): a list or
+    tuple of numbers or names, one number or name alone, or "none" (the
+    empty set)."""
+    if isinstance(value, str):
+        return [] if value.strip().lower() == "none" else [node_type(value, what)]
+    if isinstance(value, collections.abc.Iterable) and not isinstance(value, (bytes, Mapping)):
+        return [node_type(v, f"an item of {what}") for v in value]
+    return [node_type(value, what)]
 
 
 # ---------------------------------------------------------------- formats
@@ -372,6 +491,9 @@ class Report:
         nodes: node ids the report is about (e.g. nodes recenter left alone).
         branches: branch references the report is about (removed branches).
         values: named figures ({"removed_branches": 3.0}).
+        kept: ids of the nodes the operation left as they are because they
+            are locked or of a protected type (``protect_types``) where it
+            would have changed them.
     """
 
     op: str
@@ -379,12 +501,13 @@ class Report:
     nodes: List[int]
     branches: List[Link]
     values: Dict[str, float]
+    kept: List[int] = dataclasses.field(default_factory=list)
 
     @classmethod
     def from_proto(cls, r) -> "Report":
         """Converts the API message (private to the package)."""
         return cls(r.op, r.summary, list(r.nodes), [link_from_proto(l) for l in r.branches],
-                   {v.name: v.value for v in r.values})
+                   {v.name: v.value for v in r.values}, list(r.kept))
 
 
 @dataclasses.dataclass(frozen=True)
@@ -418,6 +541,17 @@ class OpResult:
     def removed(self) -> List[int]:
         """Ids of the nodes the operation removed."""
         return self.delta.removed
+
+    @property
+    def kept(self) -> List[int]:
+        """Ids of the nodes the operations kept as they were because they are
+        locked or of a protected type (every report's ``kept``, each id once,
+        in order)."""
+        seen = {}
+        for r in self.reports:
+            for nid in r.kept:
+                seen.setdefault(nid, None)
+        return list(seen)
 
     @property
     def changed(self) -> List[int]:
@@ -479,7 +613,13 @@ class Kinds:
 
 @dataclasses.dataclass(frozen=True)
 class DocumentInfo:
-    """A document's metadata at one revision (counts, mesh, owner, role)."""
+    """A document's metadata at one revision (counts, mesh, owner, role).
+
+    ``types`` (SWC type number -> nodes), ``tags`` (tag -> nodes) and
+    ``locked`` (nodes) count only what is present; they are filled where the
+    server has the skeleton at hand (Document.info, snapshots) and empty in
+    Client.documents().
+    """
 
     id: str
     name: str
@@ -495,13 +635,18 @@ class DocumentInfo:
     role: str
     create_time_ms: int
     update_time_ms: int
+    types: Dict[int, int] = dataclasses.field(default_factory=dict)
+    tags: Dict[str, int] = dataclasses.field(default_factory=dict)
+    locked: int = 0
 
     @classmethod
     def from_proto(cls, d) -> "DocumentInfo":
         """Converts the API message (private to the package)."""
         return cls(d.id, d.name, d.revision, d.nodes, d.links, d.components, d.branches,
                    d.loops, Kinds.from_proto(d.kinds), d.mesh or None, d.owner, d.role,
-                   d.create_time_ms, d.update_time_ms)
+                   d.create_time_ms, d.update_time_ms,
+                   {t: n for t, n in sorted(d.types.items()) if n},
+                   {t: n for t, n in sorted(d.tags.items()) if n}, d.locked)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -590,6 +735,12 @@ class CheckReport:
 
     Mesh-based figures (nodes_outside, centeredness) are meaningful only
     when has_mesh is true; centeredness is -1 without a mesh.
+
+    ``typed`` says whether any node has an SWC type; ``somas`` lists the
+    somas (connected groups of type-1 nodes, each by its node of largest
+    radius); a typed skeleton's components without a soma and with several
+    are listed in ``components_without_soma`` and
+    ``components_with_several_somas`` (each by its smallest node id).
     """
 
     revision: int
@@ -614,6 +765,10 @@ class CheckReport:
     duplicate_positions: int
     total_length: float
     centeredness: float
+    typed: bool = False
+    somas: List[int] = dataclasses.field(default_factory=list)
+    components_without_soma: List[int] = dataclasses.field(default_factory=list)
+    components_with_several_somas: List[int] = dataclasses.field(default_factory=list)
 
     @classmethod
     def from_proto(cls, r) -> "CheckReport":
@@ -624,7 +779,9 @@ class CheckReport:
                    list(r.outside_nodes), r.spurious_candidates,
                    [link_from_proto(l) for l in r.spurious_branches],
                    r.intersecting_leaf_balls, list(r.intersecting_leaves), r.zero_radii,
-                   r.non_finite_radii, r.duplicate_positions, r.total_length, r.centeredness)
+                   r.non_finite_radii, r.duplicate_positions, r.total_length, r.centeredness,
+                   r.typed, list(r.somas), list(r.components_without_soma),
+                   list(r.components_with_several_somas))
 
     def to_dict(self) -> dict:
         """The report as plain JSON-ready values."""
@@ -778,13 +935,16 @@ class SkeletonState:
     next_id: int
 
     def same_as(self, other: "SkeletonState", tolerance: float = 0.0) -> bool:
-        """True when both hold the same nodes (values within `tolerance`)
-        and links; revisions are not compared."""
+        """True when both hold the same nodes (positions and radii within
+        `tolerance`; flags, types, tags and locks equal) and links; revisions
+        are not compared."""
         if self.nodes.keys() != other.nodes.keys() or set(self.links) != set(other.links):
             return False
         for nid, a in self.nodes.items():
             b = other.nodes[nid]
             if a.articulation != b.articulation or not _close(a.radius, b.radius, tolerance):
+                return False
+            if (a.type, a.tags, a.locked) != (b.type, b.tags, b.locked):
                 return False
             if not all(_close(p, q, tolerance) for p, q in zip(a.position, b.position)):
                 return False
@@ -795,10 +955,23 @@ def _close(a: float, b: float, tolerance: float) -> bool:
     return a == b or abs(a - b) <= tolerance or (math.isnan(a) and math.isnan(b))
 
 
+def degrees(nodes, links) -> Dict[int, int]:
+    """The number of links at every node id of `nodes` (any iterable of
+    ids), from links (a, b)."""
+    out = dict.fromkeys(nodes, 0)
+    for a, b in links:
+        if a in out:
+            out[a] += 1
+        if b in out:
+            out[b] += 1
+    return out
+
+
 def skeleton_from_proto(s, revision: int) -> SkeletonState:
-    """A SkeletonState from a types_pb2.Skeleton."""
-    nodes = {n.id: node_from_proto(n) for n in s.nodes}
+    """A SkeletonState from a types_pb2.Skeleton (nodes with their degree)."""
     links = {link_from_proto(l) for l in s.links}
+    degree = degrees((n.id for n in s.nodes), links)
+    nodes = {n.id: node_from_proto(n, degree[n.id]) for n in s.nodes}
     return SkeletonState(revision, _freeze(nodes), LinkSet(links), s.next_id)
 
 

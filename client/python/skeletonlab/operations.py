@@ -25,6 +25,13 @@ becomes a client parameter"):
   :class:`~skeletonlab.AxisAngle` / :class:`~skeletonlab.Quaternion`;
 * enum choices are case-insensitive names (``policy="transfer"``,
   ``method="sqem"``, ``position="keep-a"``);
+* a number whose values have names (the field's ``value_names``: the SWC
+  node type of ``set_type``) takes the number or a name, case-insensitive
+  (``type=1``, ``type="soma"``, ``type="basal-dendrite"``, ``type=7``);
+* a set of node types (``protect_types`` of the automatic operations) is a
+  list or tuple of such numbers or names (``protect_types=[1, "axon"]``);
+  ``[]``, ``()`` or ``"none"`` protect no type (locked nodes only), and
+  None leaves the server's default (somas, type 1);
 * of the members of a proto ``oneof`` (alternative targets, such as a count
   or a spacing) exactly one must be given.
 
@@ -55,8 +62,8 @@ from skeletonlab._proto.v1 import operations_pb2 as ops_pb2
 from skeletonlab._proto.v1 import options_pb2
 from skeletonlab._proto.v1 import types_pb2
 from skeletonlab.errors import bad_parameter
-from skeletonlab.model import (enum_value, link_to_proto, node_id, node_ids,
-                               rotation_to_proto, vec3_to_proto)
+from skeletonlab.model import (enum_value, link_to_proto, named_number, node_id, node_ids,
+                               rotation_to_proto, type_set, vec3_to_proto)
 
 __all__ = ["Operations"]
 
@@ -148,11 +155,29 @@ def _rotation(value, out, what):
     rotation_to_proto(value, out)
 
 
+def _type_set(value, out, what):
+    """A TypeSet from node types (numbers or names); given, even empty."""
+    if isinstance(value, _message.Message) and value.DESCRIPTOR is out.DESCRIPTOR:
+        out.CopyFrom(value)
+        return
+    if isinstance(value, collections.abc.Mapping):
+        value = value.get("types", ())
+    types = type_set(value, what)
+    out.SetInParent()
+    del out.types[:]
+    out.types.extend(types)
+
+
+def _node_type_names():
+    return ", ".join(repr(n) for n in catalog.node_types())
+
+
 #: Messages given as plain Python values, by full name.
 _MESSAGE_CONVERTERS = {
     types_pb2.Vec3.DESCRIPTOR.full_name: vec3_to_proto,
     types_pb2.Link.DESCRIPTOR.full_name: link_to_proto,
     types_pb2.Rotation.DESCRIPTOR.full_name: _rotation,
+    types_pb2.TypeSet.DESCRIPTOR.full_name: _type_set,
 }
 
 #: How the help text describes a value of these messages.
@@ -162,6 +187,10 @@ _MESSAGE_WORDING = {
                                           'a list of links (a, b) or "a-b"'),
     types_pb2.Rotation.DESCRIPTOR.full_name: (
         "(axis, angle), (w, x, y, z), AxisAngle or Quaternion", "a list of rotations"),
+    types_pb2.TypeSet.DESCRIPTOR.full_name: (
+        "a list of node types, each a number or a name (" + _node_type_names() + "); "
+        "[] for none (locked nodes only); None for the server's default",
+        "a list of sets of node types"),
 }
 
 
@@ -203,6 +232,8 @@ def _fill(message, param, value, item_what):
             target.extend(_scalar(f, item, what) for item in _items(value))
     elif f.type == _FD.TYPE_MESSAGE:
         _message_into(getattr(message, param.name), value, what)
+    elif param.value_names is not None:
+        setattr(message, param.name, named_number(param.value_names, value, what))
     else:
         setattr(message, param.name, _scalar(f, value, what))
 
@@ -361,7 +392,11 @@ def _type_wording(param, alias_item=False):
         if words is None:
             return f"{'a list of ' if repeated else ''}{f.message_type.name}"
         return words[1] if repeated else words[0]
-    if f.type == _FD.TYPE_ENUM:
+    names = param.value_names
+    if names is not None:
+        text = "a non-negative integer or a name: " + ", ".join(
+            f"{n!r} ({v})" for n, v in catalog.named_numbers(names).items())
+    elif f.type == _FD.TYPE_ENUM:
         text = "one of " + ", ".join(repr(n) for n in catalog.enum_names(f.enum_type))
     elif f.type == _FD.TYPE_BOOL:
         text = "True or False"

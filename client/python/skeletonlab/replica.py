@@ -17,6 +17,11 @@ replica's revision), then every committed change, applied in revision order.
   INVALID_ARGUMENT) stop the thread; waiting on the replica then raises the
   error.
 
+Every node of the replica carries its degree (``Node.degree``, the number of
+its links, and so ``Node.kind``): set from the snapshot's links, and changed
+by each delta for the ends of the links it removes and adds (an added node
+starts at 0, a changed node keeps its degree), so keeping it costs O(delta).
+
 Reads never block the feed for long: :meth:`Replica.state` hands out the
 current dict and set read-only and marks them shared; the next change copies
 them before changing them (copy on write), so what a reader holds is a
@@ -31,7 +36,7 @@ import grpc
 
 from skeletonlab import errors
 from skeletonlab._proto.v1 import documents_pb2
-from skeletonlab.model import (LinkSet, SkeletonState, _freeze, link_from_proto,
+from skeletonlab.model import (LinkSet, SkeletonState, _freeze, degrees, link_from_proto,
                                node_from_proto)
 
 __all__ = ["Replica"]
@@ -204,8 +209,9 @@ class Replica:
                 s = event.snapshot
                 if self._revision is not None:
                     self.resyncs += 1
-                self._nodes = {n.id: node_from_proto(n) for n in s.skeleton.nodes}
                 self._links = {link_from_proto(l) for l in s.skeleton.links}
+                degree = degrees((n.id for n in s.skeleton.nodes), self._links)
+                self._nodes = {n.id: node_from_proto(n, degree[n.id]) for n in s.skeleton.nodes}
                 self._next_id = s.skeleton.next_id
                 self._shared = False
                 self._revision = s.revision
@@ -263,16 +269,27 @@ class Replica:
         if self._shared:
             nodes, links = dict(nodes), set(links)
             self._shared = False
+        def relink(nid, by):  # the degree of a link's end changes by `by`
+            node = nodes.get(nid)
+            if node is not None:
+                nodes[nid] = node._replace(degree=(node.degree or 0) + by)
+
         for link in removed_links:
             links.discard(link)
+            relink(link[0], -1)
+            relink(link[1], -1)
         for nid in removed_ids:
             del nodes[nid]
         for n in delta.added_nodes:
-            nodes[n.id] = node_from_proto(n)
+            nodes[n.id] = node_from_proto(n, 0)
         for ch in delta.changed_nodes:
-            nodes[ch.after.id] = node_from_proto(ch.after)
+            before = nodes.get(ch.after.id)
+            nodes[ch.after.id] = node_from_proto(ch.after, before.degree if before else 0)
         for link in added_links:
-            links.add(link)
+            if link not in links:
+                links.add(link)
+                relink(link[0], 1)
+                relink(link[1], 1)
         if delta.next_id:
             self._next_id = delta.next_id
         self._nodes, self._links = nodes, links
