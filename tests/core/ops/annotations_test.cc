@@ -29,6 +29,7 @@
 #include "skeletonlab/ops/estimate_radii.h"
 #include "skeletonlab/ops/fix_external.h"
 #include "testing/fake_surfaces.h"
+#include "testing/real_skeletons.h"
 #include "testing/test_skeletons.h"
 #include "testing/test_util.h"
 
@@ -324,6 +325,61 @@ TEST(NewNodeTypeTest, PasteCopiesTypesTagsAndLocks) {
   for (const Node& n : r->edit.added_nodes)
     if (n.type == 4u && n.locked && n.tags == TagSet{"apical", "checked"}) ++copies;
   EXPECT_EQ(copies, 1u);
+}
+
+// The real neuron of tests/data (NeuroM's Neuron.swc): a three-sample soma
+// (type 1), an axon (2) and dendrites (3, 4).
+class NeuronTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    neuron_ = LoadTestSkeleton("neuron.swc").skeleton;
+    neuron_.ForEachNode([&](const Node& n) {
+      if (n.type == kSomaType) soma_.push_back(n);
+    });
+    std::sort(soma_.begin(), soma_.end(), [](const Node& x, const Node& y) { return x.id < y.id; });
+    ASSERT_EQ(soma_.size(), 3u);
+  }
+  // Every soma sample is there, unchanged; every other node kept its type.
+  void ExpectSomaKept(const Skeleton& after) {
+    for (const Node& n : soma_) {
+      ASSERT_TRUE(after.Contains(n.id)) << ToString(n);
+      EXPECT_EQ(after.Get(n.id), n);
+    }
+    after.ForEachNode([&](const Node& n) {
+      if (const Node* before = neuron_.Find(n.id)) EXPECT_EQ(n.type, before->type) << ToString(n);
+      EXPECT_LE(n.type, 4u);
+    });
+  }
+  Skeleton neuron_;
+  std::vector<Node> soma_;
+};
+
+TEST_F(NeuronTest, RemoveSpuriousAndApproximateKeepTheSoma) {
+  ops::RemoveSpuriousParams rs;
+  rs.scale = 3.0;  // generous: the soma's branches are candidates
+  StatusOr<OpResult> r = ops::RemoveSpurious(neuron_, rs);
+  ASSERT_OK(r);
+  Skeleton after;
+  ASSERT_TRUE(ApplyValidateUndo(neuron_, r->edit, &after));
+  ExpectSomaKept(after);
+
+  ops::ApproximateParams ap;
+  ap.tolerance = 5.0;
+  r = ops::Approximate(neuron_, ap);
+  ASSERT_OK(r);
+  ASSERT_TRUE(ApplyValidateUndo(neuron_, r->edit, &after));
+  EXPECT_LT(after.NodeCount(), neuron_.NodeCount());
+  ExpectSomaKept(after);
+
+  ops::ResampleParams rp;
+  rp.mode = ops::ResampleMode::kPercentage;
+  rp.percentage = 40;
+  r = ops::Resample(neuron_, rp);
+  ASSERT_OK(r);
+  ASSERT_TRUE(ApplyValidateUndo(neuron_, r->edit, &after));
+  ExpectSomaKept(after);
+  // New nodes belong to a neurite, never to the soma.
+  for (const Node& n : r->edit.added_nodes) EXPECT_GE(n.type, 2u) << ToString(n);
 }
 
 }  // namespace
