@@ -154,7 +154,22 @@ std::vector<NamedSkeleton> HandMadeSkeletons() {
   out.push_back({"human", MakeHuman()});
   out.push_back({"two_components", MakeTwoComponents()});
   out.push_back({"random_tree40", MakeRandomTree(40, 7)});
+  out.push_back({"annotated_star", MakeAnnotatedStar()});
   return out;
+}
+
+Skeleton MakeAnnotatedStar() {
+  Skeleton s = MakeStar(4, 3);
+  std::vector<Node> nodes;
+  s.ForEachNode([&](const Node& n) { nodes.push_back(n); });
+  for (Node n : nodes) {
+    const std::uint64_t id = Value(n.id);
+    n.type = id == 0 ? 5 : 2 + std::uint32_t((id - 1) / 3) % 3;  // a fork, then arms 2, 3, 4, 2
+    if (id != 0 && id % 3 == 0) n.tags = TagSet{"ends"};
+    if (id == 5) n.tags = TagSet{"uncertain", "\u00e9tiquette", "two words"};
+    s.SetNode(n);
+  }
+  return s;
 }
 
 }  // namespace skeletonlab::testing

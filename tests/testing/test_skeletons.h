@@ -39,6 +39,12 @@ Skeleton MakeHuman();
 Skeleton MakeTwoComponents();
 // A random tree of n nodes with random positions and radii (deterministic in seed).
 Skeleton MakeRandomTree(int n, unsigned seed);
+// MakeStar(4, 3) with annotations: the centre is a fork point (type 5), each
+// arm a neurite type (2, 3, 4, 2), the arm ends tagged "ends" and node 5
+// three tags (one non-ASCII, one with a space). No soma and no lock, so every
+// operation may change every node: the corpus tests carry types and tags
+// through each operation's undo round trip.
+Skeleton MakeAnnotatedStar();
 
 struct NamedSkeleton {
   std::string name;

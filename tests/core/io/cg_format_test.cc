@@ -173,7 +173,7 @@ TEST(CgRoundTripTest, TopologyPositionsAndWithCgrRadii) {
     EXPECT_FALSE(cgr_report.Lost("radii"));
     for (std::size_t k = 0; k < ids.size(); ++k)
       EXPECT_EQ(cgr.skeleton.Get(NodeId{k}).radius, original.Get(ids[k]).radius) << name;
-    if (dense && CountKinds(original).articulation == 0) {
+    if (dense && CountKinds(original).articulation == 0 && !testing::HasAnnotations(original)) {
       EXPECT_EQ(cgr.skeleton, original) << name;
       EXPECT_TRUE(cgr_report.lost.empty()) << cgr_report.Summary();
     }

@@ -82,6 +82,15 @@ inline Skeleton Annotated(Skeleton s) {
   return s;
 }
 
+// Whether some node of `s` has a type other than 0 (`types`), tags or a lock.
+inline bool HasAnnotations(const Skeleton& s, bool types = true) {
+  bool any = false;
+  s.ForEachNode([&](const Node& n) {
+    any = any || (types && n.type != kUndefinedType) || !n.tags.empty() || n.locked;
+  });
+  return any;
+}
+
 // The count of every item of `report.lost`, by its `what`.
 inline std::map<std::string, std::size_t> LostCounts(const ExportReport& report) {
   std::map<std::string, std::size_t> out;

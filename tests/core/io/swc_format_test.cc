@@ -372,7 +372,8 @@ TEST(SwcRoundTripTest, TreesKeepIdsRadiiAndLinks) {
     EXPECT_EQ(report.Lost("links closing loops"), loops > 0) << name;
     EXPECT_EQ(report.Lost("articulation flags"), CountKinds(original).articulation > 0) << name;
     EXPECT_EQ(back.report.components, CountComponents(original)) << name;
-    if (loops == 0 && CountKinds(original).articulation == 0) {
+    // SWC keeps types, not tags or locks.
+    if (loops == 0 && CountKinds(original).articulation == 0 && !testing::HasAnnotations(original, false)) {
       EXPECT_EQ(back.skeleton, original) << name << Skeleton::Describe(original, back.skeleton);
     }
     original.ForEachNode([&](const Node& n) {
