@@ -26,6 +26,7 @@
 #include "skeletonlab/ops/resample.h"
 #include "skeletonlab/ops/set_radius.h"
 #include "skeletonlab/ops/smooth.h"
+#include "skeletonlab/ops/transform_all.h"
 #include "skeletonlab/ops/estimate_radii.h"
 #include "skeletonlab/ops/fix_external.h"
 #include "testing/fake_surfaces.h"
@@ -148,6 +149,26 @@ TEST(LockTest, ExplicitEditsOfALockedNodeAreRefusedNamingIt) {
   // Links to a locked node may change: it stays where it is.
   ASSERT_OK(RunOne(s, [](const Skeleton& k) { return ops::LinkNodes(k, {NodeId{0}, NodeId{2}}); }));
   ASSERT_OK(RunOne(s, [](const Skeleton& k) { return ops::Midpoint(k, {NodeId{2}, NodeId{3}}); }));
+}
+
+TEST(LockTest, TransformAllIsRefusedWhileANodeIsLockedAndWorksInABatchThatUnlocks) {
+  Skeleton s = With(MakeHuman(), {3}, [](Node& n) { n.locked = true; });
+  ops::TransformAllParams t;
+  t.translation = Vec3(1, 2, 3);
+  BatchCommand transform = [t](const Skeleton& k) { return ops::TransformAll(k, t); };
+  StatusOr<OpResult> r = RunOne(s, transform);
+  EXPECT_CODE(r, kFailedPrecondition);
+  EXPECT_EQ(r.status().reason(), "NODE_LOCKED");
+  EXPECT_EQ(r.status().nodes(), Ids({3}));
+  Skeleton working = s;
+  std::vector<BatchCommand> batch{
+      [](const Skeleton& k) { return ops::SetLock(k, {Ids({3}), false}); }, transform,
+      [](const Skeleton& k) { return ops::SetLock(k, {Ids({3}), true}); }};
+  StatusOr<BatchResult> b = RunBatch(&working, batch);
+  ASSERT_OK(b);
+  EXPECT_TRUE(working.Get(NodeId{3}).locked);
+  EXPECT_EQ(working.Get(NodeId{3}).position, s.Get(NodeId{3}).position + Vec3(1, 2, 3));
+  ASSERT_TRUE(ApplyValidateUndo(s, b->edit));
 }
 
 TEST(ProtectionTest, ResampleAndApproximateKeepProtectedNodesAndTheBranchType) {
