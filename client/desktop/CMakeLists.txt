@@ -51,6 +51,7 @@ add_library(skeletonlab_desktop_lib OBJECT
   tools/actions/generic.cc
   tools/actions/help.cc
   tools/actions/link.cc
+  tools/actions/lock.cc
   tools/actions/merge.cc
   tools/actions/midpoint.cc
   tools/actions/move.cc
@@ -63,8 +64,10 @@ add_library(skeletonlab_desktop_lib OBJECT
   tools/actions/resample.cc
   tools/actions/select.cc
   tools/actions/set_radius.cc
+  tools/actions/set_type.cc
   tools/actions/slide.cc
   tools/actions/smooth.cc
+  tools/actions/tag.cc
   tools/actions/transform.cc
   tools/actions/transform_all.cc
   tools/actions/view.cc

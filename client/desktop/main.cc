@@ -40,6 +40,9 @@ options:
                        the same, of the whole window
   --view NAME          with a screenshot: front, side or top (default front)
   --balls              show the nodes' balls
+  --colour-by kind|type
+                       colour nodes by kind (default) or by SWC type, with
+                       the legend of the types (also --color-by)
   --no-mesh            hide the mesh
   --wireframe          draw the mesh as a wireframe
   --measure-fps SECONDS
@@ -56,6 +59,7 @@ struct Args {
   skeletonlab::client::ConnectionOptions connection;
   QString document, screenshot, window_screenshot, view = QStringLiteral("front");
   bool balls = false, no_mesh = false, wireframe = false, shortcuts = false;
+  bool color_by_type = false;
   double measure_seconds = 0;
   int width = 1280, height = 820, samples = -1;  // -1: chosen by the renderer
 };
@@ -115,6 +119,11 @@ int ParseArgs(int argc, char** argv, Args* a) {
       if (a->view != "front" && a->view != "side" && a->view != "top") return 2;
     } else if (arg == "--balls") {
       a->balls = true;
+    } else if (is("--colour-by") || is("--color-by")) {
+      if (!(v = value(arg.rfind("--colour-by", 0) == 0 ? "--colour-by" : "--color-by"))) return 2;
+      std::string by = v;
+      if (by != "kind" && by != "type") return 2;
+      a->color_by_type = by == "type";
     } else if (arg == "--no-mesh") {
       a->no_mesh = true;
     } else if (arg == "--wireframe") {
@@ -198,10 +207,13 @@ int main(int argc, char** argv) {
   o.show_balls = args.balls;
   o.show_mesh = !args.no_mesh;
   o.mesh_wireframe = args.wireframe;
+  o.color_by_type = args.color_by_type;
   window.viewport()->SetOptions(o);
   if (QAction* a = window.action(QStringLiteral("view.balls"))) a->setChecked(o.show_balls);
   if (QAction* a = window.action(QStringLiteral("view.mesh"))) a->setChecked(o.show_mesh);
   if (QAction* a = window.action(QStringLiteral("view.wireframe"))) a->setChecked(o.mesh_wireframe);
+  if (QAction* a = window.action(QStringLiteral("view.color_by_type")))
+    a->setChecked(o.color_by_type);
   window.show();
   if (!window.Connect()) {
     if (batch) {

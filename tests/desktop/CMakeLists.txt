@@ -49,6 +49,11 @@ if(SKELETONLAB_XVFB_RUN)
     HistoryPanelListsRevisionsAndRestores
     SlideDialogIsOneUndoStep
     GenericActionSendsItsOperation
+    ColourByTypeGivesTheSomaItsOwnColourAndABall
+    ScreenshotOptionColoursByTypeWithALegend
+    LockedNodeDoesNotStartADrag
+    SelectByTagOrTypeSelectsOnTheServer
+    AnnotationActionsFromTheirShortcuts
   )
   foreach(_case ${_desktop_cases})
     add_test(NAME desktop.DesktopTest.${_case}

@@ -1,10 +1,13 @@
 // The action catalogue (tools/operations.h) without a window: every action
-// keeps its id, label, menu, place, shortcut, mode and toolbar entry; every
-// operation of the descriptor has its action, with the descriptor's group
-// and summary; the formats in the import tooltip are the descriptor's.
+// keeps its id, label, menu, place, shortcut, mode and toolbar entry (the
+// annotations' among them: set type, tag, untag, lock, unlock, select by type
+// or tag, colour by type); every operation of the descriptor has its action,
+// with the descriptor's group and summary; the formats in the import tooltip
+// are the descriptor's; no two actions enabled together share a shortcut.
 #include <gtest/gtest.h>
 
 #include <QGuiApplication>
+#include <QKeySequence>
 #include <set>
 
 #include "client/desktop/tools/operations.h"
@@ -30,13 +33,16 @@ const Expected kExpected[] = {
     {"file.import", "Import skeleton...", "File", "Ctrl+I", ActionScope::kAlways, true, false},
     {"file.export", "Export...", "File", "Ctrl+E", ActionScope::kAlways, false, false},
     {"file.attach_mesh", "Attach mesh...", "File", "Ctrl+U", ActionScope::kAlways, false, false},
-    {"file.extract", "New from mesh (extract)...", "File", "Ctrl+N", ActionScope::kAlways, false, false},
+    {"file.extract", "New from mesh (extract)...", "File", "Ctrl+N", ActionScope::kAlways, false,
+     false},
     {"file.picture", "Save picture...", "File", "Ctrl+P", ActionScope::kAlways, false, false},
     {"file.quit", "Quit", "File", "Ctrl+Q", ActionScope::kAlways, false, false},
     {"edit.undo", "Undo", "Edit", "Ctrl+Z", ActionScope::kAlways, true, false},
     {"edit.redo", "Redo", "Edit", "Ctrl+Y", ActionScope::kAlways, true, false},
-    {"edit.undo_selection", "Undo selection", "Edit", "Shift+Z", ActionScope::kAlways, false, false},
-    {"edit.redo_selection", "Redo selection", "Edit", "Shift+Y", ActionScope::kAlways, false, false},
+    {"edit.undo_selection", "Undo selection", "Edit", "Shift+Z", ActionScope::kAlways, false,
+     false},
+    {"edit.redo_selection", "Redo selection", "Edit", "Shift+Y", ActionScope::kAlways, false,
+     false},
     {"copy", "Copy", "Edit", "Ctrl+C", ActionScope::kNodeMode, false, false},
     {"paste", "Paste", "Edit", "Ctrl+V", ActionScope::kNodeMode, false, false},
     {"paste.rotated", "Paste rotated...", "Edit", "Alt+V", ActionScope::kNodeMode, false, false},
@@ -44,8 +50,12 @@ const Expected kExpected[] = {
     {"select.all", "Select all", "Select", "Ctrl+A", ActionScope::kAlways, false, false},
     {"select.none", "Select none", "Select", "Esc", ActionScope::kAlways, false, false},
     {"select.leaves", "Select leaves", "Select", "", ActionScope::kAlways, false, false},
-    {"select.branching", "Select branching nodes", "Select", "", ActionScope::kAlways, false, false},
-    {"select.articulations", "Select articulations", "Select", "", ActionScope::kAlways, false, false},
+    {"select.branching", "Select branching nodes", "Select", "", ActionScope::kAlways, false,
+     false},
+    {"select.articulations", "Select articulations", "Select", "", ActionScope::kAlways, false,
+     false},
+    {"select.type", "Select by type...", "Select", "Alt+Y", ActionScope::kAlways, false, false},
+    {"select.tag", "Select by tag...", "Select", "Alt+K", ActionScope::kAlways, false, false},
     {"mode.node", "Node mode", "View", "N", ActionScope::kAlways, true, true},
     {"mode.branch", "Branch mode", "View", "B", ActionScope::kAlways, true, true},
     {"mode.toggle", "Switch mode", "View", "Tab", ActionScope::kAlways, false, false},
@@ -57,6 +67,7 @@ const Expected kExpected[] = {
     {"view.top", "Top view", "View", "3", ActionScope::kAlways, true, false},
     {"view.fit", "Fit", "View", "F", ActionScope::kAlways, true, false},
     {"view.balls", "Show balls", "View", "O", ActionScope::kAlways, true, true},
+    {"view.color_by_type", "Colour by type", "View", "V", ActionScope::kAlways, true, true},
     {"view.mesh", "Show mesh", "View", "H", ActionScope::kAlways, true, true},
     {"view.wireframe", "Mesh as wireframe", "View", "Shift+H", ActionScope::kAlways, false, true},
     {"add-node", "Add node", "Node", "A", ActionScope::kNodeMode, true, true},
@@ -72,14 +83,21 @@ const Expected kExpected[] = {
     {"radius.shrink", "Shrink radius", "Node", "[", ActionScope::kNodeMode, false, false},
     {"move", "Move by...", "Node", "G", ActionScope::kNodeMode, false, false},
     {"transform", "Transform...", "Node", "T", ActionScope::kNodeMode, false, false},
+    {"set-type", "Set type...", "Node", "Y", ActionScope::kNodeMode, false, false},
+    {"tag", "Tag...", "Node", "K", ActionScope::kNodeMode, false, false},
+    {"untag", "Untag...", "Node", "Shift+K", ActionScope::kNodeMode, false, false},
+    {"lock", "Lock", "Node", "Shift+L", ActionScope::kNodeMode, false, false},
+    {"unlock", "Unlock", "Node", "Alt+L", ActionScope::kNodeMode, false, false},
     {"prune", "Prune", "Branch", "P", ActionScope::kBranchMode, true, false},
     {"remove-branch", "Remove branch", "Branch", "Del", ActionScope::kBranchMode, true, false},
     {"remove-spurious", "Remove spurious...", "Branch", "X", ActionScope::kBranchMode, true, false},
     {"resample", "Resample...", "Branch", "S", ActionScope::kBranchMode, true, false},
     {"approximate", "Approximate...", "Branch", "D", ActionScope::kBranchMode, true, false},
     {"smooth", "Smooth...", "Branch", "Shift+S", ActionScope::kBranchMode, true, false},
-    {"cleanup-clusters", "Clean up clusters...", "Branch", "C", ActionScope::kBranchMode, false, false},
-    {"fix-external", "Fix external nodes...", "Skeleton", "Alt+F", ActionScope::kAlways, true, false},
+    {"cleanup-clusters", "Clean up clusters...", "Branch", "C", ActionScope::kBranchMode, false,
+     false},
+    {"fix-external", "Fix external nodes...", "Skeleton", "Alt+F", ActionScope::kAlways, true,
+     false},
     {"recenter", "Recenter...", "Skeleton", "Alt+R", ActionScope::kAlways, true, false},
     {"estimate-radii", "Estimate radii", "Skeleton", "Alt+E", ActionScope::kAlways, false, false},
     {"pose", "Pose...", "Skeleton", "Alt+P", ActionScope::kNodeMode, false, false},
@@ -111,6 +129,22 @@ TEST(ActionCatalogTest, EveryActionKeepsItsIdLabelMenuShortcutAndPlace) {
   }
 }
 
+TEST(ActionCatalogTest, NoShortcutServesTwoActionsAtOnce) {
+  // A key may serve node mode and branch mode differently (only the current
+  // mode's actions are enabled); otherwise each key has one action.
+  const std::vector<ActionSpec>& catalog = ActionCatalog();
+  for (std::size_t i = 0; i < catalog.size(); ++i)
+    for (std::size_t j = i + 1; j < catalog.size(); ++j) {
+      const ActionSpec &a = catalog[i], &b = catalog[j];
+      if (a.shortcut.isEmpty() || QKeySequence(a.shortcut) != QKeySequence(b.shortcut)) continue;
+      const bool disjoint =
+          (a.scope == ActionScope::kNodeMode && b.scope == ActionScope::kBranchMode) ||
+          (a.scope == ActionScope::kBranchMode && b.scope == ActionScope::kNodeMode);
+      EXPECT_TRUE(disjoint) << a.id.toStdString() << " and " << b.id.toStdString() << " share "
+                            << a.shortcut.toStdString();
+    }
+}
+
 TEST(ActionCatalogTest, MenusComeInMenuBarOrder) {
   std::vector<QString> seen;
   for (const ActionSpec& a : ActionCatalog())
@@ -140,6 +174,20 @@ TEST(ActionCatalogTest, EveryOperationHasItsActionFromTheDescriptor) {
   EXPECT_EQ(FindAction("paste.rotated")->operation, v1::FindOperation("paste"));
   EXPECT_EQ(FindAction("radius.grow")->operation, v1::FindOperation("set-radius"));
   EXPECT_EQ(FindAction("check")->operation, nullptr);
+  // The annotation operations have their own files, with shortcuts (a
+  // generic action has none); selecting by type or tag and colouring by type
+  // are the desktop's own actions.
+  for (const char* id : {"set-type", "tag", "untag", "lock", "unlock"}) {
+    SCOPED_TRACE(id);
+    ASSERT_NE(FindAction(id), nullptr);
+    EXPECT_EQ(FindAction(id)->operation, v1::FindOperation(id));
+    EXPECT_FALSE(FindAction(id)->shortcut.isEmpty());
+  }
+  for (const char* id : {"select.type", "select.tag", "view.color_by_type"}) {
+    SCOPED_TRACE(id);
+    ASSERT_NE(FindAction(id), nullptr);
+    EXPECT_EQ(FindAction(id)->operation, nullptr);
+  }
   EXPECT_EQ(FindAction("no-such-action"), nullptr);
 }
 

@@ -4,10 +4,16 @@
 // dialog, undo, a handle drag as one undo step, readable refusals, the
 // rendered node colours, the --screenshot option, two windows (two users)
 // that see each other's edits and selections and converge, a slide as one
-// undo step, and the generic action of an operation without an action file.
+// undo step, the generic action of an operation without an action file, and
+// the annotations: colours by type and the soma's ball (in the window and
+// with --screenshot), a locked node that the handle does not drag, selecting
+// by tag (the annotations panel) or type, and the annotation actions from
+// their shortcuts.
 #include <gtest/gtest.h>
 
+#include <QAction>
 #include <QApplication>
+#include <QComboBox>
 #include <QDir>
 #include <QDoubleSpinBox>
 #include <QKeyEvent>
@@ -20,10 +26,14 @@
 #include <QTest>
 #include <QTreeWidget>
 #include <chrono>
+#include <cmath>
+#include <map>
+#include <unordered_set>
 
 #include "client/desktop/tools/action_context.h"
 #include "client/desktop/tools/operations.h"
 #include "client/desktop/view/dialogs.h"
+#include "client/desktop/view/renderer.h"
 #include "desktop_test_util.h"
 
 namespace skeletonlab::desktop::testing {
@@ -71,12 +81,16 @@ class DesktopTest : public ::testing::Test {
     return r.ok() ? std::vector<std::uint64_t>(r->nodes().begin(), r->nodes().end())
                   : std::vector<std::uint64_t>{};
   }
+  // The shown dialog of that name (a closed one of the same name may not be
+  // deleted yet).
   template <typename T>
   static T* WaitForDialog(MainWindow* w, const QString& name) {
     T* d = nullptr;
     WaitFor([&] {
-      d = w->findChild<T*>(name);
-      return d && d->isVisible();
+      d = nullptr;
+      for (T* c : w->findChildren<T*>(name))
+        if (c->isVisible()) d = c;
+      return d != nullptr;
     });
     return d;
   }
@@ -445,6 +459,320 @@ TEST_F(DesktopTest, HistoryPanelListsRevisionsAndRestores) {
     return tree->topLevelItemCount() >= 3 &&
            tree->topLevelItem(0)->text(2).startsWith(QStringLiteral("restore of "));
   })) << tree->topLevelItem(0)->text(2).toStdString();
+}
+
+TEST_F(DesktopTest, ColourByTypeGivesTheSomaItsOwnColourAndABall) {
+  // Node 0 (the branching centre) a soma, the right arm an axon, the left
+  // arm a basal dendrite; the rest undefined.
+  SetTypes(*client_, doc_, {0}, 1);
+  SetTypes(*client_, doc_, {4, 5, 6}, 2);
+  SetTypes(*client_, doc_, {7, 8, 9}, 3);
+  auto w = DesktopFixture::OpenWindow(doc_);
+  const DocumentMirror& m = w->model()->mirror();
+  ASSERT_EQ(m.Type(0), 1u);
+  EXPECT_EQ(m.type_counts(),
+            (std::map<std::uint32_t, std::uint64_t>{{0, 5}, {1, 1}, {2, 3}, {3, 3}}));
+  QPointF soma, leaf6, leaf9, leaf3;
+  ASSERT_TRUE(w->viewport()->NodeScreenPosition(0, &soma));
+  ASSERT_TRUE(w->viewport()->NodeScreenPosition(6, &leaf6));
+  ASSERT_TRUE(w->viewport()->NodeScreenPosition(9, &leaf9));
+  ASSERT_TRUE(w->viewport()->NodeScreenPosition(3, &leaf3));
+  auto green = [](QColor c) {
+    return c.green() > 110 && c.red() < 100 && c.green() > c.red() + 40;
+  };
+
+  // By kind (the default): leaves green, and already a soma ball at node 0.
+  QImage kind = w->viewport()->Grab();
+  EXPECT_GT(CountNear(kind, leaf6, 3, green), 5) << "leaf 6 by kind";
+  EXPECT_GT(CountNear(kind, soma, 10, IsSomaColour), 150) << "the soma's ball";
+
+  // By type (V): the soma charcoal, the axon red, the dendrite blue; each
+  // type's colour on its nodes only.
+  QAction* by_type = w->action(QStringLiteral("view.color_by_type"));
+  ASSERT_NE(by_type, nullptr);
+  Key(w.get(), Qt::Key_V);
+  ASSERT_TRUE(by_type->isChecked());
+  ASSERT_TRUE(w->viewport()->options().color_by_type);
+  QImage type = w->viewport()->Grab();
+  EXPECT_GT(CountNear(type, leaf6, 3, IsAxonColour), 5) << "axon leaf 6";
+  EXPECT_EQ(CountNear(type, leaf6, 3, green), 0);
+  EXPECT_GT(CountNear(type, leaf9, 3, IsBasalColour), 5) << "dendrite leaf 9";
+  EXPECT_EQ(CountNear(type, leaf9, 3, IsAxonColour), 0);
+  // (At its centre: the shaded rim of any node is dark, though never tinted
+  // like the soma.)
+  EXPECT_EQ(CountNear(type, leaf3, 1.5, IsSomaColour), 0)
+      << "an undefined node is not soma-coloured";
+  EXPECT_EQ(CountNear(type, leaf3, 1.5, IsAxonColour), 0);
+  // The soma: a ball of at least the node's radius on screen (0.15 here), in
+  // its own colour, which no other type shares.
+  const double radius_px =
+      0.15 / w->viewport()->camera().WorldPerPixel(w->viewport()->camera().distance());
+  EXPECT_GT(CountNear(type, soma, std::max(radius_px * 0.8, 8.0), IsSomaColour),
+            int(3.14 * std::pow(std::max(radius_px * 0.8, 8.0), 2) * 0.8))
+      << "soma ball, radius " << radius_px << " px";
+  EXPECT_FALSE(IsSomaColour(TypeColor(0)));
+  EXPECT_FALSE(IsSomaColour(TypeColor(2)));
+  EXPECT_FALSE(IsSomaColour(TypeColor(3)));
+  EXPECT_NE(TypeColor(1), TypeColor(7));
+
+  // Zoomed far out the ball keeps a readable size.
+  w->viewport()->camera().Zoom(-12);
+  w->viewport()->update();
+  ASSERT_TRUE(w->viewport()->NodeScreenPosition(0, &soma));
+  EXPECT_GT(CountNear(w->viewport()->Grab(), soma, 6, IsSomaColour), 80) << "soma ball far away";
+
+  // Back to kinds (V again).
+  Key(w.get(), Qt::Key_V);
+  EXPECT_FALSE(w->viewport()->options().color_by_type);
+}
+
+TEST_F(DesktopTest, ScreenshotOptionColoursByTypeWithALegend) {
+  SetTypes(*client_, doc_, {0}, 1);
+  SetTypes(*client_, doc_, {4, 5, 6}, 2);
+  SetTypes(*client_, doc_, {7, 8, 9}, 9);  // custom
+  QTemporaryDir dir;
+  QString kind_png = dir.filePath(QStringLiteral("kind.png"));
+  QString type_png = dir.filePath(QStringLiteral("type.png"));
+  for (const QString& by : {QStringLiteral("kind"), QStringLiteral("type")}) {
+    QProcess p;
+    p.setProcessChannelMode(QProcess::MergedChannels);
+    p.start(
+        QStringLiteral(SKELETONLAB_DESKTOP_BINARY),
+        {QStringLiteral("--server"), QString::fromStdString(DesktopFixture::server()->address()),
+         QStringLiteral("--document"), QString::fromStdString(doc_), QStringLiteral("--colour-by"),
+         by, QStringLiteral("--screenshot"), by == QLatin1String("kind") ? kind_png : type_png,
+         QStringLiteral("--size"), QStringLiteral("800x600")});
+    ASSERT_TRUE(p.waitForFinished(60000));
+    ASSERT_EQ(p.exitCode(), 0) << p.readAll().toStdString();
+  }
+  QImage kind(kind_png), type(type_png);
+  ASSERT_FALSE(kind.isNull());
+  ASSERT_FALSE(type.isNull());
+  // By kind the leaves are green; by type no node is (type 9's hue is not
+  // green either), and the legend (top right) lists the four types.
+  EXPECT_GT(CountKindPixels(kind).green, 20);
+  EXPECT_GT(CountKindPixels(type).red, 20) << "axon";
+  auto legend_region = [](const QImage& img) { return img.copy(img.width() - 200, 0, 200, 140); };
+  auto non_background = [](const QImage& img) {
+    int n = 0;
+    for (int y = 0; y < img.height(); ++y)
+      for (int x = 0; x < img.width(); ++x) {
+        QColor c(img.pixel(x, y));
+        if (std::abs(c.red() - 236) + std::abs(c.green() - 239) + std::abs(c.blue() - 243) > 30)
+          ++n;
+      }
+    return n;
+  };
+  EXPECT_GT(non_background(legend_region(type)), non_background(legend_region(kind)) + 200)
+      << "the legend";
+  // An unknown colouring is refused.
+  QProcess bad;
+  bad.start(QStringLiteral(SKELETONLAB_DESKTOP_BINARY),
+            {QStringLiteral("--colour-by"), QStringLiteral("hue")});
+  ASSERT_TRUE(bad.waitForFinished(60000));
+  EXPECT_EQ(bad.exitCode(), 2);
+}
+
+TEST_F(DesktopTest, LockedNodeDoesNotStartADrag) {
+  v1::ApplyCommandsRequest lock;
+  lock.set_document(doc_);
+  lock.add_commands()->mutable_lock()->add_nodes(5);
+  ASSERT_TRUE(client_->ApplyCommands(lock).ok());
+  auto w = DesktopFixture::OpenWindow(doc_);
+  ASSERT_TRUE(w->model()->mirror().Locked(5));
+  ClickNode(w.get(), 5);
+  ASSERT_TRUE(WaitFor([&] { return w->model()->selection().nodes.count(5) == 1; }));
+  // The annotations panel says it.
+  EXPECT_TRUE(w->annotations()->selection_label()->text().contains(QStringLiteral("locked")))
+      << w->annotations()->selection_label()->text().toStdString();
+  EXPECT_FALSE(w->annotations()->selection_label()->text().contains(QStringLiteral("not locked")));
+  Key(w.get(), Qt::Key_W);  // move handle
+  Interaction::HandleGeometry h = w->viewport()->interaction()->Handles();
+  ASSERT_TRUE(h.visible);
+  EXPECT_TRUE(h.locked) << "the handle shows the lock";
+  const std::uint64_t revision = Fetch(*client_, doc_).revision();
+
+  Camera& cam = w->viewport()->camera();
+  QPointF c = cam.Project(h.pivot);
+  QPointF e = cam.Project(h.pivot + QVector3D(1, 0, 0) * float(h.length));
+  QPointF start = c + (e - c) * 0.7;
+  QWidget* v = w->viewport();
+  QTest::mousePress(v, Qt::LeftButton, Qt::NoModifier, start.toPoint());
+  EXPECT_FALSE(w->viewport()->interaction()->drag()->active()) << "no drag begins";
+  for (int i = 1; i <= 10; ++i) {
+    QMouseEvent move(QEvent::MouseMove, start + (e - c) * (i / 10.0), Qt::NoButton, Qt::LeftButton,
+                     Qt::NoModifier);
+    QApplication::sendEvent(v, &move);
+  }
+  QTest::mouseRelease(v, Qt::LeftButton, Qt::NoModifier, (start + (e - c)).toPoint());
+  QCoreApplication::processEvents();
+  EXPECT_FALSE(w->viewport()->interaction()->drag()->active());
+  EXPECT_EQ(w->viewport()->interaction()->drag()->commands_sent(), 0);
+  QString text = w->messages()->last_error();
+  EXPECT_TRUE(text.contains(QStringLiteral("node 5 is locked"))) << text.toStdString();
+  EXPECT_TRUE(text.contains(QStringLiteral("Unlock"))) << text.toStdString();
+  // Nothing reached the server; the rubber band did not start either.
+  QTest::qWait(200);
+  v1::GetDocumentResponse after = Fetch(*client_, doc_);
+  EXPECT_EQ(after.revision(), revision);
+  EXPECT_EQ(FindNode(after.skeleton(), 5)->position().x(), 2.0);
+  EXPECT_EQ(w->model()->selection().nodes, (std::unordered_set<std::uint64_t>{5}));
+
+  // Unlocked (Alt+L), the same drag moves it.
+  Key(w.get(), Qt::Key_L, Qt::AltModifier);
+  ASSERT_TRUE(WaitFor([&] { return !w->model()->mirror().Locked(5); }))
+      << w->messages()->text().toStdString();
+  h = w->viewport()->interaction()->Handles();
+  EXPECT_FALSE(h.locked);
+  c = cam.Project(h.pivot);
+  e = cam.Project(h.pivot + QVector3D(1, 0, 0) * float(h.length));
+  start = c + (e - c) * 0.7;
+  QTest::mousePress(v, Qt::LeftButton, Qt::NoModifier, start.toPoint());
+  EXPECT_TRUE(w->viewport()->interaction()->drag()->active());
+  for (int i = 1; i <= 10; ++i) {
+    QMouseEvent move(QEvent::MouseMove, start + (e - c) * (i / 10.0), Qt::NoButton, Qt::LeftButton,
+                     Qt::NoModifier);
+    QApplication::sendEvent(v, &move);
+    QTest::qWait(10);
+  }
+  QTest::mouseRelease(v, Qt::LeftButton, Qt::NoModifier, (start + (e - c)).toPoint());
+  ASSERT_TRUE(WaitFor([&] { return !w->viewport()->interaction()->drag()->active(); }));
+  EXPECT_GT(FindNode(Fetch(*client_, doc_).skeleton(), 5)->position().x(), 2.0 + h.length * 0.5);
+}
+
+TEST_F(DesktopTest, SelectByTagOrTypeSelectsOnTheServer) {
+  v1::ApplyCommandsRequest tag;
+  tag.set_document(doc_);
+  auto* op = tag.add_commands()->mutable_tag();
+  for (std::uint64_t n : {4, 5, 6}) op->add_nodes(n);
+  op->set_tag("right arm");
+  ASSERT_TRUE(client_->ApplyCommands(tag).ok());
+  SetTypes(*client_, doc_, {7, 8, 9}, 3);
+  auto w = DesktopFixture::OpenWindow(doc_);
+  auto sorted = [](std::vector<std::uint64_t> v) {
+    std::sort(v.begin(), v.end());
+    return v;
+  };
+
+  // The panel lists the tag with its count; a click on it selects its nodes
+  // (SetSelectionRequest.tag).
+  AnnotationsPanel* panel = w->annotations();
+  QTreeWidgetItem* item = panel->TagItem(QStringLiteral("right arm"));
+  ASSERT_NE(item, nullptr);
+  EXPECT_EQ(item->text(1), QStringLiteral("3"));
+  QTreeWidget* tree = panel->tree();
+  ASSERT_TRUE(tree->isVisible());
+  tree->scrollToItem(item);
+  QTest::mouseClick(tree->viewport(), Qt::LeftButton, Qt::NoModifier,
+                    tree->visualItemRect(item).center());
+  ASSERT_TRUE(WaitFor([&] {
+    return sorted(ServerSelection()) == std::vector<std::uint64_t>{4, 5, 6};
+  }));
+  ASSERT_TRUE(WaitFor([&] { return w->model()->selection().nodes.size() == 3; }));
+  EXPECT_TRUE(panel->selection_label()->text().contains(QStringLiteral("right arm")))
+      << panel->selection_label()->text().toStdString();
+
+  // Select by type (Alt+Y): the dialog offers the types present; the basal
+  // dendrite replaces the selection.
+  Key(w.get(), Qt::Key_Y, Qt::AltModifier);
+  auto* d = WaitForDialog<ParameterDialog>(w.get(), QStringLiteral("dialog.select-type"));
+  ASSERT_NE(d, nullptr);
+  QComboBox* types = d->ChoiceBox(QStringLiteral("type"));
+  int basal = types->findText(QStringLiteral("Basal dendrite (3): 3 nodes"));
+  ASSERT_GE(basal, 0);
+  d->SetChoice(QStringLiteral("type"), basal);
+  EXPECT_EQ(d->Int(QStringLiteral("number")), 3);
+  d->accept();
+  ASSERT_TRUE(WaitFor([&] {
+    return sorted(ServerSelection()) == std::vector<std::uint64_t>{7, 8, 9};
+  }));
+
+  // Select by tag (Alt+K), added to the selection.
+  Key(w.get(), Qt::Key_K, Qt::AltModifier);
+  d = WaitForDialog<ParameterDialog>(w.get(), QStringLiteral("dialog.select-tag"));
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->Text(QStringLiteral("tag")), QStringLiteral("right arm"));
+  d->SetBool(QStringLiteral("add"), true);
+  d->accept();
+  ASSERT_TRUE(WaitFor(
+      [&] { return sorted(ServerSelection()) == std::vector<std::uint64_t>{4, 5, 6, 7, 8, 9}; }));
+}
+
+TEST_F(DesktopTest, AnnotationActionsFromTheirShortcuts) {
+  auto w = DesktopFixture::OpenWindow(doc_);
+  ClickNode(w.get(), 2);
+  ClickNode(w.get(), 3, Qt::ShiftModifier);
+  ASSERT_TRUE(WaitFor([&] { return w->model()->selection().nodes.size() == 2; }));
+  auto node = [&](std::uint64_t id) {
+    v1::GetDocumentResponse d = Fetch(*client_, doc_);
+    const v1::Node* n = FindNode(d.skeleton(), id);
+    return n ? *n : v1::Node();
+  };
+
+  // Y: set type, by its name (the number follows).
+  Key(w.get(), Qt::Key_Y);
+  auto* d = WaitForDialog<ParameterDialog>(w.get(), QStringLiteral("dialog.set-type"));
+  ASSERT_NE(d, nullptr);
+  QComboBox* names = d->ChoiceBox(QStringLiteral("name"));
+  int apical = names->findText(QStringLiteral("Apical dendrite (4)"));
+  ASSERT_GE(apical, 0);
+  d->SetChoice(QStringLiteral("name"), apical);
+  EXPECT_EQ(d->Int(QStringLiteral("type")), 4);
+  d->accept();
+  ASSERT_TRUE(WaitFor([&] { return node(2).type() == 4 && node(3).type() == 4; }))
+      << w->messages()->text().toStdString();
+  ASSERT_TRUE(WaitFor(
+      [&] { return w->model()->mirror().Type(2) == 4 && w->model()->mirror().Type(3) == 4; }));
+  // ... or by a number (custom).
+  Key(w.get(), Qt::Key_Y);
+  d = WaitForDialog<ParameterDialog>(w.get(), QStringLiteral("dialog.set-type"));
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->Int(QStringLiteral("type")), 4);  // the selection's type
+  d->SetInt(QStringLiteral("type"), 12);
+  EXPECT_EQ(d->ChoiceBox(QStringLiteral("name"))->currentText(),
+            QStringLiteral("Custom (the number below)"));
+  d->accept();
+  ASSERT_TRUE(WaitFor([&] { return node(3).type() == 12; }));
+  ASSERT_TRUE(WaitFor([&] { return w->model()->mirror().Type(3) == 12; }));
+
+  // K: tag.
+  Key(w.get(), Qt::Key_K);
+  d = WaitForDialog<ParameterDialog>(w.get(), QStringLiteral("dialog.tag"));
+  ASSERT_NE(d, nullptr);
+  d->SetText(QStringLiteral("tag"), QStringLiteral(" to check "));
+  d->accept();
+  ASSERT_TRUE(WaitFor([&] {
+    return node(2).tags_size() == 1 && node(2).tags(0) == "to check" && node(3).tags_size() == 1;
+  })) << w->messages()->text().toStdString();
+  ASSERT_TRUE(WaitFor([&] { return w->model()->mirror().tag_counts().count("to check") == 1; }));
+
+  // Shift+L: lock; the panel shows it on the selection.
+  Key(w.get(), Qt::Key_L, Qt::ShiftModifier);
+  ASSERT_TRUE(WaitFor([&] { return node(2).locked() && node(3).locked(); }));
+  ASSERT_TRUE(WaitFor([&] { return w->model()->mirror().locked_count() == 2; }));
+  QString label = w->annotations()->selection_label()->text();
+  EXPECT_TRUE(label.contains(QStringLiteral("2 locked"))) << label.toStdString();
+  EXPECT_TRUE(label.contains(QStringLiteral("to check"))) << label.toStdString();
+  // A locked node refuses an explicit edit, readably (Delete).
+  Key(w.get(), Qt::Key_Delete);
+  ASSERT_TRUE(WaitFor([&] { return !w->messages()->last_error().isEmpty(); }));
+  EXPECT_TRUE(w->messages()->last_error().contains(QStringLiteral("locked")))
+      << w->messages()->last_error().toStdString();
+  EXPECT_TRUE(HasNode(Fetch(*client_, doc_).skeleton(), 3));
+
+  // Shift+K: untag (the tags the selection carries).
+  Key(w.get(), Qt::Key_K, Qt::ShiftModifier);
+  d = WaitForDialog<ParameterDialog>(w.get(), QStringLiteral("dialog.untag"));
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->ChoiceBox(QStringLiteral("tag"))->currentText(),
+            QStringLiteral("to check (2 of 2)"));
+  d->accept();
+  ASSERT_TRUE(WaitFor([&] { return node(2).tags_size() == 0 && node(3).tags_size() == 0; }));
+
+  // Alt+L: unlock.
+  Key(w.get(), Qt::Key_L, Qt::AltModifier);
+  ASSERT_TRUE(WaitFor([&] { return !node(2).locked() && !node(3).locked(); }));
+  ASSERT_TRUE(WaitFor([&] { return w->model()->mirror().locked_count() == 0; }));
 }
 
 }  // namespace

@@ -109,6 +109,42 @@ KindPixels CountKindPixels(const QImage& image) {
   return k;
 }
 
+int CountNear(const QImage& image, QPointF center, double radius,
+              const std::function<bool(QColor)>& match) {
+  QImage img = image.convertToFormat(QImage::Format_RGB32);
+  const double dpr = image.devicePixelRatio();
+  const double cx = center.x() * dpr, cy = center.y() * dpr, r = radius * dpr;
+  int n = 0;
+  for (int y = std::max(0, int(cy - r)); y <= std::min(img.height() - 1, int(cy + r)); ++y)
+    for (int x = std::max(0, int(cx - r)); x <= std::min(img.width() - 1, int(cx + r)); ++x)
+      if ((x - cx) * (x - cx) + (y - cy) * (y - cy) <= r * r && match(QColor(img.pixel(x, y)))) ++n;
+  return n;
+}
+
+bool IsSomaColour(QColor c) {
+  // Charcoal (62, 62, 72), shaded: dark, nearly neutral, a little blue (the
+  // shaded grey of undefined nodes and joints is not blue at all).
+  int r = c.red(), g = c.green(), b = c.blue();
+  return r >= 15 && r <= 115 && std::abs(r - g) <= 12 && b - r >= 4 && b - r <= 30;
+}
+
+bool IsAxonColour(QColor c) { return c.red() > 140 && c.green() < 90 && c.blue() < 90; }
+
+bool IsBasalColour(QColor c) {
+  return c.blue() > 140 && c.red() < 100 && c.blue() > c.green() + 60;
+}
+
+void SetTypes(client::Client& c, const std::string& document,
+              const std::vector<std::uint64_t>& nodes, std::uint32_t type) {
+  v1::ApplyCommandsRequest req;
+  req.set_document(document);
+  auto* op = req.add_commands()->mutable_set_type();
+  for (std::uint64_t n : nodes) op->add_nodes(n);
+  op->set_type(type);
+  auto r = c.ApplyCommands(req);
+  EXPECT_TRUE(r.ok()) << (r.ok() ? "" : r.error().ToString());
+}
+
 void DesktopFixture::StartServer() {
   if (server_) return;
   server_ = new skeletonlab::testing::ServerProcess();

@@ -43,6 +43,21 @@ struct KindPixels {
 };
 KindPixels CountKindPixels(const QImage& image);
 
+// Pixels of `image` within `radius` (widget pixels) of `center` (a widget
+// position, e.g. NodeScreenPosition's) for which `match` holds.
+int CountNear(const QImage& image, QPointF center, double radius,
+              const std::function<bool(QColor)>& match);
+// The drawn colour classes of the SWC types the tests use (renderer.cc's
+// TypeColor, shaded): the soma's charcoal, the axon's red, the basal
+// dendrite's blue.
+bool IsSomaColour(QColor c);
+bool IsAxonColour(QColor c);
+bool IsBasalColour(QColor c);
+
+// Sets the SWC type of nodes on the server.
+void SetTypes(client::Client& c, const std::string& document,
+              const std::vector<std::uint64_t>& nodes, std::uint32_t type);
+
 class DesktopFixture {
  public:
   static void StartServer();

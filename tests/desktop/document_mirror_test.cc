@@ -1,12 +1,15 @@
 // DocumentMirror on hand-made snapshots and changes: kinds and their counts
 // follow the deltas, slots are reused, only what changed is marked dirty,
-// stale changes are ignored, and branches are walked as docs/architecture.md
+// stale changes are ignored, annotations (type, tags, lock) and their counts
+// follow the deltas, and branches are walked as docs/architecture.md
 // ("Vocabulary") defines them.
 #include "client/desktop/model/document_mirror.h"
 
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <map>
+#include <string>
 
 namespace skeletonlab::desktop {
 namespace {
@@ -108,6 +111,105 @@ TEST(DocumentMirrorTest, ChangesFollowTheDeltaAndMarkOnlyWhatChanged) {
   // A change the mirror already holds is ignored.
   EXPECT_FALSE(m.Apply(change));
   EXPECT_FALSE(m.inconsistent());
+}
+
+client::ReplicaNode Annotated(double x, std::uint32_t type, std::vector<std::string> tags,
+                              bool locked) {
+  client::ReplicaNode n = N(x);
+  n.type = type;
+  n.tags = std::move(tags);
+  n.locked = locked;
+  return n;
+}
+
+TEST(DocumentMirrorTest, AnnotationsAndTheirCountsFollowTheDeltas) {
+  // The Y with a soma at 0, an axon arm 1-2, a dendrite arm 3-4 and 5
+  // untyped; 2 and 4 tagged "ends", 4 also "uncertain"; 0 locked.
+  client::ReplicaData d = Y();
+  d.nodes[0] = Annotated(0, 1, {}, true);
+  d.nodes[1] = Annotated(1, 2, {}, false);
+  d.nodes[1].articulation = true;
+  d.nodes[2] = Annotated(2, 2, {"ends"}, false);
+  d.nodes[3] = Annotated(-1, 3, {}, false);
+  d.nodes[4] = Annotated(-2, 3, {"uncertain", "ends"}, false);
+  DocumentMirror m;
+  m.Reset(d);
+  EXPECT_EQ(m.Type(0), 1u);
+  EXPECT_EQ(m.Type(5), 0u);
+  EXPECT_TRUE(m.Locked(0));
+  EXPECT_FALSE(m.Locked(1));
+  EXPECT_EQ(m.Tags(4), (std::vector<std::string>{"ends", "uncertain"}));  // sorted
+  EXPECT_TRUE(m.Tags(5).empty());
+  EXPECT_EQ(m.type_counts(),
+            (std::map<std::uint32_t, std::uint64_t>{{0, 1}, {1, 1}, {2, 2}, {3, 2}}));
+  EXPECT_EQ(m.tag_counts(), (std::map<std::string, std::uint64_t>{{"ends", 2}, {"uncertain", 1}}));
+  EXPECT_EQ(m.locked_count(), 1u);
+  EXPECT_EQ(m.NodesWithTag("ends"), (std::vector<std::uint64_t>{2, 4}));
+  EXPECT_EQ(m.LockedNodes(), (std::vector<std::uint64_t>{0}));
+  // What the renderer uploads.
+  EXPECT_FLOAT_EQ(m.records()[*m.SlotOf(0)].type, 1.0f);
+  EXPECT_FLOAT_EQ(m.records()[*m.SlotOf(0)].locked, 1.0f);
+  EXPECT_FLOAT_EQ(m.records()[*m.SlotOf(4)].locked, 0.0f);
+  m.TakeDirty();
+
+  // Retype 5 as an apical dendrite and lock it, untag 4, unlock 0: only
+  // those slots are dirty, the counts follow.
+  client::ReplicaEvent e;
+  e.kind = client::ReplicaEvent::Kind::kChange;
+  e.revision = 4;
+  client::ReplicaNode five = Annotated(0, 4, {}, true);
+  five.radius = 0.2;
+  e.changed_nodes = {
+      {5, five}, {4, Annotated(-2, 3, {"ends"}, false)}, {0, Annotated(0, 1, {}, false)}};
+  ASSERT_TRUE(m.Apply(e));
+  EXPECT_EQ(m.type_counts(),
+            (std::map<std::uint32_t, std::uint64_t>{{1, 1}, {2, 2}, {3, 2}, {4, 1}}));
+  EXPECT_EQ(m.tag_counts(), (std::map<std::string, std::uint64_t>{{"ends", 2}}));
+  EXPECT_EQ(m.LockedNodes(), (std::vector<std::uint64_t>{5}));
+  EXPECT_EQ(m.Kind(0), NodeKind::kBranching);  // the kinds are untouched
+  DocumentMirror::Dirty dirty = m.TakeDirty();
+  std::vector<std::uint32_t> slots = dirty.nodes;
+  std::sort(slots.begin(), slots.end());
+  std::vector<std::uint32_t> expected = {*m.SlotOf(0), *m.SlotOf(4), *m.SlotOf(5)};
+  std::sort(expected.begin(), expected.end());
+  EXPECT_EQ(slots, expected);
+  EXPECT_FLOAT_EQ(m.records()[*m.SlotOf(5)].type, 4.0f);
+  EXPECT_FLOAT_EQ(m.records()[*m.SlotOf(5)].locked, 1.0f);
+
+  // Removing a tagged, locked node and adding one of a custom type into its
+  // slot: nothing of the removed node is left in the counts or the slot.
+  client::ReplicaEvent r;
+  r.kind = client::ReplicaEvent::Kind::kChange;
+  r.revision = 5;
+  r.removed_links = {{0, 5}};
+  r.removed_nodes = {5};
+  r.added_nodes = {{6, Annotated(3, 9, {"new"}, false)}};
+  r.added_links = {{2, 6}};
+  ASSERT_TRUE(m.Apply(r));
+  EXPECT_EQ(m.locked_count(), 0u);
+  EXPECT_TRUE(m.LockedNodes().empty());
+  EXPECT_EQ(m.type_counts(),
+            (std::map<std::uint32_t, std::uint64_t>{{1, 1}, {2, 2}, {3, 2}, {9, 1}}));
+  EXPECT_EQ(m.tag_counts(), (std::map<std::string, std::uint64_t>{{"ends", 2}, {"new", 1}}));
+  EXPECT_EQ(m.Type(6), 9u);
+  EXPECT_FALSE(m.Locked(6));
+  EXPECT_FALSE(m.Locked(5));
+  EXPECT_EQ(m.Type(5), 0u);
+
+  // A snapshot replaces every annotation.
+  m.Reset(Y());
+  EXPECT_EQ(m.type_counts(), (std::map<std::uint32_t, std::uint64_t>{{0, 6}}));
+  EXPECT_TRUE(m.tag_counts().empty());
+  EXPECT_EQ(m.locked_count(), 0u);
+}
+
+TEST(DocumentMirrorTest, TypeNamesComeFromTheApi) {
+  EXPECT_EQ(TypeName(0), "undefined");
+  EXPECT_EQ(TypeName(1), "soma");
+  EXPECT_EQ(TypeName(3), "basal dendrite");
+  EXPECT_EQ(TypeName(6), "end point");
+  EXPECT_EQ(TypeName(7), "type 7");
+  EXPECT_EQ(TypeName(4000000000u), "type 4000000000");
 }
 
 TEST(DocumentMirrorTest, DeltaThatDoesNotFitMarksInconsistent) {

@@ -3,6 +3,9 @@
 #include <algorithm>
 #include <limits>
 
+#include "skeletonlab/v1/catalog.h"
+#include "skeletonlab/v1/types.pb.h"
+
 namespace skeletonlab::desktop {
 
 NodeKind KindOf(std::size_t degree, bool articulation) {
@@ -34,8 +37,15 @@ const char* KindName(NodeKind kind) {
   return "?";
 }
 
+std::string TypeName(std::uint32_t type) {
+  const auto* value = v1::NodeType_descriptor()->FindValueByNumber(static_cast<int>(type));
+  if (type <= 0x7fffffffu && value) return v1::ValueName(value, ' ');
+  return "type " + std::to_string(type);
+}
+
 namespace {
 const std::vector<std::uint64_t> kNoNeighbors;
+const std::vector<std::string> kNoTags;
 
 LinkPair Ordered(std::uint64_t a, std::uint64_t b) {
   return a < b ? LinkPair{a, b} : LinkPair{b, a};
@@ -53,6 +63,7 @@ void DocumentMirror::Reset(const client::ReplicaData& data) {
   records_.clear();
   slot_ids_.clear();
   articulation_.clear();
+  types_.clear();
   free_slots_.clear();
   by_id_.clear();
   adjacency_.clear();
@@ -60,10 +71,15 @@ void DocumentMirror::Reset(const client::ReplicaData& data) {
   links_.clear();
   link_index_.clear();
   kinds_ = {};
+  tags_.clear();
+  type_counts_.clear();
+  tag_counts_.clear();
+  locked_count_ = 0;
 
   records_.reserve(data.nodes.size());
   slot_ids_.reserve(data.nodes.size());
   articulation_.reserve(data.nodes.size());
+  types_.reserve(data.nodes.size());
   by_id_.reserve(data.nodes.size());
   adjacency_.reserve(data.nodes.size());
   // Slots in id order, so that a document always draws the same way.
@@ -78,8 +94,10 @@ void DocumentMirror::Reset(const client::ReplicaData& data) {
                         static_cast<float>(n.radius), -1.0f});
     slot_ids_.push_back(id);
     articulation_.push_back(n.articulation);
+    types_.push_back(0);
     by_id_.emplace(id, slot);
     adjacency_[id];
+    SetAnnotations(id, slot, n);
   }
   link_slots_.reserve(data.link_count);
   links_.reserve(data.link_count);
@@ -140,6 +158,8 @@ bool DocumentMirror::Apply(const client::ReplicaEvent& change) {
     r.z = static_cast<float>(n.z);
     r.radius = static_cast<float>(n.radius);
     articulation_[it->second] = n.articulation;
+    CountAnnotations(id, it->second, -1);
+    SetAnnotations(id, it->second, n);
     MarkNode(it->second);
     touched.push_back(id);
   }
@@ -151,6 +171,82 @@ bool DocumentMirror::Apply(const client::ReplicaEvent& change) {
   for (std::uint64_t id : touched) RefreshKind(id);
   revision_ = change.revision;
   return true;
+}
+
+std::uint32_t DocumentMirror::Type(std::uint64_t id) const {
+  auto it = by_id_.find(id);
+  return it == by_id_.end() ? 0 : types_[it->second];
+}
+
+bool DocumentMirror::Locked(std::uint64_t id) const {
+  auto it = by_id_.find(id);
+  return it != by_id_.end() && records_[it->second].locked > 0.5f;
+}
+
+const std::vector<std::string>& DocumentMirror::Tags(std::uint64_t id) const {
+  auto it = tags_.find(id);
+  return it == tags_.end() ? kNoTags : it->second;
+}
+
+std::vector<std::uint64_t> DocumentMirror::NodesWithTag(const std::string& tag) const {
+  std::vector<std::uint64_t> out;
+  for (const auto& [id, tags] : tags_)
+    if (std::binary_search(tags.begin(), tags.end(), tag)) out.push_back(id);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+std::vector<std::uint64_t> DocumentMirror::LockedNodes() const {
+  std::vector<std::uint64_t> out;
+  if (locked_count_ == 0) return out;
+  for (const auto& [id, slot] : by_id_)
+    if (records_[slot].locked > 0.5f) out.push_back(id);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
+void DocumentMirror::SetAnnotations(std::uint64_t id, std::uint32_t slot,
+                                    const client::ReplicaNode& n) {
+  NodeRecord& r = records_[slot];
+  r.type = static_cast<float>(n.type);
+  r.locked = n.locked ? 1.0f : 0.0f;
+  types_[slot] = n.type;
+  if (n.tags.empty()) {
+    tags_.erase(id);
+  } else {
+    std::vector<std::string> tags(n.tags.begin(), n.tags.end());
+    std::sort(tags.begin(), tags.end());
+    tags.erase(std::unique(tags.begin(), tags.end()), tags.end());
+    tags_[id] = std::move(tags);
+  }
+  CountAnnotations(id, slot, +1);
+}
+
+void DocumentMirror::CountAnnotations(std::uint64_t id, std::uint32_t slot, int delta) {
+  const NodeRecord& r = records_[slot];
+  auto bump = [delta](auto& counts, const auto& key) {
+    auto it = counts.find(key);
+    if (delta > 0) {
+      if (it == counts.end()) it = counts.emplace(key, 0).first;
+      it->second += static_cast<std::uint64_t>(delta);
+    } else if (it != counts.end()) {
+      const std::uint64_t down = static_cast<std::uint64_t>(-delta);
+      if (it->second <= down)
+        counts.erase(it);
+      else
+        it->second -= down;
+    }
+  };
+  bump(type_counts_, types_[slot]);
+  if (r.locked > 0.5f) {
+    if (delta > 0)
+      locked_count_ += static_cast<std::uint64_t>(delta);
+    else
+      locked_count_ -= std::min(locked_count_, static_cast<std::uint64_t>(-delta));
+  }
+  auto t = tags_.find(id);
+  if (t != tags_.end())
+    for (const std::string& tag : t->second) bump(tag_counts_, tag);
 }
 
 std::optional<std::uint32_t> DocumentMirror::SlotOf(std::uint64_t id) const {
@@ -281,12 +377,14 @@ void DocumentMirror::AddNodeRecord(std::uint64_t id, const client::ReplicaNode& 
     records_.push_back({});
     slot_ids_.push_back(id);
     articulation_.push_back(n.articulation);
+    types_.push_back(0);
     node_marked_.push_back(false);
   }
   records_[slot] = {static_cast<float>(n.x), static_cast<float>(n.y), static_cast<float>(n.z),
                     static_cast<float>(n.radius), -1.0f};
   by_id_.emplace(id, slot);
   adjacency_[id];
+  SetAnnotations(id, slot, n);
   MarkNode(slot);
   // The kind is set by RefreshKind (the caller touches every added node).
 }
@@ -303,7 +401,12 @@ void DocumentMirror::RemoveNodeRecord(std::uint64_t id) {
     }
   }
   CountKind(records_[slot].kind, -1);
+  CountAnnotations(id, slot, -1);
+  tags_.erase(id);
   records_[slot].kind = -1;
+  records_[slot].type = 0;
+  records_[slot].locked = 0;
+  types_[slot] = 0;
   articulation_[slot] = false;
   by_id_.erase(id);
   adjacency_.erase(id);

@@ -8,7 +8,9 @@
 //     by the last one), both addressed by id through hash maps,
 //   - each node's kind (isolated, leaf, joint, branching, articulation),
 //     recomputed only for the nodes whose links or flag a change touched,
-//   - counts per kind, and
+//   - each node's annotations: its SWC type and lock (in its slot, for the
+//     renderer) and its tags (by id, only for the nodes that have some),
+//   - counts per kind, per type and per tag, and the locked nodes' count, and
 //   - the slots and link positions changed since the renderer last looked
 //     (TakeDirty), so that GPU buffers follow deltas instead of being rebuilt.
 // Costs: Reset is O(n); Apply is O(size of the delta); queries by id are O(1);
@@ -19,6 +21,7 @@
 
 #include <array>
 #include <cstdint>
+#include <map>
 #include <optional>
 #include <string>
 #include <unordered_map>
@@ -44,13 +47,23 @@ NodeKind KindOf(std::size_t degree, bool articulation);
 const char* KindName(NodeKind kind);  // "leaf", ...
 
 // One slot of the node array, exactly as uploaded to the GPU. `kind` is the
-// NodeKind value, or -1 for a free slot (drawn nowhere).
+// NodeKind value, or -1 for a free slot (drawn nowhere); `type` the node's SWC
+// type (Node.type; floats hold every type below 2^24 exactly); `locked` 1 for
+// a locked node, else 0.
 struct NodeRecord {
   float x = 0, y = 0, z = 0;
   float radius = 0;
   float kind = -1;
+  float type = 0;
+  float locked = 0;
 };
-static_assert(sizeof(NodeRecord) == 20);
+static_assert(sizeof(NodeRecord) == 28);
+
+// SWC structure types (Node.type; names in skeletonlab.v1.NodeType).
+inline constexpr std::uint32_t kSomaType = 1;
+// "soma", "axon", "basal dendrite", ... for the standard types (0 to 6, from
+// the API's NodeType enum); "type N" for the others.
+std::string TypeName(std::uint32_t type);
 
 struct LinkPairHash {
   std::size_t operator()(const LinkPair& l) const {
@@ -101,6 +114,10 @@ class DocumentMirror {
   std::size_t node_count() const { return by_id_.size(); }
   std::size_t link_count() const { return links_.size(); }
   const KindCountsView& kinds() const { return kinds_; }
+  // Nodes per type and per tag (only those present), and locked nodes.
+  const std::map<std::uint32_t, std::uint64_t>& type_counts() const { return type_counts_; }
+  const std::map<std::string, std::uint64_t>& tag_counts() const { return tag_counts_; }
+  std::uint64_t locked_count() const { return locked_count_; }
 
   // Node slots, free ones included (kind -1); slot_ids()[s] is the node id of
   // slot s (meaningless for free slots).
@@ -116,6 +133,14 @@ class DocumentMirror {
   const NodeRecord& Node(std::uint64_t id) const { return records_[by_id_.at(id)]; }
   bool Articulation(std::uint64_t id) const;
   NodeKind Kind(std::uint64_t id) const;
+  // Annotations; an unknown id has type 0, no tags and no lock.
+  std::uint32_t Type(std::uint64_t id) const;
+  bool Locked(std::uint64_t id) const;
+  const std::vector<std::string>& Tags(std::uint64_t id) const;  // sorted
+  // The nodes that carry `tag` / that are locked, sorted. O(tagged nodes) /
+  // O(n).
+  std::vector<std::uint64_t> NodesWithTag(const std::string& tag) const;
+  std::vector<std::uint64_t> LockedNodes() const;
   // Neighbours of a node (empty for an unknown id).
   const std::vector<std::uint64_t>& Neighbors(std::uint64_t id) const;
   bool Linked(std::uint64_t a, std::uint64_t b) const;
@@ -135,6 +160,12 @@ class DocumentMirror {
   bool RemoveLinkRecord(std::uint64_t a, std::uint64_t b);
   void RefreshKind(std::uint64_t id);
   void CountKind(float kind, int delta);
+  // Writes a node's annotations into its slot and tags and counts them (the
+  // caller uncounts the old ones first, and marks the slot).
+  void SetAnnotations(std::uint64_t id, std::uint32_t slot, const client::ReplicaNode& n);
+  // Adds the node's current annotations to the counts (delta +1) or takes
+  // them out (-1).
+  void CountAnnotations(std::uint64_t id, std::uint32_t slot, int delta);
   void MarkNode(std::uint32_t slot);
   void MarkLink(std::uint32_t index);
 
@@ -146,6 +177,7 @@ class DocumentMirror {
   std::vector<NodeRecord> records_;
   std::vector<std::uint64_t> slot_ids_;
   std::vector<bool> articulation_;  // by slot
+  std::vector<std::uint32_t> types_;  // by slot (exact; the record's float is for drawing)
   std::vector<std::uint32_t> free_slots_;
   std::unordered_map<std::uint64_t, std::uint32_t> by_id_;
   std::unordered_map<std::uint64_t, std::vector<std::uint64_t>> adjacency_;
@@ -155,6 +187,10 @@ class DocumentMirror {
   std::unordered_map<LinkPair, std::uint32_t, LinkPairHash> link_index_;
 
   KindCountsView kinds_;
+  std::unordered_map<std::uint64_t, std::vector<std::string>> tags_;  // nodes with tags
+  std::map<std::uint32_t, std::uint64_t> type_counts_;
+  std::map<std::string, std::uint64_t> tag_counts_;
+  std::uint64_t locked_count_ = 0;
 
   Dirty dirty_;
   std::vector<bool> node_marked_;  // by slot, while in dirty_.nodes

@@ -76,6 +76,15 @@ QString Sentence(const std::string& reason) {
       {"TRUNCATED", "the file ends too early"},
       {"COUNT_MISMATCH", "the file's counts do not match its content"},
       {"ROLE", "your role on this document does not allow it"},
+      {"NODE_LOCKED",
+       "a node it would move, resize or remove is locked: unlock it first (Node > Unlock, Alt+L)"},
+      {"BAD_TAG",
+       "a tag must be 1 to 64 bytes of text, without control characters or a leading or "
+       "trailing space"},
+      {"TOO_MANY_TAGS", "a node can carry at most 32 tags"},
+      {"NODE_PROTECTED",
+       "a node it would remove or move is of a protected type (somas, unless the operation's "
+       "protected types say otherwise)"},
   };
   auto it = kText.find(reason);
   return it == kText.end() ? QString() : QString::fromUtf8(it->second);

@@ -7,6 +7,26 @@ namespace skeletonlab::desktop {
 Commander::Commander(Session* session, DocumentModel* model, QObject* parent)
     : QObject(parent), session_(session), model_(model) {}
 
+namespace {
+// The notice of an applied batch: the last report's summary (or the
+// revision), and the nodes kept as they were because they are locked or of a
+// protected type.
+QString Notice(const QString& label, const v1::ApplyCommandsResponse& r) {
+  QString summary;
+  std::size_t kept = 0;
+  for (const v1::OpReport& rep : r.reports()) {
+    if (!rep.summary().empty()) summary = QString::fromStdString(rep.summary());
+    kept += std::size_t(rep.kept_size());
+  }
+  QString text = summary.isEmpty() ? QStringLiteral("%1: revision %2").arg(label).arg(r.revision())
+                                   : QStringLiteral("%1: %2").arg(label, summary);
+  if (kept)
+    text +=
+        QStringLiteral(" (%1 node(s) kept as they were: locked or of a protected type)").arg(kept);
+  return text;
+}
+}  // namespace
+
 void Commander::Report(const client::Error& e, const QString& label) {
   emit error(ReadableError(e, label), e.nodes);
 }
@@ -25,14 +45,7 @@ void Commander::Apply(std::vector<v1::Command> commands, const QString& label, A
       [this, label, options, done](client::Result<v1::ApplyCommandsResponse> r) {
         --in_flight_;
         if (!r.ok() && !options.quiet) Report(r.error(), label);
-        if (r.ok() && !options.validate_only && !options.quiet) {
-          QString summary;
-          for (const v1::OpReport& rep : r->reports())
-            if (!rep.summary().empty()) summary = QString::fromStdString(rep.summary());
-          emit info(summary.isEmpty()
-                        ? QStringLiteral("%1: revision %2").arg(label).arg(r->revision())
-                        : QStringLiteral("%1: %2").arg(label, summary));
-        }
+        if (r.ok() && !options.validate_only && !options.quiet) emit info(Notice(label, *r));
         if (done) done(r);
         emit answered();
       });
@@ -65,12 +78,7 @@ Job* Commander::ApplyLong(std::vector<v1::Command> commands, const QString& labe
           else
             Report(r.error(), label);
         } else {
-          QString summary;
-          for (const v1::OpReport& rep : r->reports())
-            if (!rep.summary().empty()) summary = QString::fromStdString(rep.summary());
-          emit info(QStringLiteral("%1: %2").arg(
-              label,
-              summary.isEmpty() ? QStringLiteral("revision %1").arg(r->revision()) : summary));
+          emit info(Notice(label, *r));
         }
         if (done) done(r);
         emit answered();

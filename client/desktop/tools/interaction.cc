@@ -1,5 +1,7 @@
 #include "client/desktop/tools/interaction.h"
 
+#include <QStringList>
+#include <algorithm>
 #include <cmath>
 
 #include "client/desktop/tools/command_parts.h"
@@ -105,6 +107,16 @@ QVector3D Interaction::SelectionCentroid(bool* ok) const {
   return n > 0 ? sum / float(n) : QVector3D();
 }
 
+std::vector<std::uint64_t> Interaction::LockedSelection() const {
+  const DocumentMirror& m = commander_->model()->mirror();
+  std::vector<std::uint64_t> out;
+  if (m.locked_count() == 0) return out;
+  for (std::uint64_t id : commander_->model()->selection().nodes)
+    if (m.Locked(id)) out.push_back(id);
+  std::sort(out.begin(), out.end());
+  return out;
+}
+
 Interaction::HandleGeometry Interaction::Handles() const {
   HandleGeometry g;
   if (handle_ == Handle::kNone || mode_ != Mode::kNode) return g;
@@ -124,7 +136,8 @@ Interaction::HandleGeometry Interaction::Handles() const {
   g.visible = true;
   g.pivot = c;
   g.length = camera_->WorldPerPixel(depth) * kHandlePixels;
-  g.hot = hot_part_;
+  g.locked = !LockedSelection().empty();
+  g.hot = g.locked ? -1 : hot_part_;
   return g;
 }
 
@@ -186,6 +199,25 @@ bool Interaction::MousePress(QMouseEvent* e) {
   }
   int part = (pick_done_ || adding_node_) ? -1 : HandlePartAt(e->pos());
   if (part >= 0 && !drag_.active()) {
+    // Locked nodes do not move: no drag (whose every step the server would
+    // refuse), a message naming them instead.
+    std::vector<std::uint64_t> locked = LockedSelection();
+    if (!locked.empty()) {
+      QStringList ids;
+      for (std::size_t i = 0; i < locked.size() && i < 12; ++i) ids << QString::number(locked[i]);
+      if (locked.size() > 12) ids << QStringLiteral("%1 more").arg(locked.size() - 12);
+      emit commander_->error(
+          QStringLiteral("%1: %2 %3 %4 locked and cannot be dragged. Unlock %5 first (Node > "
+                         "Unlock, Alt+L), or select only unlocked nodes.")
+              .arg(handle_ == Handle::kMove ? QStringLiteral("Move") : QStringLiteral("Rotate"))
+              .arg(locked.size() == 1 ? QStringLiteral("node") : QStringLiteral("nodes"))
+              .arg(ids.join(QStringLiteral(", ")))
+              .arg(locked.size() == 1 ? QStringLiteral("is") : QStringLiteral("are"))
+              .arg(locked.size() == 1 ? QStringLiteral("it") : QStringLiteral("them")),
+          locked);
+      gesture_ = Gesture::kNone;
+      return true;
+    }
     HandleGeometry g = Handles();
     gesture_ = Gesture::kHandle;
     drag_part_ = part;

@@ -8,6 +8,9 @@
 //   left drag on handle   move handle (W): along an axis, or in the view plane
 //                         from the centre square; rotate handle (E): about an
 //                         axis. Streamed with one merge key (one undo step).
+//                         A selection with locked nodes shows a grey handle
+//                         marked "locked"; a press on it starts no drag and
+//                         says which nodes are locked.
 //   right drag            orbit (also Alt + left drag)
 //   middle drag           pan (also Shift + right drag)
 //   wheel                 zoom towards the cursor
@@ -48,6 +51,7 @@ class Interaction : public QObject {
     QVector3D pivot;
     double length = 0;  // model units
     int hot = -1;       // the part under the cursor or being dragged
+    bool locked = false;  // a selected node is locked: the handle does not drag
   };
 
   Interaction(Commander* commander, Camera* camera, QObject* parent = nullptr);
@@ -97,6 +101,8 @@ class Interaction : public QObject {
   void AddNodeAt(QPointF p);
   void UpdateDrag(QPointF p);
   QVector3D SelectionCentroid(bool* ok) const;
+  // The selected nodes that are locked, sorted.
+  std::vector<std::uint64_t> LockedSelection() const;
 
   enum class Gesture { kNone, kPending, kRubberBand, kOrbit, kPan, kHandle };
 

@@ -269,6 +269,19 @@ void ParameterDialog::AddVector(const QString& key, const QString& label, QVecto
   form_->addRow(label, row);
 }
 
+void ParameterDialog::AddText(const QString& key, const QString& label, const QString& value,
+                              const QStringList& suggestions, const QString& placeholder) {
+  auto* c = new QComboBox;
+  c->setEditable(true);
+  c->setInsertPolicy(QComboBox::NoInsert);
+  c->addItems(suggestions);
+  c->setCurrentText(value);
+  c->setMinimumWidth(200);
+  if (!placeholder.isEmpty()) c->lineEdit()->setPlaceholderText(placeholder);
+  texts_[key] = c;
+  form_->addRow(label, c);
+}
+
 void ParameterDialog::AddNote(const QString& text) {
   auto* l = new QLabel(text);
   l->setWordWrap(true);
@@ -298,6 +311,8 @@ int ParameterDialog::EnumValue(const QString& key) const {
   return choices_.value(key)->currentData().toInt();
 }
 
+QString ParameterDialog::Text(const QString& key) const { return texts_.value(key)->currentText(); }
+
 QVector3D ParameterDialog::Vector(const QString& key) const {
   const auto& b = vectors_[key];
   return QVector3D(b[0]->value(), b[1]->value(), b[2]->value());
@@ -314,6 +329,9 @@ void ParameterDialog::SetInt(const QString& key, int v) {
 void ParameterDialog::SetBool(const QString& key, bool v) { bools_.value(key)->setChecked(v); }
 void ParameterDialog::SetChoice(const QString& key, int index) {
   choices_.value(key)->setCurrentIndex(index);
+}
+void ParameterDialog::SetText(const QString& key, const QString& v) {
+  texts_.value(key)->setCurrentText(v);
 }
 
 // ---------------------------------------------------------------- remove branching
@@ -544,6 +562,14 @@ CheckDialog::CheckDialog(const v1::CheckReport& r, QWidget* parent) : QDialog(pa
   row(QStringLiteral("Total length"), QString::number(r.total_length(), 'g', 6));
   row(QStringLiteral("Centeredness (mean offset / section radius)"),
       r.centeredness() < 0 ? QStringLiteral("no mesh") : QString::number(r.centeredness(), 'g', 4));
+  if (r.typed()) {
+    // A typed neuron: each component should have one soma.
+    row(QStringLiteral("Somas (groups of type-1 nodes)"), num(std::uint64_t(r.somas_size())));
+    row(QStringLiteral("Components without a soma / with several"),
+        QStringLiteral("%1 / %2")
+            .arg(r.components_without_soma_size())
+            .arg(r.components_with_several_somas_size()));
+  }
   html += QStringLiteral("</table>");
   text->setHtml(html);
   layout->addWidget(text);
@@ -555,6 +581,23 @@ CheckDialog::CheckDialog(const v1::CheckReport& r, QWidget* parent) : QDialog(pa
     auto* b =
         buttons->addButton(QStringLiteral("Select nodes outside"), QDialogButtonBox::ActionRole);
     connect(b, &QPushButton::clicked, this, [this, outside] { emit selectNodes(outside); });
+  }
+  std::vector<std::uint64_t> somas(r.somas().begin(), r.somas().end());
+  std::vector<std::uint64_t> unsettled(r.components_without_soma().begin(),
+                                       r.components_without_soma().end());
+  unsettled.insert(unsettled.end(), r.components_with_several_somas().begin(),
+                   r.components_with_several_somas().end());
+  if (!somas.empty()) {
+    auto* b = buttons->addButton(QStringLiteral("Select somas"), QDialogButtonBox::ActionRole);
+    b->setToolTip(QStringLiteral("Each soma by its node of largest radius"));
+    connect(b, &QPushButton::clicked, this, [this, somas] { emit selectNodes(somas); });
+  }
+  if (!unsettled.empty()) {
+    auto* b = buttons->addButton(QStringLiteral("Select components to check"),
+                                 QDialogButtonBox::ActionRole);
+    b->setToolTip(QStringLiteral(
+        "The components without a soma or with several, each by its smallest node id"));
+    connect(b, &QPushButton::clicked, this, [this, unsettled] { emit selectNodes(unsettled); });
   }
   if (!spurious.empty()) {
     auto* b = buttons->addButton(QStringLiteral("Select spurious branches"),

@@ -89,6 +89,9 @@ class ParameterDialog : public QDialog {
   void AddEnum(const QString& key, const QString& label, const google::protobuf::EnumDescriptor* e,
                const QMap<int, QString>& labels = {}, int current = 0);
   void AddVector(const QString& key, const QString& label, QVector3D value);
+  // A line of text, with `suggestions` to pick from (an editable list).
+  void AddText(const QString& key, const QString& label, const QString& value,
+               const QStringList& suggestions = {}, const QString& placeholder = {});
   void AddNote(const QString& text);
 
   double Double(const QString& key) const;
@@ -99,13 +102,16 @@ class ParameterDialog : public QDialog {
   int Choice(const QString& key) const;
   int EnumValue(const QString& key) const;
   QVector3D Vector(const QString& key) const;
+  QString Text(const QString& key) const;  // as typed (not trimmed)
 
   // For tests and scripted use: sets a field by key.
   void SetDouble(const QString& key, double v);
   void SetInt(const QString& key, int v);
   void SetBool(const QString& key, bool v);
   void SetChoice(const QString& key, int index);
+  void SetText(const QString& key, const QString& v);
   QComboBox* ChoiceBox(const QString& key) const { return choices_.value(key); }
+  QSpinBox* IntBox(const QString& key) const { return ints_.value(key); }
 
  private:
   QFormLayout* form_;
@@ -114,6 +120,7 @@ class ParameterDialog : public QDialog {
   QMap<QString, QCheckBox*> bools_;
   QMap<QString, QCheckBox*> defaults_;  // for optional fields: checked = use the default
   QMap<QString, QComboBox*> choices_;
+  QMap<QString, QComboBox*> texts_;
   QMap<QString, std::array<QDoubleSpinBox*, 3>> vectors_;
 };
 

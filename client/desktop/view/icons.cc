@@ -66,6 +66,38 @@ void Chain(QPainter& p, QColor branch_col = kInk, double w = 1.8) {
   Dot(p, d, kRed);
 }
 
+// Type colours as the view draws them (view/renderer.cc: TypeColor).
+const QColor kSoma(62, 62, 72), kAxon(220, 45, 45), kBasal(40, 95, 230), kApical(195, 45, 200);
+
+// A luggage tag, pointing left, with its eyelet.
+void TagShape(QPainter& p, QColor fill) {
+  QPolygonF tag;
+  tag << QPointF(3, 16) << QPointF(11, 7) << QPointF(27, 7) << QPointF(27, 25) << QPointF(11, 25);
+  p.setPen(QPen(kInk, 1.5, Qt::SolidLine, Qt::RoundCap, Qt::RoundJoin));
+  p.setBrush(fill);
+  p.drawPolygon(tag);
+  p.setBrush(Qt::white);
+  p.drawEllipse(QPointF(11, 16), 2.2, 2.2);
+}
+
+// A padlock, its shackle closed or raised open (its left leg out of the body).
+void Padlock(QPainter& p, bool open) {
+  const double lift = open ? 5 : 0;
+  p.setPen(QPen(kInk, 2.4, Qt::SolidLine, Qt::FlatCap));
+  p.setBrush(Qt::NoBrush);
+  QPainterPath shackle;
+  shackle.moveTo(10, 16 - lift);
+  shackle.lineTo(10, 10 - lift);
+  shackle.arcTo(QRectF(10, 4 - lift, 12, 12), 180, -180);
+  shackle.lineTo(22, 16);
+  p.drawPath(shackle);
+  p.setPen(QPen(kInk, 1.4));
+  p.setBrush(QColor(230, 180, 60));
+  p.drawRoundedRect(QRectF(7, 15, 18, 13), 2, 2);
+  p.setBrush(kInk);
+  p.drawEllipse(QPointF(16, 21), 1.8, 1.8);
+}
+
 using Painter = std::function<void(QPainter&)>;
 
 const std::map<QString, Painter>& Painters() {
@@ -343,6 +375,33 @@ const std::map<QString, Painter>& Painters() {
          p.drawLine(QPointF(4, 16), QPointF(28, 16));
          Dot(p, QPointF(16, 16), kOrange, 3.4);
        }},
+      {"view.color_by_type",
+       [](QPainter& p) {
+         // A soma with an axon and two dendrites, each in its type's colour.
+         Line(p, QPointF(12, 14), QPointF(4, 26), 2.2, kAxon);
+         Line(p, QPointF(12, 14), QPointF(28, 5), 2.2, kBasal);
+         Line(p, QPointF(12, 14), QPointF(28, 24), 2.2, kApical);
+         Dot(p, QPointF(4, 26), kAxon, 2.8);
+         Dot(p, QPointF(28, 5), kBasal, 2.8);
+         Dot(p, QPointF(28, 24), kApical, 2.8);
+         Dot(p, QPointF(12, 14), kSoma, 5.5);
+       }},
+      {"set-type",
+       [](QPainter& p) {
+         Line(p, QPointF(6, 24), QPointF(16, 10));
+         Line(p, QPointF(16, 10), QPointF(27, 18));
+         Dot(p, QPointF(6, 24), kAxon, 3.6);
+         Dot(p, QPointF(16, 10), kSoma, 4.6);
+         Dot(p, QPointF(27, 18), kBasal, 3.6);
+       }},
+      {"tag", [](QPainter& p) { TagShape(p, QColor(250, 215, 120)); }},
+      {"untag",
+       [](QPainter& p) {
+         TagShape(p, QColor(235, 235, 230));
+         Badge(p, '-', kRed);
+       }},
+      {"lock", [](QPainter& p) { Padlock(p, false); }},
+      {"unlock", [](QPainter& p) { Padlock(p, true); }},
       {"check",
        [](QPainter& p) {
          p.setPen(QPen(kInk, 1.4));

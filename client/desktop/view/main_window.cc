@@ -167,35 +167,42 @@ void MainWindow::BuildDocks() {
   history_ = new HistoryPanel(commander_);
   comments_ = new CommentsPanel(commander_);
   presence_ = new PresencePanel(model_, session_);
+  annotations_ = new AnnotationsPanel(commander_);
   struct DockSpec {
     const char* title;
     QWidget* widget;
-    Qt::DockWidgetArea area;
+    bool tabbed;  // shares a tabbed group with the other tabbed docks
   };
   QMenu* view = nullptr;
   for (QMenu* m : menuBar()->findChildren<QMenu*>())
     if (m->title() == QLatin1String("View")) view = m;
   QDockWidget* previous = nullptr;
-  for (const DockSpec& d : {DockSpec{"People", presence_, Qt::RightDockWidgetArea},
-                            DockSpec{"History", history_, Qt::RightDockWidgetArea},
-                            DockSpec{"Comments", comments_, Qt::RightDockWidgetArea}}) {
+  for (const DockSpec& d :
+       {DockSpec{"People", presence_, false}, DockSpec{"Annotations", annotations_, false},
+        DockSpec{"History", history_, true}, DockSpec{"Comments", comments_, true}}) {
     auto* dock = new QDockWidget(QString::fromUtf8(d.title), this);
     dock->setObjectName(QStringLiteral("dock.%1").arg(QString::fromUtf8(d.title).toLower()));
     dock->setWidget(d.widget);
-    addDockWidget(d.area, dock);
-    if (previous && std::string(d.title) != "People") tabifyDockWidget(previous, dock);
-    if (std::string(d.title) != "People") previous = previous ? previous : dock;
+    addDockWidget(Qt::RightDockWidgetArea, dock);
+    if (d.tabbed) {
+      if (previous) tabifyDockWidget(previous, dock);
+      previous = previous ? previous : dock;
+    }
     if (view) view->addAction(dock->toggleViewAction());
   }
-  // History shown first among the tabbed docks; the people list stays short.
+  // History shown first among the tabbed docks; the people list stays short,
+  // the annotations take what their rows need.
   QDockWidget* people = nullptr;
+  QDockWidget* annotations = nullptr;
   QDockWidget* history = nullptr;
   for (QDockWidget* dock : findChildren<QDockWidget*>()) {
     if (dock->objectName() == QLatin1String("dock.history")) history = dock;
     if (dock->objectName() == QLatin1String("dock.people")) people = dock;
+    if (dock->objectName() == QLatin1String("dock.annotations")) annotations = dock;
   }
   if (history) history->raise();
-  if (people && history) resizeDocks({people, history}, {110, 600}, Qt::Vertical);
+  if (people && annotations && history)
+    resizeDocks({people, annotations, history}, {70, 330, 340}, Qt::Vertical);
   if (history) resizeDocks({history}, {340}, Qt::Horizontal);
 }
 
@@ -263,6 +270,7 @@ void MainWindow::UpdateStatus() {
                        .arg(k.branching)
                        .arg(k.articulation);
   if (k.isolated) counts += QStringLiteral(", %1 isolated").arg(k.isolated);
+  if (m.locked_count()) counts += QStringLiteral(", %1 locked").arg(m.locked_count());
   const SelectionSet& sel = model_->selection();
   if (!sel.empty())
     counts += QStringLiteral(" | selected: %1 nodes, %2 branches")

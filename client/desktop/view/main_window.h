@@ -1,9 +1,10 @@
 // MainWindow: the editor's window. Menus and a toolbar built from the action
 // catalogue (tools/operations.h; each action and its handler in one file of
 // tools/actions/), the viewport in the middle with the message bar above it,
-// docks for history, comments and presence, and a status bar with the
-// connection, the revision, the counts, the mode and the progress of long
-// operations.
+// docks for presence, annotations (tags, types, locks), history and
+// comments (the annotations dock says what the selected node carries), and
+// a status bar with the connection, the revision, the counts, the mode and
+// the progress of long operations.
 //
 // A triggered action runs its handler with the window's ActionContext
 // (tools/action_context.h): it gathers what it needs from the selection, asks
@@ -51,6 +52,7 @@ class MainWindow : public QMainWindow {
   HistoryPanel* history() const { return history_; }
   CommentsPanel* comments() const { return comments_; }
   PresencePanel* presence() const { return presence_; }
+  AnnotationsPanel* annotations() const { return annotations_; }
   ProgressPanel* progress() const { return progress_; }
   QAction* action(const QString& id) const { return actions_.value(id); }
   // Runs an action by id as its menu entry would.
@@ -82,6 +84,7 @@ class MainWindow : public QMainWindow {
   HistoryPanel* history_;
   CommentsPanel* comments_;
   PresencePanel* presence_;
+  AnnotationsPanel* annotations_;
   ProgressPanel* progress_;
   ActionContext context_{this};
   QMap<QString, QAction*> actions_;

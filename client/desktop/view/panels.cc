@@ -1,5 +1,6 @@
 #include "client/desktop/view/panels.h"
 
+#include <QApplication>
 #include <QCheckBox>
 #include <QDateTime>
 #include <QHBoxLayout>
@@ -19,6 +20,7 @@
 
 #include "client/desktop/model/error_text.h"
 #include "client/desktop/tools/command_parts.h"
+#include "client/desktop/view/renderer.h"
 
 namespace skeletonlab::desktop {
 
@@ -326,6 +328,215 @@ void PresencePanel::Rebuild() {
     auto* item = new QListWidgetItem(Swatch(c.isValid() ? c : QColor(Qt::gray)), text);
     list_->addItem(item);
   }
+}
+
+// ---------------------------------------------------------------- annotations
+
+namespace {
+// Row kinds (UserRole) and their keys (UserRole + 1).
+enum AnnotationRow { kTypeRow = 1, kTagRow = 2, kLockedRow = 3 };
+
+QIcon TypeSwatch(std::uint32_t type) { return Swatch(TypeColor(type)); }
+
+QIcon LockSwatch() {
+  QPixmap pm(14, 14);
+  pm.fill(Qt::transparent);
+  QPainter p(&pm);
+  p.setBrush(QColor(26, 26, 33));
+  p.setPen(Qt::NoPen);
+  p.drawRect(QRectF(1, 1, 12, 12));
+  p.setBrush(QColor(150, 150, 150));
+  p.drawRect(QRectF(4, 4, 6, 6));
+  return QIcon(pm);
+}
+
+QString Capitalized(QString s) {
+  if (!s.isEmpty()) s[0] = s[0].toUpper();
+  return s;
+}
+}  // namespace
+
+AnnotationsPanel::AnnotationsPanel(Commander* commander, QWidget* parent)
+    : QWidget(parent), commander_(commander) {
+  selection_ = new QLabel;
+  selection_->setObjectName(QStringLiteral("annotations.selection"));
+  selection_->setWordWrap(true);
+  selection_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  tree_ = new QTreeWidget;
+  tree_->setObjectName(QStringLiteral("annotations"));
+  tree_->setColumnCount(2);
+  tree_->setHeaderLabels({QStringLiteral("Annotation"), QStringLiteral("Nodes")});
+  tree_->setUniformRowHeights(true);
+  tree_->setToolTip(QStringLiteral("Click to select the nodes; Shift+click adds them"));
+  tree_->header()->setStretchLastSection(false);
+  tree_->header()->setSectionResizeMode(0, QHeaderView::Stretch);
+  tree_->header()->setSectionResizeMode(1, QHeaderView::ResizeToContents);
+  auto* layout = new QVBoxLayout(this);
+  layout->setContentsMargins(2, 2, 2, 2);
+  layout->addWidget(selection_);
+  layout->addWidget(tree_, 1);
+  DocumentModel* model = commander_->model();
+  connect(model, &DocumentModel::reset, this, [this] {
+    built_ = false;
+    Rebuild();
+    UpdateSelection();
+  });
+  connect(model, &DocumentModel::changed, this, [this] {
+    Rebuild();
+    UpdateSelection();
+  });
+  connect(model, &DocumentModel::selectionChanged, this, &AnnotationsPanel::UpdateSelection);
+  connect(tree_, &QTreeWidget::itemClicked, this, [this](QTreeWidgetItem* item) {
+    Activate(item, QApplication::keyboardModifiers() & Qt::ShiftModifier);
+  });
+  Rebuild();
+  UpdateSelection();
+}
+
+void AnnotationsPanel::Rebuild() {
+  const DocumentMirror& m = commander_->model()->mirror();
+  if (built_ && m.type_counts() == shown_types_ && m.tag_counts() == shown_tags_ &&
+      m.locked_count() == shown_locked_)
+    return;
+  built_ = true;
+  shown_types_ = m.type_counts();
+  shown_tags_ = m.tag_counts();
+  shown_locked_ = m.locked_count();
+  tree_->clear();
+  auto group = [&](const QString& title) {
+    auto* g = new QTreeWidgetItem({title, QString()});
+    QFont f = g->font(0);
+    f.setBold(true);
+    g->setFont(0, f);
+    g->setFlags(Qt::ItemIsEnabled);
+    tree_->addTopLevelItem(g);
+    g->setExpanded(true);
+    return g;
+  };
+  auto count = [](std::uint64_t n) { return QString::number(n); };
+  tags_ = group(shown_tags_.empty() ? QStringLiteral("Tags (none)") : QStringLiteral("Tags"));
+  for (const auto& [tag, n] : shown_tags_) {
+    auto* item = new QTreeWidgetItem(tags_, {QString::fromStdString(tag), count(n)});
+    item->setData(0, Qt::UserRole, int(kTagRow));
+    item->setData(0, Qt::UserRole + 1, QString::fromStdString(tag));
+    item->setTextAlignment(1, Qt::AlignRight | Qt::AlignVCenter);
+    item->setToolTip(0, QStringLiteral("Click: select the %1 node(s) tagged \"%2\"")
+                            .arg(n)
+                            .arg(QString::fromStdString(tag)));
+  }
+  tags_->setExpanded(true);
+  types_ = group(QStringLiteral("Types"));
+  for (const auto& [type, n] : shown_types_) {
+    QString name = Capitalized(QString::fromStdString(TypeName(type)));
+    if (type < 7) name += QStringLiteral(" (%1)").arg(type);
+    auto* item = new QTreeWidgetItem(types_, {name, count(n)});
+    item->setIcon(0, TypeSwatch(type));
+    item->setData(0, Qt::UserRole, int(kTypeRow));
+    item->setData(0, Qt::UserRole + 1, QVariant::fromValue<qulonglong>(type));
+    item->setTextAlignment(1, Qt::AlignRight | Qt::AlignVCenter);
+    item->setToolTip(0, QStringLiteral("Click: select the %1 node(s) of this type").arg(n));
+  }
+  types_->setExpanded(true);
+  locked_ = nullptr;
+  if (shown_locked_ > 0) {
+    locked_ = new QTreeWidgetItem({QStringLiteral("Locked"), count(shown_locked_)});
+    locked_->setIcon(0, LockSwatch());
+    locked_->setData(0, Qt::UserRole, int(kLockedRow));
+    locked_->setTextAlignment(1, Qt::AlignRight | Qt::AlignVCenter);
+    locked_->setToolTip(0, QStringLiteral("Click: select the locked nodes"));
+    tree_->addTopLevelItem(locked_);
+  }
+}
+
+QTreeWidgetItem* AnnotationsPanel::TagItem(const QString& tag) const {
+  if (!tags_) return nullptr;
+  for (int i = 0; i < tags_->childCount(); ++i)
+    if (tags_->child(i)->data(0, Qt::UserRole + 1).toString() == tag) return tags_->child(i);
+  return nullptr;
+}
+
+QTreeWidgetItem* AnnotationsPanel::TypeItem(std::uint32_t type) const {
+  if (!types_) return nullptr;
+  for (int i = 0; i < types_->childCount(); ++i)
+    if (types_->child(i)->data(0, Qt::UserRole + 1).toULongLong() == type) return types_->child(i);
+  return nullptr;
+}
+
+void AnnotationsPanel::Activate(QTreeWidgetItem* item, bool add) {
+  if (!item) return;
+  const int row = item->data(0, Qt::UserRole).toInt();
+  v1::SetSelectionRequest req;
+  req.set_mode(add ? v1::SetSelectionRequest::ADD : v1::SetSelectionRequest::REPLACE);
+  switch (row) {
+    case kTagRow:
+      req.set_tag(item->data(0, Qt::UserRole + 1).toString().toStdString());
+      break;
+    case kTypeRow:
+      req.set_type(std::uint32_t(item->data(0, Qt::UserRole + 1).toULongLong()));
+      break;
+    case kLockedRow:
+      commander_->SelectNodes(commander_->model()->mirror().LockedNodes(), req.mode());
+      return;
+    default:
+      return;
+  }
+  commander_->Select(std::move(req));
+}
+
+QString AnnotationsPanel::SelectionText(const DocumentModel& model) {
+  const DocumentMirror& m = model.mirror();
+  const SelectionSet& sel = model.selection();
+  if (sel.nodes.empty()) return QString();
+  auto tag_list = [](const std::vector<std::string>& tags) {
+    QStringList out;
+    for (const std::string& t : tags) out << QString::fromStdString(t);
+    return out.join(QStringLiteral(", "));
+  };
+  if (sel.nodes.size() == 1) {
+    std::uint64_t id = *sel.nodes.begin();
+    if (!m.Has(id)) return QStringLiteral("node %1").arg(id);
+    QString text =
+        QStringLiteral("node %1: %2").arg(id).arg(QString::fromStdString(TypeName(m.Type(id))));
+    if (m.Type(id) >= 7) text += QStringLiteral(" (custom)");
+    text += m.Locked(id) ? QStringLiteral(", locked") : QStringLiteral(", not locked");
+    const auto& tags = m.Tags(id);
+    text +=
+        tags.empty() ? QStringLiteral(", no tags") : QStringLiteral(", tags: ") + tag_list(tags);
+    return text;
+  }
+  // A huge selection is only counted (this runs on every change).
+  if (sel.nodes.size() > 20000) return QStringLiteral("%1 nodes").arg(sel.nodes.size());
+  std::size_t locked = 0;
+  std::map<std::uint32_t, std::size_t> types;
+  std::map<std::string, std::size_t> tags;
+  for (std::uint64_t id : sel.nodes) {
+    if (!m.Has(id)) continue;
+    locked += m.Locked(id) ? 1 : 0;
+    ++types[m.Type(id)];
+    for (const std::string& t : m.Tags(id)) ++tags[t];
+  }
+  QStringList type_parts;
+  for (const auto& [type, n] : types)
+    type_parts << QStringLiteral("%1 %2").arg(n).arg(QString::fromStdString(TypeName(type)));
+  QString text = QStringLiteral("%1 nodes: %2")
+                     .arg(sel.nodes.size())
+                     .arg(type_parts.join(QStringLiteral(", ")));
+  text += locked ? QStringLiteral("; %1 locked").arg(locked) : QStringLiteral("; none locked");
+  if (!tags.empty()) {
+    QStringList tag_parts;
+    for (const auto& [tag, n] : tags)
+      tag_parts << (n == sel.nodes.size()
+                        ? QString::fromStdString(tag)
+                        : QStringLiteral("%1 (%2)").arg(QString::fromStdString(tag)).arg(n));
+    text += QStringLiteral("; tags: ") + tag_parts.join(QStringLiteral(", "));
+  }
+  return text;
+}
+
+void AnnotationsPanel::UpdateSelection() {
+  QString text = SelectionText(*commander_->model());
+  selection_->setText(text.isEmpty() ? QStringLiteral("Selected: nothing")
+                                     : QStringLiteral("Selected %1").arg(text));
 }
 
 // ---------------------------------------------------------------- message bar

@@ -7,6 +7,9 @@
 //                  goes to the anchor
 //   PresencePanel  who has the document open, in their colour, and what they
 //                  have selected
+//   AnnotationsPanel  the selected node's type, lock and tags; the document's
+//                  tags, types and locked nodes with their counts; a click
+//                  on one selects its nodes (Shift+click adds them)
 //   MessageBar     the last refusal or notice, readable, above the view
 //   ProgressPanel  long operations with a progress bar and Cancel, in the
 //                  status bar
@@ -14,6 +17,8 @@
 
 #include <QFrame>
 #include <QWidget>
+#include <map>
+#include <string>
 
 #include "client/desktop/model/document_model.h"
 #include "client/desktop/tools/commander.h"
@@ -23,6 +28,7 @@ class QLabel;
 class QListWidget;
 class QPushButton;
 class QTreeWidget;
+class QTreeWidgetItem;
 class QHBoxLayout;
 class QTimer;
 
@@ -76,6 +82,35 @@ class PresencePanel : public QWidget {
   DocumentModel* model_;
   Session* session_;
   QListWidget* list_;
+};
+
+class AnnotationsPanel : public QWidget {
+  Q_OBJECT
+ public:
+  AnnotationsPanel(Commander* commander, QWidget* parent = nullptr);
+  QTreeWidget* tree() const { return tree_; }
+  QLabel* selection_label() const { return selection_; }
+  // The row of a tag or a type (nullptr when there is none).
+  QTreeWidgetItem* TagItem(const QString& tag) const;
+  QTreeWidgetItem* TypeItem(std::uint32_t type) const;
+  // What a click on a row does: selects its nodes (`add`: adds them).
+  void Activate(QTreeWidgetItem* item, bool add);
+  // "node 12: soma, locked, tags: a, b" for one selected node; a summary for
+  // several; empty for none.
+  static QString SelectionText(const DocumentModel& model);
+
+ private:
+  void Rebuild();
+  void UpdateSelection();
+  Commander* commander_;
+  QLabel* selection_;
+  QTreeWidget* tree_;
+  QTreeWidgetItem *types_ = nullptr, *tags_ = nullptr, *locked_ = nullptr;
+  // What the rows show, to rebuild only when a count changed.
+  std::map<std::uint32_t, std::uint64_t> shown_types_;
+  std::map<std::string, std::uint64_t> shown_tags_;
+  std::uint64_t shown_locked_ = 0;
+  bool built_ = false;
 };
 
 class MessageBar : public QFrame {

@@ -2,6 +2,8 @@
 
 #include <QOpenGLContext>
 #include <algorithm>
+#include <cmath>
+#include <string>
 
 #include "client/desktop/model/document_model.h"
 
@@ -17,22 +19,46 @@ namespace {
 #endif
 
 // Attribute locations shared by the programs that read the node buffer.
-constexpr GLuint kPos = 0, kRadius = 1, kKind = 2, kMoving = 3, kCorner = 4, kNormal = 5;
+constexpr GLuint kPos = 0, kRadius = 1, kKind = 2, kMoving = 3, kCorner = 4, kNormal = 5, kType = 6,
+                 kLocked = 7;
 
-const char* kNodeVertex = R"(#version 330
+// The node colour of the programs that colour nodes: by kind (u_colors) or
+// by SWC type (u_type_colors; types past the table share its custom colours
+// as TypeColorIndex() does).
+const char* kColorGlsl = R"(
+uniform vec3 u_colors[5];
+uniform vec3 u_type_colors[32];
+uniform int u_color_by;
+vec3 NodeColor(float kind, float type) {
+  if (u_color_by == 1) {
+    int t = int(type + 0.5);
+    if (t >= 32) t = 7 + (t - 7) % 25;
+    return u_type_colors[t];
+  }
+  return u_colors[int(kind + 0.5)];
+}
+)";
+
+const char* kNodeVertex = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in float a_radius;
 layout(location = 2) in float a_kind;
 layout(location = 3) in float a_moving;
+layout(location = 6) in float a_type;
+layout(location = 7) in float a_locked;
 uniform mat4 u_view_projection;
 uniform mat4 u_preview;
 uniform float u_point_size;
 uniform float u_joint_scale;
-uniform vec3 u_colors[5];
 uniform int u_uniform_color;
 uniform vec4 u_color;
+uniform float u_shade;
 out vec4 v_color;
+flat out float v_locked;
+flat out float v_type;
 void main() {
+  v_locked = a_locked;
+  v_type = a_type;
   if (a_kind < -0.5) {
     gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
     gl_PointSize = 1.0;
@@ -50,26 +76,31 @@ void main() {
   if (a_moving > 0.5) p = u_preview * p;
   gl_Position = u_view_projection * p;
   // Joints are drawn smaller: the eye finds ends, branchings and
-  // articulations first.
-  gl_PointSize = (a_kind > 1.5 && a_kind < 2.5) ? u_point_size * u_joint_scale : u_point_size;
-  v_color = u_uniform_color != 0 ? u_color : vec4(u_colors[int(a_kind + 0.5)], 1.0);
+  // articulations first (and locked nodes, whose square needs the room).
+  gl_PointSize = joint && a_locked < 0.5 ? u_point_size * u_joint_scale : u_point_size;
+  v_color = u_uniform_color != 0 ? u_color : vec4(NodeColor(a_kind, a_type) * u_shade, 1.0);
 }
 )";
 
-// Point sprites: a shaded sphere, or (u_ring) a ring for selections.
+// Point sprites: a shaded sphere, or a square in a dark frame for a locked
+// node.
 const char* kNodeFragment = R"(#version 330
 in vec4 v_color;
-uniform int u_ring;
+flat in float v_locked;
 out vec4 frag_color;
 void main() {
   vec2 c = gl_PointCoord * 2.0 - 1.0;
   float r2 = dot(c, c);
-  if (r2 > 1.0) discard;
-  if (u_ring != 0) {
-    if (r2 < 0.42) discard;
-    frag_color = v_color;
+  if (v_locked > 0.5) {
+    // Locked: a square (the eye tells it from the round nodes at once) in a
+    // dark frame.
+    float m = max(abs(c.x), abs(c.y));
+    if (m > 0.88) discard;
+    vec3 rgb = m > 0.6 ? vec3(0.10, 0.10, 0.13) : v_color.rgb;
+    frag_color = vec4(rgb, 1.0);
     return;
   }
+  if (r2 > 1.0) discard;
   vec3 n = vec3(c.x, -c.y, sqrt(1.0 - r2));
   float d = max(dot(n, normalize(vec3(-0.35, 0.45, 0.82))), 0.0);
   vec3 rgb = v_color.rgb * (0.42 + 0.58 * d) + vec3(0.28) * pow(d, 20.0);
@@ -79,22 +110,37 @@ void main() {
 }
 )";
 
+// Rings around selected nodes. A soma's node lies inside its ball: its ring
+// is drawn in front of everything.
+const char* kRingFragment = R"(#version 330
+in vec4 v_color;
+flat in float v_type;
+out vec4 frag_color;
+void main() {
+  vec2 c = gl_PointCoord * 2.0 - 1.0;
+  float r2 = dot(c, c);
+  if (r2 > 1.0 || r2 < 0.42) discard;
+  gl_FragDepth = (v_type > 0.5 && v_type < 1.5) ? 0.0 : gl_FragCoord.z;
+  frag_color = v_color;
+}
+)";
+
 const char* kLineFragment = R"(#version 330
 in vec4 v_color;
 out vec4 frag_color;
 void main() { frag_color = v_color; }
 )";
 
-const char* kBallVertex = R"(#version 330
+const char* kBallVertex = R"(
 layout(location = 0) in vec3 a_pos;
 layout(location = 1) in float a_radius;
 layout(location = 2) in float a_kind;
 layout(location = 3) in float a_moving;
 layout(location = 4) in vec2 a_corner;
+layout(location = 6) in float a_type;
 uniform mat4 u_view;
 uniform mat4 u_projection;
 uniform mat4 u_preview;
-uniform vec3 u_colors[5];
 out vec2 v_uv;
 out vec3 v_color;
 void main() {
@@ -110,7 +156,7 @@ void main() {
   c.xy += a_corner * a_radius;
   gl_Position = u_projection * c;
   v_uv = a_corner;
-  v_color = u_colors[int(a_kind + 0.5)];
+  v_color = NodeColor(a_kind, a_type);
 }
 )";
 
@@ -128,6 +174,73 @@ void main() {
   // Stronger at the silhouette, like a glass sphere.
   float a = u_alpha * (0.55 + 0.9 * (1.0 - z));
   frag_color = vec4(rgb, clamp(a, 0.0, 1.0));
+}
+)";
+
+// Somas (type 1): an opaque shaded sphere of the node's radius, outlined, and
+// never smaller on screen than u_min_pixels (readable at any zoom): a
+// camera-facing quad whose fragments take the sphere's own depth, so that
+// what lies inside the ball (its nodes, the neurites' first nodes) is hidden
+// and what lies in front of it stays in front.
+const char* kSomaVertex = R"(#version 330
+layout(location = 0) in vec3 a_pos;
+layout(location = 1) in float a_radius;
+layout(location = 2) in float a_kind;
+layout(location = 3) in float a_moving;
+layout(location = 4) in vec2 a_corner;
+layout(location = 6) in float a_type;
+uniform mat4 u_view;
+uniform mat4 u_projection;
+uniform mat4 u_preview;
+uniform float u_min_pixels;
+uniform float u_viewport_height;
+out vec2 v_uv;
+out float v_edge;
+flat out vec3 v_center;
+flat out float v_radius;
+void main() {
+  v_center = vec3(0.0);
+  v_radius = 0.0;
+  if (a_kind < -0.5 || a_type < 0.5 || a_type > 1.5) {
+    gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+    v_uv = vec2(2.0);
+    v_edge = 0.0;
+    return;
+  }
+  vec4 p = vec4(a_pos, 1.0);
+  if (a_moving > 0.5) p = u_preview * p;
+  vec4 c = u_view * p;
+  float w = max(-c.z, 1e-6);
+  float px_per_unit = u_projection[1][1] * 0.5 * u_viewport_height / w;
+  float r = max(a_radius, u_min_pixels / px_per_unit);
+  v_center = c.xyz;
+  v_radius = r;
+  c.xy += a_corner * r;
+  c.z += r;  // the quad in front of the ball: its fragments set their own depth
+  gl_Position = u_projection * c;
+  v_uv = a_corner;
+  v_edge = 1.6 / max(r * px_per_unit, 1.0);
+}
+)";
+
+const char* kSomaFragment = R"(#version 330
+in vec2 v_uv;
+in float v_edge;
+flat in vec3 v_center;
+flat in float v_radius;
+uniform mat4 u_projection;
+uniform vec3 u_color;
+out vec4 frag_color;
+void main() {
+  float r2 = dot(v_uv, v_uv);
+  if (r2 > 1.0) discard;
+  float z = sqrt(1.0 - r2);
+  vec4 clip = u_projection * vec4(v_center + vec3(v_uv, z) * v_radius, 1.0);
+  gl_FragDepth = clamp(clip.z / clip.w * 0.5 + 0.5, 0.0, 1.0);
+  float d = max(dot(vec3(v_uv.x, v_uv.y, z), normalize(vec3(-0.35, 0.45, 0.82))), 0.0);
+  vec3 rgb = u_color * (0.55 + 0.75 * d) + vec3(0.45) * pow(d, 24.0);
+  if (sqrt(r2) > 1.0 - v_edge) rgb = u_color * 0.35;
+  frag_color = vec4(rgb, 1.0);
 }
 )";
 
@@ -160,9 +273,15 @@ void main() {
 }
 )";
 
-std::unique_ptr<QOpenGLShaderProgram> Build(const char* vs, const char* fs, QString* error) {
+// A vertex shader that colours nodes: the version line, the colour
+// functions, then its body.
+std::string WithColors(const char* body) {
+  return std::string("#version 330\n") + kColorGlsl + body;
+}
+
+std::unique_ptr<QOpenGLShaderProgram> Build(const std::string& vs, const char* fs, QString* error) {
   auto p = std::make_unique<QOpenGLShaderProgram>();
-  if (!p->addShaderFromSourceCode(QOpenGLShader::Vertex, vs) ||
+  if (!p->addShaderFromSourceCode(QOpenGLShader::Vertex, vs.c_str()) ||
       !p->addShaderFromSourceCode(QOpenGLShader::Fragment, fs) || !p->link()) {
     if (error) *error = p->log();
     return nullptr;
@@ -170,13 +289,17 @@ std::unique_ptr<QOpenGLShaderProgram> Build(const char* vs, const char* fs, QStr
   return p;
 }
 
-void SetKindColors(QOpenGLShaderProgram* p) {
+QVector3D Rgb(const QColor& c) { return QVector3D(c.redF(), c.greenF(), c.blueF()); }
+
+// The colour tables and the choice between them.
+void SetNodeColors(QOpenGLShaderProgram* p, bool by_type) {
   QVector3D colors[kNodeKindCount];
-  for (int k = 0; k < kNodeKindCount; ++k) {
-    const QColor& c = KindColors()[k];
-    colors[k] = QVector3D(c.redF(), c.greenF(), c.blueF());
-  }
+  for (int k = 0; k < kNodeKindCount; ++k) colors[k] = Rgb(KindColors()[k]);
   p->setUniformValueArray("u_colors", colors, kNodeKindCount);
+  QVector3D types[kTypeColorCount];
+  for (int t = 0; t < kTypeColorCount; ++t) types[t] = Rgb(TypeColor(std::uint32_t(t)));
+  p->setUniformValueArray("u_type_colors", types, kTypeColorCount);
+  p->setUniformValue("u_color_by", by_type ? 1 : 0);
 }
 
 // Sorted indices into ranges [first, last], joining gaps of up to `gap`.
@@ -195,6 +318,32 @@ std::vector<std::pair<std::uint32_t, std::uint32_t>> Ranges(std::vector<std::uin
 
 }  // namespace
 
+int TypeColorIndex(std::uint32_t type) {
+  return type < std::uint32_t(kTypeColorCount) ? int(type)
+                                               : 7 + int((type - 7) % (kTypeColorCount - 7));
+}
+
+const QColor& TypeColor(std::uint32_t type) {
+  static const std::array<QColor, kTypeColorCount> kColors = [] {
+    std::array<QColor, kTypeColorCount> c;
+    // The standard types, after Vaa3D's SWC colours (white undefined, black
+    // soma, red axon, blue basal and magenta apical dendrites), made readable
+    // on the light background.
+    c[0] = QColor(150, 150, 150);  // undefined: grey
+    c[1] = QColor(62, 62, 72);     // soma: charcoal
+    c[2] = QColor(220, 45, 45);    // axon: red
+    c[3] = QColor(40, 95, 230);    // basal dendrite: blue
+    c[4] = QColor(195, 45, 200);   // apical dendrite: magenta
+    c[5] = QColor(0, 165, 180);    // fork point: teal
+    c[6] = QColor(215, 160, 0);    // end point: dark yellow
+    // Custom types: hues a golden angle apart.
+    for (int t = 7; t < kTypeColorCount; ++t)
+      c[t] = QColor::fromHsvF(std::fmod(0.08 + (t - 7) * 0.618034, 1.0), 0.7, 0.8);
+    return c;
+  }();
+  return kColors[TypeColorIndex(type)];
+}
+
 const std::array<QColor, kNodeKindCount>& KindColors() {
   static const std::array<QColor, kNodeKindCount> kColors = {
       QColor(150, 90, 200),   // isolated: violet
@@ -212,11 +361,15 @@ bool Renderer::Initialize(QString* error) {
   initializeOpenGLFunctions();
   QOpenGLContext* ctx = QOpenGLContext::currentContext();
   compat_context_ = ctx->format().profile() != QSurfaceFormat::CoreProfile;
-  node_program_ = Build(kNodeVertex, kNodeFragment, error);
-  line_program_ = Build(kNodeVertex, kLineFragment, error);
-  ball_program_ = Build(kBallVertex, kBallFragment, error);
+  node_program_ = Build(WithColors(kNodeVertex), kNodeFragment, error);
+  ring_program_ = Build(WithColors(kNodeVertex), kRingFragment, error);
+  line_program_ = Build(WithColors(kNodeVertex), kLineFragment, error);
+  ball_program_ = Build(WithColors(kBallVertex), kBallFragment, error);
+  soma_program_ = Build(kSomaVertex, kSomaFragment, error);
   mesh_program_ = Build(kMeshVertex, kMeshFragment, error);
-  if (!node_program_ || !line_program_ || !ball_program_ || !mesh_program_) return false;
+  if (!node_program_ || !ring_program_ || !line_program_ || !ball_program_ || !soma_program_ ||
+      !mesh_program_)
+    return false;
 
   glGenVertexArrays(1, &node_vao_);
   glGenVertexArrays(1, &ball_vao_);
@@ -250,8 +403,10 @@ void Renderer::Release() {
   GLuint vaos[] = {node_vao_, ball_vao_, mesh_vao_};
   glDeleteVertexArrays(3, vaos);
   node_program_.reset();
+  ring_program_.reset();
   line_program_.reset();
   ball_program_.reset();
+  soma_program_.reset();
   mesh_program_.reset();
   initialized_ = false;
   node_capacity_ = link_capacity_ = node_slots_ = link_count_ = 0;
@@ -266,10 +421,15 @@ void Renderer::BindNodeAttributes(GLuint divisor) {
   glVertexAttribPointer(kRadius, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(12));
   glEnableVertexAttribArray(kKind);
   glVertexAttribPointer(kKind, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(16));
+  glEnableVertexAttribArray(kType);
+  glVertexAttribPointer(kType, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(20));
+  glEnableVertexAttribArray(kLocked);
+  glVertexAttribPointer(kLocked, 1, GL_FLOAT, GL_FALSE, stride, reinterpret_cast<void*>(24));
   glBindBuffer(GL_ARRAY_BUFFER, moving_vbo_);
   glEnableVertexAttribArray(kMoving);
   glVertexAttribPointer(kMoving, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
-  for (GLuint a : {kPos, kRadius, kKind, kMoving}) glVertexAttribDivisor(a, divisor);
+  for (GLuint a : {kPos, kRadius, kKind, kType, kLocked, kMoving})
+    glVertexAttribDivisor(a, divisor);
 }
 
 void Renderer::Sync(DocumentMirror& mirror) {
@@ -282,6 +442,8 @@ void Renderer::Sync(DocumentMirror& mirror) {
   bool links_all = d.all || m > link_capacity_ || d.links.size() * 4 > m;
   if (links_all || !d.links.empty()) UploadLinks(mirror, d.links, links_all);
   link_count_ = m;
+  auto somas = mirror.type_counts().find(kSomaType);
+  soma_count_ = somas == mirror.type_counts().end() ? 0 : somas->second;
 }
 
 void Renderer::UploadNodes(const DocumentMirror& mirror,
@@ -425,19 +587,40 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
   if (compat_context_) glEnable(GL_POINT_SPRITE);
   const QMatrix4x4 vp = projection * view;
 
+  if (node_slots_ > 0 && soma_count_ > 0) {
+    // Somas, opaque, before what they may hide.
+    glBindVertexArray(ball_vao_);
+    BindNodeAttributes(1);
+    glBindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
+    glEnableVertexAttribArray(kCorner);
+    glVertexAttribPointer(kCorner, 2, GL_FLOAT, GL_FALSE, 0, nullptr);
+    glVertexAttribDivisor(kCorner, 0);
+    soma_program_->bind();
+    soma_program_->setUniformValue("u_view", view);
+    soma_program_->setUniformValue("u_projection", projection);
+    soma_program_->setUniformValue("u_preview", preview);
+    // In device pixels (the viewport's), like the points' sizes.
+    soma_program_->setUniformValue("u_min_pixels", o.node_size * 1.3f);
+    soma_program_->setUniformValue("u_viewport_height", float(px.height()));
+    soma_program_->setUniformValue("u_color", Rgb(TypeColor(kSomaType)));
+    glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(node_slots_));
+    glBindVertexArray(0);
+  }
+
   if (node_slots_ > 0) {
     glBindVertexArray(node_vao_);
     BindNodeAttributes(0);
 
-    // Links.
+    // Links: dark grey, or by type in the type's colour, a little darker.
     line_program_->bind();
     line_program_->setUniformValue("u_view_projection", vp);
     line_program_->setUniformValue("u_preview", preview);
     line_program_->setUniformValue("u_point_size", 1.0f);
     line_program_->setUniformValue("u_joint_scale", 1.0f);
-    line_program_->setUniformValue("u_uniform_color", 1);
+    line_program_->setUniformValue("u_uniform_color", o.color_by_type ? 0 : 1);
     line_program_->setUniformValue("u_color", QVector4D(0.30f, 0.32f, 0.36f, 1.0f));
-    SetKindColors(line_program_.get());
+    line_program_->setUniformValue("u_shade", 0.85f);
+    SetNodeColors(line_program_.get(), o.color_by_type);
     // Dense documents get thin links (cheaper, and less cluttered).
     glLineWidth(node_slots_ > 20000 ? 1.0f : 1.6f);
     if (link_count_ > 0) {
@@ -451,6 +634,7 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
       const auto& r = highlight_ranges_[g];
       if (r[3] == 0) continue;
       const QColor& c = highlights_[g].color;
+      line_program_->setUniformValue("u_uniform_color", 1);
       line_program_->setUniformValue("u_color", QVector4D(c.redF(), c.greenF(), c.blueF(), 1));
       glDrawElements(GL_LINES, GLsizei(r[3]), GL_UNSIGNED_INT, reinterpret_cast<void*>(r[2] * 4));
     }
@@ -463,19 +647,24 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     node_program_->setUniformValue("u_point_size", o.node_size);
     node_program_->setUniformValue("u_joint_scale", o.joint_scale);
     node_program_->setUniformValue("u_uniform_color", 0);
-    node_program_->setUniformValue("u_ring", 0);
-    SetKindColors(node_program_.get());
+    node_program_->setUniformValue("u_shade", 1.0f);
+    SetNodeColors(node_program_.get(), o.color_by_type);
     glDrawArrays(GL_POINTS, 0, GLsizei(node_slots_));
     // Selected nodes: rings around them, one group per user.
-    node_program_->setUniformValue("u_ring", 1);
-    node_program_->setUniformValue("u_uniform_color", 1);
-    node_program_->setUniformValue("u_point_size", o.node_size + 9.0f);
+    ring_program_->bind();
+    ring_program_->setUniformValue("u_view_projection", vp);
+    ring_program_->setUniformValue("u_preview", preview);
+    ring_program_->setUniformValue("u_joint_scale", o.joint_scale);
+    ring_program_->setUniformValue("u_shade", 1.0f);
+    ring_program_->setUniformValue("u_uniform_color", 1);
+    ring_program_->setUniformValue("u_point_size", o.node_size + 9.0f);
+    SetNodeColors(ring_program_.get(), o.color_by_type);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, highlight_ibo_);
     for (std::size_t g = 0; g < highlights_.size(); ++g) {
       const auto& r = highlight_ranges_[g];
       if (r[1] == 0) continue;
       const QColor& c = highlights_[g].color;
-      node_program_->setUniformValue("u_color", QVector4D(c.redF(), c.greenF(), c.blueF(), 1));
+      ring_program_->setUniformValue("u_color", QVector4D(c.redF(), c.greenF(), c.blueF(), 1));
       glDrawElements(GL_POINTS, GLsizei(r[1]), GL_UNSIGNED_INT, reinterpret_cast<void*>(r[0] * 4));
     }
     glBindVertexArray(0);
@@ -499,7 +688,7 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     ball_program_->setUniformValue("u_projection", projection);
     ball_program_->setUniformValue("u_preview", preview);
     ball_program_->setUniformValue("u_alpha", 0.16f);
-    SetKindColors(ball_program_.get());
+    SetNodeColors(ball_program_.get(), o.color_by_type);
     glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(node_slots_));
     glBindVertexArray(0);
   }

@@ -10,9 +10,13 @@
 //   links        lines between node slots (an index buffer into the nodes)
 //   highlights   selected branches as wide lines and selected nodes as rings,
 //                one group per user in the user's colour
+//   somas        nodes of type 1 as opaque outlined spheres of their radius,
+//                never smaller on screen than a node (instanced camera-facing
+//                quads), first, so that they hide what lies behind them
 //   nodes        point sprites shaded as small spheres, coloured by kind:
 //                branching red, leaf green, articulation blue, joint neutral
-//                grey, isolated violet
+//                grey, isolated violet; or by SWC type (TypeColor, links too);
+//                a locked node is a square in a dark frame
 //   balls        optional translucent spheres of each node's radius
 //                (instanced camera-facing quads)
 //   mesh         optional, translucent shaded (back faces, then front faces)
@@ -40,6 +44,14 @@ struct MeshGeometry;
 
 // Colours of the node kinds, indexed by NodeKind.
 const std::array<QColor, kNodeKindCount>& KindColors();
+// Colours of the SWC types (Node.type): the standard ones after Vaa3D's
+// (undefined grey, soma charcoal, axon red, basal dendrite blue, apical
+// dendrite magenta, fork point teal, end point dark yellow), then one hue per
+// custom type. The table has kTypeColorCount entries; a type past it shares
+// the colour of TypeColorIndex(type).
+inline constexpr int kTypeColorCount = 32;
+int TypeColorIndex(std::uint32_t type);
+const QColor& TypeColor(std::uint32_t type);
 
 class Renderer : protected QOpenGLExtraFunctions {
  public:
@@ -47,6 +59,7 @@ class Renderer : protected QOpenGLExtraFunctions {
     bool show_balls = false;
     bool show_mesh = true;
     bool mesh_wireframe = false;
+    bool color_by_type = false;  // nodes (and links) by SWC type instead of by kind
     float node_size = 9;      // pixels
     float joint_scale = 0.6;  // joints are drawn this much smaller
     QColor background{236, 239, 243};
@@ -87,13 +100,15 @@ class Renderer : protected QOpenGLExtraFunctions {
   void BindNodeAttributes(GLuint divisor);
 
   bool initialized_ = false;
-  std::unique_ptr<QOpenGLShaderProgram> node_program_, line_program_, ball_program_, mesh_program_;
+  std::unique_ptr<QOpenGLShaderProgram> node_program_, ring_program_, line_program_, ball_program_,
+      soma_program_, mesh_program_;
   GLuint node_vao_ = 0, ball_vao_ = 0, mesh_vao_ = 0;
   GLuint node_vbo_ = 0, moving_vbo_ = 0, link_ibo_ = 0, quad_vbo_ = 0;
   GLuint highlight_ibo_ = 0;
   GLuint mesh_vbo_ = 0, mesh_nbo_ = 0, mesh_ibo_ = 0, mesh_edge_ibo_ = 0;
   std::size_t node_capacity_ = 0, link_capacity_ = 0;
   std::size_t node_slots_ = 0, link_count_ = 0;
+  std::uint64_t soma_count_ = 0;  // type-1 nodes (none: no soma pass)
   std::vector<std::uint32_t> moving_slots_;
   std::vector<HighlightGroup> highlights_;
   bool highlights_dirty_ = false;

@@ -17,6 +17,26 @@ constexpr double kPi = 3.14159265358979323846;
 const QColor kOwnSelection(255, 140, 0);
 const QColor kAxisColors[3] = {QColor(220, 50, 50), QColor(40, 160, 60), QColor(50, 90, 230)};
 const QColor kHot(255, 200, 0);
+const QColor kLockedHandle(150, 150, 155);
+
+// A padlock and "locked" at `at` (its top left).
+void DrawLockBadge(QPainter& p, QPointF at, const QFont& font) {
+  QFontMetrics fm(font);
+  const QString text = QStringLiteral("locked");
+  QRectF box(at, QSizeF(fm.horizontalAdvance(text) + 26, fm.height() + 6));
+  p.setPen(Qt::NoPen);
+  p.setBrush(QColor(30, 40, 60, 210));
+  p.drawRoundedRect(box, 4, 4);
+  QRectF body(box.left() + 6, box.center().y() - 2, 10, 7);
+  p.setPen(QPen(Qt::white, 1.6));
+  p.setBrush(Qt::NoBrush);
+  p.drawArc(QRectF(body.left() + 2, body.top() - 6, 6, 10), 0, 180 * 16);
+  p.setBrush(Qt::white);
+  p.drawRect(body);
+  p.setFont(font);
+  p.drawText(QRectF(body.right() + 4, box.top(), box.width(), box.height()), Qt::AlignVCenter,
+             text);
+}
 }  // namespace
 
 Viewport::Viewport(DocumentModel* model, Commander* commander, QWidget* parent)
@@ -341,10 +361,15 @@ void Viewport::PaintOverlay() {
     }
     QPointF c = camera_.Project(pivot);
     const QVector3D axes[3] = {QVector3D(1, 0, 0), QVector3D(0, 1, 0), QVector3D(0, 0, 1)};
+    // A selection with locked nodes: the handle is grey and says so (a press
+    // on it explains, and starts no drag).
+    auto axis_color = [&](int a) {
+      return h.locked ? kLockedHandle : h.hot == a ? kHot : kAxisColors[a];
+    };
     if (interaction_->handle() == Interaction::Handle::kMove) {
       for (int a = 0; a < 3; ++a) {
         QPointF e = camera_.Project(pivot + axes[a] * float(h.length));
-        QColor col = h.hot == a ? kHot : kAxisColors[a];
+        QColor col = axis_color(a);
         p.setPen(QPen(col, h.hot == a ? 4 : 3, Qt::SolidLine, Qt::RoundCap));
         p.drawLine(c, e);
         QPointF dir = e - c;
@@ -359,7 +384,7 @@ void Viewport::PaintOverlay() {
           p.drawPolygon(head);
         }
       }
-      p.setPen(QPen(h.hot == 3 ? kHot : QColor(40, 40, 40), 2));
+      p.setPen(QPen(h.hot == 3 && !h.locked ? kHot : QColor(40, 40, 40), 2));
       p.setBrush(QColor(255, 255, 255, 160));
       p.drawRect(QRectF(c.x() - 6, c.y() - 6, 12, 12));
     } else if (interaction_->handle() == Interaction::Handle::kRotate) {
@@ -371,12 +396,15 @@ void Viewport::PaintOverlay() {
           ring << camera_.Project(pivot + (u * float(std::cos(t)) + v * float(std::sin(t))) *
                                               float(h.length));
         }
-        p.setPen(QPen(h.hot == a ? kHot : kAxisColors[a], h.hot == a ? 3.5 : 2.2));
+        p.setPen(QPen(axis_color(a), h.hot == a ? 3.5 : 2.2));
         p.setBrush(Qt::NoBrush);
         p.drawPolyline(ring);
       }
     }
+    if (h.locked) DrawLockBadge(p, c + QPointF(12, 10), small);
   }
+
+  if (options_.color_by_type && m.node_count() > 0) PaintTypeLegend(p, small);
 
   // Rubber band.
   if (auto band = interaction_->RubberBand()) {
@@ -414,6 +442,79 @@ void Viewport::PaintOverlay() {
   p.end();
 }
 
+void Viewport::PaintTypeLegend(QPainter& p, const QFont& font) {
+  const DocumentMirror& m = model_->mirror();
+  struct Row {
+    QColor color;
+    QString name;
+    std::uint64_t count;
+    bool square;
+  };
+  std::vector<Row> rows;
+  constexpr std::size_t kMaxRows = 14;
+  std::size_t more = 0;
+  for (const auto& [type, count] : m.type_counts()) {
+    if (rows.size() == kMaxRows) {
+      ++more;
+      continue;
+    }
+    rows.push_back({TypeColor(type), QString::fromStdString(TypeName(type)), count, false});
+  }
+  if (m.locked_count() > 0)
+    rows.push_back({QColor(150, 150, 150), QStringLiteral("locked"), m.locked_count(), true});
+  if (rows.empty()) return;
+  QFont bold = font;
+  bold.setBold(true);
+  QFontMetrics fm(font), fb(bold);
+  const int line = std::max(fm.height(), 14) + 3;
+  int name_w = fb.horizontalAdvance(QStringLiteral("Type")), count_w = 0;
+  for (const Row& r : rows) {
+    name_w = std::max(name_w, fm.horizontalAdvance(r.name));
+    count_w = std::max(count_w, fm.horizontalAdvance(QString::number(r.count)));
+  }
+  QString more_text = more ? QStringLiteral("and %1 more").arg(more) : QString();
+  if (more) name_w = std::max(name_w, fm.horizontalAdvance(more_text) - 20);
+  const double w = 10 + 14 + 6 + name_w + 14 + count_w + 10;
+  const double h = 8 + line + rows.size() * line + (more ? line : 0) + 6;
+  QRectF box(width() - w - 10, 10, w, h);
+  p.setPen(QPen(QColor(180, 186, 196), 1));
+  p.setBrush(QColor(255, 255, 255, 205));
+  p.drawRoundedRect(box, 6, 6);
+  p.setFont(bold);
+  p.setPen(QColor(40, 44, 52));
+  double y = box.top() + 6;
+  p.drawText(QRectF(box.left() + 10, y, w - 20, line), Qt::AlignVCenter | Qt::AlignLeft,
+             QStringLiteral("Type"));
+  p.setFont(font);
+  y += line;
+  for (const Row& r : rows) {
+    QRectF swatch(box.left() + 10, y + line / 2.0 - 6, 12, 12);
+    p.setPen(QPen(r.color.darker(170), 1));
+    p.setBrush(r.color);
+    if (r.square) {
+      p.setBrush(QColor(26, 26, 33));
+      p.drawRect(swatch.adjusted(0.5, 0.5, -0.5, -0.5));
+      p.setBrush(r.color);
+      p.setPen(Qt::NoPen);
+      p.drawRect(swatch.adjusted(3, 3, -3, -3));
+    } else {
+      p.drawEllipse(swatch);
+    }
+    p.setPen(QColor(40, 44, 52));
+    p.drawText(QRectF(swatch.right() + 6, y, name_w + 4, line), Qt::AlignVCenter | Qt::AlignLeft,
+               r.name);
+    p.setPen(QColor(100, 106, 118));
+    p.drawText(QRectF(box.right() - 10 - count_w - 4, y, count_w + 4, line),
+               Qt::AlignVCenter | Qt::AlignRight, QString::number(r.count));
+    y += line;
+  }
+  if (more) {
+    p.setPen(QColor(100, 106, 118));
+    p.drawText(QRectF(box.left() + 10, y, w - 20, line), Qt::AlignVCenter | Qt::AlignLeft,
+               more_text);
+  }
+}
+
 QImage Viewport::Grab() { return grabFramebuffer(); }
 
 void Viewport::StartMeasuring() {
@@ -443,14 +544,23 @@ void Viewport::mouseMoveEvent(QMouseEvent* e) {
     if (e->buttons() == Qt::NoButton && model_->mirror().node_count() <= 200000) {
       auto id = PickNode(model_->mirror(), camera_, e->pos(), Interaction::kNodeTolerance);
       if (id) {
-        const NodeRecord& r = model_->mirror().Node(*id);
-        emit hoverChanged(QStringLiteral("node %1 (%2), radius %3, at %4, %5, %6")
-                              .arg(*id)
-                              .arg(QString::fromLatin1(KindName(model_->mirror().Kind(*id))))
-                              .arg(r.radius, 0, 'g', 4)
-                              .arg(r.x, 0, 'g', 5)
-                              .arg(r.y, 0, 'g', 5)
-                              .arg(r.z, 0, 'g', 5));
+        const DocumentMirror& m = model_->mirror();
+        const NodeRecord& r = m.Node(*id);
+        QString kind = QString::fromLatin1(KindName(m.Kind(*id)));
+        if (m.Type(*id) != 0)
+          kind += QStringLiteral(", ") + QString::fromStdString(TypeName(m.Type(*id)));
+        QString text = QStringLiteral("node %1 (%2), radius %3, at %4, %5, %6")
+                           .arg(*id)
+                           .arg(kind)
+                           .arg(r.radius, 0, 'g', 4)
+                           .arg(r.x, 0, 'g', 5)
+                           .arg(r.y, 0, 'g', 5)
+                           .arg(r.z, 0, 'g', 5);
+        if (m.Locked(*id)) text += QStringLiteral(", locked");
+        QStringList tags;
+        for (const std::string& t : m.Tags(*id)) tags << QString::fromStdString(t);
+        if (!tags.isEmpty()) text += QStringLiteral(", tags: ") + tags.join(QStringLiteral(", "));
+        emit hoverChanged(text);
       } else {
         emit hoverChanged(QString());
       }

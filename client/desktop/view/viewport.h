@@ -1,7 +1,8 @@
 // Viewport: the 3D view (QOpenGLWidget). It draws the DocumentModel through
 // the Renderer, overlays with QPainter what is text or a gesture (handles, the
 // rubber band, other users' names beside their selections, comment markers,
-// prompts, an axis triad), and hands mouse input to the Interaction.
+// prompts, an axis triad, the legend of the types when colouring by type),
+// and hands mouse input to the Interaction.
 //
 // It repaints only when something changed (a model signal, a gesture, a
 // camera motion); FrameStats measures the frame rate over a continuous
@@ -13,6 +14,7 @@
 #include <QElapsedTimer>
 #include <QImage>
 #include <QOpenGLWidget>
+#include <QPainter>
 #include <memory>
 
 #include "client/desktop/model/document_model.h"
@@ -71,6 +73,9 @@ class Viewport : public QOpenGLWidget {
  private:
   void RebuildHighlights();
   void PaintOverlay();
+  // By type: the types present (names, "type N" for custom ones) with their
+  // counts and colours, and the locked nodes, top right.
+  void PaintTypeLegend(QPainter& p, const QFont& font);
   void OnReset();
   void OnDragSettled();
 

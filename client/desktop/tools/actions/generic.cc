@@ -7,6 +7,7 @@
 //   uint64              the next selected node  Link              each selected branch
 //   bool                a check box             enum              its named values
 //   numbers             a field (with "default" when the field is optional)
+//   string              a line of text
 //   Vec3                three fields            Rotation          an axis and an angle
 //
 // Fields are labelled by their comments. An action file replaces this with
@@ -53,6 +54,9 @@ void AddField(ParameterDialog* d, const FD* f) {
     case FD::CPPTYPE_ENUM:
       d->AddEnum(key, label, f->enum_type());
       break;
+    case FD::CPPTYPE_STRING:
+      d->AddText(key, label, QString(), {}, QString::fromStdString(v1::ParamOf(f).placeholder()));
+      break;
     case FD::CPPTYPE_DOUBLE:
     case FD::CPPTYPE_FLOAT:
       if (Optional(f))
@@ -94,6 +98,11 @@ void ReadField(const ParameterDialog* d, const FD* f, pb::Message* m) {
     case FD::CPPTYPE_ENUM:
       r->SetEnumValue(m, f, d->EnumValue(key));
       break;
+    case FD::CPPTYPE_STRING: {
+      QString text = d->Text(key).trimmed();
+      if (!text.isEmpty() || v1::ParamOf(f).required()) r->SetString(m, f, text.toStdString());
+      break;
+    }
     case FD::CPPTYPE_DOUBLE:
     case FD::CPPTYPE_FLOAT: {
       std::optional<double> v = Optional(f) ? d->OptionalDouble(key) : d->Double(key);

@@ -17,6 +17,14 @@ void Run(ActionContext& c) {
                 .arg(m.Neighbors(node).size()));
     return;
   }
+  if (m.Locked(node)) {
+    // Every position of the slider would be refused: say it once instead.
+    c.Error(QStringLiteral("Slide: node %1 is locked and cannot be moved. Unlock it first (Node > "
+                           "Unlock, Alt+L).")
+                .arg(node),
+            {node});
+    return;
+  }
   std::uint64_t lo = std::min(m.Neighbors(node)[0], m.Neighbors(node)[1]);
   std::uint64_t hi = std::max(m.Neighbors(node)[0], m.Neighbors(node)[1]);
   // The joint's current t: its projection on the segment.

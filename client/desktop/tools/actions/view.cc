@@ -1,5 +1,6 @@
 // The View menu: the mode (what a click selects and which operations are
-// enabled), the handle, the camera presets, and what is drawn.
+// enabled), the handle, the camera presets, and what is drawn (balls, the
+// colours by kind or by type, the mesh).
 #include "client/desktop/tools/actions/action.h"
 
 namespace skeletonlab::desktop {
@@ -151,6 +152,19 @@ const ActionRegistration kBalls{{
     .checkable = true,
     .run = Toggle("view.balls", &Renderer::Options::show_balls),
     .checked = Shows(&Renderer::Options::show_balls),
+}};
+const ActionRegistration kColorByType{{
+    .id = "view.color_by_type",
+    .label = "Colour by type",
+    .menu = "View",
+    .shortcut = "V",
+    .tip = "Colour nodes and links by SWC type (soma, axon, dendrites...) instead of by kind, "
+           "with a legend",
+    .order = 115,
+    .toolbar = true,
+    .checkable = true,
+    .run = Toggle("view.color_by_type", &Renderer::Options::color_by_type),
+    .checked = Shows(&Renderer::Options::color_by_type),
 }};
 const ActionRegistration kMesh{{
     .id = "view.mesh",
