@@ -243,7 +243,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
     case Command::kPrune: {
       ops::PruneParams p;
       SKL_ASSIGN_OR_RETURN(p.branch, Branch(c, c.prune().branch(), c.prune().has_branch()));
-      p.protect = ProtectionFromProto(c.prune().has_protect_types(), c.prune().protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(c.prune().has_protect_types(), c.prune().protect_types()));
       b.run = Bind(p, ops::Prune);
       break;
     }
@@ -256,7 +256,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
                           : m.policy() == v1::RemoveBranchOp::KEEP_END
                               ? ops::InternalBranchPolicy::kKeepEnd
                               : ops::InternalBranchPolicy::kMergeMidpoint;
-      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(m.has_protect_types(), m.protect_types()));
       b.run = Bind(p, ops::RemoveBranch);
       break;
     }
@@ -265,7 +265,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
       ops::RemoveSpuriousParams p;
       SKL_ASSIGN_OR_RETURN(p.branches, Links(m.branches()));
       if (m.has_scale()) p.scale = m.scale();
-      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(m.has_protect_types(), m.protect_types()));
       b.run = Bind(p, ops::RemoveSpurious);
       break;
     }
@@ -293,7 +293,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
               .WithReason("NO_TARGET");
       }
       p.curve = m.smooth_curve() ? ops::ResampleCurve::kCatmullRom : ops::ResampleCurve::kPolyline;
-      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(m.has_protect_types(), m.protect_types()));
       b.run = Bind(p, ops::Resample);
       break;
     }
@@ -308,7 +308,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
                      : ops::ApproximateMethod::kDouglasPeucker;
       if (m.has_tolerance()) p.tolerance = m.tolerance();
       if (m.has_scale()) p.scale = m.scale();
-      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(m.has_protect_types(), m.protect_types()));
       b.run = Bind(p, ops::Approximate);
       break;
     }
@@ -319,14 +319,14 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
       if (m.has_iterations()) p.iterations = static_cast<int>(m.iterations());
       if (m.has_strength()) p.strength = m.strength();
       p.radii = m.radii();
-      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(m.has_protect_types(), m.protect_types()));
       b.run = Bind(p, ops::Smooth);
       break;
     }
     case Command::kCleanupClusters: {
       ops::CleanupClustersParams p;
       if (c.cleanup_clusters().has_scale()) p.scale = c.cleanup_clusters().scale();
-      p.protect = ProtectionFromProto(c.cleanup_clusters().has_protect_types(), c.cleanup_clusters().protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(c.cleanup_clusters().has_protect_types(), c.cleanup_clusters().protect_types()));
       b.run = Bind(p, ops::CleanupClusters);
       break;
     }

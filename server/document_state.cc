@@ -28,6 +28,9 @@ std::int64_t NowMs() {
 
 namespace {
 
+// The most tags a Document's counts list (Document.tags).
+constexpr std::size_t kMaxCountedTags = 256;
+
 void FillCounts(const Skeleton& s, v1::Document* d) {
   d->set_nodes(s.NodeCount());
   d->set_links(s.LinkCount());
@@ -42,16 +45,29 @@ void FillCounts(const Skeleton& s, v1::Document* d) {
   kc->set_branching(k.branching);
   kc->set_articulation(k.articulation);
   kc->set_isolated(k.isolated);
-  // Annotations: nodes per type (only the types present), per tag, locked.
+  // Annotations: nodes per type (only the types present), per tag (the
+  // kMaxCountedTags most used, so that a document with very many distinct
+  // tags still fits a reply), locked.
   auto* types = d->mutable_types();
-  auto* tags = d->mutable_tags();
+  types->clear();
+  d->mutable_tags()->clear();
+  std::unordered_map<std::string, std::uint64_t> tags;
   std::uint64_t locked = 0;
   s.ForEachNode([&](const Node& n) {
     ++(*types)[n.type];
-    for (const std::string& t : n.tags.items()) ++(*tags)[t];
+    for (const std::string& t : n.tags.items()) ++tags[t];
     locked += n.locked ? 1 : 0;
   });
   d->set_locked(locked);
+  d->set_distinct_tags(tags.size());
+  std::vector<std::pair<std::uint64_t, const std::string*>> order;
+  order.reserve(tags.size());
+  for (const auto& [tag, count] : tags) order.emplace_back(count, &tag);
+  const std::size_t shown = std::min(order.size(), kMaxCountedTags);
+  std::partial_sort(order.begin(), order.begin() + shown, order.end(), [](const auto& x, const auto& y) {
+    return x.first != y.first ? x.first > y.first : *x.second < *y.second;
+  });
+  for (std::size_t i = 0; i < shown; ++i) (*d->mutable_tags())[*order[i].second] = order[i].first;
 }
 
 // After a large operation the allocator keeps the freed pages (a 1 000 000-node

@@ -81,7 +81,7 @@ StatusOr<BoundCommand> BindMeshCommand(const v1::Command& c, const std::string& 
     case v1::Command::kFixExternal: {
       ops::FixExternalParams p;
       if (c.fix_external().has_epsilon()) p.epsilon = c.fix_external().epsilon();
-      p.protect = ProtectionFromProto(c.fix_external().has_protect_types(), c.fix_external().protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(c.fix_external().has_protect_types(), c.fix_external().protect_types()));
       b.run = [p, surface, need](const Skeleton& s) -> StatusOr<OpResult> {
         SKL_RETURN_IF_ERROR(need(surface));
         return ops::FixExternal(s, p, *surface);
@@ -105,7 +105,7 @@ StatusOr<BoundCommand> BindMeshCommand(const v1::Command& c, const std::string& 
       if (m.has_z_score_limit()) p.z_score_limit = m.z_score_limit();
       if (m.has_update_radii()) p.update_radii = m.update_radii();
       p.protect_branching_zones = m.protect_branching_zones();
-      p.protect = ProtectionFromProto(m.has_protect_types(), m.protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(m.has_protect_types(), m.protect_types()));
       b.run = [p, surface, need](const Skeleton& s) -> StatusOr<OpResult> {
         SKL_RETURN_IF_ERROR(need(surface));
         return ops::Recenter(s, p, *surface);
@@ -115,7 +115,7 @@ StatusOr<BoundCommand> BindMeshCommand(const v1::Command& c, const std::string& 
     case v1::Command::kEstimateRadii: {
       ops::EstimateRadiiParams p;
       for (auto n : c.estimate_radii().nodes()) p.nodes.push_back(NodeId{n});
-      p.protect = ProtectionFromProto(c.estimate_radii().has_protect_types(), c.estimate_radii().protect_types());
+      SKL_ASSIGN_OR_RETURN(p.protect, ProtectionFromProto(c.estimate_radii().has_protect_types(), c.estimate_radii().protect_types()));
       b.run = [p, surface, need](const Skeleton& s) -> StatusOr<OpResult> {
         SKL_RETURN_IF_ERROR(need(surface));
         return ops::EstimateRadii(s, p, *surface);

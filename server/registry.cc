@@ -170,6 +170,10 @@ StatusOr<std::vector<v1::Document>> Registry::List(const std::string& user) {
       d.set_revision(full.revision());
       d.set_nodes(full.nodes());
       CountsToProto(CountsFromProto(full), &d);
+      *d.mutable_types() = full.types();
+      *d.mutable_tags() = full.tags();
+      d.set_locked(full.locked());
+      d.set_distinct_tags(full.distinct_tags());
       d.set_mesh(full.mesh());
       d.set_owner(full.owner());
       d.set_create_time_ms(full.create_time_ms());

@@ -38,10 +38,17 @@ void ToProto(const Node& n, v1::Node* out) {
   if (n.locked) out->set_locked(true);
 }
 
-Protection ProtectionFromProto(bool has, const v1::TypeSet& types) {
+StatusOr<Protection> ProtectionFromProto(bool has, const v1::TypeSet& types) {
   if (!has) return Protection{};
   Protection p = Protection::LocksOnly();
   p.types.assign(types.types().begin(), types.types().end());
+  std::sort(p.types.begin(), p.types.end());
+  p.types.erase(std::unique(p.types.begin(), p.types.end()), p.types.end());
+  if (p.types.size() > kMaxProtectedTypes)
+    return Status::InvalidArgument("protect_types names " + std::to_string(p.types.size()) +
+                                   " types; at most " + std::to_string(kMaxProtectedTypes) +
+                                   " can be protected")
+        .WithReason("TOO_MANY_TYPES");
   return p;
 }
 

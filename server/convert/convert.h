@@ -26,8 +26,11 @@ Node FromProto(const v1::Node& n);
 void ToProto(const Node& n, v1::Node* out);
 
 // An automatic operation's `protect_types`: unset (has == false) is the
-// default (somas); a set TypeSet, empty included, is exactly its types.
-Protection ProtectionFromProto(bool has, const v1::TypeSet& types);
+// default (somas); a set TypeSet, empty included, is exactly its types,
+// sorted and each once. INVALID_ARGUMENT (TOO_MANY_TYPES) past
+// kMaxProtectedTypes distinct types.
+inline constexpr std::size_t kMaxProtectedTypes = 256;
+StatusOr<Protection> ProtectionFromProto(bool has, const v1::TypeSet& types);
 
 void ToProto(const Link& l, v1::Link* out);
 // INVALID_ARGUMENT for a self-link; the ends are put in order.

@@ -54,6 +54,7 @@ if(SKELETONLAB_XVFB_RUN)
     LockedNodeDoesNotStartADrag
     SelectByTagOrTypeSelectsOnTheServer
     AnnotationActionsFromTheirShortcuts
+    ProtectionChoiceOfAnAutomaticOperationsDialog
   )
   foreach(_case ${_desktop_cases})
     add_test(NAME desktop.DesktopTest.${_case}

@@ -10,6 +10,7 @@
 #include <QKeySequence>
 #include <set>
 
+#include "client/desktop/tools/command_parts.h"
 #include "client/desktop/tools/operations.h"
 #include "skeletonlab/v1/catalog.h"
 
@@ -211,6 +212,24 @@ TEST(ActionCatalogTest, TheImportTooltipNamesTheDescriptorsFormats) {
   for (v1::SkeletonFormat f : v1::Formats())
     EXPECT_TRUE(a->tip.contains(QString::fromStdString(v1::FormatName(f)))) << v1::FormatName(f);
   EXPECT_EQ(ActionTooltip(*FindAction("remove")).left(13), QStringLiteral("Remove (Del):"));
+}
+
+// The list of the protection control ("Keep these types:"): numbers and the
+// NodeType names in any case and spelling, repeats once; anything else, or
+// nothing, is refused with the offending item.
+TEST(TypeListTest, NumbersAndNamesInAnySpelling) {
+  using Types = std::vector<std::uint32_t>;
+  EXPECT_EQ(ParseTypeList(QStringLiteral("1")), Types{1});
+  EXPECT_EQ(ParseTypeList(QStringLiteral(" soma , Axon,basal dendrite")), (Types{1, 2, 3}));
+  EXPECT_EQ(ParseTypeList(QStringLiteral("APICAL_DENDRITE, fork-point, end point, undefined")),
+            (Types{4, 5, 6, 0}));
+  EXPECT_EQ(ParseTypeList(QStringLiteral("12, 1, soma, 12,")), (Types{12, 1}));
+  QString error;
+  EXPECT_EQ(ParseTypeList(QStringLiteral("1, dendrite"), &error), std::nullopt);
+  EXPECT_TRUE(error.contains(QStringLiteral("\"dendrite\""))) << error.toStdString();
+  EXPECT_EQ(ParseTypeList(QStringLiteral("-1"), &error), std::nullopt);
+  EXPECT_EQ(ParseTypeList(QStringLiteral(" , "), &error), std::nullopt);
+  EXPECT_EQ(error, QStringLiteral("no type given"));
 }
 
 }  // namespace

@@ -7,8 +7,9 @@
 // undo step, the generic action of an operation without an action file, and
 // the annotations: colours by type and the soma's ball (in the window and
 // with --screenshot), a locked node that the handle does not drag, selecting
-// by tag (the annotations panel) or type, and the annotation actions from
-// their shortcuts.
+// by tag (the annotations panel) or type, the annotation actions from their
+// shortcuts, and the protection control of the automatic operations' dialogs
+// (protect_types).
 #include <gtest/gtest.h>
 
 #include <QAction>
@@ -773,6 +774,81 @@ TEST_F(DesktopTest, AnnotationActionsFromTheirShortcuts) {
   Key(w.get(), Qt::Key_L, Qt::AltModifier);
   ASSERT_TRUE(WaitFor([&] { return !node(2).locked() && !node(3).locked(); }));
   ASSERT_TRUE(WaitFor([&] { return w->model()->mirror().locked_count() == 0; }));
+}
+
+// The protection control of remove-spurious's dialog (every automatic
+// operation's dialog has the same one): the default keeps a spurious soma
+// branch, "Keep these types" refuses a bad list and keeps what it names, "Keep
+// only locked nodes" removes it.
+TEST_F(DesktopTest, ProtectionChoiceOfAnAutomaticOperationsDialog) {
+  // The down arm 0-10-11 becomes spurious (end balls 0.15 + 2.3 > 2.4 apart)
+  // and a soma.
+  v1::ApplyCommandsRequest grow;
+  grow.set_document(doc_);
+  auto* radius = grow.add_commands()->mutable_set_radius();
+  radius->add_nodes(11);
+  radius->set_value(2.3);
+  ASSERT_TRUE(client_->ApplyCommands(grow).ok());
+  SetTypes(*client_, doc_, {10, 11}, 1);
+  auto w = DesktopFixture::OpenWindow(doc_);
+  Key(w.get(), Qt::Key_B);  // branch mode, nothing selected: every branch
+  auto open = [&] {
+    Key(w.get(), Qt::Key_X);
+    return WaitForDialog<ParameterDialog>(w.get(), QStringLiteral("dialog.remove-spurious"));
+  };
+
+  // The default: protect_types unset, the soma branch kept and said so.
+  ParameterDialog* d = open();
+  ASSERT_NE(d, nullptr);
+  EXPECT_EQ(d->ChoiceBox(QStringLiteral("protect"))->currentText(),
+            QStringLiteral("Keep somas (default)"));
+  EXPECT_FALSE(d->TextBox(QStringLiteral("protect_types"))->isEnabled());
+  EXPECT_FALSE(Protection(d).has_value());
+  d->accept();
+  ASSERT_TRUE(WaitFor([&] {
+    return w->messages()->text().contains(QStringLiteral("Remove spurious")) &&
+           w->messages()->text().contains(QStringLiteral("kept as they were"));
+  })) << w->messages()->text().toStdString();
+  EXPECT_TRUE(HasNode(Fetch(*client_, doc_).skeleton(), 11));
+  EXPECT_TRUE(HasNode(Fetch(*client_, doc_).skeleton(), 10));
+
+  // A list: a name the API does not have is refused in the dialog, which
+  // stays open; numbers and names in any spelling are accepted.
+  d = open();
+  ASSERT_NE(d, nullptr);
+  d->SetChoice(QStringLiteral("protect"), 2);
+  EXPECT_TRUE(d->TextBox(QStringLiteral("protect_types"))->isEnabled());
+  d->SetText(QStringLiteral("protect_types"), QStringLiteral("2, dendrite"));
+  d->accept();
+  EXPECT_TRUE(d->isVisible());
+  EXPECT_TRUE(d->error().contains(QStringLiteral("dendrite"))) << d->error().toStdString();
+  d->SetText(QStringLiteral("protect_types"), QStringLiteral("Soma, axon, basal_dendrite, 12, 2"));
+  std::optional<v1::TypeSet> listed = Protection(d);
+  ASSERT_TRUE(listed.has_value());
+  EXPECT_EQ(std::vector<std::uint32_t>(listed->types().begin(), listed->types().end()),
+            (std::vector<std::uint32_t>{1, 2, 3, 12}));
+  d->accept();
+  EXPECT_FALSE(d->isVisible());
+  // Sent at once; the soma is among the types kept.
+  ASSERT_GT(w->commander()->in_flight(), 0);
+  ASSERT_TRUE(WaitFor([&] { return w->commander()->in_flight() == 0; }));
+  EXPECT_TRUE(w->messages()->text().contains(QStringLiteral("kept as they were")))
+      << w->messages()->text().toStdString();
+  EXPECT_TRUE(HasNode(Fetch(*client_, doc_).skeleton(), 11));
+
+  // Keep only locked nodes: an empty set, and the soma branch goes.
+  d = open();
+  ASSERT_NE(d, nullptr);
+  d->SetChoice(QStringLiteral("protect"), 1);
+  ASSERT_TRUE(Protection(d).has_value());
+  EXPECT_EQ(Protection(d)->types_size(), 0);
+  d->accept();
+  ASSERT_TRUE(WaitFor([&] { return !HasNode(Fetch(*client_, doc_).skeleton(), 11); }))
+      << w->messages()->text().toStdString();
+  v1::GetDocumentResponse after = Fetch(*client_, doc_);
+  EXPECT_FALSE(HasNode(after.skeleton(), 10));
+  EXPECT_TRUE(HasNode(after.skeleton(), 0));
+  EXPECT_TRUE(HasNode(after.skeleton(), 9));
 }
 
 }  // namespace

@@ -45,13 +45,17 @@ def random_edit(doc, rng):
 
 
 def edit(doc, seed, count):
-    """Makes `count` random edit attempts; returns (committed, refused)."""
+    """Makes `count` random edit attempts; returns (committed, refused):
+    committed counts the attempts that made a revision."""
     rng = random.Random(seed)
     committed = refused = 0
     for _ in range(count):
         try:
-            random_edit(doc, rng)
-            committed += 1
+            result = random_edit(doc, rng)
+            # A result whose delta is empty (a resample that changes nothing)
+            # commits no revision; the batch returns nothing and always does.
+            if getattr(result, "committed", True):
+                committed += 1
         except EXPECTED:
             refused += 1
     return committed, refused

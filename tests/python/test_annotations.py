@@ -251,3 +251,38 @@ def test_nodes_and_counts_in_snapshots(star):
     assert nodes[0].kind == "branching" and nodes[9].kind == "leaf"
     assert snapshot.document.types == {0: 9, 1: 1}
     assert snapshot.document.tags == {"ends": 1} and snapshot.document.locked == 1
+
+
+# ------------------------------------------------------------ counts, limits
+
+def test_counts_of_an_old_revision_and_of_the_listing(client, star):
+    star.set_type([1, 2], "axon")
+    star.tag([3], "ends")
+    star.lock([4])
+    old = star.info(revision=0)
+    assert old.types == {0: 10} and old.tags == {} and old.locked == 0
+    now = star.info()
+    assert now.types == {0: 8, 2: 2} and now.tags == {"ends": 1} and now.locked == 1
+    assert now.distinct_tags == 1
+    listed = [d for d in client.documents() if d.id == star.id][0]
+    assert listed.types == now.types and listed.tags == now.tags and listed.locked == 1
+
+
+def test_too_many_protected_types_are_refused(star):
+    with pytest.raises(skeletonlab.InvalidArgument) as info:
+        star.smooth(all=True, protect_types=list(range(300)))
+    assert info.value.reason == "TOO_MANY_TYPES"
+    assert star.info().revision == 0
+    # Repeats count once.
+    star.smooth(all=True, protect_types=[1] * 1000)
+
+
+def test_resample_and_approximate_keep_tagged_nodes(star):
+    star.tag([2], "synapse")
+    before = star.nodes[2]
+    r = star.resample(all=True, count=6)
+    assert 2 in r.report.kept
+    after = star.nodes[2]
+    assert after.position == before.position and after.tags == ("synapse",)
+    star.approximate(all=True, tolerance=10.0)
+    assert 2 in star.nodes and star.nodes[2].tags == ("synapse",)

@@ -1,9 +1,11 @@
 #include "client/desktop/tools/action_context.h"
 
 #include <QAction>
+#include <QComboBox>
 #include <QDialog>
 #include <algorithm>
 
+#include "client/desktop/tools/command_parts.h"
 #include "client/desktop/view/dialogs.h"
 #include "client/desktop/view/main_window.h"
 
@@ -98,6 +100,54 @@ void AddBranchScope(ParameterDialog* d, std::size_t selected) {
 
 bool AllBranches(const ParameterDialog* d, std::size_t selected) {
   return selected == 0 || d->Choice(QStringLiteral("scope")) == 1;
+}
+
+namespace {
+enum ProtectionChoice { kKeepSomas = 0, kKeepLockedOnly = 1, kKeepTypes = 2 };
+}  // namespace
+
+void AddProtection(ParameterDialog* d) {
+  d->AddChoice(QStringLiteral("protect"), QStringLiteral("Protected"),
+               {QStringLiteral("Keep somas (default)"), QStringLiteral("Keep only locked nodes"),
+                QStringLiteral("Keep these types:")});
+  d->AddText(QStringLiteral("protect_types"), QStringLiteral("Types kept"), QStringLiteral("soma"),
+             {}, QStringLiteral("e.g. 1, axon, basal dendrite"));
+  QComboBox* choice = d->ChoiceBox(QStringLiteral("protect"));
+  QComboBox* types = d->TextBox(QStringLiteral("protect_types"));
+  const QString tip = QStringLiteral(
+      "Nodes the operation never removes, merges, moves or resizes. Locked nodes are always "
+      "kept; the default also keeps somas (type 1).");
+  choice->setToolTip(tip);
+  types->setToolTip(
+      QStringLiteral("Comma-separated type numbers or names: 0 undefined, 1 soma, "
+                     "2 axon, 3 basal dendrite, 4 apical dendrite, 5 fork point, "
+                     "6 end point, 7 and up custom"));
+  types->setEnabled(false);
+  QObject::connect(choice, qOverload<int>(&QComboBox::currentIndexChanged), types,
+                   [types](int index) { types->setEnabled(index == kKeepTypes); });
+  d->AddCheck([d] {
+    if (d->Choice(QStringLiteral("protect")) != kKeepTypes) return QString();
+    QString error;
+    if (ParseTypeList(d->Text(QStringLiteral("protect_types")), &error)) return QString();
+    return QStringLiteral("Types kept: %1 (give numbers or names, separated by commas).")
+        .arg(error);
+  });
+}
+
+std::optional<v1::TypeSet> Protection(const ParameterDialog* d) {
+  switch (d->Choice(QStringLiteral("protect"))) {
+    case kKeepLockedOnly:
+      return v1::TypeSet();
+    case kKeepTypes: {
+      v1::TypeSet set;
+      // Apply's check refused a bad list: this one parses.
+      if (auto types = ParseTypeList(d->Text(QStringLiteral("protect_types"))))
+        for (std::uint32_t t : *types) set.add_types(t);
+      return set;
+    }
+    default:
+      return std::nullopt;
+  }
 }
 
 }  // namespace skeletonlab::desktop

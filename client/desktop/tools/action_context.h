@@ -19,6 +19,7 @@
 #include <QVector3D>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <vector>
 
 #include "client/desktop/model/document_mirror.h"
@@ -83,5 +84,22 @@ class ActionContext {
 // index 0 is the selection when there is one.
 void AddBranchScope(ParameterDialog* d, std::size_t selected);
 bool AllBranches(const ParameterDialog* d, std::size_t selected);
+
+// What the automatic operations keep as it is (their `protect_types`), one
+// control for every such dialog: "Keep somas (default)", "Keep only locked
+// nodes", or "Keep these types:" with a comma-separated list of numbers or
+// names (checked on Apply). Locked nodes are kept in every case.
+//
+//   AddProtection(d);
+//   ...
+//   SetProtection(d, op);  // in the accepted callback
+void AddProtection(ParameterDialog* d);
+// The chosen set: nullopt for the default (the field left unset), an empty
+// set for locked nodes only.
+std::optional<v1::TypeSet> Protection(const ParameterDialog* d);
+template <typename Op>
+void SetProtection(const ParameterDialog* d, Op* op) {
+  if (auto set = Protection(d)) *op->mutable_protect_types() = *set;
+}
 
 }  // namespace skeletonlab::desktop

@@ -9,8 +9,10 @@
 #pragma once
 
 #include <QQuaternion>
+#include <QString>
 #include <QVector3D>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "client/desktop/model/document_mirror.h"
@@ -28,6 +30,14 @@ v1::Link ToLink(LinkPair l);
 v1::Rotation AxisAngle(QVector3D axis, double degrees);
 // A rotation from a quaternion (the rotate handle's).
 v1::Rotation Rotation(QQuaternion q);
+
+// A list of node types as a user types it: comma-separated numbers or the
+// names of the API's NodeType, in any case, with spaces, dashes or
+// underscores ("1, axon", "Basal dendrite", "end-point"); repeats count once.
+// nullopt for an item that is neither (`*error` says which), or for a list
+// without any item.
+std::optional<std::vector<std::uint32_t>> ParseTypeList(const QString& text,
+                                                        QString* error = nullptr);
 
 // Appends to an operation's `nodes` or `branches`.
 template <typename Op>

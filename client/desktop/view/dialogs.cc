@@ -155,6 +155,12 @@ ParameterDialog::ParameterDialog(const QString& title, const QString& explanatio
   }
   form_ = new QFormLayout;
   layout->addLayout(form_);
+  error_ = new QLabel;
+  error_->setWordWrap(true);
+  error_->setMaximumWidth(460);
+  error_->setStyleSheet(QStringLiteral("color: #b00020;"));
+  error_->hide();
+  layout->addWidget(error_);
   auto* buttons = new QDialogButtonBox(QDialogButtonBox::Ok | QDialogButtonBox::Cancel);
   buttons->button(QDialogButtonBox::Ok)->setText(QStringLiteral("Apply"));
   connect(buttons, &QDialogButtonBox::accepted, this, &QDialog::accept);
@@ -288,6 +294,25 @@ void ParameterDialog::AddNote(const QString& text) {
   l->setStyleSheet(QStringLiteral("color: #555;"));
   form_->addRow(l);
 }
+
+void ParameterDialog::AddCheck(std::function<QString()> check) {
+  checks_.push_back(std::move(check));
+}
+
+void ParameterDialog::accept() {
+  for (const auto& check : checks_) {
+    QString text = check();
+    if (text.isEmpty()) continue;
+    error_->setText(text);
+    error_->show();
+    return;
+  }
+  error_->clear();
+  error_->hide();
+  QDialog::accept();
+}
+
+QString ParameterDialog::error() const { return error_->text(); }
 
 double ParameterDialog::Double(const QString& key) const { return doubles_.value(key)->value(); }
 

@@ -93,6 +93,14 @@ class ParameterDialog : public QDialog {
   void AddText(const QString& key, const QString& label, const QString& value,
                const QStringList& suggestions = {}, const QString& placeholder = {});
   void AddNote(const QString& text);
+  // A check of the fields run by Apply: a non-empty text is an error, shown
+  // in the dialog, which stays open.
+  void AddCheck(std::function<QString()> check);
+
+  // Apply: runs the checks, then closes with accepted().
+  void accept() override;
+  // The error of the last refused Apply (empty if none).
+  QString error() const;
 
   double Double(const QString& key) const;
   std::optional<double> OptionalDouble(const QString& key) const;
@@ -112,9 +120,12 @@ class ParameterDialog : public QDialog {
   void SetText(const QString& key, const QString& v);
   QComboBox* ChoiceBox(const QString& key) const { return choices_.value(key); }
   QSpinBox* IntBox(const QString& key) const { return ints_.value(key); }
+  QComboBox* TextBox(const QString& key) const { return texts_.value(key); }
 
  private:
   QFormLayout* form_;
+  QLabel* error_;
+  std::vector<std::function<QString()>> checks_;
   QMap<QString, QDoubleSpinBox*> doubles_;
   QMap<QString, QSpinBox*> ints_;
   QMap<QString, QCheckBox*> bools_;

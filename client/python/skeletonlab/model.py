@@ -617,8 +617,9 @@ class DocumentInfo:
 
     ``types`` (SWC type number -> nodes), ``tags`` (tag -> nodes) and
     ``locked`` (nodes) count only what is present; they are filled where the
-    server has the skeleton at hand (Document.info, snapshots) and empty in
-    Client.documents().
+    server has the skeleton loaded (Document.info always; Client.documents()
+    for the documents in its memory) and empty otherwise. ``tags`` holds the
+    256 most used tags; ``distinct_tags`` says how many there are.
     """
 
     id: str
@@ -638,6 +639,7 @@ class DocumentInfo:
     types: Dict[int, int] = dataclasses.field(default_factory=dict)
     tags: Dict[str, int] = dataclasses.field(default_factory=dict)
     locked: int = 0
+    distinct_tags: int = 0
 
     @classmethod
     def from_proto(cls, d) -> "DocumentInfo":
@@ -646,7 +648,8 @@ class DocumentInfo:
                    d.loops, Kinds.from_proto(d.kinds), d.mesh or None, d.owner, d.role,
                    d.create_time_ms, d.update_time_ms,
                    {t: n for t, n in sorted(d.types.items()) if n},
-                   {t: n for t, n in sorted(d.tags.items()) if n}, d.locked)
+                   {t: n for t, n in sorted(d.tags.items()) if n}, d.locked,
+                   d.distinct_tags)
 
 
 @dataclasses.dataclass(frozen=True)

@@ -83,7 +83,7 @@ bool operator==(const TagSet& x, const TagSet& y) {
 }
 
 bool Protection::ProtectsType(std::uint32_t type) const {
-  return std::find(types.begin(), types.end(), type) != types.end();
+  return std::binary_search(types.begin(), types.end(), type);
 }
 
 }  // namespace skeletonlab

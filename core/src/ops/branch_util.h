@@ -96,7 +96,8 @@ struct BranchPlan {
   std::size_t fixed_count = 0;  // distinct fixed nodes
   std::vector<NodeId> fixed;    // the distinct fixed nodes, in chain order
   // The interior nodes that are fixed only because they are protected (locked
-  // or of a protected type): what the operation's report lists as kept.
+  // or of a protected type) or tagged: what the operation's report lists as
+  // kept.
   std::vector<NodeId> protected_interior;
 
   // The fewest distinct nodes the branch can keep: fixed plus required.
@@ -110,7 +111,9 @@ struct BranchPlan {
 // `g` is consulted for the articulation flags and, for an internal branch
 // without articulations, for a link between its two ends that another branch
 // (or an earlier step of the same operation) makes. With `protect`, protected
-// nodes (IsProtected) are fixed nodes too.
+// nodes (IsProtected) and tagged nodes are fixed nodes too: a tag marks a
+// place on the skeleton, which resampling or simplifying must not move or
+// drop.
 template <typename Graph>
 BranchPlan PlanBranch(const Graph& g, const Branch& branch, const Protection* protect = nullptr);
 
@@ -180,7 +183,8 @@ Status ProtectedRefusal(const EditBuilder& b, std::span<const NodeId> blocked, c
 template <typename Graph>
 BranchPlan PlanBranch(const Graph& g, const Branch& branch, const Protection* protect) {
   auto is_protected = [&](NodeId id) {
-    return protect != nullptr && IsProtected(g.Get(id), *protect);
+    const Node& n = g.Get(id);
+    return protect != nullptr && (IsProtected(n, *protect) || !n.tags.empty());
   };
   auto is_fixed = [&](NodeId id) { return g.Get(id).articulation || is_protected(id); };
   BranchPlan plan;

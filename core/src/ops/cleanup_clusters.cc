@@ -38,7 +38,8 @@ StatusOr<OpResult> CleanupClusters(const Skeleton& s, const CleanupClustersParam
       for (std::ptrdiff_t i = from + step; i > 0 && i < std::ptrdiff_t(n) - 1; i += step) {
         const Node& j = s.Get(br.nodes[std::size_t(i)]);
         if (j.articulation) break;
-        if (IsProtected(j, p.protect)) {
+        // Protected and tagged nodes stay (PlanBranch fixes them too).
+        if (IsProtected(j, p.protect) || !j.tags.empty()) {
           if ((j.position - centre.position).norm() < p.scale * (centre.radius + j.radius))
             kept_nodes.push_back(j.id);
           break;

@@ -21,6 +21,7 @@ void Run(ActionContext& c) {
                        QStringLiteral("default (relative to the radii)"), 5);
   d->AddOptionalDouble(QStringLiteral("scale"), QStringLiteral("Scale"), 1.0, 0, 100,
                        QStringLiteral("default"), 3);
+  AddProtection(d);
   c.Open(d, [&c, d, branches] {
     bool all = AllBranches(d, branches.size());
     v1::Command cmd;
@@ -34,6 +35,7 @@ void Run(ActionContext& c) {
     } else if (auto t = d->OptionalDouble(QStringLiteral("tolerance"))) {
       op->set_tolerance(*t);
     }
+    SetProtection(d, op);
     c.Send({cmd}, QStringLiteral("Approximate"), all);
   });
 }

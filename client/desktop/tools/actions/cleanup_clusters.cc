@@ -11,10 +11,12 @@ void Run(ActionContext& c) {
                      "of their radii), the usual debris of automatic extraction."));
   d->AddOptionalDouble(QStringLiteral("scale"), QStringLiteral("Scale"), 0.85, 0, 100,
                        QStringLiteral("default (0.85)"), 3);
+  AddProtection(d);
   c.Open(d, [&c, d] {
     v1::Command cmd;
     auto* op = cmd.mutable_cleanup_clusters();
     if (auto s = d->OptionalDouble(QStringLiteral("scale"))) op->set_scale(*s);
+    SetProtection(d, op);
     c.Send({cmd}, QStringLiteral("Clean up clusters"), true);
   });
 }

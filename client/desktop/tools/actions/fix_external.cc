@@ -11,10 +11,12 @@ void Run(ActionContext& c) {
                      "its distance plus epsilon. Needs a closed mesh."));
   d->AddOptionalDouble(QStringLiteral("epsilon"), QStringLiteral("Epsilon (model units)"), 0.001, 0,
                        1e9, QStringLiteral("default (0.001 x bounding-box diagonal)"), 6);
+  AddProtection(d);
   c.Open(d, [&c, d] {
     v1::Command cmd;
     auto* op = cmd.mutable_fix_external();
     if (auto e = d->OptionalDouble(QStringLiteral("epsilon"))) op->set_epsilon(*e);
+    SetProtection(d, op);
     c.Send({cmd}, QStringLiteral("Fix external"), true);
   });
 }

@@ -33,6 +33,7 @@ void Run(ActionContext& c) {
   d->AddBool(QStringLiteral("protect"),
              QStringLiteral("Protect branching zones (nodes inside a branching node's ball)"),
              false);
+  AddProtection(d);
   c.Open(d, [&c, d, n] {
     v1::Command cmd;
     auto* op = cmd.mutable_recenter();
@@ -45,6 +46,7 @@ void Run(ActionContext& c) {
     if (auto z = d->OptionalDouble(QStringLiteral("z"))) op->set_z_score_limit(*z);
     op->set_update_radii(d->Bool(QStringLiteral("radii")));
     op->set_protect_branching_zones(d->Bool(QStringLiteral("protect")));
+    SetProtection(d, op);
     c.Send({cmd}, QStringLiteral("Recenter"), true);
   });
 }

@@ -1,17 +1,20 @@
 // remove-branch: the selected branches. When one is internal (two branching
-// ends), a dialog asks where its two ends merge.
+// ends), a dialog asks where its two ends merge, and what is protected;
+// otherwise the server's default protection applies.
 #include "client/desktop/tools/actions/action.h"
 
 namespace skeletonlab::desktop {
 namespace {
 
 std::vector<v1::Command> RemoveBranches(const std::vector<LinkPair>& branches,
-                                        v1::RemoveBranchOp::InternalPolicy policy) {
+                                        v1::RemoveBranchOp::InternalPolicy policy,
+                                        const std::optional<v1::TypeSet>& protect = {}) {
   std::vector<v1::Command> cmds;
   for (const LinkPair& b : branches) {
     v1::Command cmd;
     *cmd.mutable_remove_branch()->mutable_branch() = ToLink(b);
     cmd.mutable_remove_branch()->set_policy(policy);
+    if (protect) *cmd.mutable_remove_branch()->mutable_protect_types() = *protect;
     cmds.push_back(std::move(cmd));
   }
   return cmds;
@@ -49,9 +52,10 @@ void Run(ActionContext& c) {
                QStringLiteral("at node %1 (the start: smaller id)").arg(internal->first)},
               {v1::RemoveBranchOp::KEEP_END,
                QStringLiteral("at node %1 (the end)").arg(internal->second)}});
+  AddProtection(d);
   c.Open(d, [&c, d, branches] {
     auto policy = v1::RemoveBranchOp::InternalPolicy(d->EnumValue(QStringLiteral("policy")));
-    c.Send(RemoveBranches(branches, policy), QStringLiteral("Remove branch"));
+    c.Send(RemoveBranches(branches, policy, Protection(d)), QStringLiteral("Remove branch"));
   });
 }
 

@@ -15,12 +15,14 @@ void Run(ActionContext& c) {
   AddBranchScope(d, branches.size());
   d->AddOptionalDouble(QStringLiteral("scale"), QStringLiteral("Scale"), 1.0, 0, 100,
                        QStringLiteral("default (1.0)"), 3);
+  AddProtection(d);
   c.Open(d, [&c, d, branches] {
     bool all = AllBranches(d, branches.size());
     v1::Command cmd;
     auto* op = cmd.mutable_remove_spurious();
     if (!all) AddBranches(op, branches);
     if (auto s = d->OptionalDouble(QStringLiteral("scale"))) op->set_scale(*s);
+    SetProtection(d, op);
     c.Send({cmd}, QStringLiteral("Remove spurious"), all);
   });
 }

@@ -26,6 +26,7 @@ void Run(ActionContext& c) {
                current ? std::max<double>(2, current / 2) : 8, 0, 1e9, 4);
   d->AddBool(QStringLiteral("smooth"),
              QStringLiteral("Smooth curve (Catmull-Rom) instead of the polyline"), false);
+  AddProtection(d);
   c.Open(d, [&c, d, branches] {
     bool all = AllBranches(d, branches.size());
     v1::Command cmd;
@@ -45,6 +46,7 @@ void Run(ActionContext& c) {
         break;
     }
     op->set_smooth_curve(d->Bool(QStringLiteral("smooth")));
+    SetProtection(d, op);
     c.Send({cmd}, QStringLiteral("Resample"), all);
   });
 }

@@ -15,6 +15,7 @@ void Run(ActionContext& c) {
   d->AddOptionalDouble(QStringLiteral("strength"), QStringLiteral("Strength (0..1)"), 0.5, 0, 1,
                        QStringLiteral("default"), 3);
   d->AddBool(QStringLiteral("radii"), QStringLiteral("Smooth the radii too"), false);
+  AddProtection(d);
   c.Open(d, [&c, d, branches] {
     bool all = AllBranches(d, branches.size());
     v1::Command cmd;
@@ -23,6 +24,7 @@ void Run(ActionContext& c) {
     if (auto it = d->OptionalInt(QStringLiteral("iterations"))) op->set_iterations(std::uint32_t(*it));
     if (auto s = d->OptionalDouble(QStringLiteral("strength"))) op->set_strength(*s);
     op->set_radii(d->Bool(QStringLiteral("radii")));
+    SetProtection(d, op);
     c.Send({cmd}, QStringLiteral("Smooth"), all);
   });
 }

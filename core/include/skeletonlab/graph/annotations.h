@@ -74,7 +74,7 @@ class TagSet {
 // Which nodes an automatic operation keeps as they are: locked nodes always,
 // and nodes of the protected types (somas unless the call says otherwise).
 struct Protection {
-  std::vector<std::uint32_t> types{kSomaType};
+  std::vector<std::uint32_t> types{kSomaType};  // sorted, each once
 
   // No type protected: only locks count.
   static Protection LocksOnly() { return Protection{{}}; }

@@ -3,9 +3,9 @@
 // (unlike resample, no node moves and no node is added).
 //
 // Each branch is cut at its fixed nodes (its ends, its articulations, its
-// protected nodes (`protect`: locked, somas by default; listed in the
-// report's kept), and for a
-// ring without articulations its first node), which are always kept; each
+// protected nodes (`protect`: locked, somas by default) and tagged nodes, both
+// listed in the report's kept, and for a ring without articulations its
+// first node), which are always kept; each
 // stretch between two of them is simplified on its own with `method`:
 //   DOUGLAS_PEUCKER  keeps the node farthest from the chord of its stretch while
 //                    that distance exceeds `tolerance`, recursively.
