@@ -2,7 +2,8 @@
 # The main job end to end, as a newcomer without a display runs it: scripts/run
 # on an empty store starts the server, extracts the sample document and says
 # how to connect; a second run on the same store reuses the document; the
-# server stops with the script.
+# server stops with the script; a server that was already running is used and
+# left running.
 #
 #   tests/scripts/run_test.sh SOURCE_DIR BUILD_DIR
 set -euo pipefail
@@ -10,8 +11,10 @@ root=$1
 build=$2
 tmp=$(mktemp -d)
 script_pid=""
+server_pid=""
 cleanup() {
   if [ -n "$script_pid" ]; then kill -TERM "$script_pid" 2>/dev/null || true; fi
+  if [ -n "$server_pid" ]; then kill -TERM "$server_pid" 2>/dev/null || true; fi
   rm -rf "$tmp"
 }
 trap cleanup EXIT
@@ -60,4 +63,22 @@ if grep -q "importing the sample" "$tmp/second"; then
 fi
 grep -q "Sample document: $doc" "$tmp/second"
 stop
-echo "scripts/run: sample $doc served, reused, and the server stopped with the script"
+
+# A server that was already running is used and left running, and said to be.
+"$build/server/skeletonlab-server" --listen "$SKELETONLAB_LISTEN" --data-dir "$SKELETONLAB_DATA_DIR" \
+  > "$tmp/server.log" 2>&1 &
+server_pid=$!
+for _ in $(seq 1 300); do cli health > /dev/null 2>&1 && break; sleep 0.1; done
+"$root/scripts/run" > "$tmp/third" 2>&1
+cat "$tmp/third"
+grep -q "a server already answers" "$tmp/third"
+grep -q "was running before this script and stays up" "$tmp/third"
+if grep -q "Ctrl-C stops the server" "$tmp/third"; then
+  echo "scripts/run promised to stop a server it did not start" >&2
+  exit 1
+fi
+cli health > /dev/null
+kill -TERM "$server_pid"
+wait "$server_pid" || true
+server_pid=""
+echo "scripts/run: sample $doc served, reused, the server stopped with the script, a running server left up"
