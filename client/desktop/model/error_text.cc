@@ -145,4 +145,8 @@ QString ReadableError(const client::Error& error, const QString& action) {
   return text;
 }
 
+QString Counted(qulonglong n, const char* one, const char* many) {
+  return QStringLiteral("%1 %2").arg(n).arg(QString::fromUtf8(n == 1 ? one : many));
+}
+
 }  // namespace skeletonlab::desktop

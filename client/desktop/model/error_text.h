@@ -14,6 +14,9 @@
 namespace skeletonlab::desktop {
 
 // `action` is what the user tried ("Remove", "Undo"); it starts the message.
+// A count with its noun: "1 node", "3 nodes".
+QString Counted(qulonglong n, const char* one, const char* many);
+
 QString ReadableError(const client::Error& error, const QString& action);
 
 }  // namespace skeletonlab::desktop

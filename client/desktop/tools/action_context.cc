@@ -5,6 +5,7 @@
 #include <QDialog>
 #include <algorithm>
 
+#include "client/desktop/model/error_text.h"
 #include "client/desktop/tools/command_parts.h"
 #include "client/desktop/view/dialogs.h"
 #include "client/desktop/view/main_window.h"
@@ -42,7 +43,10 @@ bool ActionContext::NeedNodes(std::size_t min, std::size_t max, const QString& w
   QString count = min == max            ? QString::number(min)
                   : max > 1'000'000'000 ? QStringLiteral("at least %1").arg(min)
                                         : QStringLiteral("%1 to %2").arg(min).arg(max);
-  Error(QStringLiteral("%1 needs %2 selected node(s); %3 selected.").arg(what, count).arg(n));
+  Error(QStringLiteral("%1 needs %2 selected %3; %4 selected.")
+            .arg(what, count,
+                 QString::fromUtf8(min == 1 && max == 1 ? "node" : "nodes"))
+            .arg(n));
   return false;
 }
 
@@ -93,7 +97,7 @@ void ActionContext::Open(QDialog* dialog, std::function<void()> accepted) {
 
 void AddBranchScope(ParameterDialog* d, std::size_t selected) {
   QStringList scopes;
-  if (selected) scopes << QStringLiteral("the %1 selected branch(es)").arg(selected);
+  if (selected) scopes << QStringLiteral("the %1 selected").arg(Counted(selected, "branch", "branches"));
   scopes << QStringLiteral("every branch");
   d->AddChoice(QStringLiteral("scope"), QStringLiteral("Apply to"), scopes);
 }

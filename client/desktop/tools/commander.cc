@@ -22,7 +22,8 @@ QString Notice(const QString& label, const v1::ApplyCommandsResponse& r) {
                                    : QStringLiteral("%1: %2").arg(label, summary);
   if (kept)
     text +=
-        QStringLiteral(" (%1 node(s) kept as they were: locked or of a protected type)").arg(kept);
+        QStringLiteral(" (%1 kept as %2: locked or of a protected type)")
+            .arg(Counted(kept, "node", "nodes"), kept == 1 ? QStringLiteral("it was") : QStringLiteral("they were"));
   return text;
 }
 }  // namespace

@@ -137,7 +137,7 @@ void OpenDocumentDialog::Refresh() {
         }
         table_->resizeColumnsToContents();
         if (row > 0) table_->selectRow(0);
-        status_->setText(QStringLiteral("%1 document(s)").arg(row));
+        status_->setText(Counted(qulonglong(row), "document", "documents"));
       });
 }
 

@@ -420,8 +420,8 @@ void AnnotationsPanel::Rebuild() {
     item->setData(0, Qt::UserRole, int(kTagRow));
     item->setData(0, Qt::UserRole + 1, QString::fromStdString(tag));
     item->setTextAlignment(1, Qt::AlignRight | Qt::AlignVCenter);
-    item->setToolTip(0, QStringLiteral("Click: select the %1 node(s) tagged \"%2\"")
-                            .arg(n)
+    item->setToolTip(0, QStringLiteral("Click: select the %1 tagged \"%2\"")
+                            .arg(Counted(n, "node", "nodes"))
                             .arg(QString::fromStdString(tag)));
   }
   tags_->setExpanded(true);
@@ -434,7 +434,7 @@ void AnnotationsPanel::Rebuild() {
     item->setData(0, Qt::UserRole, int(kTypeRow));
     item->setData(0, Qt::UserRole + 1, QVariant::fromValue<qulonglong>(type));
     item->setTextAlignment(1, Qt::AlignRight | Qt::AlignVCenter);
-    item->setToolTip(0, QStringLiteral("Click: select the %1 node(s) of this type").arg(n));
+    item->setToolTip(0, QStringLiteral("Click: select the %1 of this type").arg(Counted(n, "node", "nodes")));
   }
   types_->setExpanded(true);
   locked_ = nullptr;

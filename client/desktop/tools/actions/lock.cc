@@ -15,9 +15,10 @@ ActionHandler SetLock(bool on) {
     const std::size_t already = std::size_t(std::count_if(
         n.begin(), n.end(), [&c, on](std::uint64_t id) { return c.mirror().Locked(id) == on; }));
     if (already == n.size()) {
-      c.Info(QStringLiteral("%1: the %2 selected node(s) are %3 already")
+      c.Info(QStringLiteral("%1: %2 %3 already")
                  .arg(what)
-                 .arg(n.size())
+                 .arg(n.size() == 1 ? QStringLiteral("the selected node is")
+                                    : QStringLiteral("the %1 selected nodes are").arg(n.size()))
                  .arg(on ? QStringLiteral("locked") : QStringLiteral("unlocked")));
       return;
     }

@@ -8,7 +8,7 @@ namespace {
 void Run(ActionContext& c) {
   if (!c.NeedNodes(1, SIZE_MAX, QStringLiteral("Move"))) return;
   auto n = c.SelectedNodes();
-  auto* d = c.Form(QStringLiteral("move"), QStringLiteral("Move %1 node(s)").arg(n.size()),
+  auto* d = c.Form(QStringLiteral("move"), QStringLiteral("Move %1").arg(Counted(n.size(), "node", "nodes")),
                    QStringLiteral("Translate by an exact amount, in model units."));
   d->AddVector(QStringLiteral("translation"), QStringLiteral("Translation (x, y, z)"), QVector3D());
   d->AddBool(QStringLiteral("keep_inside"),

@@ -15,7 +15,7 @@ void Run(ActionContext& c) {
              {{v1::RecenterOp::ITERATIVE, QStringLiteral("Iterative (opposite rays)")},
               {v1::RecenterOp::SQEM, QStringLiteral("SQEM (sphere fit)")}});
   QStringList scopes;
-  if (!n.empty()) scopes << QStringLiteral("the %1 selected node(s)").arg(n.size());
+  if (!n.empty()) scopes << QStringLiteral("the %1 selected").arg(Counted(n.size(), "node", "nodes"));
   scopes << QStringLiteral("every node");
   d->AddChoice(QStringLiteral("scope"), QStringLiteral("Apply to"), scopes);
   d->AddOptionalInt(QStringLiteral("rays"), QStringLiteral("Rays (iterative)"), 16, 2, 4096,

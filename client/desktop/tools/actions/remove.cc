@@ -34,12 +34,12 @@ void RemoveBranching(ActionContext& c, std::uint64_t node) {
                          return;
                        }
                        const v1::Delta& d = r->delta();
-                       done(true, QStringLiteral("In all: %1 node(s) removed, %2 link(s) removed, "
-                                                 "%3 link(s) added, %4 node(s) changed.")
-                                      .arg(d.removed_nodes_size())
-                                      .arg(d.removed_links_size())
-                                      .arg(d.added_links_size())
-                                      .arg(d.changed_nodes_size()));
+                       done(true, QStringLiteral("In all: %1 removed, %2 removed, %3 added, "
+                                                 "%4 changed.")
+                                      .arg(Counted(d.removed_nodes_size(), "node", "nodes"),
+                                           Counted(d.removed_links_size(), "link", "links"),
+                                           Counted(d.added_links_size(), "link", "links"),
+                                           Counted(d.changed_nodes_size(), "node", "nodes")));
                      });
   };
   auto* d = new RemoveBranchingDialog(node, neighbours, m, preview, c.window());

@@ -24,7 +24,7 @@ void Run(ActionContext& c) {
   for (std::uint64_t id : n) mean += c.mirror().Has(id) ? c.mirror().Node(id).radius : 0;
   mean /= double(n.size());
   auto* d = c.Form(QStringLiteral("set-radius"),
-                   QStringLiteral("Set radius of %1 node(s)").arg(n.size()),
+                   QStringLiteral("Set radius of %1").arg(Counted(n.size(), "node", "nodes")),
                    QStringLiteral("The result must be finite and not negative."));
   d->AddEnum(QStringLiteral("mode"), QStringLiteral("Mode"), v1::SetRadiusOp::Mode_descriptor(),
              {{v1::SetRadiusOp::SET, QStringLiteral("Set to")},

@@ -43,7 +43,7 @@ void Run(ActionContext& c) {
   for (std::uint64_t id : n)
     if (c.mirror().Type(id) != current) current = kSomaType;
   auto* d =
-      c.Form(QStringLiteral("set-type"), QStringLiteral("Set type of %1 node(s)").arg(n.size()),
+      c.Form(QStringLiteral("set-type"), QStringLiteral("Set type of %1").arg(Counted(n.size(), "node", "nodes")),
              QStringLiteral("The SWC structure type: a standard one by name, or any number "
                             "(7 and up are custom). Locked nodes can be typed too."));
   int custom = 0;

@@ -17,7 +17,7 @@ void Tag(ActionContext& c) {
                    [](const auto& x, const auto& y) { return x.first > y.first; });
   QStringList tags;
   for (const auto& [count, tag] : used) tags << QString::fromStdString(tag);
-  auto* d = c.Form(QStringLiteral("tag"), QStringLiteral("Tag %1 node(s)").arg(n.size()),
+  auto* d = c.Form(QStringLiteral("tag"), QStringLiteral("Tag %1").arg(Counted(n.size(), "node", "nodes")),
                    QStringLiteral("A short annotation (\"ends\", \"uncertain\"): 1 to 64 bytes, "
                                   "at most 32 tags on a node. Locked nodes can be tagged too."));
   d->AddText(QStringLiteral("tag"), QStringLiteral("Tag"), QString(), tags,
@@ -44,7 +44,8 @@ void Untag(ActionContext& c) {
   for (std::uint64_t id : n)
     for (const std::string& t : c.mirror().Tags(id)) ++carried[t];
   if (carried.empty()) {
-    c.Error(QStringLiteral("Untag: none of the %1 selected node(s) has a tag.").arg(n.size()));
+    c.Error(n.size() == 1 ? QStringLiteral("Untag: the selected node has no tag.")
+                          : QStringLiteral("Untag: none of the %1 selected nodes has a tag.").arg(n.size()));
     return;
   }
   QStringList labels;
@@ -56,7 +57,7 @@ void Untag(ActionContext& c) {
                   .arg(n.size());
     tags.push_back(tag);
   }
-  auto* d = c.Form(QStringLiteral("untag"), QStringLiteral("Untag %1 node(s)").arg(n.size()),
+  auto* d = c.Form(QStringLiteral("untag"), QStringLiteral("Untag %1").arg(Counted(n.size(), "node", "nodes")),
                    QStringLiteral("Remove a tag from the selected nodes that carry it."));
   d->AddChoice(QStringLiteral("tag"), QStringLiteral("Tag"), labels);
   c.Open(d, [&c, d, n, tags] {

@@ -8,7 +8,7 @@ namespace {
 void Run(ActionContext& c) {
   if (!c.NeedNodes(1, SIZE_MAX, QStringLiteral("Transform"))) return;
   auto n = c.SelectedNodes();
-  auto* d = c.Form(QStringLiteral("transform"), QStringLiteral("Transform %1 node(s)").arg(n.size()),
+  auto* d = c.Form(QStringLiteral("transform"), QStringLiteral("Transform %1").arg(Counted(n.size(), "node", "nodes")),
                    QStringLiteral("Rotate about the pivot, then translate."));
   d->AddVector(QStringLiteral("axis"), QStringLiteral("Rotation axis"), QVector3D(0, 1, 0));
   d->AddDouble(QStringLiteral("angle"), QStringLiteral("Angle (degrees)"), 0, -3600, 3600, 3);
