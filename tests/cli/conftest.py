@@ -191,3 +191,14 @@ def small_doc(cli):
     """A fresh document holding SMALL_SKEL; returns its id."""
     path = cli.write("small.skel", SMALL_SKEL)
     return cli.ok("import", path, "--name", "small")["document"]
+
+
+def skeleton_of(cli, doc):
+    """The document's nodes {id: node} and links {(a, b)}, from a watch snapshot."""
+    r = cli.run("watch", doc, "--count", "1", "--skeleton", "--only", "snapshot")
+    assert r.rc == 0, repr(r)
+    snap = json.loads(r.out.splitlines()[0])
+    assert snap["event"] == "snapshot"
+    nodes = {n["id"]: n for n in snap["skeleton"]["nodes"]}
+    links = {tuple(l) for l in snap["skeleton"]["links"]}
+    return nodes, links

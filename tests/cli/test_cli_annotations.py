@@ -18,16 +18,12 @@ import re
 
 import pytest
 
-from conftest import SMALL_SKEL  # noqa: F401  (the layout above)
+from conftest import SMALL_SKEL, skeleton_of  # noqa: F401  (SMALL_SKEL: the layout above)
 
 
 def nodes_of(cli, doc):
     """The document's nodes {id: node} from a watch snapshot."""
-    r = cli.run("watch", doc, "--count", "1", "--skeleton", "--only", "snapshot")
-    assert r.rc == 0, repr(r)
-    snap = json.loads(r.out.splitlines()[0])
-    assert snap["event"] == "snapshot"
-    return {n["id"]: n for n in snap["skeleton"]["nodes"]}
+    return skeleton_of(cli, doc)[0]
 
 
 def revision_of(cli, doc):

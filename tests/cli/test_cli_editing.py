@@ -20,18 +20,12 @@ import time
 
 import pytest
 
-from conftest import CLI, SMALL_SKEL
+from conftest import CLI, SMALL_SKEL, skeleton_of
 
 
 def nodes_of(cli, doc):
     """The document's nodes {id: node} and links {(a, b)}, from a watch snapshot."""
-    r = cli.run("watch", doc, "--count", "1", "--skeleton", "--only", "snapshot")
-    assert r.rc == 0, repr(r)
-    snap = json.loads(r.out.splitlines()[0])
-    assert snap["event"] == "snapshot"
-    nodes = {n["id"]: n for n in snap["skeleton"]["nodes"]}
-    links = {tuple(l) for l in snap["skeleton"]["links"]}
-    return nodes, links
+    return skeleton_of(cli, doc)
 
 
 def close(a, b, eps=1e-9):
