@@ -14,6 +14,7 @@ add_library(skeletonlab_core_base STATIC
   src/status.cc
   src/text/utf8.cc
   src/interrupt.cc
+  src/progress.cc
   src/graph/annotations.cc
   src/graph/skeleton.cc
   src/graph/topology.cc

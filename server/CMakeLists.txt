@@ -26,6 +26,8 @@ add_library(skeletonlab_server_lib STATIC
   convert/formats.cc
   convert/text.cc
   document_comments.cc
+  document_review.cc
+  document_reviews.cc
   document_state.cc
   document_watch.cc
   log.cc

@@ -25,6 +25,7 @@
 #include "skeletonlab/ops/unlink.h"
 #include "mesh_commands.h"
 #include "skeletonlab/v1/catalog.h"
+#include "skeletonlab/text/counted.h"
 
 namespace skeletonlab::server {
 namespace {
@@ -162,7 +163,7 @@ StatusOr<BoundCommand> BindCommand(const Command& c, const CommandEnv& env,
       b.run = [p, copied](const Skeleton& s) -> StatusOr<OpResult> {
         SKL_ASSIGN_OR_RETURN(ops::Clipboard clip, ops::Copy(s, p));
         OpResult r;
-        r.report.summary = "copied " + std::to_string(clip.nodes.size()) + " nodes";
+        r.report.summary = "copied " + Counted(clip.nodes.size(), "node", "nodes");
         r.report.values.emplace_back("nodes", static_cast<double>(clip.nodes.size()));
         *copied = std::move(clip);
         return r;

@@ -39,7 +39,26 @@ StatusOr<v1::Comment> DocumentComments::Add(const std::string& user, const v1::A
                                             const Skeleton& s, std::uint64_t revision,
                                             std::int64_t now_ms) {
   v1::Comment c;
-  if (r.has_node()) {
+  if (!r.reply_to().empty()) {
+    // A reply joins its thread (the first comment of the one it answers) and
+    // takes the thread's anchor.
+    auto parent = comments_.find(r.reply_to());
+    if (parent == comments_.end())
+      return Status::NotFound("no comment " + r.reply_to() + " to reply to")
+          .WithReason("UNKNOWN_COMMENT");
+    if (r.has_node() || r.has_branch())
+      return Status::InvalidArgument("a reply takes the anchor of its thread: give no node or "
+                                     "branch with reply_to")
+          .WithReason("ANCHORED_REPLY");
+    const std::string root =
+        parent->second.reply_to().empty() ? parent->first : parent->second.reply_to();
+    const v1::Comment& thread = comments_.at(root);
+    if (thread.has_node()) c.set_node(thread.node());
+    if (thread.has_branch()) *c.mutable_branch() = thread.branch();
+    *c.mutable_position() = thread.position();
+    c.set_orphaned(thread.orphaned());
+    c.set_reply_to(root);
+  } else if (r.has_node()) {
     const Node* n = s.Find(NodeId{r.node()});
     if (n == nullptr)
       return Status::NotFound("unknown node " + std::to_string(r.node()))
@@ -77,7 +96,8 @@ StatusOr<v1::Comment> DocumentComments::Update(const std::string& user, const st
   if (text) {
     if (it->second.author() != user)
       return Status::PermissionDenied("only " + it->second.author() +
-                                      " can edit the text of comment " + id);
+                                      ", its author, can edit the text of comment " + id)
+          .WithReason("NOT_AUTHOR");
     SKL_RETURN_IF_ERROR(CheckText(*text));
     it->second.set_text(*text);
   }
@@ -85,6 +105,9 @@ StatusOr<v1::Comment> DocumentComments::Update(const std::string& user, const st
   if (resolved) {
     it->second.set_resolved(*resolved);
     *kind = *resolved ? v1::CommentEvent::RESOLVED : v1::CommentEvent::REOPENED;
+    // Who resolved it and when; reopening clears both.
+    it->second.set_resolved_by(*resolved ? user : std::string());
+    it->second.set_resolved_time_ms(*resolved ? now_ms : 0);
   }
   it->second.set_update_time_ms(now_ms);
   it->second.set_revision(revision);
@@ -98,34 +121,43 @@ StatusOr<v1::Comment> DocumentComments::Delete(const std::string& user, const st
     return Status::NotFound("no comment " + id).WithReason("UNKNOWN_COMMENT");
   if (it->second.author() != user && user != owner)
     return Status::PermissionDenied("only " + it->second.author() +
-                                    " or the document's owner can delete comment " + id);
+                                    ", its author, or the document's owner can delete comment " +
+                                    id)
+        .WithReason("NOT_AUTHOR");
+  for (const auto& [other, c] : comments_)
+    if (c.reply_to() == id)
+      return Status::FailedPrecondition("comment " + id + " has replies (" + other +
+                                        "): delete them first")
+          .WithReason("HAS_REPLIES");
   v1::Comment c = std::move(it->second);
   comments_.erase(it);
   return c;
 }
 
-std::vector<std::pair<std::string, Vec3>> DocumentComments::Moved(const Edit& edit) const {
-  std::vector<std::pair<std::string, Vec3>> out;
+std::vector<DocumentComments::Anchoring> DocumentComments::Moved(const Edit& edit) const {
+  std::vector<Anchoring> out;
   if (comments_.empty()) return out;
-  std::unordered_map<NodeId, Vec3> moved;
-  for (const Node& n : edit.removed_nodes) moved[n.id] = n.position;
-  for (const NodeChange& c : edit.changed_nodes) moved[c.after.id] = c.after.position;
+  std::unordered_map<NodeId, std::pair<Vec3, bool>> moved;  // position, gone
+  for (const Node& n : edit.removed_nodes) moved[n.id] = {n.position, true};
+  for (const Node& n : edit.added_nodes) moved[n.id] = {n.position, false};
+  for (const NodeChange& c : edit.changed_nodes) moved[c.after.id] = {c.after.position, false};
   for (const auto& [cid, c] : comments_) {
     if (!c.has_node()) continue;
     auto it = moved.find(NodeId{c.node()});
-    if (it != moved.end()) out.emplace_back(cid, it->second);
+    if (it != moved.end()) out.push_back({cid, it->second.first, it->second.second});
   }
   return out;
 }
 
 std::vector<std::pair<std::string, std::string>> DocumentComments::Move(
-    const std::vector<std::pair<std::string, Vec3>>& moved) {
+    const std::vector<Anchoring>& moved) {
   std::vector<std::pair<std::string, std::string>> rows;
-  for (const auto& [cid, position] : moved) {
-    auto it = comments_.find(cid);
+  for (const Anchoring& m : moved) {
+    auto it = comments_.find(m.id);
     if (it == comments_.end()) continue;
-    ToProto(position, it->second.mutable_position());
-    rows.emplace_back(cid, Blob(it->second));
+    ToProto(m.position, it->second.mutable_position());
+    it->second.set_orphaned(m.orphaned);
+    rows.emplace_back(m.id, Blob(it->second));
   }
   return rows;
 }

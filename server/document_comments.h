@@ -53,14 +53,20 @@ class DocumentComments {
   StatusOr<::skeletonlab::v1::Comment> Delete(const std::string& user, const std::string& id,
                                               const std::string& owner);
 
-  // The comments anchored to a node that `edit` moves or removes, with the
-  // position they take: O(comments + size of the edit); nothing when there
-  // are no comments.
-  std::vector<std::pair<std::string, Vec3>> Moved(const Edit& edit) const;
-  // Moves them (comments deleted since are skipped); returns the rows to store
-  // (id, blob).
-  std::vector<std::pair<std::string, std::string>> Move(
-      const std::vector<std::pair<std::string, Vec3>>& moved);
+  // Where a comment anchored to a node goes: the node's position, and whether
+  // the node is gone (the comment is then orphaned, and keeps the node's last
+  // position; an undo that brings the node back anchors it again).
+  struct Anchoring {
+    std::string id;
+    Vec3 position;
+    bool orphaned = false;
+  };
+  // The comments anchored to a node that `edit` moves, removes or brings
+  // back: O(comments + size of the edit); nothing when there are no comments.
+  std::vector<Anchoring> Moved(const Edit& edit) const;
+  // Applies them (comments deleted since are skipped); returns the rows to
+  // store (id, blob).
+  std::vector<std::pair<std::string, std::string>> Move(const std::vector<Anchoring>& moved);
 
   // By creation time, then id; resolved ones only with `include_resolved`.
   std::vector<::skeletonlab::v1::Comment> List(bool include_resolved) const;

@@ -17,8 +17,13 @@
 #include "skeletonlab/edit/diff.h"
 #include "skeletonlab/graph/topology.h"
 #include "store/record_codec.h"
+#include "store/records.pb.h"
+#include "skeletonlab/progress.h"
+#include "skeletonlab/text/counted.h"
 
 namespace skeletonlab::server {
+
+namespace store_pb = ::skeletonlab::store;
 
 std::int64_t NowMs() {
   return std::chrono::duration_cast<std::chrono::milliseconds>(
@@ -162,8 +167,8 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Create(ServerShared* sha
   first.time_ms = now;
   first.op = kind;
   first.kind = kind;
-  first.summary = std::to_string(d->doc_.skeleton().NodeCount()) + " nodes, " +
-                  std::to_string(d->doc_.skeleton().LinkCount()) + " links";
+  first.summary = Counted(d->doc_.skeleton().NodeCount(), "node", "nodes") + ", " +
+                  Counted(d->doc_.skeleton().LinkCount(), "link", "links");
   first.delta = DeltaBlob(Edit{});
   SKL_RETURN_IF_ERROR(shared->store->CreateDocument(d->row_, first, d->SnapshotBlob()));
   return d;
@@ -213,6 +218,7 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Load(ServerShared* share
   }
   SKL_RETURN_IF_ERROR(d->doc_.RestoreSelections(selections));
   for (const auto& [cid, blob] : loaded.comments) SKL_RETURN_IF_ERROR(d->comments_.Load(cid, blob));
+  for (const auto& [user, blob] : loaded.reviews) SKL_RETURN_IF_ERROR(d->reviews_.Load(user, blob));
   for (const auto& [user, role] : loaded.shares) d->shares_[user] = role;
   // The stored row may lag the revisions (see CommitRecord::write_row).
   d->row_.nodes = d->doc_.skeleton().NodeCount();
@@ -353,6 +359,11 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
     bytes_since_snapshot = rec.revision.delta.size();
   }
   rec.write_row = rec.snapshot.has_value();
+  // Review marks of the nodes this changes go stale, in the same transaction.
+  // (reviews_ changes only under command_mu_, which this holds.)
+  std::map<std::string, UserMarks> staled = reviews_.Staled(edit, prepared.revision, user);
+  for (const auto& [reviewer, marks] : staled)
+    rec.reviews.emplace_back(reviewer, DocumentReviews::Blob(marks));
   // The last moment a call may still be stopped: after this, it commits.
   if (stop) SKL_RETURN_IF_ERROR(stop());
   Status st = shared_->store->Commit(rec);
@@ -367,7 +378,7 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
   bytes_since_snapshot_ = bytes_since_snapshot;
   // Comments anchored to a node follow it, and keep its last position when it goes.
   // (comments_ changes only under command_mu_, which this holds.)
-  std::vector<std::pair<std::string, Vec3>> moved_comments = comments_.Moved(edit);
+  std::vector<DocumentComments::Anchoring> moved_comments = comments_.Moved(edit);
   std::vector<std::pair<std::string, std::string>> comment_rows;
   {
     std::unique_lock lock(state_mu_);
@@ -392,6 +403,7 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
     }
     if (!request_id.empty()) RememberRequestLocked(user, request_id, response);
     comment_rows = comments_.Move(moved_comments);
+    reviews_.Adopt(std::move(staled));
   }
   for (const auto& [cid, blob] : comment_rows) shared_->store->PutComment(id_, cid, blob).ok();
   hub_.Publish(event);
@@ -439,14 +451,16 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
     SKL_RETURN_IF_ERROR(doc_.CheckRevision(request.expected_revision()));
   CommandEnv env;
   env.surface = mesh_ ? mesh_->surface.get() : nullptr;
-  env.clipboard = shared_->clipboards->Get(user);
+  env.clipboard = ClipboardOf(user);
   auto copied = std::make_shared<std::optional<ops::Clipboard>>();
   std::vector<BatchCommand> commands;
   std::vector<std::string> names;
   bool long_running = false;
   for (int i = 0; i < request.commands_size(); ++i) {
     StatusOr<BoundCommand> b = BindCommand(request.commands(i), env, copied);
-    if (!b.ok()) return CommandError(static_cast<std::size_t>(i), b.status());
+    if (!b.ok())
+      return CommandError(static_cast<std::size_t>(i),
+                          static_cast<std::size_t>(request.commands_size()), b.status());
     names.push_back(b->op);
     long_running = long_running || b->long_running;
     commands.push_back(std::move(b->run));
@@ -460,12 +474,29 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
       std::string stage = names[i];
       std::size_t n = commands.size();
       commands[i] = [inner = std::move(inner), stage, i, n, call, stop](const Skeleton& s) {
-        if (call->progress) {
+        const std::string of =
+            n > 1 ? "command " + std::to_string(i + 1) + " of " + std::to_string(n) : "";
+        auto send = [&](double within, const std::string& message) {
           v1::Progress p;
           p.set_stage(stage);
-          p.set_fraction(static_cast<double>(i) / static_cast<double>(n));
-          p.set_message("command " + std::to_string(i + 1) + " of " + std::to_string(n));
+          p.set_fraction((static_cast<double>(i) + within) / static_cast<double>(n));
+          p.set_message(of.empty() ? message
+                                   : message.empty() ? of : of + ", " + message);
           call->progress(p);
+        };
+        std::optional<ProgressScope> progress;
+        if (call->progress) {
+          send(0, "");
+          // What the operation reports as it goes (progress.h), passed on at
+          // each hundredth of the way or every 200 ms, whichever is first.
+          progress.emplace([&, last = 0.0, at = std::chrono::steady_clock::now()](
+                               double f, const std::string& message) mutable {
+            auto now = std::chrono::steady_clock::now();
+            if (f - last < 0.01 && now - at < std::chrono::milliseconds(200)) return;
+            last = f;
+            at = now;
+            send(std::clamp(f, 0.0, 1.0), message);
+          });
         }
         if (!stop) return inner(s);
         InterruptScope scope(stop);
@@ -491,7 +522,7 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
   // own skeleton under the exclusive lock (quick commands only).
   if (commands.size() == 1) {
     StatusOr<OpResult> r = RunCommand(commands[0], doc_.skeleton());
-    if (!r.ok()) return CommandError(0, r.status());
+    if (!r.ok()) return r.status();
     result.edit = std::move(r->edit);
     result.reports.push_back(std::move(r->report));
   } else if (long_running) {
@@ -515,18 +546,16 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
     return Status::ResourceExhausted("the batch would leave " + std::to_string(after) +
                                      " nodes; the limit is " + std::to_string(shared_->max_nodes))
         .WithReason("TOO_MANY_NODES");
-  auto refusal = [&](const Status& st) {
-    return commands.size() == 1 ? CommandError(0, st) : st;
-  };
   v1::ApplyCommandsResponse response;
   for (std::size_t i = 0; i < result.reports.size(); ++i)
     ToProto(result.reports[i], names[i], response.add_reports());
   if (request.validate_only()) {
     // The reply is all; nothing of the computation is kept.
-    if (Status st = CheckApplicable(doc_.skeleton(), result.edit); !st.ok()) return refusal(st);
+    if (Status st = CheckApplicable(doc_.skeleton(), result.edit); !st.ok()) return st;
     ToProto(result.edit, response.mutable_delta());
     response.set_revision(doc_.revision());
     response.set_committed(false);
+    if (!result.edit.empty()) response.set_would_be_revision(doc_.revision() + 1);
     return response;
   }
   if (result.edit.empty()) {
@@ -534,7 +563,7 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
     // no undo step; the reply carries the reports and the current revision.
     response.set_revision(doc_.revision());
     response.set_committed(false);
-    if (copied->has_value()) shared_->clipboards->Put(user, **copied);
+    if (copied->has_value()) SKL_RETURN_IF_ERROR(KeepClipboard(user, **copied));
     // A retry gets this answer, not a new computation against a document
     // that may have changed since (kept in memory: no revision holds it).
     if (!rid.empty()) {
@@ -545,15 +574,45 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
   }
   StatusOr<PreparedCommit> prepared =
       doc_.PrepareCommit(user, std::move(result.edit), op, request.merge_key());
-  if (!prepared.ok()) return refusal(prepared.status());
+  if (!prepared.ok()) return prepared.status();
   CommitDelta delta(prepared->edit);
   *response.mutable_delta() = delta.message;
   response.set_revision(prepared->revision);
   response.set_committed(true);
   SKL_RETURN_IF_ERROR(Persist(std::move(prepared).value(), std::move(delta), op, "edit", rid,
                               rid.empty() ? std::string() : response.SerializeAsString(), stop));
-  if (copied->has_value()) shared_->clipboards->Put(user, **copied);
+  if (copied->has_value()) SKL_RETURN_IF_ERROR(KeepClipboard(user, **copied));
   return response;
+}
+
+Status DocumentState::KeepClipboard(const std::string& user, const ops::Clipboard& clip) {
+  store_pb::StoredClipboard stored;
+  for (const Node& n : clip.nodes) ToProto(n, stored.add_nodes());
+  for (const Link& l : clip.links) ToProto(l, stored.add_links());
+  stored.set_source(Value(clip.source));
+  SKL_RETURN_IF_ERROR(shared_->store->PutClipboard(user, stored.SerializeAsString()));
+  shared_->clipboards->Put(user, clip);
+  return Status::Ok();
+}
+
+std::shared_ptr<const ops::Clipboard> DocumentState::ClipboardOf(const std::string& user) {
+  if (auto c = shared_->clipboards->Get(user)) return c;
+  // Not in memory since the server started: the stored one, if any.
+  StatusOr<std::optional<std::string>> blob = shared_->store->GetClipboard(user);
+  if (!blob.ok() || !blob->has_value()) return nullptr;
+  store_pb::StoredClipboard stored;
+  if (!stored.ParseFromString(**blob)) return nullptr;
+  ops::Clipboard clip;
+  for (const v1::Node& n : stored.nodes()) clip.nodes.push_back(FromProto(n));
+  for (const v1::Link& l : stored.links()) {
+    StatusOr<Link> link = FromProto(l);
+    if (!link.ok()) return nullptr;
+    clip.links.push_back(*link);
+  }
+  clip.source = NodeId{stored.source()};
+  if (!ops::ValidateClipboard(clip).ok()) return nullptr;
+  shared_->clipboards->Put(user, clip);
+  return shared_->clipboards->Get(user);
 }
 
 StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool undo,

@@ -35,6 +35,7 @@
 #include <vector>
 
 #include "document_comments.h"
+#include "document_reviews.h"
 #include "live_mesh.h"
 #include "skeletonlab/doc/clipboard.h"
 #include "skeletonlab/doc/document.h"
@@ -156,6 +157,16 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   Status DeleteComment(const std::string& user, const std::string& comment);
   std::vector<v1::Comment> Comments(bool include_resolved) const;
 
+  // --- review marks (document_reviews.h; document_review.cc) ---
+  // Marks (clear false) or clears the caller's marks on the request's target,
+  // stores them, publishes a ReviewEvent when any changed, and returns the
+  // status after. INVALID_ARGUMENT unless exactly one target (NO_TARGET,
+  // SEVERAL_TARGETS); NOT_FOUND for unknown nodes (marking) or branches.
+  StatusOr<v1::ReviewStatus> Review(const std::string& user, const v1::ReviewRequest& r,
+                                    bool clear);
+  v1::ReviewStatus ReviewStatusNow() const;
+  v1::NextUnreviewedResponse NextUnreviewed(const std::string& user, bool team) const;
+
   // --- watching ---
   // Registers a watcher and returns it with the first events: a snapshot, or
   // the changes after `from_revision` when still retained. Later events arrive
@@ -211,6 +222,11 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // exclusively); the oldest of more than 1000 are forgotten.
   void RememberRequestLocked(const std::string& user, const std::string& request_id,
                              const std::string& response);
+  // Stores `user`'s new clipboard (it survives a restart), then keeps it in
+  // memory.
+  Status KeepClipboard(const std::string& user, const ops::Clipboard& clip);
+  // The user's clipboard: in memory, or else the stored one; nullptr when none.
+  std::shared_ptr<const ops::Clipboard> ClipboardOf(const std::string& user);
   void PublishPresence();
   void PublishComment(v1::CommentEvent::Kind kind, const v1::Comment& c, const std::string& user);
   v1::Selection SelectionOf(const std::string& user) const;  // REQUIRES: state_mu_ held
@@ -233,6 +249,7 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   std::map<std::string, std::string> shares_;  // user -> role
   // (Changed under command_mu_ too.)
   DocumentComments comments_;
+  DocumentReviews reviews_;
   std::shared_ptr<const LiveMesh> mesh_;
   std::deque<EventPtr> recent_;  // the latest changes, oldest first
   std::uint64_t recent_bytes_ = 0;  // their serialized size

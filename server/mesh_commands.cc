@@ -1,10 +1,9 @@
 #include "mesh_commands.h"
 
 #include <algorithm>
+#include <cstdio>
 
 #include <openssl/evp.h>
-
-#include <cstdio>
 
 #include "convert/convert.h"
 #include "skeletonlab/cgal/extract.h"
@@ -171,6 +170,13 @@ StatusOr<v1::CheckReport> RunCheck(const Skeleton& s, const SurfaceQuery* surfac
   out.set_duplicate_positions(r.duplicate_nodes.size());
   out.set_total_length(r.total_length);
   out.set_centeredness(r.centeredness);
+  out.set_mesh_attached(r.has_mesh);
+  out.set_mesh_closed(r.has_mesh && r.mesh_closed);
+  out.set_surface_distance_mean(r.surface_distance_mean);
+  out.set_surface_distance_max(r.surface_distance_max);
+  if (r.surface_distance_max >= 0) out.set_farthest_from_surface(Value(r.farthest_from_surface));
+  out.set_centeredness_nodes(r.centeredness_nodes);
+  out.set_max_centeredness(r.max_centeredness);
   return out;
 }
 
@@ -191,12 +197,13 @@ StatusOr<Skeleton> RunExtract(const LiveMesh& mesh, const v1::ExtractParams& p,
     if (cancelled && cancelled()) cancel = true;
     v1::Progress pr;
     pr.set_stage("contracting");
-    double per = e.max_iterations > 0 ? static_cast<double>(e.iteration) / e.max_iterations : 0;
-    pr.set_fraction((static_cast<double>(e.component) + std::min(1.0, per)) /
-                    static_cast<double>(std::max<std::size_t>(1, e.components)));
-    pr.set_message("component " + std::to_string(e.component + 1) + " of " +
-                   std::to_string(e.components) + ", iteration " + std::to_string(e.iteration) +
-                   ", area " + std::to_string(e.area_ratio));
+    pr.set_fraction(e.overall);
+    char area[32];
+    std::snprintf(area, sizeof area, "%.3g%%", 100 * e.area_ratio);
+    pr.set_message((e.components > 1 ? "component " + std::to_string(e.component + 1) + " of " +
+                                           std::to_string(e.components) + ", "
+                                     : std::string()) +
+                   "step " + std::to_string(e.iteration) + ", area " + area + " of the mesh's");
     if (progress) progress(pr);
   };
   SKL_ASSIGN_OR_RETURN(ExtractResult r,

@@ -86,8 +86,10 @@ StatusOr<std::shared_ptr<DocumentState>> Registry::Get(const std::string& id,
     case Access::kOwn: ok = role == "owner"; break;
   }
   if (!ok)
-    return Status::PermissionDenied(user + " is a " + role + " of document " + id + " and cannot " +
-                                    (access == Access::kOwn ? "manage it" : "edit it"))
+    return Status::PermissionDenied(
+               user + " is " + (role == "editor" ? "an editor" : "a " + role) + " of document " +
+               id + (access == Access::kOwn ? "; only its owner can share or delete it"
+                                            : " and cannot edit it"))
         .WithReason("ROLE");
   return doc;
 }

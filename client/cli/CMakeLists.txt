@@ -12,6 +12,7 @@ add_library(skeletonlab_cli_lib STATIC
   commands/editing.cc
   commands/history.cc
   commands/meshes.cc
+  commands/review.cc
   operations.cc
   output.cc
 )

@@ -23,7 +23,7 @@ int RunHealth(Context& ctx, const ParsedArgs& a) {
 std::vector<CommandSpec> MakeCommands() {
   std::vector<CommandSpec> c;
   for (auto part : {DocumentCommands, MeshCommands, EditCommands, HistoryCommands,
-                    CollaborationCommands})
+                    CollaborationCommands, ReviewCommands})
     for (CommandSpec& s : part()) c.push_back(std::move(s));
   c.push_back({"health", "", "the server's health (grpc.health.v1): SERVING or NOT_SERVING", "",
                WithHelp({{"service", "NAME", "a service's health (default: the server's)"}}), 0, 0,

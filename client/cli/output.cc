@@ -54,11 +54,11 @@ Json StringsJson(const R& strings) {
 
 Json Vec3Json(const v1::Vec3& v) { return Json::array({v.x(), v.y(), v.z()}); }
 
+}  // namespace
+
 std::string Plural(std::size_t n, const char* one, const char* many) {
   return std::to_string(n) + " " + (n == 1 ? one : many);
 }
-
-}  // namespace
 
 const std::vector<std::string>& FormatNames() {
   static const std::vector<std::string> kNames = [] {
@@ -222,7 +222,21 @@ Json CheckJson(const v1::CheckReport& r) {
   j["non_finite_radii"] = r.non_finite_radii();
   j["duplicate_positions"] = r.duplicate_positions();
   j["total_length"] = r.total_length();
-  j["centeredness"] = r.has_mesh() && r.centeredness() >= 0 ? Json(r.centeredness()) : Json(nullptr);
+  // Centeredness is measured wherever a plane section closes, on an open mesh
+  // too; null when no node's section closed (or there is no mesh).
+  j["centeredness"] = r.centeredness() >= 0 ? Json(r.centeredness()) : Json(nullptr);
+  j["max_centeredness"] = r.max_centeredness() >= 0 ? Json(r.max_centeredness()) : Json(nullptr);
+  j["centeredness_nodes"] = r.centeredness_nodes();
+  // Any mesh, closed or open; nodes_outside is null for an open one, where
+  // inside and outside are not defined.
+  j["mesh_attached"] = r.mesh_attached();
+  j["mesh_closed"] = r.mesh_closed();
+  j["surface_distance"] =
+      r.surface_distance_max() >= 0
+          ? Json{{"mean", r.surface_distance_mean()},
+                 {"max", r.surface_distance_max()},
+                 {"farthest_node", r.farthest_from_surface()}}
+          : Json(nullptr);
   // Somas (each named by its node of largest radius) and, for a typed
   // skeleton, the components without one or with several (each named by its
   // smallest node id).
@@ -254,6 +268,10 @@ Json CommentJson(const v1::Comment& c) {
   j["revision"] = c.revision();
   j["created"] = FormatTime(c.create_time_ms());
   j["updated"] = FormatTime(c.update_time_ms());
+  // Who resolved it and when (null while open).
+  j["resolved_by"] = c.resolved_by().empty() ? Json(nullptr) : Json(c.resolved_by());
+  j["resolved_at"] = c.resolved_time_ms() ? Json(FormatTime(c.resolved_time_ms())) : Json(nullptr);
+  j["orphaned"] = c.orphaned();
   return j;
 }
 
@@ -332,6 +350,13 @@ Json WatchEventJson(const v1::WatchEvent& e) {
                   {"kind", CommentKind(e.comment().kind())},
                   {"user", e.comment().user()},
                   {"comment", CommentJson(e.comment().comment())}};
+    case v1::WatchEvent::kReview:
+      return Json{{"event", "review"},
+                  {"kind", e.review().kind() == v1::ReviewEvent::CLEARED ? "cleared" : "marked"},
+                  {"user", e.review().user()},
+                  {"nodes", IdsJson(e.review().nodes())},
+                  {"revision", e.review().revision()},
+                  {"time", FormatTime(e.review().time_ms())}};
     case v1::WatchEvent::kHeartbeat:
       return Json{{"event", "heartbeat"},
                   {"revision", e.heartbeat().revision()},
@@ -418,6 +443,12 @@ std::string WatchEventLine(const v1::WatchEvent& e) {
       return std::string("comment   ") + CommentKind(e.comment().kind()) + " by " +
              e.comment().user() + ": " + e.comment().comment().id() + " \"" +
              e.comment().comment().text() + "\"";
+    case v1::WatchEvent::kReview: {
+      std::vector<std::uint64_t> nodes(e.review().nodes().begin(), e.review().nodes().end());
+      return std::string("review    ") + e.review().user() +
+             (e.review().kind() == v1::ReviewEvent::CLEARED ? " cleared " : " marked ") +
+             Plural(nodes.size(), "node", "nodes") + " (" + IdList(nodes, 20) + ")";
+    }
     case v1::WatchEvent::kHeartbeat:
       return "heartbeat revision " + std::to_string(e.heartbeat().revision());
     default:
@@ -458,15 +489,23 @@ std::string ErrorText(const client::Error& e, const std::string& address) {
   if (!e.nodes.empty())
     out << "  " << (e.nodes.size() == 1 ? "node: " : "nodes: ") << IdList(e.nodes, 50) << "\n";
   if (e.line > 0) out << "  line: " << e.line << "\n";
+  // The conflicts, unless the message names them already (the server's does).
   for (const client::NodeConflictInfo& c : e.conflicts)
+    if (e.message.find(" was changed by ") == std::string::npos)
     out << "  node " << c.node << " was changed by " << c.user << " at revision " << c.revision
         << "\n";
   std::string hint;
   const std::string& r = e.reason;
   switch (e.code) {
     case grpc::StatusCode::UNAVAILABLE:
-      hint = "is skeletonlab-server running at " + address +
-             "? Start it, or point --server (or $SKELETONLAB_SERVER) at it";
+      // A reason means the server answered (it could not store, or is
+      // stopping): the question of whether it runs is for no answer at all.
+      if (r == "NOT_STORED")
+        hint = "the server could not write its store (a full or failing disk?); nothing changed: "
+               "retry later";
+      else if (r.empty())
+        hint = "is skeletonlab-server running at " + address +
+               "? Start it, or point --server (or $SKELETONLAB_SERVER) at it";
       break;
     case grpc::StatusCode::DEADLINE_EXCEEDED:
       hint = "the server did not answer in time: raise --timeout SECONDS";
@@ -475,7 +514,14 @@ std::string ErrorText(const client::Error& e, const std::string& address) {
       hint = "pass a valid --token (or set $SKELETONLAB_TOKEN)";
       break;
     case grpc::StatusCode::PERMISSION_DENIED:
-      hint = "ask the document's owner to share it with you (as editor to edit)";
+      // Only a role can be changed by asking; a comment is its author's.
+      if (e.message.find("only its owner") != std::string::npos)
+        hint = "only the document's owner can share or delete it";
+      else if (r == "NOT_AUTHOR")
+        hint = "only a comment's author can edit it (and its author or the document's owner "
+               "delete it); reply or resolve instead";
+      else
+        hint = "ask the document's owner to share it with you (as editor to edit)";
       break;
     case grpc::StatusCode::ABORTED:
       hint = "the document moved on: read it again (skeletonlab info DOC) and retry with the new "
@@ -491,15 +537,21 @@ std::string ErrorText(const client::Error& e, const std::string& address) {
     hint = "check the node ids: `skeletonlab export DOC - --format json` lists the nodes";
   else if (r == "UNKNOWN_DOCUMENT" || r == "NO_DOCUMENT")
     hint = "`skeletonlab list` shows the documents you can see";
-  else if (r == "UNKNOWN_BRANCH" || r == "NO_BRANCH" || r == "NOT_LINKED")
-    hint = "a branch or link is named by two linked node ids A-B";
-  else if (r == "WOULD_SPLIT")
-    hint = "the edit would split the skeleton; for a branching node try "
-           "`--policy transfer --to NEIGHBOUR`, or remove a leaf-ending branch instead";
+  else if (r == "UNKNOWN_BRANCH" || r == "NO_BRANCH")
+    hint = "a branch is named by two linked node ids A-B of it";
+  else if (r == "NOT_LINKED")
+    hint = "those two nodes have no link between them: name two linked nodes";
+  else if (r == "WOULD_SPLIT" && e.message.find("branching node") != std::string::npos)
+    // The message says what would split; this says how to write the way out.
+    hint = "skeletonlab apply DOC remove --nodes ID --policy transfer --to NEIGHBOUR gives the "
+           "node's links to a neighbour";
   else if (r == "NO_MESH")
     hint = "attach a mesh first: skeletonlab mesh attach DOC MESHFILE";
   else if (r == "MESH_NOT_CLOSED" || r == "MESH_NOT_MANIFOLD")
-    hint = "this needs a closed, manifold mesh; repair the mesh and upload it again";
+    hint = "this needs a closed, manifold mesh: repair it, then skeletonlab mesh attach DOC FILE "
+           "(or extract FILE)";
+  else if (r == "NOTHING_TO_UNDO" && e.message.find("selection") != std::string::npos)
+    hint = "there is no earlier selection of yours to go back to";
   else if (r == "NOTHING_TO_UNDO")
     hint = "you have no step left to undo on this document (undo is per user)";
   else if (r == "NOTHING_TO_REDO")

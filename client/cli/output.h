@@ -59,6 +59,8 @@ std::string IdList(const std::vector<std::uint64_t>& ids, std::size_t max = 20);
 void PrintTable(std::ostream& out, const std::vector<std::string>& headers,
                 const std::vector<std::vector<std::string>>& rows);
 std::string FormatNumber(double v);
+// "1 node", "3 nodes".
+std::string Plural(std::size_t n, const char* one, const char* many);
 
 // The refusal for stderr: "<CODE>: <message>", the offending nodes, reason,
 // line and conflicts, and a line saying what to do. `address` is the server's.

@@ -470,6 +470,30 @@ Result<v1::ListCommentsResponse> Client::ListComments(const v1::ListCommentsRequ
                                          });
 }
 
+Result<v1::ReviewStatus> Client::MarkReviewed(const v1::ReviewRequest& request, const CallOptions& call) {
+  return Unary<v1::ReviewStatus>(*connection_, call, request, [&](auto* ctx, auto& req, auto* resp) {
+    return collaboration_->MarkReviewed(ctx, req, resp);
+  });
+}
+
+Result<v1::ReviewStatus> Client::ClearReview(const v1::ReviewRequest& request, const CallOptions& call) {
+  return Unary<v1::ReviewStatus>(*connection_, call, request, [&](auto* ctx, auto& req, auto* resp) {
+    return collaboration_->ClearReview(ctx, req, resp);
+  });
+}
+
+Result<v1::ReviewStatus> Client::GetReviewStatus(const v1::ReviewStatusRequest& request, const CallOptions& call) {
+  return Unary<v1::ReviewStatus>(*connection_, call, request, [&](auto* ctx, auto& req, auto* resp) {
+    return collaboration_->GetReviewStatus(ctx, req, resp);
+  });
+}
+
+Result<v1::NextUnreviewedResponse> Client::NextUnreviewed(const v1::NextUnreviewedRequest& request, const CallOptions& call) {
+  return Unary<v1::NextUnreviewedResponse>(*connection_, call, request, [&](auto* ctx, auto& req, auto* resp) {
+    return collaboration_->NextUnreviewed(ctx, req, resp);
+  });
+}
+
 // MeshService.
 
 Result<v1::Mesh> Client::UploadMesh(v1::MeshHeader header, std::string_view data,
@@ -484,11 +508,23 @@ Result<v1::Mesh> Client::UploadMesh(v1::MeshHeader header, std::string_view data
 
 Result<v1::Mesh> Client::UploadMeshFile(const std::string& path, const TransferCallback& progress,
                                         const CallOptions& call) {
+  return SendMeshFile(path, /*describe_only=*/false, progress, call);
+}
+
+Result<v1::Mesh> Client::DescribeMeshFile(const std::string& path,
+                                          const TransferCallback& progress,
+                                          const CallOptions& call) {
+  return SendMeshFile(path, /*describe_only=*/true, progress, call);
+}
+
+Result<v1::Mesh> Client::SendMeshFile(const std::string& path, bool describe_only,
+                                      const TransferCallback& progress, const CallOptions& call) {
   Result<OpenFile> f = Open(path);
   if (!f.ok()) return f.error();
   v1::MeshHeader header;
   header.set_file_name(BaseName(path));
   header.set_size(f->size);
+  header.set_describe_only(describe_only);
   return Upload<v1::Mesh, v1::UploadMeshRequest>(
       *connection_, call,
       [&](grpc::ClientContext* ctx, v1::Mesh* resp) { return meshes_->UploadMesh(ctx, resp); },

@@ -157,12 +157,26 @@ class Client {
   Result<void> DeleteComment(const v1::DeleteCommentRequest& request, const CallOptions& call = {});
   Result<v1::ListCommentsResponse> ListComments(const v1::ListCommentsRequest& request,
                                                 const CallOptions& call = {});
+  // Review marks.
+  Result<v1::ReviewStatus> MarkReviewed(const v1::ReviewRequest& request,
+                                        const CallOptions& call = {});
+  Result<v1::ReviewStatus> ClearReview(const v1::ReviewRequest& request,
+                                       const CallOptions& call = {});
+  Result<v1::ReviewStatus> GetReviewStatus(const v1::ReviewStatusRequest& request,
+                                           const CallOptions& call = {});
+  Result<v1::NextUnreviewedResponse> NextUnreviewed(const v1::NextUnreviewedRequest& request,
+                                                    const CallOptions& call = {});
 
   // MeshService.
   Result<v1::Mesh> UploadMesh(v1::MeshHeader header, std::string_view data,
                               const TransferCallback& progress = {}, const CallOptions& call = {});
   Result<v1::Mesh> UploadMeshFile(const std::string& path, const TransferCallback& progress = {},
                                   const CallOptions& call = {});
+  // The description UploadMeshFile would give, with nothing stored (the
+  // server reads the file and forgets it).
+  Result<v1::Mesh> DescribeMeshFile(const std::string& path,
+                                    const TransferCallback& progress = {},
+                                    const CallOptions& call = {});
   Result<v1::Mesh> GetMesh(const v1::GetMeshRequest& request, const CallOptions& call = {});
   Result<v1::Mesh> AttachMesh(const v1::AttachMeshRequest& request, const CallOptions& call = {});
   Result<MeshData> DownloadMesh(const v1::GetMeshRequest& request, const CallOptions& call = {});
@@ -171,6 +185,9 @@ class Client {
   Result<HealthStatus> CheckHealth(const std::string& service = "", const CallOptions& call = {});
 
  private:
+  Result<v1::Mesh> SendMeshFile(const std::string& path, bool describe_only,
+                                const TransferCallback& progress, const CallOptions& call);
+
   std::shared_ptr<Connection> connection_;
   std::unique_ptr<v1::DocumentService::Stub> documents_;
   std::unique_ptr<v1::EditService::Stub> edits_;

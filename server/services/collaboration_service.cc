@@ -107,12 +107,58 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
     return RunUnary(ctx, *env_, "ListComments", req->document(), [=, this](const std::string& user) {
       auto doc = env_->registry->Get(req->document(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
-      for (v1::Comment& c : (*doc)->Comments(req->include_resolved())) *resp->add_comments() = c;
+      for (v1::Comment& c : (*doc)->Comments(req->include_resolved()))
+        if (req->author().empty() || c.author() == req->author()) *resp->add_comments() = c;
+      return grpc::Status::OK;
+    });
+  }
+
+  // Review marks: anyone who may comment may review (a viewer too).
+  ServerUnaryReactor* MarkReviewed(CallbackServerContext* ctx, const v1::ReviewRequest* req,
+                                   v1::ReviewStatus* resp) override {
+    return Review(ctx, req, resp, /*clear=*/false, "MarkReviewed");
+  }
+  ServerUnaryReactor* ClearReview(CallbackServerContext* ctx, const v1::ReviewRequest* req,
+                                  v1::ReviewStatus* resp) override {
+    return Review(ctx, req, resp, /*clear=*/true, "ClearReview");
+  }
+  ServerUnaryReactor* GetReviewStatus(CallbackServerContext* ctx,
+                                      const v1::ReviewStatusRequest* req,
+                                      v1::ReviewStatus* resp) override {
+    return RunUnary(ctx, *env_, "GetReviewStatus", req->document(),
+                    [=, this](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kRead);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      *resp = (*doc)->ReviewStatusNow();
+      return grpc::Status::OK;
+    });
+  }
+  ServerUnaryReactor* NextUnreviewed(CallbackServerContext* ctx,
+                                     const v1::NextUnreviewedRequest* req,
+                                     v1::NextUnreviewedResponse* resp) override {
+    return RunUnary(ctx, *env_, "NextUnreviewed", req->document(),
+                    [=, this](const std::string& user) {
+      auto doc = env_->registry->Get(req->document(), user, Access::kRead);
+      if (!doc.ok()) return ToGrpc(doc.status());
+      *resp = (*doc)->NextUnreviewed(user, req->team());
       return grpc::Status::OK;
     });
   }
 
  private:
+  ServerUnaryReactor* Review(CallbackServerContext* ctx, const v1::ReviewRequest* req,
+                             v1::ReviewStatus* resp, bool clear, const char* method) {
+    return RunOnDocument(ctx, *env_, method, req->document(), Access::kComment, true,
+      [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
+                 const LongCall& call) -> grpc::Status {
+      (void)call;
+      auto r = doc->Review(user, *req, clear);
+      if (!r.ok()) return ToGrpc(r.status());
+      *resp = std::move(r).value();
+      return grpc::Status::OK;
+    });
+  }
+
   ServerUnaryReactor* History(CallbackServerContext* ctx, const v1::SelectionHistoryRequest* req,
                               v1::Selection* resp, int direction, const char* method) {
     return RunOnDocument(ctx, *env_, method, req->document(), Access::kRead, true,

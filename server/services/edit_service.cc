@@ -21,6 +21,16 @@ bool QuickBatch(const v1::ApplyCommandsRequest& r) {
   return true;
 }
 
+// Copying reads the document (it changes the caller's clipboard only), so a
+// viewer may copy: a batch of copies needs read access, like a dry run.
+Access NeededAccess(const v1::ApplyCommandsRequest& r) {
+  if (r.validate_only()) return Access::kRead;
+  if (r.commands_size() == 0) return Access::kEdit;
+  for (const v1::Command& c : r.commands())
+    if (c.op_case() != v1::Command::kCopy) return Access::kEdit;
+  return Access::kRead;
+}
+
 grpc::Status StatusWithConflicts(const Status& st, const std::vector<v1::NodeConflict>& c) {
   return ToGrpc(st, c);
 }
@@ -34,7 +44,7 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
                                     v1::ApplyCommandsResponse* resp) override {
     return RunOnDocument(
         ctx, *env_, "ApplyCommands", req->document(),
-        req->validate_only() ? Access::kRead : Access::kEdit, QuickBatch(*req),
+        NeededAccess(*req), QuickBatch(*req),
         [=](const std::string& user, const std::shared_ptr<DocumentState>& doc,
             const LongCall& call) -> grpc::Status {
       auto r = doc->ApplyCommands(user, *req, &call);
@@ -60,7 +70,7 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
           auto slot = LongCallSlot::Acquire(user, env->limits.max_long_calls_per_user);
           if (!slot.ok()) return ToGrpc(slot.status());
           auto doc = env->registry->Get(request.document(), user,
-                                        request.validate_only() ? Access::kRead : Access::kEdit);
+                                        NeededAccess(request));
           if (!doc.ok()) return ToGrpc(doc.status());
           // On the document's sequence, like every other change to it; this
           // job's own thread waits.

@@ -27,6 +27,10 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
           auto parsed = ParseUpload(data, header.file_name(), env_->limits.max_mesh_faces);
           if (!parsed.ok()) return ToGrpc(parsed.status());
           const v1::Mesh& info = parsed->second;
+          if (header.describe_only()) {  // `mesh info FILE`: read, describe, keep nothing
+            *resp = info;
+            return grpc::Status::OK;
+          }
           MeshRow row;
           row.id = info.id();
           row.name = info.name();

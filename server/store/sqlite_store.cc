@@ -26,7 +26,8 @@ namespace {
 //      revision they are of (NULL: never counted)
 //   3  revisions: of_revision, the revision an undo, redo or restore undid,
 //      redid or restored (NULL for the others, and for rows of version 2)
-constexpr int kSchemaVersion = 3;
+//   4  reviews: each user's review marks on a document
+constexpr int kSchemaVersion = 4;
 
 // The schema of kSchemaVersion, for a new store. Every statement is also
 // harmless on a store already at this version (IF NOT EXISTS).
@@ -69,6 +70,9 @@ CREATE TABLE IF NOT EXISTS meshes(
 CREATE INDEX IF NOT EXISTS shares_by_user ON shares(user);
 CREATE TABLE IF NOT EXISTS mesh_users(
   mesh TEXT NOT NULL, user TEXT NOT NULL, PRIMARY KEY(mesh, user)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS reviews(
+  doc TEXT NOT NULL, user TEXT NOT NULL, marks BLOB NOT NULL,
+  PRIMARY KEY(doc, user)) WITHOUT ROWID;
 )sql";
 
 // The upgrade from version `to` - 1 to `to`, run in one transaction with the
@@ -96,6 +100,12 @@ ALTER TABLE documents ADD COLUMN counts_revision INTEGER;
     // Older undo, redo and restore rows do not say what they undid.
     {3, R"sql(
 ALTER TABLE revisions ADD COLUMN of_revision INTEGER;
+)sql"},
+    // Review marks are new: nobody has any yet.
+    {4, R"sql(
+CREATE TABLE IF NOT EXISTS reviews(
+  doc TEXT NOT NULL, user TEXT NOT NULL, marks BLOB NOT NULL,
+  PRIMARY KEY(doc, user)) WITHOUT ROWID;
 )sql"},
 };
 
@@ -246,6 +256,8 @@ class SqliteStore final : public Store {
     SKL_RETURN_IF_ERROR(Pairs("SELECT id, data FROM comments WHERE doc=? ORDER BY id", id,
                               &out.comments));
     SKL_RETURN_IF_ERROR(Pairs("SELECT user, role FROM shares WHERE doc=?", id, &out.shares));
+    SKL_RETURN_IF_ERROR(Pairs("SELECT user, marks FROM reviews WHERE doc=? ORDER BY user", id,
+                              &out.reviews));
     return out;
   }
 
@@ -272,7 +284,7 @@ class SqliteStore final : public Store {
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = Status::Ok();
     for (const char* table : {"documents", "revisions", "snapshots", "stacks", "selections",
-                              "comments", "shares", "requests"}) {
+                              "comments", "shares", "requests", "reviews"}) {
       std::string sql = std::string("DELETE FROM ") + table +
                         (std::string(table) == "documents" ? " WHERE id=?" : " WHERE doc=?");
       Stmt q(db_, sql.c_str());
@@ -294,6 +306,8 @@ class SqliteStore final : public Store {
       for (const StackChange& c : r.stack_changes) SKL_RETURN_IF_ERROR(ApplyStack(r.document, c));
       for (const auto& [user, blob] : r.selections)
         SKL_RETURN_IF_ERROR(PutSelectionLocked(r.document, user, blob));
+      for (const auto& [user, blob] : r.reviews)
+        SKL_RETURN_IF_ERROR(PutReviewsLocked(r.document, user, blob));
       if (!r.request_id.empty()) {
         Stmt& q = S("INSERT OR REPLACE INTO requests(doc,user,request_id,revision,response) "
                     "VALUES(?,?,?,?,?)");
@@ -394,6 +408,12 @@ class SqliteStore final : public Store {
                       const std::string& blob) override {
     std::lock_guard lock(mu_);
     return PutSelectionLocked(doc, user, blob);
+  }
+
+  Status PutReviews(const std::string& doc, const std::string& user,
+                    const std::string& blob) override {
+    std::lock_guard lock(mu_);
+    return PutReviewsLocked(doc, user, blob);
   }
 
   Status PutComment(const std::string& doc, const std::string& id,
@@ -743,6 +763,17 @@ class SqliteStore final : public Store {
     BindCounts(d, 4, revision, counts);
     d.BindText(14, id);
     return Done(d);
+  }
+
+  // An empty blob: the user has no marks left, and the row goes.
+  Status PutReviewsLocked(const std::string& doc, const std::string& user,
+                          const std::string& blob) {
+    Stmt& q = blob.empty() ? S("DELETE FROM reviews WHERE doc=? AND user=?")
+                           : S("INSERT OR REPLACE INTO reviews(doc,user,marks) VALUES(?,?,?)");
+    q.BindText(1, doc);
+    q.BindText(2, user);
+    if (!blob.empty()) q.Bind(3, blob);
+    return Done(q);
   }
 
   Status PutSelectionLocked(const std::string& doc, const std::string& user,

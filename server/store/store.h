@@ -91,6 +91,8 @@ struct CommitRecord {
   std::vector<StackChange> stack_changes;
   // Selections changed by the commit (deleted nodes leave them): user -> blob.
   std::vector<std::pair<std::string, std::string>> selections;
+  // Review marks the commit makes stale: user -> blob of all their marks.
+  std::vector<std::pair<std::string, std::string>> reviews;
   // The idempotency record of the request, when it had a request id.
   std::string request_user, request_id, request_response;
   // A full snapshot (serialized StoredSnapshot), when due, of the document at
@@ -122,6 +124,7 @@ struct LoadedDocument {
   std::vector<std::pair<std::string, std::string>> selections;  // user -> blob
   std::vector<std::pair<std::string, std::string>> comments;    // id -> blob
   std::vector<std::pair<std::string, std::string>> shares;      // user -> role
+  std::vector<std::pair<std::string, std::string>> reviews;     // user -> marks blob
 };
 
 struct MeshRow {
@@ -174,6 +177,10 @@ class Store {
 
   virtual Status PutSelection(const std::string& doc, const std::string& user,
                               const std::string& blob) = 0;
+  // One user's review marks (server/document_reviews.h); an empty blob
+  // deletes them.
+  virtual Status PutReviews(const std::string& doc, const std::string& user,
+                            const std::string& blob) = 0;
   virtual Status PutComment(const std::string& doc, const std::string& id,
                             const std::string& blob) = 0;
   virtual Status DeleteComment(const std::string& doc, const std::string& id) = 0;

@@ -199,7 +199,7 @@ def test_protected_types_are_kept_by_automatic_operations(cli, bent_doc):
     assert j["committed"] is False
     r = cli.run("apply", bent_doc, "smooth", "--all", "--iterations", "1", "--dry-run",
                 json_out=False)
-    assert r.rc == 0 and "kept 1 protected node: 2" in r.out, repr(r)
+    assert r.rc == 0 and "kept 1 node as it was (locked or of a protected type): 2" in r.out, repr(r)
     # none: only locked nodes are protected.
     j = cli.ok("apply", bent_doc, "smooth", "--all", "--iterations", "1", "--dry-run",
                "--protect-types", "none")

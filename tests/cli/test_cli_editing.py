@@ -124,6 +124,19 @@ def test_remove_transfer(cli, small_doc):
     cli.usage("apply", small_doc, "remove", "--nodes", "1", "--policy", "transfer")
 
 
+BRIDGE_SKEL = """ID Cx Cy Cz RADIUS #NEIGHBORS NEIGHBORS_LIST
+8
+0 0 0 0 0.5 3 1 2 3
+1 -2 0 0 0.4 3 0 4 5
+2 2 0 0 0.4 3 0 6 7
+3 0 1 0 0.2 1 0
+4 -3 1 0 0.2 1 1
+5 -3 -1 0 0.2 1 1
+6 3 1 0 0.2 1 2
+7 3 -1 0 0.2 1 2
+"""
+
+
 def test_remove_refused_would_split(cli, small_doc):
     # Removing the branching node 4 with DETACH keeps 0..3 and drops 5 and 6:
     # allowed. Removing 1 then 4 leaves 2 alone with nothing: check the refusal
@@ -131,7 +144,18 @@ def test_remove_refused_would_split(cli, small_doc):
     cli.ok("apply", small_doc, "link", "--nodes", "3,6")  # a loop 1-2-4-6-3-1
     err, r = cli.refused("apply", small_doc, "unlink", "--nodes", "0,1", code="FAILED_PRECONDITION")
     assert err["reason"] == "WOULD_SPLIT"
-    assert "hint:" in r.err
+    # Said once, by the server; no advice about removal policies for an unlink,
+    # and no "command 0" for a request of one command.
+    assert r.err.count("split") == 1 and "--policy" not in r.err, r.err
+    assert "command 0" not in r.err and "command 1" not in r.err, r.err
+    # A bridge: branching node 0 (with leaf 3) joins branching nodes 1 (leaves
+    # 4, 5) and 2 (leaves 6, 7). Removing 0 with its links detached would part 1 from 2:
+    # the message says so once, and the hint says how to transfer instead.
+    bridge = cli.ok("import", cli.write("bridge.skel", BRIDGE_SKEL))["document"]
+    err, r = cli.refused("apply", bridge, "remove", "--nodes", "0", code="FAILED_PRECONDITION")
+    assert err["reason"] == "WOULD_SPLIT"
+    assert r.err.count("split") == 1, r.err
+    assert "hint: skeletonlab apply DOC remove --nodes ID --policy transfer --to NEIGHBOUR" in r.err
 
 
 def test_copy_paste(cli, small_doc):
@@ -329,6 +353,10 @@ def test_every_operation_has_help(cli):
 def test_dry_run_commits_nothing(cli, small_doc):
     j = cli.ok("apply", small_doc, "remove", "--nodes", "5", "--dry-run")
     assert j["committed"] is False and j["removed"] == [5] and j["revision"] == 0
+    assert j["would_be_revision"] == 1
+    # A dry run that would change nothing names no revision.
+    j = cli.ok("apply", small_doc, "copy", "--nodes", "5", "--source", "5", "--dry-run")
+    assert j["committed"] is False and j["would_be_revision"] is None
     assert cli.ok("info", small_doc)["nodes"] == 7
     # The text says which revision the edit would make.
     r = cli.run("apply", small_doc, "remove", "--nodes", "5", "--dry-run", json_out=False)

@@ -234,7 +234,7 @@ TEST_F(ProtocolTest, BatchIsAtomicAndOneUndoStep) {
   bad->add_nodes(77);
   grpc::Status st = server_.edits()->ApplyCommands(As("alice").get(), failing, &resp);
   EXPECT_EQ(st.error_code(), grpc::StatusCode::NOT_FOUND);
-  EXPECT_NE(st.error_message().find("command 2"), std::string::npos);
+  EXPECT_NE(st.error_message().find("command 3 of 3: "), std::string::npos);
   EXPECT_EQ(Fetch(id).nodes_size(), 5);
   v1::UndoRequest undo;
   undo.set_document(id);

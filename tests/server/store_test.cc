@@ -186,8 +186,27 @@ TEST(StoreTest, SchemaOneIsUpgradedInPlaceAndItsRowsAwaitTheirCounts) {
     ASSERT_TRUE(revs.ok());
     ASSERT_EQ(revs->size(), 1u);
     EXPECT_EQ(revs->front().of_revision, std::optional<std::uint64_t>(2));
+    // Version 4: review marks, written alone and with a commit, gone with an
+    // empty blob.
+    EXPECT_TRUE(loaded->reviews.empty());
+    ASSERT_TRUE((*s)->PutReviews("d1", "alice", "marks-a").ok());
+    server::CommitRecord staling;
+    staling.document = "d1";
+    staling.revision.revision = 4;
+    staling.revision.kind = staling.revision.op = "edit";
+    staling.nodes = 3;
+    staling.reviews = {{"bob", "marks-b"}};
+    ASSERT_TRUE((*s)->Commit(staling).ok());
+    loaded = (*s)->LoadDocument("d1");
+    ASSERT_TRUE(loaded.ok());
+    using Rows = std::vector<std::pair<std::string, std::string>>;
+    EXPECT_EQ(loaded->reviews, (Rows{{"alice", "marks-a"}, {"bob", "marks-b"}}));
+    ASSERT_TRUE((*s)->PutReviews("d1", "alice", "").ok());
+    loaded = (*s)->LoadDocument("d1");
+    ASSERT_TRUE(loaded.ok());
+    EXPECT_EQ(loaded->reviews, (Rows{{"bob", "marks-b"}}));
   }
-  EXPECT_EQ(SchemaVersion(db), "3");
+  EXPECT_EQ(SchemaVersion(db), "4");
   auto again = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
   ASSERT_TRUE(again.ok()) << again.status().ToString();
   auto rows = (*again)->ListDocuments();
@@ -264,10 +283,10 @@ TEST(StoreTest, NewerSchemaIsLeftUntouched) {
   TempDir dir;
   std::string db = dir.path() + "/skeletonlab.db";
   Sql(db, kSchemaV1);
-  Sql(db, "UPDATE meta SET value='4' WHERE key='schema_version'");
+  Sql(db, "UPDATE meta SET value='5' WHERE key='schema_version'");
   auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
   EXPECT_EQ(s.status().code(), StatusCode::kFailedPrecondition);
-  EXPECT_EQ(SchemaVersion(db), "4");
+  EXPECT_EQ(SchemaVersion(db), "5");
   // No column of version 2 was added.
   Sql(db, "INSERT INTO documents VALUES('d2', 'x', 'bob', 1, 1, 0, '', 0)");
 }

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <optional>
 #include <sstream>
 
@@ -105,11 +106,14 @@ std::string Anchor(const v1::Comment& c) {
 
 int RunComment(Context& ctx, const ParsedArgs& a) {
   const std::string& doc = a.positionals[0];
-  int actions = a.Has("edit") + a.Has("resolve") + a.Has("reopen") + a.Has("delete");
-  if (actions > 1) throw UsageError("comment: give one of --edit, --resolve, --reopen, --delete");
+  int actions =
+      a.Has("edit") + a.Has("resolve") + a.Has("reopen") + a.Has("delete") + a.Has("reply");
+  if (actions > 1)
+    throw UsageError("comment: give one of --reply, --edit, --resolve, --reopen, --delete");
   if (a.Has("node") && a.Has("branch")) throw UsageError("comment: give --node or --branch, not both");
   if (actions && (a.Has("node") || a.Has("branch")))
-    throw UsageError("comment: --node and --branch anchor a new comment only");
+    throw UsageError("comment: --node and --branch anchor a new comment only (a reply takes "
+                     "its thread's anchor)");
   Result<v1::Comment> r = Error::Make(grpc::StatusCode::INTERNAL, "no comment call");
   if (a.Has("delete")) {
     v1::DeleteCommentRequest req;
@@ -142,6 +146,7 @@ int RunComment(Context& ctx, const ParsedArgs& a) {
       v1::AddCommentRequest req;
       req.set_document(doc);
       req.set_text(a.Get("text"));
+      if (a.Has("reply")) req.set_reply_to(a.Get("reply"));
       if (a.Has("node")) req.set_node(ParseId(a.Get("node"), "--node"));
       if (a.Has("branch")) {
         auto [x, y] = ParseLink(a.Get("branch"), "--branch");
@@ -155,7 +160,9 @@ int RunComment(Context& ctx, const ParsedArgs& a) {
   if (ctx.json)
     PrintJson(ctx, CommentJson(*r));
   else
-    *ctx.out << "comment " << r->id() << " on " << Anchor(*r) << " by " << r->author()
+    *ctx.out << "comment " << r->id()
+             << (r->reply_to().empty() ? "" : " (a reply to " + r->reply_to() + ")") << " on "
+             << Anchor(*r) << " by " << r->author()
              << (r->resolved() ? " (resolved)" : "") << ": " << r->text() << "\n";
   return kExitOk;
 }
@@ -166,9 +173,25 @@ int RunComments(Context& ctx, const ParsedArgs& a) {
   req.set_include_resolved(a.Has("all"));
   auto r = ctx.client->ListComments(req, ctx.Call());
   if (!r.ok()) return Refused(ctx, r.error());
+  // Threads: each first comment with its replies, oldest first; a reply is
+  // listed with its thread (and only when the thread is).
+  std::vector<const v1::Comment*> roots;
+  std::map<std::string, std::vector<const v1::Comment*>> replies;
+  for (const v1::Comment& c : r->comments()) {
+    if (c.reply_to().empty())
+      roots.push_back(&c);
+    else
+      replies[c.reply_to()].push_back(&c);
+  }
   if (ctx.json) {
     Json list = Json::array();
-    for (const v1::Comment& c : r->comments()) list.push_back(CommentJson(c));
+    for (const v1::Comment* c : roots) {
+      Json j = CommentJson(*c);
+      Json rs = Json::array();
+      for (const v1::Comment* x : replies[c->id()]) rs.push_back(CommentJson(*x));
+      j["replies"] = std::move(rs);
+      list.push_back(std::move(j));
+    }
     PrintJson(ctx, Json{{"document", req.document()}, {"comments", list}});
     return kExitOk;
   }
@@ -177,9 +200,20 @@ int RunComments(Context& ctx, const ParsedArgs& a) {
     return kExitOk;
   }
   std::vector<std::vector<std::string>> rows;
-  for (const v1::Comment& c : r->comments())
-    rows.push_back({c.id(), c.author(), Anchor(c), c.resolved() ? "resolved" : "open",
-                    FormatTime(c.update_time_ms()), c.text()});
+  auto state = [](const v1::Comment& c) {
+    std::string s = c.resolved() ? "resolved" : "open";
+    if (c.resolved() && !c.resolved_by().empty()) s += " by " + c.resolved_by();
+    if (c.orphaned()) s += ", orphaned";
+    return s;
+  };
+  for (const v1::Comment* c : roots) {
+    rows.push_back({c->id(), c->author(),
+                    Anchor(*c) + (c->orphaned() ? " (gone)" : ""), state(*c),
+                    FormatTime(c->update_time_ms()), c->text()});
+    for (const v1::Comment* x : replies[c->id()])
+      rows.push_back({"  " + x->id(), x->author(), "reply to " + c->id(), "",
+                      FormatTime(x->update_time_ms()), x->text()});
+  }
   PrintTable(*ctx.out, {"ID", "AUTHOR", "ANCHOR", "STATE", "UPDATED", "TEXT"}, rows);
   return kExitOk;
 }
@@ -237,9 +271,10 @@ std::vector<CommandSpec> CollaborationCommands() {
                           {"undo", "", "undo your last selection change"},
                           {"redo", "", "redo it"}}),
                1, 1, RunSelect, nullptr});
-  c.push_back({"comment", "DOC [--node ID | --branch A-B] --text TEXT",
-               "add a review comment (or edit, resolve, reopen, delete one)", "",
+  c.push_back({"comment", "DOC [--node ID | --branch A-B | --reply COMMENT] --text TEXT",
+               "add a review comment or a reply (or edit, resolve, reopen, delete one)", "",
                WithHelp({{"node", "ID", "anchor the comment to a node"},
+                          {"reply", "COMMENT", "reply to COMMENT (joins its thread)"},
                           {"branch", "A-B", "anchor it to a branch"},
                           {"text", "TEXT", "the comment"},
                           {"edit", "COMMENT", "change the text of comment COMMENT"},

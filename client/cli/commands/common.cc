@@ -54,8 +54,9 @@ client::TransferCallback TransferProgress(ProgressPrinter* p, const std::string&
 void PrintImportHuman(Context& ctx, const v1::ImportDocumentResponse& r, const std::string& what) {
   const v1::Document& d = r.document();
   *ctx.out << what << " document " << d.id() << " \"" << d.name() << "\" at revision "
-           << d.revision() << ": " << d.nodes() << " nodes, " << d.links() << " links, "
-           << d.components() << (d.components() == 1 ? " component" : " components") << "\n";
+           << d.revision() << ": " << Plural(d.nodes(), "node", "nodes") << ", "
+           << Plural(d.links(), "link", "links") << ", "
+           << Plural(d.components(), "component", "components") << "\n";
   if (r.report().format() != v1::SKELETON_FORMAT_UNSPECIFIED)
     *ctx.out << "format: " << FormatName(r.report().format()) << "\n";
   if (!d.mesh().empty()) *ctx.out << "mesh: " << d.mesh() << "\n";

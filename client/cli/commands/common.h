@@ -30,13 +30,21 @@ bool IsFile(const std::string& path);
 std::optional<std::uint64_t> RevisionArg(const ParsedArgs& a, const std::string& name);
 
 // Progress of long operations on stderr: one updating line on a terminal,
-// a line per stage or tenth otherwise.
+// a line per stage or tenth otherwise; with --json, one JSON object per event
+// on a line of its own ({"progress": {"stage", "fraction", "message"}},
+// fraction null when unknown), so that stdout keeps the one result object.
 class ProgressPrinter {
  public:
   explicit ProgressPrinter(Context& ctx) : ctx_(ctx) {}
   ~ProgressPrinter() { Done(); }
 
   void Update(const std::string& stage, double fraction, const std::string& message) {
+    if (ctx_.json) {
+      Json p{{"stage", stage}, {"message", message}};
+      p["fraction"] = fraction < 0 ? Json(nullptr) : Json(fraction);
+      *ctx_.err << Json{{"progress", std::move(p)}}.dump() << "\n" << std::flush;
+      return;
+    }
     int tenth = fraction < 0 ? -1 : static_cast<int>(fraction * 10);
     std::string pct = fraction < 0 ? "" : " " + std::to_string(static_cast<int>(fraction * 100)) + "%";
     std::string text = stage + pct + (message.empty() ? "" : "  " + message);
@@ -83,5 +91,6 @@ std::vector<CommandSpec> MeshCommands();
 std::vector<CommandSpec> EditCommands();
 std::vector<CommandSpec> HistoryCommands();
 std::vector<CommandSpec> CollaborationCommands();
+std::vector<CommandSpec> ReviewCommands();
 
 }  // namespace skeletonlab::cli

@@ -91,8 +91,9 @@ int RunExport(Context& ctx, const ParsedArgs& a) {
                         {"bytes", r->data.size()}});
   } else {
     *ctx.out << "wrote " << path << " (" << FormatName(f) << ", revision " << r->report.revision()
-             << "): " << r->report.nodes() << " nodes, " << r->report.links() << " links, "
-             << r->data.size() << " bytes\n";
+             << "): " << Plural(r->report.nodes(), "node", "nodes") << ", "
+             << Plural(r->report.links(), "link", "links") << ", "
+             << Plural(r->data.size(), "byte", "bytes") << "\n";
     if (!lost.empty()) {
       std::string l;
       for (const auto& x : lost) l += (l.empty() ? "" : ", ") + x.get<std::string>();
@@ -220,10 +221,20 @@ int RunCheck(Context& ctx, const ParsedArgs& a) {
       {"rings", std::to_string(c.ring_branches())},
       {"components", std::to_string(c.components())},
       {"loops", std::to_string(c.loops())},
+      {"mesh", !c.mesh_attached() ? "none"
+               : c.mesh_closed()    ? "closed"
+                                    : "open: inside/outside is not defined"},
       {"nodes outside the mesh",
-       c.has_mesh() ? std::to_string(c.nodes_outside()) +
+       c.has_mesh()        ? std::to_string(c.nodes_outside()) +
                           (c.outside_nodes_size() ? " (" + ids(c.outside_nodes()) + ")" : "")
-                    : "- (no mesh)"},
+       : c.mesh_attached() ? "- (the mesh is open: inside/outside is not defined)"
+                           : "- (no mesh)"},
+      {"distance to the surface",
+       c.surface_distance_max() >= 0
+           ? "mean " + FormatNumber(c.surface_distance_mean()) + ", largest " +
+                 FormatNumber(c.surface_distance_max()) + " (node " +
+                 std::to_string(c.farthest_from_surface()) + ")"
+           : "- (no mesh)"},
       {"spurious candidates",
        std::to_string(c.spurious_candidates()) +
            (c.spurious_branches_size() ? " (" + links(c.spurious_branches()) + ")" : "")},
@@ -234,8 +245,12 @@ int RunCheck(Context& ctx, const ParsedArgs& a) {
       {"non-finite radii", std::to_string(c.non_finite_radii())},
       {"duplicate positions", std::to_string(c.duplicate_positions())},
       {"total length", FormatNumber(c.total_length())},
-      {"centeredness", c.has_mesh() && c.centeredness() >= 0 ? FormatNumber(c.centeredness())
-                                                             : "- (no mesh)"},
+      {"centeredness",
+       c.centeredness() >= 0
+           ? FormatNumber(c.centeredness()) + " (largest " + FormatNumber(c.max_centeredness()) +
+                 ", over " + Plural(c.centeredness_nodes(), "node", "nodes") + ")"
+       : c.mesh_attached() ? "- (no section of the mesh closes around a node)"
+                           : "- (no mesh)"},
       {"typed", c.typed() ? "yes" : "no (no node has an SWC type)"},
       {"somas", std::to_string(c.somas_size()) + (c.somas_size() ? " (" + ids(c.somas()) + ")" : "")},
   };

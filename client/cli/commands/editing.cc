@@ -46,6 +46,11 @@ int SendBatch(Context& ctx, const v1::ApplyCommandsRequest& req, bool long_runni
   if (!r.ok()) return Refused(ctx, r.error());
   if (ctx.json) {
     Json j{{"document", req.document()}, {"revision", r->revision()}, {"committed", r->committed()}};
+    // A dry run says which revision committing it now would make (null when
+    // it would change nothing).
+    if (req.validate_only())
+      j["would_be_revision"] =
+          r->would_be_revision() ? Json(r->would_be_revision()) : Json(nullptr);
     AddDeltaJson(r->delta(), &j);
     if (single && r->reports_size() == 1) j["report"] = ReportJson(r->reports(0));
     Json reports = Json::array();
@@ -64,9 +69,9 @@ int SendBatch(Context& ctx, const v1::ApplyCommandsRequest& req, bool long_runni
   }
   if (req.validate_only())
     *ctx.out << "dry run, nothing committed (the document stays at revision " << r->revision()
-             << (DeltaEmpty(r->delta()) ? std::string("; committing would change nothing")
-                                        : "; committing would make revision " +
-                                              std::to_string(r->revision() + 1))
+             << (r->would_be_revision() == 0 ? std::string("; committing would change nothing")
+                                             : "; committing would make revision " +
+                                                   std::to_string(r->would_be_revision()))
              << "): ";
   else if (!r->committed())
     *ctx.out << "nothing changed (revision " << r->revision() << "): ";
@@ -94,8 +99,9 @@ int SendBatch(Context& ctx, const v1::ApplyCommandsRequest& req, bool long_runni
       *ctx.out << "\n";
     }
     if (rep.kept_size())
-      *ctx.out << "  kept " << rep.kept_size()
-               << (rep.kept_size() == 1 ? " protected node: " : " protected nodes: ")
+      *ctx.out << "  kept " << Plural(rep.kept_size(), "node", "nodes")
+               << " as " << (rep.kept_size() == 1 ? "it was" : "they were")
+               << " (locked or of a protected type): "
                << IdList(std::vector<std::uint64_t>(rep.kept().begin(), rep.kept().end()), 30)
                << "\n";
   }

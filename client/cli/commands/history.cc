@@ -90,8 +90,8 @@ int RunWatch(Context& ctx, const ParsedArgs& a) {
   bool heartbeats = a.Has("heartbeats");
   std::vector<std::string> only;
   if (a.Has("only")) {
-    static const std::vector<std::string> kKinds = {"snapshot", "change", "presence", "comment",
-                                                    "heartbeat"};
+    static const std::vector<std::string> kKinds = {"snapshot", "change",    "presence",
+                                                    "comment",  "heartbeat", "review"};
     std::string list = a.Get("only");
     std::size_t i = 0;
     while (i <= list.size()) {
@@ -112,6 +112,7 @@ int RunWatch(Context& ctx, const ParsedArgs& a) {
                          : e.has_change()   ? "change"
                          : e.has_presence() ? "presence"
                          : e.has_comment()  ? "comment"
+                         : e.has_review()   ? "review"
                                             : "heartbeat";
       if (std::find(only.begin(), only.end(), kind) == only.end()) continue;
     }
@@ -151,7 +152,7 @@ std::vector<CommandSpec> HistoryCommands() {
                           {"count", "N", "stop after N events"},
                           {"heartbeats", "", "print heartbeats too"},
                           {"only", "KINDS",
-                           "only these events: snapshot, change, presence, comment, heartbeat "
+                           "only these events: snapshot, change, presence, comment, review, heartbeat "
                            "(comma-separated)"},
                           {"skeleton", "", "include the nodes and links in snapshots"}}),
                1, 1, RunWatch, nullptr});

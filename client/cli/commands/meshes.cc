@@ -100,7 +100,47 @@ int RunMeshDetach(Context& ctx, const ParsedArgs& a) {
   return kExitOk;
 }
 
+// The bounding box line of `mesh info`.
+void PrintBounds(Context& ctx, const v1::Mesh& m) {
+  auto v = [](const v1::Vec3& p) {
+    return "(" + FormatNumber(p.x()) + ", " + FormatNumber(p.y()) + ", " + FormatNumber(p.z()) + ")";
+  };
+  *ctx.out << "bounding box " << v(m.bounds_min()) << " to " << v(m.bounds_max()) << "\n";
+}
+
+// `mesh info FILE`: the server reads the file and describes it, storing
+// nothing.
+int RunMeshInfoFile(Context& ctx, const std::string& path) {
+  std::ifstream probe(path, std::ios::binary | std::ios::ate);
+  std::uint64_t size = static_cast<std::uint64_t>(std::max<std::streamoff>(0, probe.tellg()));
+  ProgressPrinter progress(ctx);
+  auto r = ctx.client->DescribeMeshFile(path, TransferProgress(&progress, "reading", size),
+                                        ctx.Call());
+  progress.Done();
+  if (!r.ok()) return Refused(ctx, r.error());
+  if (ctx.json) {
+    Json j = MeshJson(*r);
+    j["file"] = path;
+    j["stored"] = false;
+    PrintJson(ctx, j);
+    return kExitOk;
+  }
+  *ctx.out << path << ": " << r->vertices() << " vertices, " << r->faces() << " triangles, "
+           << r->components() << (r->components() == 1 ? " component, " : " components, ")
+           << (r->closed() ? "closed" : "open") << ", "
+           << (r->manifold() ? "manifold" : "non-manifold") << "\n";
+  PrintBounds(ctx, *r);
+  if (!r->closed())
+    *ctx.out << "the mesh is open: inside/outside is not defined, so what needs them (extract, "
+                "fix-external, align-to-mesh) refuses it; it can still be attached, shown and "
+                "checked against\n";
+  *ctx.out << "not stored (mesh upload or mesh attach stores it, as mesh " << r->id() << ")\n";
+  return kExitOk;
+}
+
 int RunMeshInfo(Context& ctx, const ParsedArgs& a) {
+  if (!a.Has("document") && a.positionals.size() == 1 && IsFile(a.positionals[0]))
+    return RunMeshInfoFile(ctx, a.positionals[0]);
   v1::GetMeshRequest req;
   if (a.Has("document"))
     req.set_document(a.Get("document"));
@@ -109,7 +149,14 @@ int RunMeshInfo(Context& ctx, const ParsedArgs& a) {
   if (!a.positionals.empty()) req.set_mesh(a.positionals[0]);
   auto r = ctx.client->GetMesh(req, ctx.Call());
   if (!r.ok()) return Refused(ctx, r.error());
-  PrintMesh(ctx, *r);
+  if (ctx.json) {
+    Json j = MeshJson(*r);
+    j["stored"] = true;
+    PrintJson(ctx, j);
+  } else {
+    PrintMeshHuman(ctx, *r);
+    PrintBounds(ctx, *r);
+  }
   return kExitOk;
 }
 
@@ -161,7 +208,11 @@ std::vector<CommandSpec> MeshCommands() {
                "", WithHelp({}), 2, 2, RunMeshAttach, nullptr});
   c.push_back({"mesh detach", "DOC", "detach a document's mesh", "", WithHelp({}), 1, 1,
                RunMeshDetach, nullptr});
-  c.push_back({"mesh info", "[MESH]", "a stored mesh's description", "",
+  c.push_back({"mesh info", "[MESH|FILE]",
+               "a mesh's description: a stored mesh, or a local mesh file (read by the server, "
+               "not stored)",
+               "Triangles, components, closed, manifold and the bounding box. A FILE is sent to "
+               "the server, which reads and describes it without storing it.",
                WithHelp({{"document", "DOC", "the mesh attached to DOC"}}), 0, 1, RunMeshInfo,
                nullptr});
   c.push_back({"extract", "MESHFILE", "a new document from a mesh by mean-curvature-flow skeletonization",

@@ -8,6 +8,7 @@
 #include <CGAL/Simple_cartesian.h>
 #include <CGAL/Surface_mesh.h>
 
+#include <algorithm>
 #include <cmath>
 #include <exception>
 #include <numbers>
@@ -64,6 +65,20 @@ StatusOr<SurfaceMesh> ToSurfaceMesh(const TriangleMesh& part) {
   return sm;
 }
 
+// How far a component's contraction has come (ExtractProgress::fraction):
+// the area variation falls from about 1 to area_variation_factor, roughly
+// geometrically, so its logarithm measures the way done; the iteration cap
+// bounds it from below. Below 1 until the last step.
+double ContractionFraction(int iteration, const ExtractParams& params, double variation) {
+  double by_count = params.max_iterations > 0
+                        ? static_cast<double>(iteration) / params.max_iterations
+                        : 0.0;
+  double by_area = 0;
+  if (params.area_variation_factor > 0 && params.area_variation_factor < 1 && variation > 0)
+    by_area = std::log(std::min(1.0, variation)) / std::log(params.area_variation_factor);
+  return std::clamp(std::max(by_count, by_area), 0.0, 0.99);
+}
+
 // One component: contraction steps until the area stops changing, then the
 // curve. Appends its nodes and links to `out` (ids continue from out).
 Status ExtractComponent(const TriangleMesh& part, const ExtractParams& params, std::size_t index,
@@ -86,6 +101,7 @@ Status ExtractComponent(const TriangleMesh& part, const ExtractParams& params, s
     return Status::InvalidArgument("a mesh component has no area").WithReason("EMPTY_MESH");
   // The loop of CGAL's contract_until_convergence, one step at a time.
   double last_area = 0;
+  double fraction = 0;
   *iterations = 0;
   *converged = false;
   while (true) {
@@ -105,6 +121,9 @@ Status ExtractComponent(const TriangleMesh& part, const ExtractParams& params, s
       p.max_iterations = params.max_iterations;
       p.area_ratio = area / original_area;
       p.area_variation = variation;
+      fraction = std::max(fraction, ContractionFraction(*iterations, params, variation));
+      p.fraction = fraction;
+      p.overall = (static_cast<double>(index) + fraction) / static_cast<double>(std::max<std::size_t>(1, count));
       progress(p);
     }
     if (variation < params.area_variation_factor) {

@@ -27,8 +27,10 @@ StatusOr<OpResult> RunCommand(const BatchCommand& command, const Skeleton& s) {
   }
 }
 
-Status CommandError(std::size_t index, const Status& error) {
-  Status out(error.code(), "command " + std::to_string(index) + ": " + error.message());
+Status CommandError(std::size_t index, std::size_t count, const Status& error) {
+  if (count <= 1) return error;
+  Status out(error.code(), "command " + std::to_string(index + 1) + " of " +
+                               std::to_string(count) + ": " + error.message());
   out.WithReason(error.reason()).WithNodes(error.nodes());
   return std::move(out).WithLine(error.line());
 }
@@ -50,7 +52,7 @@ StatusOr<BatchResult> RunBatch(Skeleton* working, std::span<const BatchCommand> 
     Status st = r.ok() ? Apply(r->edit, working) : r.status();
     if (!st.ok()) {
       rollback();
-      return CommandError(i, st);
+      return CommandError(i, commands.size(), st);
     }
     applied.push_back(std::move(r->edit));
     result.reports.push_back(std::move(r->report));

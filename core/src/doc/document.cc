@@ -213,16 +213,16 @@ StatusOr<BatchCommit> Document::CommitBatch(std::string_view user,
   if (commands.size() == 1) {
     // Nothing to apply tentatively: compute, then check or commit.
     StatusOr<OpResult> r = RunCommand(commands[0], skeleton_);
-    if (!r.ok()) return CommandError(0, r.status());
+    if (!r.ok()) return r.status();
     out.reports.push_back(std::move(r->report));
     if (validate_only) {
       Status st = CheckApplicable(skeleton_, r->edit);
-      if (!st.ok()) return CommandError(0, st);
+      if (!st.ok()) return st;
       out.edit = std::move(r->edit);
       return out;
     }
     StatusOr<std::uint64_t> committed = Commit(user, r->edit, op, merge_key);
-    if (!committed.ok()) return CommandError(0, committed.status());
+    if (!committed.ok()) return committed.status();
     out.revision = *committed;
     out.committed = true;
     out.edit = std::move(r->edit);

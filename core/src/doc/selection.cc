@@ -60,8 +60,18 @@ Status RequireKnownNodes(const Skeleton& s, const std::vector<NodeId>& ids) {
 StatusOr<std::vector<Branch>> RequireBranches(const Skeleton& s, const std::vector<Link>& refs) {
   std::vector<NodeId> unknown;
   std::string names;
+  std::vector<Branch> out;
+  std::unordered_set<Link, LinkHash> seen;
   for (const Link& r : refs) {
-    if (r.a != r.b && s.HasLink(r.a, r.b)) continue;
+    // A link of the branch or its two ends (BranchByName).
+    StatusOr<Branch> b = s.Contains(r.a) && s.Contains(r.b)
+                             ? BranchByName(s, r)
+                             : StatusOr<Branch>(Status::NotFound("no such node"));
+    if (b.ok()) {
+      if (seen.insert(b->Reference()).second) out.push_back(std::move(b).value());
+      continue;
+    }
+    if (b.status().reason() == "AMBIGUOUS_BRANCH") return b.status();
     unknown.push_back(r.a);
     unknown.push_back(r.b);
     if (!names.empty()) names += ", ";
@@ -70,16 +80,9 @@ StatusOr<std::vector<Branch>> RequireBranches(const Skeleton& s, const std::vect
   if (!unknown.empty()) {
     std::sort(unknown.begin(), unknown.end());
     unknown.erase(std::unique(unknown.begin(), unknown.end()), unknown.end());
-    return Status::NotFound("no branch has link " + names)
+    return Status::NotFound("no branch has link " + names + " or ends there")
         .WithReason("UNKNOWN_BRANCH")
         .WithNodes(unknown);
-  }
-  std::vector<Branch> out;
-  std::unordered_set<Link, LinkHash> seen;
-  for (const Link& r : refs) {
-    StatusOr<Branch> b = BranchOf(s, r.a, r.b);
-    if (!b.ok()) return b.status();
-    if (seen.insert(b->Reference()).second) out.push_back(std::move(b).value());
   }
   return out;
 }

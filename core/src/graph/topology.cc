@@ -53,6 +53,33 @@ StatusOr<Branch> BranchOf(const Skeleton& s, NodeId a, NodeId b) {
   return internal::WalkBranch(s, a, b);
 }
 
+StatusOr<Branch> BranchByName(const Skeleton& s, Link name) {
+  if (s.HasLink(name.a, name.b)) return internal::WalkBranch(s, name.a, name.b);
+  std::vector<Branch> found;
+  if (name.a != name.b && s.Degree(name.a) != 2 && s.Degree(name.b) != 2)
+    for (NodeId next : s.Neighbors(name.a)) {
+      Branch b = internal::BranchFromEnd(s, name.a, next);
+      if ((b.front() == name.a && b.back() == name.b) ||
+          (b.front() == name.b && b.back() == name.a))
+        found.push_back(std::move(b));
+    }
+  if (found.size() == 1) return std::move(found.front());
+  if (found.size() > 1) {
+    std::string names;
+    for (const Branch& b : found) names += (names.empty() ? "" : ", ") + ToString(b.Reference());
+    return Status::InvalidArgument("nodes " + ToString(name.a) + " and " + ToString(name.b) +
+                                   " are the ends of " + std::to_string(found.size()) +
+                                   " branches: name one by a link of it (" + names + ")")
+        .WithReason("AMBIGUOUS_BRANCH")
+        .WithNodes({name.a, name.b});
+  }
+  return Status::NotFound("no branch " + ToString(name.a) + "-" + ToString(name.b) + ": nodes " +
+                          ToString(name.a) + " and " + ToString(name.b) +
+                          " are neither linked nor the two ends of a branch")
+      .WithReason("UNKNOWN_BRANCH")
+      .WithNodes({name.a, name.b});
+}
+
 std::vector<Branch> Branches(const Skeleton& s) {
   std::vector<Branch> out;
   std::unordered_map<NodeId, bool> joint_seen;  // joints already inside a branch

@@ -6,6 +6,8 @@
 #include <queue>
 #include <string>
 
+#include "skeletonlab/text/counted.h"
+
 namespace skeletonlab {
 namespace {
 
@@ -220,9 +222,10 @@ Status CheckClosedManifold(const TriangleMesh& mesh) {
         .WithReason("EMPTY_MESH");
   if (!info.manifold)
     return Status::FailedPrecondition(
-               "the mesh is not manifold: " + std::to_string(info.non_manifold_edges) +
-               " edges with more than two faces, " + std::to_string(info.non_manifold_vertices) +
-               " vertices where separate sheets meet")
+               "the mesh is not manifold: " +
+               Counted(info.non_manifold_edges, "edge", "edges") + " with more than two faces, " +
+               Counted(info.non_manifold_vertices, "vertex", "vertices") +
+               " where separate sheets meet")
         .WithReason("MESH_NOT_MANIFOLD");
   if (!info.closed)
     return Status::FailedPrecondition(

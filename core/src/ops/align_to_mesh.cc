@@ -7,6 +7,7 @@
 #include <cmath>
 
 #include "skeletonlab/edit/edit_builder.h"
+#include "skeletonlab/text/counted.h"
 
 namespace skeletonlab::ops {
 namespace {
@@ -179,7 +180,7 @@ StatusOr<OpResult> AlignToMesh(const Skeleton& s, const AlignToMeshParams& p,
   OpResult out;
   out.edit = b.Finish();
   double angle = std::acos(std::clamp((best_rotation.trace() - 1) / 2, -1.0, 1.0));
-  out.report.summary = "aligned " + std::to_string(nodes.size()) + " nodes to the mesh; " +
+  out.report.summary = "aligned " + Counted(nodes.size(), "node", "nodes") + " to the mesh; " +
                        std::to_string(best_inside) + " inside it";
   out.report.values = {{"scale", scale},
                        {"rotation_angle", angle},

@@ -1,5 +1,6 @@
 #include "ops/branch_util.h"
 
+#include <algorithm>
 #include <set>
 #include <string>
 
@@ -186,16 +187,37 @@ ProtectedRemoval PlanProtectedRemoval(const EditBuilder& b, const Branch& branch
 
 Status ProtectedRefusal(const EditBuilder& b, std::span<const NodeId> blocked, const char* what) {
   std::vector<NodeId> ids(blocked.begin(), blocked.end());
-  const bool locked = std::any_of(ids.begin(), ids.end(), [&](NodeId id) { return b.Get(id).locked; });
-  const bool one = ids.size() == 1;
-  std::string message = std::string(what) + " would remove or move " + (one ? "node " : "nodes ") +
-                        JoinIds(ids) + ", which " + (one ? "is " : "are ");
+  // Locked nodes and nodes of a protected type are named apart: each has its
+  // own way out.
+  std::vector<NodeId> locked_ids, typed_ids;
+  std::vector<std::uint32_t> types;
+  for (NodeId id : ids) {
+    const Node& n = b.Get(id);
+    if (n.locked) {
+      locked_ids.push_back(id);
+    } else {
+      typed_ids.push_back(id);
+      types.push_back(n.type);
+    }
+  }
+  std::sort(types.begin(), types.end());
+  types.erase(std::unique(types.begin(), types.end()), types.end());
+  const bool locked = !locked_ids.empty();
+  auto nodes = [](const std::vector<NodeId>& v) {
+    return std::string(v.size() == 1 ? "node " : "nodes ") + JoinIds(v);
+  };
+  std::string message = std::string(what) + " would remove or move ";
   if (locked)
-    message += "locked (unlock first)";
-  else
-    message += std::string(one ? "a " : "") + "protected type" + (one ? "" : "s") +
-               " (type " + std::to_string(b.Get(ids.front()).type) +
-               "; pass protect_types without it to allow this)";
+    message += nodes(locked_ids) + ", which " + (locked_ids.size() == 1 ? "is" : "are") +
+               " locked (unlock first)";
+  if (!typed_ids.empty()) {
+    std::string list;
+    for (std::uint32_t t : types) list += (list.empty() ? "" : ", ") + std::to_string(t);
+    message += std::string(locked ? ", and " : "") + nodes(typed_ids) + ", of protected " +
+               (types.size() == 1 ? "type " : "types ") + list +
+               " (leave " + (types.size() == 1 ? "that type" : "those types") +
+               " out of the protected types to allow this)";
+  }
   return Status::FailedPrecondition(message)
       .WithReason(locked ? "NODE_LOCKED" : "NODE_PROTECTED")
       .WithNodes(std::move(ids));

@@ -236,6 +236,19 @@ StatusOr<CheckReport> Check(const Skeleton& s, const CheckParams& p,
   if (r.mesh_closed)
     for (NodeId id : ids)
       if (!surface.IsInside(s.Get(id).position)) r.outside_nodes.push_back(id);
+  if (!ids.empty()) {
+    double sum = 0;
+    r.surface_distance_max = -1;
+    for (NodeId id : ids) {
+      double d = surface.Closest(s.Get(id).position).distance;
+      sum += d;
+      if (d > r.surface_distance_max) {
+        r.surface_distance_max = d;
+        r.farthest_from_surface = id;
+      }
+    }
+    r.surface_distance_mean = sum / static_cast<double>(ids.size());
+  }
   if (!p.centeredness) return r;
 
   mesh_internal::PositionOf position = [&s](NodeId n) -> const Vec3& { return s.Get(n).position; };

@@ -68,13 +68,7 @@ Status RequireLinked(const Skeleton& s, NodeId a, NodeId b) {
 StatusOr<Branch> RequireBranch(const Skeleton& s, Link reference) {
   std::vector<NodeId> both{reference.a, reference.b};
   SKL_RETURN_IF_ERROR(RequireNodes(s, both));
-  if (!s.HasLink(reference.a, reference.b))
-    return Status::NotFound("no branch " + ToString(reference) + ": nodes " +
-                            ToString(reference.a) + " and " + ToString(reference.b) +
-                            " are not linked")
-        .WithReason("UNKNOWN_BRANCH")
-        .WithNodes({reference.a, reference.b});
-  return BranchOf(s, reference);
+  return BranchByName(s, reference);
 }
 
 Status RequireFinite(const Vec3& v, const char* what) {

@@ -66,7 +66,7 @@ StatusOr<Clipboard> Copy(const Skeleton& s, const CopyParams& p) {
 
 Status ValidateClipboard(const Clipboard& c) {
   if (c.nodes.empty())
-    return Status::InvalidArgument("the clipboard is empty").WithReason("EMPTY_CLIPBOARD");
+    return Status::InvalidArgument("the clipboard is empty").WithReason("CLIPBOARD_EMPTY");
   std::unordered_map<NodeId, std::vector<NodeId>> adjacency;
   for (const Node& n : c.nodes) {
     if (!adjacency.try_emplace(n.id).second)

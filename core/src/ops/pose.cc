@@ -15,10 +15,10 @@ StatusOr<OpResult> Pose(const Skeleton& s, const PoseParams& p) {
   const Node& chosen = s.Get(id);
   const std::size_t degree = s.Degree(id);
   if (!(degree == 1 || (degree == 2 && chosen.articulation)))
-    return Status::FailedPrecondition("node " + ToString(id) + " is a " +
-                                      (degree == 2   ? "joint without the articulation flag"
-                                       : degree == 0 ? "isolated node"
-                                                     : "branching node") +
+    return Status::FailedPrecondition("node " + ToString(id) + " is " +
+                                      (degree == 2   ? "a joint without the articulation flag"
+                                       : degree == 0 ? "an isolated node"
+                                                     : "a branching node") +
                                       ": pose needs an articulation or a leaf")
         .WithReason("NOT_ARTICULATION_OR_LEAF")
         .WithNodes({id});

@@ -14,8 +14,10 @@ StatusOr<OpResult> Prune(const Skeleton& s, const PruneParams& p) {
   const std::string name = ToString(branch.Reference());
   if (branch.kind != BranchKind::kLeafEnding)
     return Status::FailedPrecondition("branch " + name + " is " +
-                                      std::string(BranchKindName(branch.kind)) +
-                                      ", not leaf-ending: it has no leaf to prune")
+                                      (branch.kind == BranchKind::kInternal ? "an internal"
+                                       : branch.kind == BranchKind::kRing   ? "a ring"
+                                                                            : "a looping") +
+                                      " branch, not a leaf-ending one: it has no leaf to prune")
         .WithReason("NOT_LEAF_ENDING")
         .WithNodes({branch.front(), branch.back()});
   const bool front_leaf = s.Degree(branch.front()) == 1;

@@ -14,6 +14,8 @@
 #include "skeletonlab/edit/edit_builder.h"
 #include "skeletonlab/graph/topology.h"
 #include "skeletonlab/ops/common.h"
+#include "skeletonlab/interrupt.h"
+#include "skeletonlab/progress.h"
 
 namespace skeletonlab::ops {
 namespace {
@@ -328,7 +330,22 @@ StatusOr<OpResult> Recenter(const Skeleton& s, const RecenterParams& p,
     // Step 1: every selected, unprotected node that still has answers, from
     // the positions of the previous pass (all at once).
     std::vector<std::pair<NodeId, Answer>> answers;
-    for (NodeId id : selected) {
+    for (std::size_t i = 0; i < selected.size(); ++i) {
+      const NodeId id = selected[i];
+      // Each node costs ray casts or plane sections: poll for cancellation
+      // at every one, and report progress every 64 nodes. A pass of a fixed
+      // count is 1 / passes of the way; converging passes each cover half of
+      // what is left, so the figure moves and never goes back.
+      PollInterruptNow();
+      if (i % 64 == 0 && ProgressWanted()) {
+        const double within = static_cast<double>(i) / static_cast<double>(selected.size());
+        const double done =
+            until_converged
+                ? 1.0 - std::pow(0.5, pass) * (1.0 - 0.5 * within)
+                : (static_cast<double>(pass) + within) / static_cast<double>(passes);
+        ReportProgress(done, "pass " + std::to_string(pass + 1) + ", node " +
+                                 std::to_string(i) + " of " + std::to_string(selected.size()));
+      }
       if (protected_nodes.count(id) || no_answer.count(id)) continue;
       std::optional<Answer> a = work.Solve(id);
       if (a) {

@@ -11,6 +11,7 @@
 #include "skeletonlab/algo/spurious.h"
 #include "skeletonlab/edit/edit_builder.h"
 #include "skeletonlab/ops/common.h"
+#include "skeletonlab/text/counted.h"
 
 namespace skeletonlab::ops {
 
@@ -134,7 +135,7 @@ StatusOr<OpResult> RemoveSpurious(const Skeleton& s, const RemoveSpuriousParams&
   out.report.branches = removed;
   out.report.summary = "removed " + std::to_string(removed.size()) + " spurious branch" +
                        (removed.size() == 1 ? "" : "es") + " (" +
-                       std::to_string(out.edit.removed_nodes.size()) + " nodes)";
+                       Counted(out.edit.removed_nodes.size(), "node", "nodes") + ")";
   out.report.values = {{"removed_branches", double(removed.size())},
                        {"removed_nodes", double(out.edit.removed_nodes.size())}};
   return out;

@@ -46,7 +46,9 @@ StatusOr<OpResult> SetRadius(const Skeleton& s, const SetRadiusParams& p) {
     b.SetRadius(id, r);
   }
   if (!non_finite.empty())
-    return Status::InvalidArgument("the radius of " + JoinIds(non_finite) + " would not be finite")
+    return Status::InvalidArgument("the radius of " +
+                                   std::string(non_finite.size() == 1 ? "node " : "nodes ") +
+                                   JoinIds(non_finite) + " would not be finite")
         .WithReason("NON_FINITE")
         .WithNodes(non_finite);
   if (!negative.empty())

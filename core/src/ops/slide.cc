@@ -4,6 +4,7 @@
 
 #include "skeletonlab/edit/edit_builder.h"
 #include "skeletonlab/ops/common.h"
+#include "skeletonlab/text/counted.h"
 
 namespace skeletonlab::ops {
 
@@ -16,7 +17,7 @@ StatusOr<OpResult> Slide(const Skeleton& s, const SlideParams& p) {
   SKL_RETURN_IF_ERROR(RequireNodes(s, std::span<const NodeId>(&p.joint, 1)));
   if (s.Degree(p.joint) != 2)
     return Status::FailedPrecondition("node " + ToString(p.joint) + " is not a joint (it has " +
-                                      std::to_string(s.Degree(p.joint)) + " links)")
+                                      Counted(s.Degree(p.joint), "link", "links") + ")")
         .WithReason("NOT_A_JOINT")
         .WithNodes({p.joint});
   std::span<const NodeId> nb = s.Neighbors(p.joint);

@@ -59,7 +59,9 @@ StatusOr<OpResult> TransformAll(const Skeleton& s, const TransformAllParams& p) 
         .WithNodes(overflow);
   }
   out.edit = b.Finish();
-  out.report.summary = "transformed all " + std::to_string(s.NodeCount()) + " nodes";
+  out.report.summary = s.NodeCount() == 1 ? std::string("transformed the only node")
+                                           : "transformed all " + std::to_string(s.NodeCount()) +
+                                                 " nodes";
   out.report.values = {{"moved_nodes", double(out.edit.changed_nodes.size())},
                        {"pivot_x", pivot.x()},
                        {"pivot_y", pivot.y()},

@@ -49,13 +49,24 @@ void ExpectRadiiFromSurface(const Skeleton& s, const TriangleMesh& mesh) {
 TEST(ExtractTest, ElephantHasThreeLoops) {
   TriangleMesh mesh = Load("elephant.off");
   int calls = 0, last_iteration = 0;
+  std::vector<double> fractions;
   auto start = std::chrono::steady_clock::now();
   StatusOr<ExtractResult> r = ExtractSkeleton(mesh, ExtractParams{}, [&](const ExtractProgress& p) {
     ++calls;
     EXPECT_EQ(p.iteration, last_iteration + 1);
     last_iteration = p.iteration;
     EXPECT_EQ(p.components, 1u);
+    fractions.push_back(p.fraction);
+    EXPECT_DOUBLE_EQ(p.overall, p.fraction);  // one component
   });
+  // Progress that moves: never backwards, below 1, and most of the way when
+  // the contraction converges (far fewer steps than the 500-step cap, so the
+  // step count alone would stay under 10%).
+  ASSERT_GE(fractions.size(), 3u);
+  for (std::size_t i = 1; i < fractions.size(); ++i) EXPECT_GE(fractions[i], fractions[i - 1]);
+  EXPECT_LT(fractions.back(), 1.0);
+  EXPECT_GT(fractions.back(), 0.8);
+  EXPECT_GT(fractions[fractions.size() / 2], 0.1);
   ASSERT_OK(r);
   double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
   const Skeleton& s = r->skeleton;

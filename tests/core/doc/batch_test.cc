@@ -89,7 +89,7 @@ TEST(BatchTest, AFailingCommandRollsEverythingBack) {
     std::vector<BatchCommand> cmds = {AddLeaf(N(3)), MoveNewest(Vec3(1, 0, 0)), bad, AddLeaf(N(0))};
     StatusOr<BatchResult> r = RunBatch(&s, cmds);
     ASSERT_FALSE(r.ok());
-    EXPECT_THAT(r.status().message(), HasSubstr("command 2: "));
+    EXPECT_THAT(r.status().message(), HasSubstr("command 3 of 4: "));
     EXPECT_TRUE(s == original) << Skeleton::Describe(original, s);
   }
 }
@@ -101,7 +101,10 @@ TEST(BatchTest, ErrorsKeepTheirDetails) {
   EXPECT_CODE(st, kFailedPrecondition);
   EXPECT_EQ(st.reason(), "NOT_A_JOINT");
   EXPECT_EQ(st.nodes(), std::vector<NodeId>{N(0)});
-  EXPECT_EQ(st.message(), "command 1: not a joint");
+  EXPECT_EQ(st.message(), "command 2 of 2: not a joint");
+  // A single command's error is its own: no "command 1 of 1".
+  std::vector<BatchCommand> one = {Fail()};
+  EXPECT_EQ(ToStatus(RunBatch(&s, one)).message(), "not a joint");
   std::vector<BatchCommand> throws = {Throw()};
   EXPECT_CODE(RunBatch(&s, throws), kInternal);
   EXPECT_CODE(RunBatch(&s, std::span<const BatchCommand>()), kInvalidArgument);

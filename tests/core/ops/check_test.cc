@@ -152,6 +152,27 @@ TEST(CheckTest, WithAMeshOutsideNodesAndCenteredness) {
   EXPECT_FALSE(r->mesh_closed);
   EXPECT_TRUE(r->outside_nodes.empty());
   EXPECT_NEAR(r->max_centeredness, expected, 1e-9);
+  // Distances to the open tube's wall: 2 on the axis, 1.5 for node 3 (0.5
+  // off the axis); node 6 (z = 11) is beyond the open end, whose rim is at
+  // distance sqrt(1 + 4) from it. The largest is node 6's.
+  EXPECT_TRUE(r->has_mesh);
+  EXPECT_EQ(r->farthest_from_surface, NodeId{6});
+  EXPECT_NEAR(r->surface_distance_max, std::sqrt(5.0), 1e-2);
+  EXPECT_NEAR(r->surface_distance_mean, (5 * 2.0 + 1.5 + std::sqrt(5.0)) / 7, 1e-2);
+}
+
+TEST(CheckTest, SurfaceDistancesNeedAMesh) {
+  StatusOr<CheckReport> r = Check(MakeChain(4), CheckParams{}, nullptr);
+  ASSERT_OK(r);
+  EXPECT_FALSE(r->has_mesh);
+  EXPECT_EQ(r->surface_distance_mean, -1);
+  EXPECT_EQ(r->surface_distance_max, -1);
+  // A mesh but no node: nothing measured, and no division by zero.
+  CylinderSurface cylinder(Vec3(0, 0, 0), Vec3(0, 0, 10), 2.0);
+  r = Check(Skeleton(), CheckParams{}, &cylinder);
+  ASSERT_OK(r);
+  EXPECT_TRUE(r->has_mesh);
+  EXPECT_EQ(r->surface_distance_mean, -1);
 }
 
 }  // namespace

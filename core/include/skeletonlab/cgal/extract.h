@@ -65,6 +65,15 @@ struct ExtractProgress {
   int max_iterations = 0;
   double area_ratio = 1;      // meso-skeleton area / original area of the component
   double area_variation = 1;  // |area change of the last step| / original area
+  // Estimated fraction of the component's contraction done, in [0, 1), never
+  // decreasing: the larger of iteration / max_iterations and how far the area
+  // variation has fallen towards the convergence threshold on a log scale
+  // (log variation / log area_variation_factor), the criterion that ends the
+  // contraction; each component's first event starts from that component's 0.
+  double fraction = 0;
+  // The whole extraction's estimated fraction: (component + fraction) /
+  // components.
+  double overall = 0;
 };
 
 using ExtractProgressCallback = std::function<void(const ExtractProgress&)>;

@@ -59,7 +59,9 @@ StatusOr<BatchResult> RunBatch(Skeleton* working, std::span<const BatchCommand> 
 // would move, resize or remove a locked node (CheckLocks), else its own result.
 StatusOr<OpResult> RunCommand(const BatchCommand& command, const Skeleton& s);
 
-// Prefixes "command i: " to a command's error, keeping its details.
-Status CommandError(std::size_t index, const Status& error);
+// A command's error in a batch of `count`, keeping its details: prefixed
+// "command i of n: " (counting from 1) when the batch has several commands;
+// unchanged for a single command, whose caller knows which one it sent.
+Status CommandError(std::size_t index, std::size_t count, const Status& error);
 
 }  // namespace skeletonlab

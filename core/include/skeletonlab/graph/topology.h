@@ -61,6 +61,13 @@ struct Branch {
 StatusOr<Branch> BranchOf(const Skeleton& s, NodeId a, NodeId b);
 inline StatusOr<Branch> BranchOf(const Skeleton& s, Link l) { return BranchOf(s, l.a, l.b); }
 
+// The branch a user names "a-b": the branch with link a-b, or else the branch
+// whose two ends are a and b. NOT_FOUND (UNKNOWN_BRANCH) when it is neither;
+// INVALID_ARGUMENT (AMBIGUOUS_BRANCH, naming each by its reference) for two
+// ends that several parallel branches share. REQUIRES: a and b exist.
+// O(branch length), times a's degree for ends.
+StatusOr<Branch> BranchByName(const Skeleton& s, Link name);
+
 // Every branch exactly once, ordered by reference link. O(n + m log m).
 std::vector<Branch> Branches(const Skeleton& s);
 

@@ -12,8 +12,10 @@
 // 3.1); zero and non-finite radii; duplicate positions (nodes closer than
 // duplicate_tolerance x the skeleton's bounding-box diagonal to a node of
 // smaller id).
-// With a mesh: the nodes outside it (closed meshes only) and the centeredness
-// figure: for every joint and leaf, the distance from the node to the area
+// With a mesh, closed or open: the distance from every node's centre to the
+// nearest point of the surface (mean, largest, and the node where it is
+// largest); the nodes outside it (closed meshes only: inside and outside are
+// not defined for an open or non-manifold mesh); and the centeredness figure: for every joint and leaf, the distance from the node to the area
 // centroid of the nearest closed component of the section by its plane P_i
 // (recenter's planes), divided by that section's equivalent radius
 // sqrt(area / pi); reported as the mean and the maximum over the nodes where
@@ -72,8 +74,14 @@ struct CheckReport {
   std::vector<NodeId> components_with_several_somas;
 
   bool has_mesh = false;
-  bool mesh_closed = false;           // nodes_outside is meaningful only then
+  bool mesh_closed = false;           // outside_nodes is meaningful only then
   std::vector<NodeId> outside_nodes;  // increasing ids
+  // Distance from node centres to the surface, model units; -1 when not
+  // measured (no mesh or no node). farthest_from_surface is the node of the
+  // largest distance (the smallest id among equals).
+  double surface_distance_mean = -1;
+  double surface_distance_max = -1;
+  NodeId farthest_from_surface{0};
   // Mean and maximum relative off-centre distance; -1 when not measured.
   double centeredness = -1;
   double max_centeredness = -1;

@@ -21,7 +21,11 @@ Status RequireDistinctNonEmpty(std::span<const NodeId> ids, const char* what);
 Status RequireDistinctPair(NodeId a, NodeId b, const char* what);
 // NOT_FOUND for missing nodes, FAILED_PRECONDITION (NOT_LINKED) when not linked.
 Status RequireLinked(const Skeleton& s, NodeId a, NodeId b);
-// The branch named by `reference` (any of its links), or NOT_FOUND.
+// The branch named by `reference`: any of its links, or its two ends (a
+// branch between two non-joints). NOT_FOUND (UNKNOWN_BRANCH) when it is
+// neither; INVALID_ARGUMENT (AMBIGUOUS_BRANCH, naming each by its reference)
+// for two ends that several parallel branches share. O(branch length), times
+// the first end's degree for ends.
 StatusOr<Branch> RequireBranch(const Skeleton& s, Link reference);
 // INVALID_ARGUMENT when not finite (named `what` in the message).
 Status RequireFinite(const Vec3& v, const char* what);
