@@ -1,7 +1,7 @@
 # Writes the FileDescriptorSet DESC (protoc --include_source_info output) as
-# a C++ array (CXX) and as a Python module (PY, optional), so that the
-# programs can read the .proto files' comments at run time.
-# Usage: cmake -DDESC=api.desc -DCXX=out.cc [-DPY=out.py] -P embed_descriptor.cmake
+# a C++ array (CXX), so that the programs can read the .proto files' comments
+# at run time (the Python package's copy: client/python/generate_proto.py).
+# Usage: cmake -DDESC=api.desc -DCXX=out.cc -P embed_descriptor.cmake
 file(READ ${DESC} hex HEX)
 string(LENGTH "${hex}" n)
 math(EXPR size "${n} / 2")
@@ -13,11 +13,3 @@ file(WRITE ${CXX}
   "extern const unsigned long kSkeletonlabApiDescriptorSetSize;\n"
   "const unsigned char kSkeletonlabApiDescriptorSet[] = {\n${bytes}\n0};\n"
   "const unsigned long kSkeletonlabApiDescriptorSetSize = ${size};\n")
-if(PY)
-  get_filename_component(dir ${PY} DIRECTORY)
-  file(MAKE_DIRECTORY ${dir})
-  file(WRITE ${PY}
-    "# Generated from the .proto files by embed_descriptor.cmake: their\n"
-    "# FileDescriptorSet with comments, read by skeletonlab.catalog.\n"
-    "DESCRIPTOR_SET = bytes.fromhex(\"${hex}\")\n")
-endif()

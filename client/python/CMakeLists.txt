@@ -1,11 +1,48 @@
 # The Python package skeletonlab: the hand-written modules are copied next to
-# the generated stubs (skeletonlab._proto.v1, see proto/CMakeLists.txt) in the
-# build tree's python/ folder, so PYTHONPATH=BUILD/python works without
-# installing; `cmake --install BUILD --component python` installs the package
-# into /usr/bin/python3's site-packages.
+# the generated stubs (the private subpackage skeletonlab._proto) in the build
+# tree's python/ folder, so PYTHONPATH=BUILD/python works without installing;
+# `cmake --install BUILD --component python` installs the package into
+# /usr/bin/python3's site-packages. The package also installs on its own
+# (pyproject.toml, setup.py: `pip install client/python`); both builds make
+# the stubs with the same script, generate_proto.py.
 if(NOT SKELETONLAB_BUILD_PYTHON)
   return()
 endif()
+
+# The stubs: skeletonlab/_proto/v1/*_pb2.py and *_pb2_grpc.py, and
+# skeletonlab/_proto/api_descriptor.py (the descriptor set with the .proto
+# comments that skeletonlab.catalog reads).
+find_program(SKELETONLAB_GRPC_PYTHON_PLUGIN grpc_python_plugin REQUIRED)
+# The distribution's interpreter (the one that has python3-grpcio), else any:
+# the generator needs the standard library only.
+find_program(SKELETONLAB_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+if(SKELETONLAB_PYTHON3)
+  set(_generator_python ${SKELETONLAB_PYTHON3})
+else()
+  find_package(Python3 3.7 REQUIRED COMPONENTS Interpreter)
+  set(_generator_python ${Python3_EXECUTABLE})
+endif()
+set(SKELETONLAB_PYTHON_DIR ${CMAKE_BINARY_DIR}/python CACHE INTERNAL "")
+set(_proto_out ${SKELETONLAB_PYTHON_DIR}/skeletonlab/_proto)
+set(_proto_py ${_proto_out}/__init__.py ${_proto_out}/v1/__init__.py
+              ${_proto_out}/api_descriptor.py)
+set(_proto_deps)
+foreach(p ${SKELETONLAB_PROTO_SOURCES})
+  get_filename_component(base ${p} NAME_WE)
+  list(APPEND _proto_py ${_proto_out}/v1/${base}_pb2.py ${_proto_out}/v1/${base}_pb2_grpc.py)
+  list(APPEND _proto_deps ${PROJECT_SOURCE_DIR}/proto/${p})
+endforeach()
+add_custom_command(
+  OUTPUT ${_proto_py}
+  COMMAND ${_generator_python} ${CMAKE_CURRENT_SOURCE_DIR}/generate_proto.py
+    --proto-dir ${PROJECT_SOURCE_DIR}/proto
+    --out ${_proto_out}
+    --protoc $<TARGET_FILE:protobuf::protoc>
+    --grpc-python-plugin ${SKELETONLAB_GRPC_PYTHON_PLUGIN}
+  DEPENDS ${_proto_deps} ${CMAKE_CURRENT_SOURCE_DIR}/generate_proto.py
+  COMMENT "protoc (Python) skeletonlab._proto"
+  VERBATIM)
+add_custom_target(skeletonlab_python_stubs ALL DEPENDS ${_proto_py})
 
 set(SKELETONLAB_PYTHON_MODULES
   skeletonlab/__init__.py
@@ -33,8 +70,7 @@ add_custom_target(skeletonlab_python ALL DEPENDS ${_copied})
 add_dependencies(skeletonlab_python skeletonlab_python_stubs)
 
 # Where `cmake --install` puts the package: the first site-packages directory
-# of the distribution's interpreter (the one that has python3-grpcio).
-find_program(SKELETONLAB_PYTHON3 NAMES python3 PATHS /usr/bin NO_DEFAULT_PATH)
+# of the distribution's interpreter.
 if(SKELETONLAB_PYTHON3 AND NOT SKELETONLAB_PYTHON_INSTALL_DIR)
   execute_process(
     COMMAND ${SKELETONLAB_PYTHON3} -c "import site; print(site.getsitepackages()[0])"

@@ -70,8 +70,20 @@ def test_share_roles(auth_server):
     err, r = cli.refused(*bob, "apply", doc, "remove", "--nodes", "5", code="PERMISSION_DENIED")
     assert "owner" in r.err  # says whom to ask
     assert cli.ok(*bob, "comment", doc, "--node", "5", "--text", "why this leaf?")["author"] == "bob"
+    # A viewer reviews and copies: both are reads, and neither makes a revision.
+    rev = cli.ok(*alice, "info", doc)["revision"]
+    assert cli.ok(*bob, "review", "mark", doc, "--nodes", "5")["marked"] == [5]
+    j = cli.ok(*bob, "apply", doc, "copy", "--nodes", "4,5", "--source", "4")
+    assert j["committed"] is False and j["revision"] == rev
+    assert cli.ok(*alice, "info", doc)["revision"] == rev
+    # The hint on someone else's comment says who may edit it.
+    c = cli.ok(*alice, "comment", doc, "--node", "4", "--text", "alice's note")
+    err, r = cli.refused(*bob, "comment", doc, "--edit", c["id"], "--text", "x",
+                         code="PERMISSION_DENIED")
+    assert err["reason"] == "NOT_AUTHOR" and "only a comment's author can edit it" in r.err
     # Only the owner shares.
-    cli.refused(*bob, "share", doc, "carol", "viewer", code="PERMISSION_DENIED")
+    err, r = cli.refused(*bob, "share", doc, "carol", "viewer", code="PERMISSION_DENIED")
+    assert "only the document's owner can share or delete it" in r.err
 
     j = cli.ok(*alice, "share", doc, "bob", "editor")
     assert j["shares"] == [{"user": "bob", "role": "editor"}]

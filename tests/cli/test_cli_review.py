@@ -183,3 +183,17 @@ def test_comment_threads_resolver_and_orphans(cli):
     err, _ = cli.refused("comment", doc, "--delete", c["id"], user="alice",
                          code="FAILED_PRECONDITION")
     assert err["reason"] == "HAS_REPLIES"
+
+
+def test_the_clipboard_survives_a_restart(tmp_path):
+    server = ServerProcess().start()
+    try:
+        cli = Cli(server.address, str(tmp_path))
+        doc = doc_of(cli)
+        cli.ok("apply", doc, "copy", "--nodes", "4,5,6", "--source", "4")
+        server.stop()
+        server.start()
+        j = cli.ok("apply", doc, "paste", "--destination", "0")
+        assert len(j["added"]) == 2  # 5 and 6 again; 4 merges into 0
+    finally:
+        server.cleanup()

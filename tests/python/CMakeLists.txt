@@ -9,12 +9,17 @@ endif()
 set(SKELETONLAB_PYTHON_TESTS
   test_annotations
   test_api
+  test_arrays
+  test_check_report
   test_collaboration
   test_connection
   test_examples
   test_mesh
   test_operations
+  test_package
   test_replica
+  test_review
+  test_swc
 )
 
 foreach(t ${SKELETONLAB_PYTHON_TESTS})
@@ -24,5 +29,5 @@ foreach(t ${SKELETONLAB_PYTHON_TESTS})
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties(python.${t} PROPERTIES
     TIMEOUT 900
-    ENVIRONMENT "PYTHONPATH=${SKELETONLAB_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;SKELETONLAB_SERVER_BIN=$<TARGET_FILE:skeletonlab-server>;SKELETONLAB_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data;SKELETONLAB_EXAMPLES=${PROJECT_SOURCE_DIR}/client/python/examples")
+    ENVIRONMENT "PYTHONPATH=${SKELETONLAB_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;SKELETONLAB_SERVER_BIN=$<TARGET_FILE:skeletonlab-server>;SKELETONLAB_TEST_DATA=${PROJECT_SOURCE_DIR}/tests/data;SKELETONLAB_EXAMPLES=${PROJECT_SOURCE_DIR}/client/python/examples;SKELETONLAB_PYTHON_DIR=${SKELETONLAB_PYTHON_DIR}")
 endforeach()

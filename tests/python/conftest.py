@@ -5,6 +5,7 @@ Environment (set by tests/python/CMakeLists.txt through CTest):
     SKELETONLAB_SERVER_BIN  the skeletonlab-server executable
     SKELETONLAB_TEST_DATA   the repository's tests/data folder
     SKELETONLAB_EXAMPLES    client/python/examples
+    SKELETONLAB_PYTHON_DIR  the build tree's python/ folder (the package built by CMake)
     PYTHONPATH              the build tree's python/ folder
 """
 

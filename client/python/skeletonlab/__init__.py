@@ -10,10 +10,13 @@
     doc.export("dino-clean.skel")
 
 A :class:`Document` keeps a replica of the skeleton (``doc.nodes``,
-``doc.links``) current through the server's change feed; every operation is a
-method returning an :class:`OpResult`; refusals raise exceptions named after
-the gRPC status code (``skeletonlab.FailedPrecondition``, ...) carrying the
-reason, the offending nodes, the file line and undo conflicts.
+``doc.links``, and as NumPy arrays ``doc.positions``, ``doc.radii``,
+``doc.node_ids``, ``doc.link_array`` when NumPy is installed) current through
+the server's change feed; every operation is a method returning an
+:class:`OpResult`; ``doc.to_swc()`` and ``client.from_swc(text)`` go to and
+from SWC text; refusals raise exceptions named after the gRPC status code
+(``skeletonlab.FailedPrecondition``, ...) carrying the reason, the offending
+nodes, the file line and undo conflicts.
 """
 
 from skeletonlab.client import DEFAULT_ADDRESS, Client, connect
@@ -28,7 +31,9 @@ from skeletonlab.model import (FORMATS, NODE_TYPES, AxisAngle, ChangeEvent, Chec
                                HeartbeatEvent, ImportRepair, ImportReport, Kinds, LinkSet,
                                Mesh, MeshData, Node, OpResult, Presence, PresenceEvent,
                                Progress, Quaternion, Report, RestoreResult, Revision,
-                               Selection, SkeletonState, SnapshotEvent, UndoResult, Vec3)
+                               NextUnreviewed, ReviewCoverage, ReviewEvent, ReviewStatus,
+                               Selection, SkeletonState, SnapshotEvent, StaleReviews,
+                               UndoResult, Vec3)
 
 __version__ = "0.1.0"
 
@@ -41,6 +46,7 @@ __all__ = [
     "ImportReport", "ExportReport", "Mesh", "MeshData", "CheckReport", "Selection",
     "Presence", "Comment", "Revision", "Progress", "SkeletonState", "LinkSet",
     "SnapshotEvent", "ChangeEvent", "PresenceEvent", "CommentEvent", "HeartbeatEvent",
+    "ReviewEvent", "ReviewStatus", "ReviewCoverage", "StaleReviews", "NextUnreviewed",
     # errors
     "Error", "Conflict", "Cancelled", "Unknown", "InvalidArgument", "DeadlineExceeded",
     "NotFound", "AlreadyExists", "PermissionDenied", "ResourceExhausted",

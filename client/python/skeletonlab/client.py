@@ -271,6 +271,22 @@ class Client:
         return self._open(DocumentInfo.from_proto(resp.document), live,
                           ImportReport.from_proto(resp.report))
 
+    def from_swc(self, text, name: Optional[str] = None, live: bool = True) -> Document:
+        """Creates a document from SWC text (a str, or bytes) through the
+        server's SWC import: ids, types, positions, radii and parents, and
+        the header comments, are kept (``doc.import_report`` lists what was
+        repaired or dropped). `name` defaults to "untitled". InvalidArgument
+        with ``.line`` for malformed text (nothing is created). The way there
+        is :meth:`Document.to_swc`."""
+        if isinstance(text, str):
+            data = text.encode("utf-8")
+        elif isinstance(text, (bytes, bytearray, memoryview)):
+            data = bytes(text)
+        else:
+            raise bad_parameter(f"SWC text is a str or bytes, got {type(text).__name__}")
+        name = name or "untitled"
+        return self.import_bytes(data, f"{name}.swc", format="swc", name=name, live=live)
+
     def delete(self, document_id: str) -> None:
         """Deletes a document with its history (owner only: PermissionDenied)."""
         self._call(self._documents.DeleteDocument,

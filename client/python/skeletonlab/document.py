@@ -23,8 +23,8 @@ from skeletonlab._proto.v1 import meshes_pb2
 from skeletonlab._proto.v1 import types_pb2
 from skeletonlab.errors import bad_parameter
 from skeletonlab.model import (CheckReport, Comment, Delta, DocumentInfo, ExportReport,
-                               ImportReport, Mesh, OpResult, Presence,
-                               RestoreResult, Revision, Selection, SkeletonState,
+                               ImportReport, Mesh, NextUnreviewed, OpResult, Presence,
+                               RestoreResult, ReviewStatus, Revision, Selection, SkeletonState,
                                UndoResult, enum_value, event_from_proto, format_name,
                                format_value, link_to_proto, node_ids, node_type,
                                read_revision, skeleton_from_proto)
@@ -117,8 +117,47 @@ class Document(Operations):
         return self.live().state().links
 
     def snapshot(self) -> SkeletonState:
-        """The replica's nodes, links and revision, consistent with each other."""
+        """The replica's nodes, links and revision, consistent with each other
+        (and its NumPy arrays: ``snapshot().positions``, ...)."""
         return self.live().state()
+
+    # The replica as NumPy arrays. Each property reads the replica's current
+    # revision; to have several arrays surely from one revision while others
+    # edit, take ``s = doc.snapshot()`` once and read ``s.positions``,
+    # ``s.radii``, ... from it.
+
+    @property
+    def node_ids(self):
+        """The replica's node ids, increasing: a NumPy array of n uint64, the
+        row order of :attr:`positions` and :attr:`radii` (ImportError without
+        NumPy)."""
+        return self.snapshot().node_ids
+
+    @property
+    def positions(self):
+        """The replica's node positions: an n x 3 float64 NumPy array, rows in
+        the order of :attr:`node_ids` (read-only; ImportError without NumPy)."""
+        return self.snapshot().positions
+
+    @property
+    def radii(self):
+        """The replica's node radii: a NumPy array of n float64 in the order
+        of :attr:`node_ids` (read-only; ImportError without NumPy)."""
+        return self.snapshot().radii
+
+    @property
+    def link_array(self):
+        """The replica's links: an m x 2 uint64 NumPy array of node ids
+        (a, b), a < b, rows sorted (read-only; ImportError without NumPy)."""
+        return self.snapshot().link_array
+
+    @property
+    def link_rows(self):
+        """The replica's links as row numbers into :attr:`positions` and
+        :attr:`radii`: an m x 2 int64 NumPy array in the order of
+        :attr:`link_array` (``doc.positions[doc.link_rows]`` gives the
+        segments' ends)."""
+        return self.snapshot().link_rows
 
     def live(self, timeout: float = 30.0) -> Replica:
         """Starts the replica if needed (waiting for its first snapshot) and
@@ -359,8 +398,19 @@ class Document(Operations):
 
     # ------------------------------------------------------------ comments
 
-    def comment(self, text: str, node: Optional[int] = None, branch=None) -> Comment:
-        """Adds a review comment on a node, a branch, or (neither) the document."""
+    def comment(self, text: str, node: Optional[int] = None, branch=None,
+                reply_to=None) -> Comment:
+        """Adds a review comment on a node, a branch (any link of it, (a, b)
+        or "a-b"), or (neither) the document; or, with `reply_to` (a Comment
+        or its id), a reply in that comment's thread.
+
+        A reply takes its thread's anchor and joins the thread of the comment
+        it answers (its ``reply_to`` is the thread's first comment, also when
+        answering a reply), so it gives no `node` or `branch`: the server
+        refuses one that does with InvalidArgument, reason ANCHORED_REPLY.
+        NotFound UNKNOWN_COMMENT for a `reply_to` that does not exist,
+        UNKNOWN_NODE or UNKNOWN_BRANCH for a missing anchor.
+        """
         req = collaboration_pb2.AddCommentRequest(document=self.id, text=text)
         if node is not None and branch is not None:
             raise bad_parameter("a comment is anchored to a node or a branch, not both")
@@ -368,12 +418,22 @@ class Document(Operations):
             req.node = node_ids([node])[0]
         if branch is not None:
             link_to_proto(branch, req.branch)
+        if reply_to is not None:
+            req.reply_to = _comment_id(reply_to, "reply_to")
         return Comment.from_proto(self._client._call(self._client._collaboration.AddComment, req))
 
-    def comments(self, include_resolved: bool = False) -> List[Comment]:
-        """The document's comments (open ones, or all with include_resolved)."""
+    def comments(self, include_resolved: bool = False,
+                 author: Optional[str] = None) -> List[Comment]:
+        """The document's comments, oldest first: the open ones, or all with
+        `include_resolved`; only those written by `author` when given.
+        Replies are listed like other comments (``c.reply_to`` names their
+        thread)."""
         req = collaboration_pb2.ListCommentsRequest(document=self.id,
                                                     include_resolved=include_resolved)
+        if author is not None:
+            if not isinstance(author, str) or not author:
+                raise bad_parameter(f"author is a user name, got {author!r}")
+            req.author = author
         resp = self._client._call(self._client._collaboration.ListComments, req)
         return [Comment.from_proto(c) for c in resp.comments]
 
@@ -393,10 +453,92 @@ class Document(Operations):
             self._client._call(self._client._collaboration.ResolveComment, req))
 
     def delete_comment(self, comment) -> None:
-        """Deletes a comment."""
+        """Deletes a comment (its author or the document's owner).
+        FailedPrecondition HAS_REPLIES for a thread's first comment while it
+        has replies: delete those first."""
         req = collaboration_pb2.DeleteCommentRequest(document=self.id,
                                                      comment=_comment_id(comment))
         self._client._call(self._client._collaboration.DeleteComment, req)
+
+    # ------------------------------------------------------------ review
+
+    def review(self, nodes=None, branch=None, all: bool = False) -> ReviewStatus:
+        """Marks nodes reviewed by the caller at the current revision and
+        returns the ReviewStatus after the change (its ``changed`` lists the
+        nodes whose mark this call made or renewed).
+
+        Exactly one target: `nodes` (node ids), `branch` (every node of a
+        branch, named by any of its links or by its two end nodes: (a, b) or
+        "a-b"), or `all` (every node); anything else raises InvalidArgument
+        BAD_PARAMETER before anything is sent. Unknown nodes or branches:
+        NotFound (UNKNOWN_NODE, with ``err.nodes``).
+
+        A mark is an annotation, like a comment: it makes no revision (and
+        no undo step), so reviewing never moves an editor's
+        expected_revision. It goes stale when a later revision changes the
+        node's position, radius, type, tags or links, or removes it (locking
+        and the articulation flag do not); marking the node again makes it
+        fresh. Watchers see a ReviewEvent. Any user who may comment may
+        review, a viewer too.
+        """
+        req = self._review_request(nodes, branch, all, "review")
+        return ReviewStatus.from_proto(
+            self._client._call(self._client._collaboration.MarkReviewed, req))
+
+    def clear_review(self, nodes=None, branch=None, all: bool = False) -> ReviewStatus:
+        """Removes the caller's own review marks and returns the ReviewStatus
+        after the change (``changed``: the nodes that had a mark). One
+        target, as for :meth:`review`: `nodes` (ids of removed nodes too, to
+        drop their stale marks), `branch`, or `all` (every mark of the
+        caller, on nodes that are gone too)."""
+        req = self._review_request(nodes, branch, all, "clear_review")
+        return ReviewStatus.from_proto(
+            self._client._call(self._client._collaboration.ClearReview, req))
+
+    def _review_request(self, nodes, branch, all, what):
+        if not isinstance(all, bool):
+            raise bad_parameter(f"all is True or False, got {all!r}")
+        ids = node_ids(nodes) if nodes is not None else None
+        if nodes is not None and not ids:
+            raise bad_parameter(f"{what}: nodes is empty; give node ids, a branch, or all=True")
+        targets = (ids is not None) + (branch is not None) + all
+        if targets != 1:
+            raise bad_parameter(
+                f"{what} takes exactly one target, nodes=, branch= or all=True; got "
+                + ("none" if targets == 0 else "several"))
+        req = collaboration_pb2.ReviewRequest(document=self.id, all=all)
+        if ids:
+            req.nodes.extend(ids)
+        if branch is not None:
+            link_to_proto(branch, req.branch)
+        return req
+
+    def review_status(self) -> ReviewStatus:
+        """Every user's review coverage (``status.coverage``: {user:
+        fraction}), the team's (``status.any``: the fraction of nodes with a
+        fresh mark of anyone) and the stale marks (``status.stale``: who
+        changed which reviewed nodes at which revision)."""
+        req = collaboration_pb2.ReviewStatusRequest(document=self.id)
+        return ReviewStatus.from_proto(
+            self._client._call(self._client._collaboration.GetReviewStatus, req))
+
+    def next_unreviewed(self, team: bool = False) -> Optional[NextUnreviewed]:
+        """The next branch to review: the first branch, in a stable order (by
+        canonical reference), with nodes the caller has no fresh mark on (with
+        `team`: that nobody has a fresh mark on), then the isolated nodes.
+
+        Returns a NextUnreviewed (``branch`` as (a, b), or None for an
+        isolated node; ``nodes``, those not covered, in branch order;
+        ``remaining``, how many branches are left, this one included), or
+        None when every node is covered, so that a loop reads
+        ``while (n := doc.next_unreviewed()) is not None: ...;
+        doc.review(branch=n.branch)``.
+        """
+        if not isinstance(team, bool):
+            raise bad_parameter(f"team is True or False, got {team!r}")
+        req = collaboration_pb2.NextUnreviewedRequest(document=self.id, team=team)
+        return NextUnreviewed.from_proto(
+            self._client._call(self._client._collaboration.NextUnreviewed, req))
 
     # ------------------------------------------------------------ feed
 
@@ -404,8 +546,10 @@ class Document(Operations):
               heartbeats: bool = False) -> "Watch":
         """The change feed as an iterator of events: a SnapshotEvent first
         (or, from a retained `from_revision`, the missed ChangeEvents), then
-        every ChangeEvent, PresenceEvent and CommentEvent in order
-        (HeartbeatEvents too with `heartbeats`). Use it as a context manager
+        every ChangeEvent, PresenceEvent, CommentEvent and ReviewEvent in
+        order (HeartbeatEvents too with `heartbeats`); ``event.kind`` is
+        "snapshot", "change", "presence", "comment", "review" or
+        "heartbeat". Use it as a context manager
         or call ``close()`` to stop; the caller appears in the presence while
         it is open."""
         req = documents_pb2.WatchRequest(id=self.id, from_revision=int(from_revision),
@@ -439,6 +583,16 @@ class Document(Operations):
         chunks = []
         report = self._export(format_value(format, required=True), revision, chunks.append)
         return b"".join(chunks), ExportReport(None, *report)
+
+    def to_swc(self, revision: Optional[int] = None) -> str:
+        """The document (current or a past revision) as SWC text, made by the
+        server's SWC export: every node with its id, type, position, radius
+        and parent, and the header comments the document came with. What
+        SWC cannot hold (tags, locks, the name) is left out; the report of
+        ``export_bytes("swc")`` lists it. The way back is
+        :meth:`Client.from_swc`."""
+        data, _ = self.export_bytes("swc", revision)
+        return data.decode("utf-8")
 
     def _export(self, fmt, revision, write):
         req = documents_pb2.ExportDocumentRequest(id=self.id, format=fmt,
@@ -499,8 +653,12 @@ class Document(Operations):
         self._client.delete(self.id)
 
 
-def _comment_id(comment) -> str:
-    return comment.id if isinstance(comment, Comment) else str(comment)
+def _comment_id(comment, what: str = "comment") -> str:
+    if isinstance(comment, Comment):
+        return comment.id
+    if not isinstance(comment, str) or not comment:
+        raise bad_parameter(f"{what} is a Comment or a comment id, got {comment!r}")
+    return comment
 
 
 class Batch(Operations):

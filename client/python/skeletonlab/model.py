@@ -13,6 +13,7 @@ a tuple ``(a, b)`` with ``a < b``.
 import collections.abc
 import dataclasses
 import datetime
+import functools
 import math
 import os
 import types as _types
@@ -31,6 +32,7 @@ __all__ = [
     "Selection", "Presence", "Comment", "Revision", "Progress",
     "SkeletonState", "LinkSet", "SnapshotEvent", "ChangeEvent",
     "PresenceEvent", "CommentEvent", "HeartbeatEvent", "FORMATS", "NODE_TYPES",
+    "ReviewCoverage", "StaleReviews", "ReviewStatus", "NextUnreviewed", "ReviewEvent",
 ]
 
 Link = Tuple[int, int]
@@ -520,12 +522,17 @@ class OpResult:
         committed: False for validate_only and for an empty delta.
         delta: the (composed) Delta.
         reports: one Report per command, in order.
+        would_be_revision: with validate_only, the revision that committing
+            the same operations now would make (``revision + 1``), or 0 when
+            their delta is empty and they would make none; 0 for a call
+            without validate_only.
     """
 
     revision: int
     committed: bool
     delta: Delta
     reports: List[Report]
+    would_be_revision: int = 0
 
     @property
     def report(self) -> Optional[Report]:
@@ -562,7 +569,7 @@ class OpResult:
     def from_proto(cls, r) -> "OpResult":
         """Converts the API message (private to the package)."""
         return cls(r.revision, r.committed, Delta.from_proto(r.delta),
-                   [Report.from_proto(x) for x in r.reports])
+                   [Report.from_proto(x) for x in r.reports], r.would_be_revision)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -732,12 +739,34 @@ class MeshData:
     faces: List[Tuple[int, int, int]]
 
 
-@dataclasses.dataclass(frozen=True)
+#: What a check says instead of counting nodes outside an open mesh.
+OPEN_MESH_NOTE = "the mesh is open: inside/outside is not defined"
+
+
+@dataclasses.dataclass(frozen=True, repr=False)
 class CheckReport:
     """The quality report of a document; field names as in the API.
 
-    Mesh-based figures (nodes_outside, centeredness) are meaningful only
-    when has_mesh is true; centeredness is -1 without a mesh.
+    The mesh: ``mesh_attached`` says whether the document has a mesh, open
+    or closed, and ``mesh_closed`` whether it is closed (watertight);
+    ``has_mesh`` is both at once. Inside and outside are defined for a
+    closed mesh only: ``nodes_outside`` and ``outside_nodes`` are computed
+    only when has_mesh is true, and are 0 and [] otherwise, which does not
+    mean that every node is inside (``str(report)`` and ``repr(report)`` say
+    "the mesh is open: inside/outside is not defined"). The distances to the
+    surface and the centeredness are computed with any mesh.
+
+    ``surface_distance_mean`` and ``surface_distance_max`` are the mean and
+    the largest distance from a node's centre to the nearest point of the
+    mesh surface (model units), ``farthest_from_surface`` the node where it
+    is largest; -1, -1 and 0 without a mesh or without nodes.
+
+    ``centeredness`` is the mean, over the ``centeredness_nodes`` joints and
+    leaves whose plane cuts a closed section of the mesh, of the node's
+    distance from the section's area centroid divided by the section's
+    equivalent radius (0 perfectly centred, 1 at the surface of a round
+    tube); ``max_centeredness`` is the largest value. Both are -1 without a
+    mesh or when no section closes.
 
     ``typed`` says whether any node has an SWC type; ``somas`` lists the
     somas (connected groups of type-1 nodes, each by its node of largest
@@ -772,6 +801,13 @@ class CheckReport:
     somas: List[int] = dataclasses.field(default_factory=list)
     components_without_soma: List[int] = dataclasses.field(default_factory=list)
     components_with_several_somas: List[int] = dataclasses.field(default_factory=list)
+    mesh_attached: bool = False
+    mesh_closed: bool = False
+    surface_distance_mean: float = -1.0
+    surface_distance_max: float = -1.0
+    farthest_from_surface: int = 0
+    centeredness_nodes: int = 0
+    max_centeredness: float = -1.0
 
     @classmethod
     def from_proto(cls, r) -> "CheckReport":
@@ -784,11 +820,114 @@ class CheckReport:
                    r.intersecting_leaf_balls, list(r.intersecting_leaves), r.zero_radii,
                    r.non_finite_radii, r.duplicate_positions, r.total_length, r.centeredness,
                    r.typed, list(r.somas), list(r.components_without_soma),
-                   list(r.components_with_several_somas))
+                   list(r.components_with_several_somas),
+                   # has_mesh (a closed mesh) implies both, from any server.
+                   r.mesh_attached or r.has_mesh, r.mesh_closed or r.has_mesh,
+                   r.surface_distance_mean, r.surface_distance_max,
+                   r.farthest_from_surface, r.centeredness_nodes, r.max_centeredness)
 
     def to_dict(self) -> dict:
         """The report as plain JSON-ready values."""
         return dataclasses.asdict(self)
+
+    @property
+    def mesh_state(self) -> str:
+        """"none", "closed" or "open" (an open or non-manifold mesh)."""
+        if not self.mesh_attached:
+            return "none"
+        return "closed" if self.mesh_closed else "open"
+
+    def _outside(self) -> str:
+        if self.has_mesh:
+            listed = _id_list(self.outside_nodes)
+            return f"{self.nodes_outside}" + (f" ({listed})" if listed else "")
+        return f"- ({OPEN_MESH_NOTE})" if self.mesh_attached else "- (no mesh)"
+
+    def _surface(self) -> str:
+        if self.surface_distance_max < 0:
+            return "- (no mesh)"
+        return (f"mean {self.surface_distance_mean:.6g}, largest "
+                f"{self.surface_distance_max:.6g} (node {self.farthest_from_surface})")
+
+    def _centeredness(self) -> str:
+        if self.centeredness >= 0:
+            nodes = self.centeredness_nodes
+            return (f"{self.centeredness:.6g} (largest {self.max_centeredness:.6g}, over "
+                    f"{_count(nodes, 'node')})")
+        return ("- (no section of the mesh closes around a node)" if self.mesh_attached
+                else "- (no mesh)")
+
+    def __str__(self) -> str:
+        k = self.kinds
+        spurious = ", ".join(f"{a}-{b}" for a, b in self.spurious_branches[:10])
+        if len(self.spurious_branches) > 10:
+            spurious += ", ..."
+        leaves = _id_list(self.intersecting_leaves)
+
+        def finding(ids):
+            if not self.typed:
+                return "- (untyped)"
+            listed = _id_list(ids)
+            return f"{len(ids)}" + (f" ({listed})" if listed else "")
+
+        mesh = {"none": "none", "closed": "closed",
+                "open": "open: inside/outside is not defined"}[self.mesh_state]
+        rows = [
+            ("revision", self.revision), ("nodes", self.nodes), ("links", self.links),
+            ("leaves", k.leaf), ("joints", k.joint), ("branching nodes", k.branching),
+            ("articulations", k.articulation), ("isolated nodes", k.isolated),
+            ("leaf-ending branches", self.leaf_ending_branches),
+            ("internal branches", self.internal_branches),
+            ("looping branches", self.looping_branches), ("rings", self.ring_branches),
+            ("components", self.components), ("loops", self.loops),
+            ("mesh", mesh),
+            ("nodes outside the mesh", self._outside()),
+            ("distance to the surface", self._surface()),
+            ("spurious candidates",
+             f"{self.spurious_candidates}" + (f" ({spurious})" if spurious else "")),
+            ("intersecting leaf balls",
+             f"{self.intersecting_leaf_balls}" + (f" ({leaves})" if leaves else "")),
+            ("zero radii", self.zero_radii), ("non-finite radii", self.non_finite_radii),
+            ("duplicate positions", self.duplicate_positions),
+            ("total length", f"{self.total_length:.6g}"),
+            ("centeredness", self._centeredness()),
+            ("typed", "yes" if self.typed else "no (no node has an SWC type)"),
+            ("somas", f"{len(self.somas)}" + (f" ({_id_list(self.somas)})" if self.somas else "")),
+            ("components without soma", finding(self.components_without_soma)),
+            ("components with several somas", finding(self.components_with_several_somas)),
+        ]
+        width = max(len(name) for name, _ in rows)
+        return "\n".join(f"{name:<{width}}  {value}" for name, value in rows)
+
+    def __repr__(self) -> str:
+        parts = [f"revision {self.revision}: {_count(self.nodes, 'node')}, "
+                 f"{_count(self.links, 'link')}, {_count(self.components, 'component')}, "
+                 f"{_count(self.loops, 'loop')}"]
+        if self.mesh_state == "none":
+            parts.append("no mesh")
+        elif self.mesh_state == "open":
+            parts.append(OPEN_MESH_NOTE)
+        else:
+            parts.append(f"closed mesh, {_count(self.nodes_outside, 'node')} outside")
+        if self.surface_distance_max >= 0:
+            parts.append(f"surface distance mean {self.surface_distance_mean:.6g}, largest "
+                         f"{self.surface_distance_max:.6g} at node {self.farthest_from_surface}")
+        if self.centeredness >= 0:
+            parts.append(f"centeredness {self.centeredness:.6g} over "
+                         f"{_count(self.centeredness_nodes, 'node')}")
+        parts.append(f"{_count(self.spurious_candidates, 'spurious candidate')}")
+        return f"<CheckReport {'; '.join(parts)}>"
+
+
+def _count(n: int, word: str) -> str:
+    """"1 node", "3 nodes"."""
+    return f"{n} {word}{'' if n == 1 else 's'}"
+
+
+def _id_list(ids, limit: int = 10) -> str:
+    """At most `limit` ids joined by ", " (then "...")."""
+    text = ", ".join(str(i) for i in ids[:limit])
+    return text + (", ..." if len(ids) > limit else "")
 
 
 @dataclasses.dataclass(frozen=True)
@@ -826,7 +965,20 @@ class Presence:
 class Comment:
     """A review comment, anchored to a node, a branch or (neither) the
     document. ``position`` is the anchor's position when the comment was made
-    or last anchored (kept when the node is deleted)."""
+    or last anchored (kept when the node is deleted).
+
+    Attributes:
+        resolved_by: the user who resolved it, None while it is open
+            (reopening clears it).
+        resolved_time_ms: when it was resolved, 0 while it is open
+            (:attr:`resolved_time` as a datetime).
+        reply_to: for a reply, the id of its thread's first comment (a reply
+            to a reply joins the same thread); None for a thread's first
+            comment. A reply has the anchor of its thread.
+        orphaned: its node is gone (removed by a later revision): the comment
+            keeps its node id and last position, and is anchored again when
+            the node comes back (an undo of the removal).
+    """
 
     id: str
     author: str
@@ -838,6 +990,20 @@ class Comment:
     create_time_ms: int
     update_time_ms: int
     revision: int
+    resolved_by: Optional[str] = None
+    resolved_time_ms: int = 0
+    reply_to: Optional[str] = None
+    orphaned: bool = False
+
+    @property
+    def resolved_time(self) -> Optional[datetime.datetime]:
+        """When it was resolved (UTC), None while it is open."""
+        return _time(self.resolved_time_ms) if self.resolved_time_ms else None
+
+    @property
+    def is_reply(self) -> bool:
+        """True for a reply (``reply_to`` is set)."""
+        return self.reply_to is not None
 
     @classmethod
     def from_proto(cls, c) -> "Comment":
@@ -846,7 +1012,136 @@ class Comment:
                    c.node if c.HasField("node") else None,
                    link_from_proto(c.branch) if c.HasField("branch") else None,
                    vec3_from_proto(c.position) if c.HasField("position") else None,
-                   c.create_time_ms, c.update_time_ms, c.revision)
+                   c.create_time_ms, c.update_time_ms, c.revision,
+                   c.resolved_by or None, c.resolved_time_ms, c.reply_to or None,
+                   c.orphaned)
+
+
+@dataclasses.dataclass(frozen=True)
+class ReviewCoverage:
+    """One user's review marks on a document.
+
+    Attributes:
+        user: the reviewer.
+        fresh: current nodes carrying a fresh mark of the user.
+        coverage: ``fresh`` / the document's nodes (0 without nodes).
+        stale: marks of the user gone stale (their node changed or was
+            removed since the review).
+    """
+
+    user: str
+    fresh: int
+    coverage: float
+    stale: int
+
+    @classmethod
+    def from_proto(cls, c) -> "ReviewCoverage":
+        """Converts the API message (private to the package)."""
+        return cls(c.user, c.fresh, c.coverage, c.stale)
+
+
+@dataclasses.dataclass(frozen=True)
+class StaleReviews:
+    """Marks of one user made stale by one revision.
+
+    Attributes:
+        user: the reviewer whose marks went stale.
+        nodes: their node ids, increasing (removed nodes too).
+        changed_by: the author of the first revision that changed them after
+            the review.
+        revision: that revision.
+    """
+
+    user: str
+    nodes: List[int]
+    changed_by: str
+    revision: int
+
+    @classmethod
+    def from_proto(cls, s) -> "StaleReviews":
+        """Converts the API message (private to the package)."""
+        return cls(s.user, list(s.nodes), s.changed_by, s.revision)
+
+
+@dataclasses.dataclass(frozen=True)
+class ReviewStatus:
+    """The review marks of a document: coverage per user and for the team,
+    and the marks gone stale (see :meth:`Document.review_status`).
+
+    A mark says "this user reviewed this node at this revision". It goes
+    stale when a later revision changes what was reviewed: the node's
+    position, radius, type or tags, its links, or removes it; locking and
+    the articulation flag leave it fresh. Marking again makes it fresh.
+
+    Attributes:
+        document: the document's id.
+        revision: the document's revision the status was computed at (marks
+            make no revision).
+        nodes: the document's node count, the denominator of every coverage.
+        users: a :class:`ReviewCoverage` for every user with marks, by name.
+        any_nodes: current nodes with a fresh mark of anyone.
+        any: ``any_nodes`` / ``nodes``, the team's coverage (0 without nodes).
+        stale: a :class:`StaleReviews` per user and revision that made marks
+            stale (by user, then revision).
+        changed: after :meth:`Document.review` or
+            :meth:`Document.clear_review`, the nodes whose mark that call
+            changed (a node already freshly marked by the caller at this
+            revision, or one without a mark to clear, is not listed); empty
+            from :meth:`Document.review_status`.
+    """
+
+    document: str
+    revision: int
+    nodes: int
+    users: List[ReviewCoverage]
+    any_nodes: int
+    any: float
+    stale: List[StaleReviews]
+    changed: List[int]
+
+    @property
+    def coverage(self) -> Dict[str, float]:
+        """Each user's coverage: {user: fraction of the nodes with a fresh
+        mark of theirs}."""
+        return {u.user: u.coverage for u in self.users}
+
+    def user(self, name: str) -> Optional[ReviewCoverage]:
+        """The ReviewCoverage of user `name`, None when they have no marks."""
+        return next((u for u in self.users if u.user == name), None)
+
+    @classmethod
+    def from_proto(cls, s) -> "ReviewStatus":
+        """Converts the API message (private to the package)."""
+        return cls(s.document, s.revision, s.nodes,
+                   [ReviewCoverage.from_proto(u) for u in s.users], s.any_fresh, s.any,
+                   [StaleReviews.from_proto(x) for x in s.stale], list(s.changed))
+
+
+@dataclasses.dataclass(frozen=True)
+class NextUnreviewed:
+    """The next branch to review (see :meth:`Document.next_unreviewed`).
+
+    Attributes:
+        branch: the branch's canonical reference (a, b) (its first link, the
+            name other calls take as ``branch=``), or None for an isolated
+            node.
+        nodes: its nodes without a fresh mark, in branch order.
+        remaining: how many branches (and isolated nodes) still have such
+            nodes, this one included.
+    """
+
+    branch: Optional[Link]
+    nodes: List[int]
+    remaining: int
+
+    @classmethod
+    def from_proto(cls, r) -> Optional["NextUnreviewed"]:
+        """Converts the API message (private to the package); None when
+        nothing is left to review."""
+        if not r.found:
+            return None
+        return cls(link_from_proto(r.branch) if r.HasField("branch") else None,
+                   list(r.nodes), r.remaining)
 
 
 @dataclasses.dataclass(frozen=True)
@@ -927,15 +1222,88 @@ class LinkSet(collections.abc.Set):
         return sorted(b if a == node else a for a, b in self._links if node in (a, b))
 
 
+def require_numpy():
+    """The numpy module, for the arrays; an ImportError that says how to get
+    it when it is not installed (the rest of the package does not need it)."""
+    try:
+        import numpy as np
+    except ImportError as e:
+        raise ImportError(
+            "the skeleton arrays (positions, radii, node_ids, link_array, link_rows) need "
+            "NumPy, which is not installed: install python3-numpy (apt-get install "
+            "python3-numpy), or numpy into a virtual environment; the rest of skeletonlab "
+            "works without it", name="numpy") from e
+    return np
+
+
+def _read_only(array):
+    array.flags.writeable = False
+    return array
+
+
 @dataclasses.dataclass(frozen=True)
 class SkeletonState:
     """A whole skeleton at one revision: nodes (id -> Node, read-only),
-    links (a LinkSet) and the next node id."""
+    links (a LinkSet) and the next node id.
+
+    The same skeleton as NumPy arrays (NumPy is needed for these only; an
+    ImportError saying so without it): :attr:`node_ids`, :attr:`positions`
+    and :attr:`radii` have one row per node in increasing id order,
+    :attr:`link_array` one row per link, and :attr:`link_rows` the links as
+    row numbers into the others (``positions[state.link_rows]`` is an
+    m x 2 x 3 array of segment ends). They are made on first use, all from
+    this one revision, and are read-only (``.copy()`` for an array to change).
+    """
 
     revision: int
     nodes: Mapping[int, Node]
     links: LinkSet
     next_id: int
+
+    @functools.cached_property
+    def _arrays(self):
+        np = require_numpy()
+        ids = sorted(self.nodes)
+        nodes = self.nodes
+        n = len(ids)
+        node_ids = np.array(ids, dtype=np.uint64).reshape(n)
+        positions = np.array([nodes[i].position for i in ids],
+                             dtype=np.float64).reshape(n, 3)
+        radii = np.fromiter((nodes[i].radius for i in ids), dtype=np.float64, count=n)
+        links = sorted(self.links)
+        link_array = np.array(links, dtype=np.uint64).reshape(len(links), 2)
+        link_rows = np.searchsorted(node_ids, link_array).astype(np.int64)
+        return tuple(_read_only(a) for a in (node_ids, positions, radii, link_array, link_rows))
+
+    @property
+    def node_ids(self):
+        """The node ids, increasing: an array of n uint64, the row order of
+        :attr:`positions` and :attr:`radii`."""
+        return self._arrays[0]
+
+    @property
+    def positions(self):
+        """The node positions: an n x 3 float64 array (x, y, z per row), rows
+        in the order of :attr:`node_ids`."""
+        return self._arrays[1]
+
+    @property
+    def radii(self):
+        """The node radii: an array of n float64, in the order of :attr:`node_ids`."""
+        return self._arrays[2]
+
+    @property
+    def link_array(self):
+        """The links: an m x 2 uint64 array of node ids (a, b), a < b, rows
+        sorted."""
+        return self._arrays[3]
+
+    @property
+    def link_rows(self):
+        """The links as row numbers into :attr:`positions`, :attr:`radii`
+        and :attr:`node_ids`: an m x 2 int64 array, in the order of
+        :attr:`link_array`."""
+        return self._arrays[4]
 
     def same_as(self, other: "SkeletonState", tolerance: float = 0.0) -> bool:
         """True when both hold the same nodes (positions and radii within
@@ -1039,6 +1407,29 @@ class CommentEvent:
 
 
 @dataclasses.dataclass(frozen=True)
+class ReviewEvent:
+    """A user marked nodes reviewed or cleared marks (``action`` is
+    "marked" or "cleared"). Marks make no revision: ``revision`` is the
+    document's revision the marks were made at.
+
+    Attributes:
+        nodes: the nodes whose mark changed, increasing.
+    """
+
+    kind = "review"
+    action: str
+    user: str
+    nodes: List[int]
+    revision: int
+    time_ms: int
+
+    @property
+    def time(self) -> datetime.datetime:
+        """When the marks were made or cleared (UTC)."""
+        return _time(self.time_ms)
+
+
+@dataclasses.dataclass(frozen=True)
 class HeartbeatEvent:
     """Nothing happened for a while; ``revision`` is current."""
 
@@ -1066,6 +1457,10 @@ def event_from_proto(e):
         c = e.comment
         action = documents_pb2.CommentEvent.Kind.Name(c.kind).lower()
         return CommentEvent(action, Comment.from_proto(c.comment), c.user)
+    if which == "review":
+        r = e.review
+        action = documents_pb2.ReviewEvent.Kind.Name(r.kind).lower()
+        return ReviewEvent(action, r.user, list(r.nodes), r.revision, r.time_ms)
     if which == "heartbeat":
         return HeartbeatEvent(e.heartbeat.revision, e.heartbeat.time_ms)
     return None

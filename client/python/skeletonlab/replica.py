@@ -25,7 +25,9 @@ starts at 0, a changed node keeps its degree), so keeping it costs O(delta).
 Reads never block the feed for long: :meth:`Replica.state` hands out the
 current dict and set read-only and marks them shared; the next change copies
 them before changing them (copy on write), so what a reader holds is a
-consistent snapshot at one revision that never changes under it.
+consistent snapshot at one revision that never changes under it. Until that
+change, every read gets the same SkeletonState, so that its NumPy arrays are
+made once per revision.
 """
 
 import threading
@@ -75,6 +77,7 @@ class Replica:
         self._nodes = {}
         self._links = set()
         self._shared = False
+        self._state: Optional[SkeletonState] = None  # handed out, until the next change
         self._revision: Optional[int] = None
         self._next_id = 0
         self._error: Optional[errors.Error] = None
@@ -129,9 +132,11 @@ class Replica:
         with self._cond:
             if self._revision is None and self._error is not None:
                 raise self._error
-            self._shared = True
-            return SkeletonState(self._revision or 0, _freeze(self._nodes),
-                                 LinkSet(self._links), self._next_id)
+            if self._state is None:
+                self._shared = True
+                self._state = SkeletonState(self._revision or 0, _freeze(self._nodes),
+                                            LinkSet(self._links), self._next_id)
+            return self._state
 
     def wait(self, revision: int, timeout: Optional[float]) -> bool:
         """Waits until the replica reflects `revision` or later.
@@ -214,6 +219,7 @@ class Replica:
                 self._nodes = {n.id: node_from_proto(n, degree[n.id]) for n in s.skeleton.nodes}
                 self._next_id = s.skeleton.next_id
                 self._shared = False
+                self._state = None
                 self._revision = s.revision
                 self._cond.notify_all()
                 return True
@@ -231,6 +237,7 @@ class Replica:
                     self._force_snapshot = True
                     return False
                 self._revision = c.revision
+                self._state = None
                 self._cond.notify_all()
                 return True
             if which == "heartbeat":
