@@ -126,3 +126,25 @@ def test_token_is_sent_as_bearer_metadata(server):
     with skeletonlab.connect(server.address, token="t0k3n") as c:
         assert ("authorization", "Bearer t0k3n") in c._metadata
         assert isinstance(c.documents(), list)
+
+
+def test_sharing_from_python(shared):
+    doc_a, doc_b = shared
+    assert doc_a.members() == {"alice": "owner"}
+    assert doc_a.share("bob", "viewer") == {"bob": "viewer"}
+    assert doc_a.members() == {"alice": "owner", "bob": "viewer"}
+    # A role changes in place; bob sees the owner and himself.
+    assert doc_a.share("bob", "editor") == {"bob": "editor"}
+    assert doc_b.members() == {"alice": "owner", "bob": "editor"}
+    doc_a.share("carol")  # viewer by default
+    assert doc_a.members()["carol"] == "viewer"
+    assert doc_a.unshare("carol") == {"bob": "editor"}
+    # Refusals: client-side for a role that is not one, server-side for the
+    # owner sharing with themself. (Without an auth file roles restrict
+    # nothing; tests/server/clients_access_test.py checks them with one.)
+    with pytest.raises(skeletonlab.InvalidArgument) as e:
+        doc_a.share("bob", "owner")
+    assert e.value.reason == "BAD_PARAMETER"
+    with pytest.raises(skeletonlab.InvalidArgument):
+        doc_a.share("alice", "viewer")
+    assert doc_a.members() == {"alice": "owner", "bob": "editor"}

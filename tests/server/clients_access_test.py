@@ -222,3 +222,27 @@ def test_python_refusals(server):
     with server.python("bob", user="alice") as bob:
         doc = bob.create(name="bob's")
         assert doc.info().owner == "bob"
+
+
+def test_python_sharing(server):
+    with server.python("alice") as alice:
+        doc = alice.create(name="shared from python",
+                           nodes=[(0, (0, 0, 0), 0.5), (1, (1, 0, 0), 0.5)], links=[(0, 1)])
+        assert doc.share("bob", "viewer") == {"bob": "viewer"}
+        assert doc.members() == {"alice": "owner", "bob": "viewer"}
+        doc_id = doc.id
+    with server.python("bob") as bob:
+        d = bob.open(doc_id, live=False)
+        # A viewer reviews and copies (reads), but neither edits nor shares.
+        assert d.review(nodes=[0]).coverage == {"bob": 0.5}
+        with pytest.raises(skeletonlab.PermissionDenied):
+            d.move(nodes=[1], translation=(0, 0, 1))
+        with pytest.raises(skeletonlab.PermissionDenied):
+            d.share("carol", "viewer")
+    with server.python("alice") as alice:
+        d = alice.open(doc_id, live=False)
+        assert d.unshare("bob") == {}
+        assert d.members() == {"alice": "owner"}
+    with server.python("bob") as bob:
+        with pytest.raises(skeletonlab.NotFound):
+            bob.open(doc_id)

@@ -10,7 +10,7 @@ the new revision, so a script reads its own writes.
 import os
 import tempfile
 import threading
-from typing import Iterable, List, Optional
+from typing import Dict, Iterable, List, Optional
 
 import grpc
 
@@ -646,6 +646,43 @@ class Document(Operations):
         self._info = DocumentInfo.from_proto(
             self._client._call(self._client._documents.RenameDocument, req))
         return self._info
+
+    def share(self, user: str, role: str = "viewer") -> Dict[str, str]:
+        """Shares the document with `user` as ``"editor"`` (may edit) or
+        ``"viewer"`` (may read, watch, select, comment, review and copy), or
+        changes their role (owner only). Returns everyone it is shared with
+        after the change, ``{user: role}``. Raises InvalidArgument (a role
+        other than those two, a malformed user name), NotFound (UNKNOWN_USER
+        on a server with users), PermissionDenied for anyone but the owner."""
+        if role not in ("editor", "viewer"):
+            raise bad_parameter(
+                f"role must be 'editor' or 'viewer', not {role!r} (unshare() revokes)")
+        return self._share(user, role)
+
+    def unshare(self, user: str) -> Dict[str, str]:
+        """Revokes `user`'s access (owner only); returns the remaining shares."""
+        return self._share(user, "")
+
+    def members(self) -> Dict[str, str]:
+        """Everyone who may see the document and their role, the owner
+        included: ``{"alice": "owner", "bob": "viewer"}``. Only the owner sees
+        the others; anyone else sees the owner and themself."""
+        d = self._client._call(
+            self._client._documents.GetDocument,
+            documents_pb2.GetDocumentRequest(id=self.id, view=documents_pb2.BASIC)).document
+        out = {d.owner: "owner"} if d.owner else {}
+        for sh in d.shares:
+            out[sh.user] = sh.role
+        if d.role and d.role != "owner" and self._client.user:
+            out.setdefault(self._client.user, d.role)
+        return out
+
+    def _share(self, user: str, role: str) -> Dict[str, str]:
+        if not isinstance(user, str) or not user:
+            raise bad_parameter("user must be a non-empty user name")
+        req = documents_pb2.ShareDocumentRequest(id=self.id, user=user, role=role)
+        r = self._client._call(self._client._documents.ShareDocument, req)
+        return {sh.user: sh.role for sh in r.shares}
 
     def delete(self) -> None:
         """Deletes the document with its history and comments (owner only)."""
