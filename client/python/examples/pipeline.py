@@ -33,6 +33,9 @@ def main(argv=None):
     args = parser.parse_args(argv)
     out = args.out or os.path.splitext(os.path.basename(args.mesh))[0] + "-skeleton.skel"
 
+    def counted(n, one, many):
+        return f"{n} {one if n == 1 else many}"
+
     def step(title, started):
         print(f"{title} ({time.monotonic() - started:.1f} s)", flush=True)
 
@@ -60,8 +63,9 @@ def main(argv=None):
 
                 t = time.monotonic()
                 r = doc.remove_spurious()
-                step(f"remove-spurious: {len(r.report.branches)} branches, "
-                     f"{len(r.removed)} nodes removed", t)
+                step(f"remove-spurious: "
+                     f"{counted(len(r.report.branches), 'branch', 'branches')}, "
+                     f"{counted(len(r.removed), 'node', 'nodes')} removed", t)
 
                 t = time.monotonic()
                 r = doc.resample(all=True, count=args.count)
@@ -70,10 +74,13 @@ def main(argv=None):
 
                 t = time.monotonic()
                 check = doc.check()
-                step(f"check: {check.kinds.leaf} leaves, {check.kinds.branching} branching "
-                     f"nodes, {check.components} component(s), {check.loops} loop(s), "
-                     f"{check.nodes_outside} outside the mesh, {check.spurious_candidates} "
-                     f"spurious candidates, total length {check.total_length:.4g}", t)
+                step(f"check: {counted(check.kinds.leaf, 'leaf', 'leaves')}, "
+                     f"{counted(check.kinds.branching, 'branching node', 'branching nodes')}, "
+                     f"{counted(check.components, 'component', 'components')}, "
+                     f"{counted(check.loops, 'loop', 'loops')}, "
+                     f"{check.nodes_outside} outside the mesh, "
+                     f"{counted(check.spurious_candidates, 'spurious candidate', 'spurious candidates')}"
+                     f", total length {check.total_length:.4g}", t)
 
                 t = time.monotonic()
                 report = doc.export(out)

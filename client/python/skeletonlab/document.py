@@ -40,7 +40,9 @@ _APPLY_OPTIONS = ("expected_revision", "request_id", "validate_only", "merge_key
 def _check_options(options):
     unknown = set(options) - set(_APPLY_OPTIONS)
     if unknown:
-        raise bad_parameter(f"unknown parameter(s) {', '.join(sorted(unknown))}")
+        noun = "parameter" if len(unknown) == 1 else "parameters"
+        raise bad_parameter(f"unknown {noun} {', '.join(sorted(unknown))}; the options are "
+                            f"{', '.join(_APPLY_OPTIONS)}")
 
 
 class Document(Operations):

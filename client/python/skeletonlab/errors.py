@@ -130,7 +130,9 @@ def _define(name: str, code: grpc.StatusCode, *bases, doc: str):
 
 
 Cancelled = _define("Cancelled", grpc.StatusCode.CANCELLED,
-                    doc="The call was cancelled; nothing was committed.")
+                    doc="The call was cancelled. With progress= and for an extraction "
+                        "nothing was committed; a plain call may have completed on the "
+                        "server before it heard.")
 Unknown = _define("Unknown", grpc.StatusCode.UNKNOWN,
                   doc="An error the server did not classify.")
 InvalidArgument = _define(
