@@ -2,10 +2,13 @@
 
 #include <algorithm>
 #include <cstdlib>
+#include <optional>
 #include <unordered_map>
+#include <unordered_set>
 
 #include "convert/convert.h"
 #include "convert/text.h"
+#include "skeletonlab/graph/topology.h"
 
 namespace skeletonlab::server {
 
@@ -67,14 +70,18 @@ StatusOr<v1::Comment> DocumentComments::Add(const std::string& user, const v1::A
     c.set_node(r.node());
     ToProto(n->position, c.mutable_position());
   } else if (r.has_branch()) {
+    // Any link of the branch or its two ends; the comment keeps the branch's
+    // canonical name (its reference link).
     NodeId a{r.branch().a()}, b{r.branch().b()};
-    if (!s.HasLink(a, b))
+    if (a == b || !s.Contains(a) || !s.Contains(b))
       return Status::NotFound("no branch " + std::to_string(r.branch().a()) + "-" +
                               std::to_string(r.branch().b()))
           .WithReason("UNKNOWN_BRANCH")
           .WithNodes({a, b});
-    ToProto(MakeLink(a, b), c.mutable_branch());
-    ToProto(0.5 * (s.Get(a).position + s.Get(b).position), c.mutable_position());
+    SKL_ASSIGN_OR_RETURN(Branch branch, BranchByName(s, MakeLink(a, b)));
+    const Link ref = branch.Reference();
+    ToProto(ref, c.mutable_branch());
+    ToProto(0.5 * (s.Get(ref.a).position + s.Get(ref.b).position), c.mutable_position());
   }
   c.set_id("c" + std::to_string(next_++));
   c.set_author(user);
@@ -158,6 +165,71 @@ std::vector<std::pair<std::string, std::string>> DocumentComments::Move(
     ToProto(m.position, it->second.mutable_position());
     it->second.set_orphaned(m.orphaned);
     rows.emplace_back(m.id, Blob(it->second));
+  }
+  return rows;
+}
+
+std::vector<DocumentComments::BranchFollow> DocumentComments::BranchesTouched(
+    const Edit& edit, const Skeleton& before) const {
+  std::vector<BranchFollow> out;
+  if (comments_.empty() || (edit.removed_links.empty() && edit.added_links.empty())) return out;
+  std::unordered_set<Link, LinkHash> removed(edit.removed_links.begin(), edit.removed_links.end());
+  std::unordered_set<Link, LinkHash> added(edit.added_links.begin(), edit.added_links.end());
+  for (const auto& [cid, c] : comments_) {
+    if (!c.has_branch() || (c.branch().a() == 0 && c.branch().b() == 0)) continue;
+    const Link ref = MakeLink(NodeId{c.branch().a()}, NodeId{c.branch().b()});
+    if (c.orphaned()) {
+      if (added.count(ref)) out.push_back({cid, {}});  // its link is back
+      continue;
+    }
+    if (!removed.count(ref) || !before.HasLink(ref.a, ref.b)) continue;
+    StatusOr<Branch> b = BranchOf(before, ref);
+    if (b.ok()) out.push_back({cid, b->nodes});
+  }
+  return out;
+}
+
+std::vector<std::pair<std::string, std::string>> DocumentComments::Follow(
+    const std::vector<BranchFollow>& touched, const Skeleton& after) {
+  std::vector<std::pair<std::string, std::string>> rows;
+  for (const BranchFollow& f : touched) {
+    auto it = comments_.find(f.id);
+    if (it == comments_.end()) continue;
+    v1::Comment& c = it->second;
+    const Link ref = MakeLink(NodeId{c.branch().a()}, NodeId{c.branch().b()});
+    std::optional<Branch> found;
+    if (f.old_nodes.empty()) {
+      // An orphan whose link came back.
+      if (StatusOr<Branch> b = BranchOf(after, ref); b.ok()) found = std::move(b).value();
+    } else {
+      const NodeId front = f.old_nodes.front(), back = f.old_nodes.back();
+      if (after.Contains(front) && after.Contains(back) && front != back) {
+        StatusOr<Branch> b = BranchByName(after, MakeLink(front, back));
+        if (b.ok()) found = std::move(b).value();
+      }
+      // An end is gone (or the ends are no longer one branch): any link left
+      // between consecutive nodes of the old branch.
+      for (std::size_t i = 0; !found && i + 1 < f.old_nodes.size(); ++i)
+        if (StatusOr<Branch> b = BranchOf(after, f.old_nodes[i], f.old_nodes[i + 1]); b.ok())
+          found = std::move(b).value();
+    }
+    if (found) {
+      const Link now = found->Reference();
+      ToProto(now, c.mutable_branch());
+      ToProto(0.5 * (after.Get(now.a).position + after.Get(now.b).position), c.mutable_position());
+      c.set_orphaned(false);
+    } else {
+      c.set_orphaned(true);
+    }
+    // Replies carry their thread's anchor.
+    for (auto& [rid, r] : comments_)
+      if (r.reply_to() == f.id) {
+        *r.mutable_branch() = c.branch();
+        *r.mutable_position() = c.position();
+        r.set_orphaned(c.orphaned());
+        rows.emplace_back(rid, Blob(r));
+      }
+    rows.emplace_back(f.id, Blob(c));
   }
   return rows;
 }

@@ -68,6 +68,22 @@ class DocumentComments {
   // store (id, blob).
   std::vector<std::pair<std::string, std::string>> Move(const std::vector<Anchoring>& moved);
 
+  // A branch comment follows its branch, not one link: when an edit removes
+  // the link that names it (resample, midpoint, partial removals), the
+  // branch is found again by its ends, else through any link left between
+  // its surviving nodes, and takes that branch's name; when nothing of it is
+  // left the comment is orphaned (keeping its name and position), and an
+  // edit that brings its link back anchors it again. Two steps around a
+  // commit: BranchesTouched against the skeleton before (O(comments + edit)
+  // plus the touched branches), Follow against the skeleton after.
+  struct BranchFollow {
+    std::string id;
+    std::vector<NodeId> old_nodes;  // the branch before the edit, in order
+  };
+  std::vector<BranchFollow> BranchesTouched(const Edit& edit, const Skeleton& before) const;
+  std::vector<std::pair<std::string, std::string>> Follow(const std::vector<BranchFollow>& touched,
+                                                          const Skeleton& after);
+
   // By creation time, then id; resolved ones only with `include_resolved`.
   std::vector<::skeletonlab::v1::Comment> List(bool include_resolved) const;
   // Every comment, by id.

@@ -382,6 +382,9 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
   std::vector<std::pair<std::string, std::string>> comment_rows;
   {
     std::unique_lock lock(state_mu_);
+    // Branch comments follow their branch (found before the skeleton moves on).
+    std::vector<DocumentComments::BranchFollow> branch_comments =
+        comments_.BranchesTouched(edit, doc_.skeleton());
     doc_.Execute(std::move(prepared));
     row_.revision = rec.revision.revision;
     row_.update_time_ms = now;
@@ -403,6 +406,8 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
     }
     if (!request_id.empty()) RememberRequestLocked(user, request_id, response);
     comment_rows = comments_.Move(moved_comments);
+    for (auto& row : comments_.Follow(branch_comments, doc_.skeleton()))
+      comment_rows.push_back(std::move(row));
     reviews_.Adopt(std::move(staled));
   }
   for (const auto& [cid, blob] : comment_rows) shared_->store->PutComment(id_, cid, blob).ok();

@@ -8,7 +8,7 @@ import time
 
 import pytest
 
-from conftest import CLI, Cli, ServerProcess, SMALL_SKEL
+from conftest import CLI, Cli, ServerProcess, SMALL_SKEL, skeleton_of
 
 # SMALL_SKEL (ids 0..6):
 #
@@ -197,3 +197,38 @@ def test_the_clipboard_survives_a_restart(tmp_path):
         assert len(j["added"]) == 2  # 5 and 6 again; 4 merges into 0
     finally:
         server.cleanup()
+
+
+def branch_comment(cli, doc, cid):
+    return [c for c in cli.ok("comments", doc, "--all")["comments"] if c["id"] == cid][0]
+
+
+def test_branch_comments_follow_their_branch(cli):
+    doc = doc_of(cli)
+    # Anchored by the branch's two ends; stored by its one name.
+    c = cli.ok("comment", doc, "--branch", "4-1", "--text", "too straight?")
+    assert c["branch"] == [1, 2]
+    # Resampling rebuilds the branch's links: the comment keeps naming it.
+    cli.ok("apply", doc, "resample", "--branch", "1-2", "--count", "6")
+    now = branch_comment(cli, doc, c["id"])
+    _, links = skeleton_of(cli, doc)
+    assert now["orphaned"] is False and now["branch"][0] == 1
+    assert tuple(now["branch"]) in links
+    # A midpoint on its first link: still the same branch, by its new name.
+    a, b = now["branch"]
+    cli.ok("apply", doc, "midpoint", "--nodes", "%d,%d" % (a, b))
+    again = branch_comment(cli, doc, c["id"])
+    assert again["orphaned"] is False and again["branch"][0] == 1
+    assert again["branch"] != now["branch"]
+    # Removing the whole branch (its ends merge) leaves nothing to follow:
+    # orphaned, keeping its last name and position.
+    cli.ok("apply", doc, "remove-branch", "--branch", "%d-%d" % tuple(again["branch"]))
+    gone = branch_comment(cli, doc, c["id"])
+    assert gone["orphaned"] is True
+    assert (gone["branch"], gone["position"]) == (again["branch"], again["position"])
+    out = cli.run("comments", doc, json_out=False).out
+    assert "(gone)" in out, out
+    # Undo brings the branch back, and the comment with it.
+    cli.ok("undo", doc)
+    back = branch_comment(cli, doc, c["id"])
+    assert back["orphaned"] is False and back["branch"] == again["branch"]
