@@ -1,8 +1,11 @@
 // DocumentState's review marks: marking, clearing, the status and the next
 // unreviewed branch (document_reviews.h holds the rules).
 #include <algorithm>
+#include <cstdlib>
+#include <map>
 
 #include "convert/convert.h"
+#include "convert/formats.h"
 #include "document_state.h"
 #include "skeletonlab/graph/topology.h"
 #include "skeletonlab/ops/common.h"
@@ -157,6 +160,119 @@ v1::NextUnreviewedResponse DocumentState::NextUnreviewed(const std::string& user
   for (NodeId n : s.SortedIds())
     if (s.Degree(n) == 0) consider(std::span<const NodeId>(&n, 1), nullptr);
   return out;
+}
+
+std::vector<DocumentReview> DocumentState::ReviewMarks() const {
+  std::shared_lock lock(state_mu_);
+  std::vector<DocumentReview> out;
+  for (const auto& [user, marks] : reviews_.all())
+    for (const auto& [node, m] : marks)
+      out.push_back({user, node, m.revision, m.time_ms, m.stale_revision, m.stale_by});
+  return out;
+}
+
+namespace {
+
+void AddRepair(ImportReport* report, std::string kind, std::size_t count, std::string message,
+               std::vector<NodeId> nodes = {}) {
+  if (count == 0 || report == nullptr) return;
+  Repair r;
+  r.kind = std::move(kind);
+  r.count = count;
+  r.message = std::move(message);
+  if (nodes.size() > Repair::kMaxExamples) nodes.resize(Repair::kMaxExamples);
+  r.nodes = std::move(nodes);
+  report->repairs.push_back(std::move(r));
+}
+
+}  // namespace
+
+Status DocumentState::ImportAnnotations(const std::string& user, const DocumentExtras& extras,
+                                        ImportReport* report) {
+  std::lock_guard seq(command_mu_);
+  const Skeleton& s = doc_.skeleton();  // only this sequence changes it
+  // Comments keep their ids, so that threads stay threads.
+  std::map<std::uint64_t, v1::Comment> comments;
+  std::size_t dropped = 0, orphaned = 0, unthreaded = 0;
+  std::uint64_t next_free = 1;
+  for (const DocumentComment& d : extras.comments) next_free = std::max(next_free, d.id + 1);
+  for (const DocumentComment& d : extras.comments) {
+    if (d.text.empty() || d.text.size() > 10000) {
+      ++dropped;
+      continue;
+    }
+    DocumentComment k = d;
+    if (k.id == 0 || comments.count(k.id)) k.id = next_free++;
+    v1::Comment c = CommentFromCore(k);
+    if (c.author().empty()) c.set_author(user);
+    c.set_revision(0);  // the new document's history starts here
+    const bool was_orphaned = c.orphaned();
+    if (k.anchor == DocumentComment::Anchor::kNode) {
+      const Node* n = s.Find(k.node);
+      c.set_orphaned(n == nullptr);
+      if (n != nullptr) ToProto(n->position, c.mutable_position());
+    } else if (k.anchor == DocumentComment::Anchor::kBranch) {
+      StatusOr<Branch> b = s.Contains(k.branch.a) && s.Contains(k.branch.b)
+                               ? BranchByName(s, k.branch)
+                               : StatusOr<Branch>(Status::NotFound("gone"));
+      c.set_orphaned(!b.ok());
+      if (b.ok()) ToProto(b->Reference(), c.mutable_branch());
+    }
+    if (c.orphaned() && !was_orphaned) ++orphaned;
+    comments.emplace(k.id, std::move(c));
+  }
+  // Replies whose thread is not in the file become threads of their own.
+  for (auto& [id, c] : comments) {
+    if (c.reply_to().empty()) continue;
+    std::uint64_t root = std::strtoull(c.reply_to().c_str() + 1, nullptr, 10);
+    auto it = comments.find(root);
+    if (it == comments.end() || !it->second.reply_to().empty()) {
+      c.clear_reply_to();
+      ++unthreaded;
+    }
+  }
+  // Review marks: a fresh mark is fresh at the new document's first
+  // revision (fresh marks of nodes that are not here are reported); a stale
+  // one keeps who changed the node and that revision's number in the source.
+  std::map<std::string, UserMarks> marks;
+  std::vector<NodeId> missing;
+  std::size_t marks_dropped = 0;
+  for (const DocumentReview& r : extras.reviews) {
+    // A stale mark may name a node the source removed (its removal is what
+    // made it stale): it stays, as it was. A fresh one must find its node.
+    if (r.stale_revision == 0 && !s.Contains(r.node)) {
+      missing.push_back(r.node);
+      ++marks_dropped;
+      continue;
+    }
+    ReviewMark m;
+    m.revision = 0;
+    m.time_ms = r.time_ms;
+    m.stale_revision = r.stale_revision;
+    m.stale_by = r.stale_revision ? r.stale_by : std::string();
+    marks[r.user][r.node] = m;
+  }
+  for (const auto& [id, c] : comments)
+    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), DocumentComments::Blob(c)));
+  for (const auto& [u, m] : marks)
+    SKL_RETURN_IF_ERROR(shared_->store->PutReviews(id_, u, DocumentReviews::Blob(m)));
+  {
+    std::unique_lock lock(state_mu_);
+    for (const auto& [id, c] : comments)
+      SKL_RETURN_IF_ERROR(comments_.Load(c.id(), DocumentComments::Blob(c)));
+    reviews_.Adopt(std::move(marks));
+  }
+  AddRepair(report, "COMMENTS_DROPPED", dropped,
+            "comments without text or over 10000 characters, not imported");
+  AddRepair(report, "COMMENTS_ORPHANED", orphaned,
+            "comments whose node or branch is not in the file, kept as orphaned");
+  AddRepair(report, "REPLIES_UNTHREADED", unthreaded,
+            "replies whose thread is not in the file, kept as threads of their own");
+  std::sort(missing.begin(), missing.end());
+  missing.erase(std::unique(missing.begin(), missing.end()), missing.end());
+  AddRepair(report, "REVIEWS_DROPPED", marks_dropped,
+            "fresh review marks of nodes that are not in the file, not imported", missing);
+  return Status::Ok();
 }
 
 }  // namespace skeletonlab::server

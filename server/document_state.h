@@ -39,6 +39,7 @@
 #include "live_mesh.h"
 #include "skeletonlab/doc/clipboard.h"
 #include "skeletonlab/doc/document.h"
+#include "skeletonlab/io/report.h"
 #include "skeletonlab/ops/copy.h"
 #include "skeletonlab/status.h"
 #include "skeletonlab/v1/collaboration.pb.h"
@@ -165,6 +166,15 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   StatusOr<v1::ReviewStatus> Review(const std::string& user, const v1::ReviewRequest& r,
                                     bool clear);
   v1::ReviewStatus ReviewStatusNow() const;
+  // Every review mark, by user then node, for a native JSON export.
+  std::vector<DocumentReview> ReviewMarks() const;
+  // The comments and review marks of an imported native JSON file, kept as
+  // they were (authors, times, resolver, threads, anchors, staleness) on the
+  // new document; what cannot be anchored is said in `report` (comments
+  // orphaned, replies without their thread, marks of nodes that are not
+  // there), never dropped silently. `user` authors comments without one.
+  Status ImportAnnotations(const std::string& user, const DocumentExtras& extras,
+                           ImportReport* report);
   v1::NextUnreviewedResponse NextUnreviewed(const std::string& user, bool team) const;
 
   // --- watching ---

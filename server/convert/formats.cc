@@ -56,7 +56,34 @@ DocumentComment CommentToCore(const v1::Comment& c) {
   }
   if (c.has_position()) d.position = FromProto(c.position());
   d.time_ms = c.create_time_ms();
+  d.update_time_ms = c.update_time_ms();
+  d.revision = c.revision();
+  d.resolved_by = c.resolved_by();
+  d.resolved_time_ms = c.resolved_time_ms();
+  if (c.reply_to().size() > 1) d.reply_to = std::strtoull(c.reply_to().c_str() + 1, nullptr, 10);
+  d.orphaned = c.orphaned();
   return d;
+}
+
+v1::Comment CommentFromCore(const DocumentComment& d) {
+  v1::Comment c;
+  c.set_id("c" + std::to_string(d.id));
+  c.set_author(d.author);
+  c.set_text(d.text);
+  c.set_resolved(d.resolved);
+  if (d.anchor == DocumentComment::Anchor::kNode) c.set_node(Value(d.node));
+  if (d.anchor == DocumentComment::Anchor::kBranch) ToProto(d.branch, c.mutable_branch());
+  if (d.position) ToProto(*d.position, c.mutable_position());
+  c.set_create_time_ms(d.time_ms);
+  c.set_update_time_ms(d.update_time_ms ? d.update_time_ms : d.time_ms);
+  c.set_revision(d.revision);
+  if (d.resolved) {
+    c.set_resolved_by(d.resolved_by);
+    c.set_resolved_time_ms(d.resolved_time_ms);
+  }
+  if (d.reply_to != 0) c.set_reply_to("c" + std::to_string(d.reply_to));
+  c.set_orphaned(d.orphaned);
+  return c;
 }
 
 std::string BaseName(const std::string& path) {

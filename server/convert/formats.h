@@ -20,6 +20,8 @@ void ToProto(const ImportReport& r, v1::ImportReport* out);
 void ToProto(const ExportReport& r, v1::ExportReport* out);
 
 DocumentComment CommentToCore(const v1::Comment& c);
+// The comment a native JSON file describes, as the server keeps it (id "c<id>").
+v1::Comment CommentFromCore(const DocumentComment& d);
 
 // "dir/file.skel" -> "file".
 std::string BaseName(const std::string& path);

@@ -148,15 +148,11 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
           auto doc = env_->registry->Create(name, user, std::move(result->skeleton), "import");
           if (!doc.ok()) return ToGrpc(doc.status());
           *document = (*doc)->id();
-          for (const DocumentComment& c : result->extras.comments) {
-            v1::AddCommentRequest add;
-            add.set_document(*document);
-            add.set_text(c.text);
-            if (c.anchor == DocumentComment::Anchor::kNode) add.set_node(Value(c.node));
-            if (c.anchor == DocumentComment::Anchor::kBranch)
-              ToProto(c.branch, add.mutable_branch());
-            (*doc)->AddComment(c.author.empty() ? user : c.author, add).status().ok();
-          }
+          // Comments and review marks as they were; what cannot be anchored
+          // is said in the report.
+          if (Status st = (*doc)->ImportAnnotations(user, result->extras, &result->report);
+              !st.ok())
+            return ToGrpc(st);
           *resp->mutable_document() = (*doc)->Describe(user);
           ToProto(result->report, resp->mutable_report());
           return grpc::Status::OK;
@@ -199,6 +195,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         DocumentExtras extras;
         extras.name = (*doc)->Describe(user).name();
         for (const v1::Comment& c : (*doc)->Comments(true)) extras.comments.push_back(CommentToCore(c));
+        extras.reviews = (*doc)->ReviewMarks();
         ExportReport report;
         data_ = WriteSkeleton(*s, *format, &report, &extras);
         v1::ExportReport* r = first_.mutable_report();

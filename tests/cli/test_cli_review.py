@@ -232,3 +232,49 @@ def test_branch_comments_follow_their_branch(cli):
     cli.ok("undo", doc)
     back = branch_comment(cli, doc, c["id"])
     assert back["orphaned"] is False and back["branch"] == again["branch"]
+
+
+def test_native_json_keeps_the_review_state(cli, tmp_path):
+    doc = doc_of(cli)
+    c1 = cli.ok("comment", doc, "--node", "5", "--text", "leaf 5?", user="alice")
+    cli.ok("comment", doc, "--reply", c1["id"], "--text", "spurious", user="bob")
+    c3 = cli.ok("comment", doc, "--branch", "1-4", "--text", "straight?", user="bob")
+    cli.ok("comment", doc, "--resolve", c3["id"], user="carol")
+    cli.ok("review", "mark", doc, "--all", user="alice")
+    cli.ok("review", "mark", doc, "--nodes", "0,3", user="bob")
+    cli.ok("apply", doc, "move", "--nodes", "3", "--translation", "0,1,0", user="carol")
+    cli.ok("apply", doc, "remove", "--nodes", "5", user="carol")  # orphans c1's thread
+    before_comments = cli.ok("comments", doc, "--all")["comments"]
+    before = status(cli, doc)
+    path = str(tmp_path / "review.json")
+    assert cli.ok("export", doc, path)["lost"] == []
+    j = cli.ok("import", path)
+    copy = j["document"]
+    assert j["report"]["repairs"] == [], j["report"]
+    after_comments = cli.ok("comments", copy, "--all")["comments"]
+    keys = ("id", "author", "text", "resolved", "resolved_by", "resolved_at", "node", "branch",
+            "position", "orphaned", "created")
+    strip = lambda cs: [{k: c[k] for k in keys} | {"replies": strip(c["replies"])}
+                        if "replies" in c else {k: c[k] for k in keys} for c in cs]
+    assert strip(after_comments) == strip(before_comments)
+    assert after_comments[0]["orphaned"] is True and after_comments[0]["replies"]
+    after = status(cli, copy)
+    assert after["coverage"] == before["coverage"]
+    assert [(g["user"], g["nodes"], g["changed_by"]) for g in after["stale"]] == \
+        [(g["user"], g["nodes"], g["changed_by"]) for g in before["stale"]]
+    # Other formats say what they cannot hold.
+    lost = cli.ok("export", doc, str(tmp_path / "review.swc"))["lost"]
+    assert "comments" in lost and "review marks" in lost
+    # A file whose nodes are partly gone: the import says what it could not
+    # anchor instead of dropping it silently.
+    data = json.load(open(path))
+    data["nodes"] = [n for n in data["nodes"] if n["id"] not in (0, 2)]
+    data["links"] = [l for l in data["links"] if 0 not in l and 2 not in l]
+    cut = str(tmp_path / "cut.json")
+    json.dump(data, open(cut, "w"))
+    report = cli.ok("import", cut)["report"]
+    kinds = {r["kind"]: r["count"] for r in report["repairs"]}
+    # Fresh marks on 0 (alice's, bob's) and on 2 (alice's); the branch
+    # comment named 1-2 has neither its link nor its branch's ends.
+    assert kinds.get("REVIEWS_DROPPED") == 3, report
+    assert kinds.get("COMMENTS_ORPHANED") == 1, report

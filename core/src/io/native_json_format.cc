@@ -166,6 +166,22 @@ Status ReadComment(JsonReader& json, DocumentComment* c, RepairLog* log) {
       SKL_RETURN_IF_ERROR(json.ReadBool(&c->resolved));
     } else if (key == "time_ms") {
       SKL_RETURN_IF_ERROR(json.ReadInt(&c->time_ms));
+    } else if (key == "updated_ms") {
+      SKL_RETURN_IF_ERROR(json.ReadInt(&c->update_time_ms));
+    } else if (key == "revision") {
+      SKL_RETURN_IF_ERROR(json.ReadUint(&c->revision));
+    } else if (key == "resolved_by") {
+      json.Peek();
+      const std::int64_t line = json.line();
+      SKL_RETURN_IF_ERROR(json.ReadString(&c->resolved_by));
+      SKL_RETURN_IF_ERROR(
+          io_internal::CheckUtf8(c->resolved_by, line, "the resolver of a comment"));
+    } else if (key == "resolved_ms") {
+      SKL_RETURN_IF_ERROR(json.ReadInt(&c->resolved_time_ms));
+    } else if (key == "reply_to") {
+      SKL_RETURN_IF_ERROR(json.ReadUint(&c->reply_to));
+    } else if (key == "orphaned") {
+      SKL_RETURN_IF_ERROR(json.ReadBool(&c->orphaned));
     } else if (key == "position") {
       if (json.ReadNullIfPresent()) {
         c->position.reset();
@@ -221,6 +237,46 @@ Status ReadComment(JsonReader& json, DocumentComment* c, RepairLog* log) {
       SKL_RETURN_IF_ERROR(json.SkipValue());
     }
   }
+}
+
+Status ReadReview(JsonReader& json, DocumentReview* r, RepairLog* log) {
+  SKL_RETURN_IF_ERROR(json.BeginObject());
+  bool more;
+  std::string_view key;
+  bool has_user = false, has_node = false;
+  while (true) {
+    SKL_RETURN_IF_ERROR(json.NextMember(&more, &key));
+    if (!more) break;
+    if (key == "user") {
+      json.Peek();
+      const std::int64_t line = json.line();
+      SKL_RETURN_IF_ERROR(json.ReadString(&r->user));
+      SKL_RETURN_IF_ERROR(io_internal::CheckUtf8(r->user, line, "the user of a review mark"));
+      has_user = !r->user.empty();
+    } else if (key == "node") {
+      std::uint64_t id = 0;
+      SKL_RETURN_IF_ERROR(json.ReadUint(&id));
+      r->node = NodeId{id};
+      has_node = true;
+    } else if (key == "revision") {
+      SKL_RETURN_IF_ERROR(json.ReadUint(&r->revision));
+    } else if (key == "time_ms") {
+      SKL_RETURN_IF_ERROR(json.ReadInt(&r->time_ms));
+    } else if (key == "stale_revision") {
+      SKL_RETURN_IF_ERROR(json.ReadUint(&r->stale_revision));
+    } else if (key == "stale_by") {
+      json.Peek();
+      const std::int64_t line = json.line();
+      SKL_RETURN_IF_ERROR(json.ReadString(&r->stale_by));
+      SKL_RETURN_IF_ERROR(io_internal::CheckUtf8(r->stale_by, line, "the author of a change"));
+    } else {
+      Ignored(log, json);
+      SKL_RETURN_IF_ERROR(json.SkipValue());
+    }
+  }
+  if (!has_user || !has_node)
+    return json.Error("a review mark needs a \"user\" and a \"node\"");
+  return Status::Ok();
 }
 
 }  // namespace
@@ -312,6 +368,15 @@ StatusOr<ImportResult> ReadNativeJson(std::string_view content) {
         DocumentComment c;
         SKL_RETURN_IF_ERROR(ReadComment(json, &c, &log));
         extras.comments.push_back(std::move(c));
+      }
+    } else if (key == "reviews") {
+      SKL_RETURN_IF_ERROR(json.BeginArray());
+      while (true) {
+        SKL_RETURN_IF_ERROR(json.NextElement(&more));
+        if (!more) break;
+        DocumentReview r;
+        SKL_RETURN_IF_ERROR(ReadReview(json, &r, &log));
+        extras.reviews.push_back(std::move(r));
       }
     } else {
       Ignored(&log, json);
@@ -430,10 +495,55 @@ std::string WriteNativeJson(const Skeleton& skeleton, const DocumentExtras* extr
       }
       out += ",\"time_ms\":";
       AppendInt(&out, c.time_ms);
+      if (c.update_time_ms != 0) {
+        out += ",\"updated_ms\":";
+        AppendInt(&out, c.update_time_ms);
+      }
+      if (c.revision != 0) {
+        out += ",\"revision\":";
+        AppendUint(&out, c.revision);
+      }
+      if (!c.resolved_by.empty()) {
+        out += ",\"resolved_by\":";
+        AppendJsonString(&out, c.resolved_by);
+        out += ",\"resolved_ms\":";
+        AppendInt(&out, c.resolved_time_ms);
+      }
+      if (c.reply_to != 0) {
+        out += ",\"reply_to\":";
+        AppendUint(&out, c.reply_to);
+      }
+      if (c.orphaned) out += ",\"orphaned\":true";
       out += '}';
     }
   }
-  out += "]}\n";
+  out += "]";
+  // Review marks: written only when there are some, so that a document
+  // without them reads as before.
+  if (extras != nullptr && !extras->reviews.empty()) {
+    out += ",\n\"reviews\":[";
+    first = true;
+    for (const DocumentReview& r : extras->reviews) {
+      out += first ? "\n{\"user\":" : ",\n{\"user\":";
+      first = false;
+      AppendJsonString(&out, r.user);
+      out += ",\"node\":";
+      AppendUint(&out, Value(r.node));
+      out += ",\"revision\":";
+      AppendUint(&out, r.revision);
+      out += ",\"time_ms\":";
+      AppendInt(&out, r.time_ms);
+      if (r.stale_revision != 0) {
+        out += ",\"stale_revision\":";
+        AppendUint(&out, r.stale_revision);
+        out += ",\"stale_by\":";
+        AppendJsonString(&out, r.stale_by);
+      }
+      out += '}';
+    }
+    out += "]";
+  }
+  out += "}\n";
   if (report != nullptr)
     io_internal::BeginReport(skeleton, SkeletonFormat::kNativeJson, skeleton.LinkCount(), report);
   return out;

@@ -271,6 +271,10 @@ std::string WriteSkeleton(const Skeleton& skeleton, SkeletonFormat format, Expor
       report->lost.push_back({"comments", extras->comments.size(),
                               std::to_string(extras->comments.size()) +
                                   " review comments are kept by the native format only"});
+    if (!extras->reviews.empty())
+      report->lost.push_back({"review marks", extras->reviews.size(),
+                              std::to_string(extras->reviews.size()) +
+                                  " review marks are kept by the native format only"});
     if (!extras->name.empty())
       report->lost.push_back({"name", 0, "the document name is kept by the native format only"});
   }

@@ -140,19 +140,40 @@ TEST(NativeJsonRoundTripTest, KeepsNextIdNameAndComments) {
   branch_comment.anchor = DocumentComment::Anchor::kBranch;
   branch_comment.branch = MakeLink(NodeId{10}, NodeId{11});
   branch_comment.time_ms = -5;
+  branch_comment.update_time_ms = 1700000000999;
+  branch_comment.revision = 7;
+  branch_comment.resolved_by = "cy";
+  branch_comment.resolved_time_ms = 1700000000500;
   DocumentComment doc_comment;
   doc_comment.id = 3;
   doc_comment.text = "";
-  extras.comments = {node_comment, branch_comment, doc_comment};
+  DocumentComment reply;
+  reply.id = 4;
+  reply.author = "cy";
+  reply.text = "a reply, orphaned with its thread";
+  reply.anchor = DocumentComment::Anchor::kNode;
+  reply.node = NodeId{4};
+  reply.reply_to = 1;
+  reply.orphaned = true;
+  extras.comments = {node_comment, branch_comment, doc_comment, reply};
+  extras.reviews = {{"ann", NodeId{4}, 3, 1700000000001, 0, ""},
+                    {"bob", NodeId{5}, 2, 1700000000002, 6, "ann \"x\""}};
 
   ImportResult back = Json(WriteNativeJson(s, &extras));
   EXPECT_EQ(back.skeleton, s);
   EXPECT_EQ(back.skeleton.next_id(), NodeId{1000});
   EXPECT_EQ(back.extras.name, extras.name);
-  ASSERT_EQ(back.extras.comments.size(), 3u);
+  ASSERT_EQ(back.extras.comments.size(), 4u);
   EXPECT_EQ(back.extras.comments[0], node_comment);
   EXPECT_EQ(back.extras.comments[1], branch_comment);
   EXPECT_EQ(back.extras.comments[2], doc_comment);
+  EXPECT_EQ(back.extras.comments[3], reply);
+  EXPECT_EQ(back.extras.reviews, extras.reviews);
+  // Without marks the file has no "reviews" member, as before marks existed.
+  extras.reviews.clear();
+  EXPECT_EQ(WriteNativeJson(s, &extras).find("\"reviews\""), std::string::npos);
+  // A mark needs its user and node.
+  EXPECT_FALSE(ReadNativeJson("{\"nodes\":[],\"links\":[],\"reviews\":[{\"node\":1}]}").ok());
 }
 
 TEST(ReadNativeJsonTest, AcceptsAnyMemberOrderEscapesAndUnknownMembers) {

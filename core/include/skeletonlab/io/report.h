@@ -99,8 +99,27 @@ struct DocumentComment {
   // Last known position of the anchor (kept when the anchor node is deleted).
   std::optional<Vec3> position;
   std::int64_t time_ms = 0;  // creation time, milliseconds since the Unix epoch (UTC)
+  std::int64_t update_time_ms = 0;  // last change (0: unknown, the creation time)
+  std::uint64_t revision = 0;       // the document revision of the last change
+  std::string resolved_by;          // empty while open
+  std::int64_t resolved_time_ms = 0;
+  std::uint64_t reply_to = 0;  // the id of the thread's first comment; 0 for a first comment
+  bool orphaned = false;       // its node or branch is gone
 
   friend bool operator==(const DocumentComment&, const DocumentComment&) = default;
+};
+
+// One user's review mark on a node (server/document_reviews.h), carried by the
+// native JSON format.
+struct DocumentReview {
+  std::string user;
+  NodeId node{};
+  std::uint64_t revision = 0;  // reviewed at
+  std::int64_t time_ms = 0;
+  std::uint64_t stale_revision = 0;  // 0 while fresh
+  std::string stale_by;
+
+  friend bool operator==(const DocumentReview&, const DocumentReview&) = default;
 };
 
 // What the native document holds besides the skeleton. Other formats leave it
@@ -108,6 +127,7 @@ struct DocumentComment {
 struct DocumentExtras {
   std::string name;
   std::vector<DocumentComment> comments;
+  std::vector<DocumentReview> reviews;  // by user, then node
 };
 
 // The most a file's header (Skeleton::header: an SWC file's comment lines, the
