@@ -278,3 +278,17 @@ def test_native_json_keeps_the_review_state(cli, tmp_path):
     # comment named 1-2 has neither its link nor its branch's ends.
     assert kinds.get("REVIEWS_DROPPED") == 3, report
     assert kinds.get("COMMENTS_ORPHANED") == 1, report
+
+
+def test_restore_keeps_annotations_and_stales_marks(cli):
+    doc = doc_of(cli)
+    cli.ok("apply", doc, "move", "--nodes", "3", "--translation", "0,1,0")
+    cli.ok("review", "mark", doc, "--all", user="alice")
+    c = cli.ok("comment", doc, "--node", "3", "--text", "moved up", user="alice")
+    r = cli.run("restore", doc, "0", json_out=False)
+    assert r.rc == 0 and "comments and review marks stay as they are" in r.out, repr(r)
+    # The restore moved node 3 back: alice's mark on it is stale, by the
+    # restorer at revision 2; the comment is still there, on node 3.
+    s = status(cli, doc)
+    assert s["stale"] == [{"user": "alice", "nodes": [3], "changed_by": "local", "revision": 2}]
+    assert [x["id"] for x in cli.ok("comments", doc)["comments"]] == [c["id"]]

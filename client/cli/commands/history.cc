@@ -76,6 +76,9 @@ int RunRestore(Context& ctx, const ParsedArgs& a) {
   } else {
     *ctx.out << "revision " << r->revision() << ": restored revision " << req.revision() << "; "
              << DeltaSummary(r->delta()) << "\n";
+    // Restore is of the skeleton: review state is not history.
+    *ctx.out << "comments and review marks stay as they are (marks on nodes this changed are "
+                "now stale)\n";
   }
   return kExitOk;
 }

@@ -336,7 +336,9 @@ class Document(Operations):
 
     def restore(self, revision: int) -> RestoreResult:
         """Makes a past revision's skeleton current as a new revision (one
-        undo step of the caller); history is never rewritten."""
+        undo step of the caller); history is never rewritten. Comments and
+        review marks stay as they are: marks on the nodes the restore changes
+        go stale like after any edit."""
         req = history_pb2.RestoreRevisionRequest(document=self.id, revision=int(revision))
         resp = self._client._call(self._client._history.RestoreRevision, req)
         self._after_commit(resp.revision)
