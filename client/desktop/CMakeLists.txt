@@ -35,6 +35,7 @@ add_library(skeletonlab_desktop_lib OBJECT
   tools/commander.cc
   tools/drag_stream.cc
   tools/interaction.cc
+  tools/node_list.cc
   tools/operations.cc
   tools/picking.cc
   tools/actions/add_node.cc

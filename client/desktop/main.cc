@@ -11,11 +11,14 @@
 #include <QPixmap>
 #include <QSurfaceFormat>
 #include <QTimer>
+#include <cmath>
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <string>
 
+#include "client/desktop/tools/node_list.h"
 #include "client/desktop/view/dialogs.h"
 #include "client/desktop/view/main_window.h"
 
@@ -38,13 +41,19 @@ options:
                        picture as PNG and exit
   --window-screenshot FILE
                        the same, of the whole window
-  --view NAME          with a screenshot: front, side or top (default front)
+  --view NAME          front, side or top (default front)
+  --focus NODES        frame these nodes instead of the whole document: ids
+                       and ranges, e.g. 12,40-60
+  --frame-selection    frame your selection in the document (with --focus:
+                       both)
+  --zoom F             then multiply the zoom by F (2: twice as close)
   --balls              show the nodes' balls
   --colour-by kind|type
                        colour nodes by kind (default) or by SWC type, with
                        the legend of the types (also --color-by)
   --no-mesh            hide the mesh
   --wireframe          draw the mesh as a wireframe
+  --no-outline         no outline under the shaded mesh
   --measure-fps SECONDS
                        render continuously (orbiting) for SECONDS, print the
                        frame rate and exit
@@ -59,7 +68,10 @@ struct Args {
   skeletonlab::client::ConnectionOptions connection;
   QString document, screenshot, window_screenshot, view = QStringLiteral("front");
   bool balls = false, no_mesh = false, wireframe = false, shortcuts = false;
-  bool color_by_type = false;
+  bool color_by_type = false, no_outline = false;
+  std::vector<std::uint64_t> focus;
+  bool frame_selection = false;
+  double zoom = 1;
   double measure_seconds = 0;
   int width = 1280, height = 820, samples = -1;  // -1: chosen by the renderer
 };
@@ -117,6 +129,27 @@ int ParseArgs(int argc, char** argv, Args* a) {
       if (!(v = value("--view"))) return 2;
       a->view = QString::fromLocal8Bit(v);
       if (a->view != "front" && a->view != "side" && a->view != "top") return 2;
+    } else if (is("--focus")) {
+      if (!(v = value("--focus"))) return 2;
+      QString error;
+      auto ids = skeletonlab::desktop::ParseNodeList(QString::fromLocal8Bit(v), &error);
+      if (!ids) {
+        std::fprintf(stderr, "skeletonlab-desktop: --focus: %s\n", error.toStdString().c_str());
+        return 2;
+      }
+      a->focus = std::move(*ids);
+    } else if (arg == "--frame-selection") {
+      a->frame_selection = true;
+    } else if (is("--zoom")) {
+      if (!(v = value("--zoom"))) return 2;
+      char* end = nullptr;
+      a->zoom = std::strtod(v, &end);
+      if (end == v || *end != '\0' || !(a->zoom > 0) || !std::isfinite(a->zoom)) {
+        std::fprintf(stderr, "skeletonlab-desktop: --zoom needs a number above 0\n");
+        return 2;
+      }
+    } else if (arg == "--no-outline") {
+      a->no_outline = true;
     } else if (arg == "--balls") {
       a->balls = true;
     } else if (is("--colour-by") || is("--color-by")) {
@@ -163,6 +196,29 @@ QString ProbeRenderer() {
   return name;
 }
 
+// Frames what the options ask for (--focus, --frame-selection) and zooms
+// (--zoom). An empty string on success, else what went wrong.
+std::string ApplyFraming(const Args& a, skeletonlab::desktop::MainWindow& window) {
+  using namespace skeletonlab::desktop;
+  Viewport* v = window.viewport();
+  if (!a.focus.empty() || a.frame_selection) {
+    std::vector<std::uint64_t> ids = a.focus;
+    if (a.frame_selection) {
+      const SelectionSet& sel = window.model()->selection();
+      ids.insert(ids.end(), sel.nodes.begin(), sel.nodes.end());
+      for (const LinkPair& b : sel.branches)
+        if (auto path = window.model()->mirror().Branch(b))
+          ids.insert(ids.end(), path->nodes.begin(), path->nodes.end());
+      if (ids.empty()) return "--frame-selection: nothing is selected in the document";
+    }
+    if (!v->FrameNodes(ids))
+      return a.frame_selection ? "--focus / --frame-selection: none of those nodes is in the document"
+                               : "--focus: none of those nodes is in the document";
+  }
+  if (a.zoom != 1) v->ZoomBy(a.zoom);
+  return std::string();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -207,11 +263,13 @@ int main(int argc, char** argv) {
   o.show_balls = args.balls;
   o.show_mesh = !args.no_mesh;
   o.mesh_wireframe = args.wireframe;
+  o.mesh_outline = !args.no_outline;
   o.color_by_type = args.color_by_type;
   window.viewport()->SetOptions(o);
   if (QAction* a = window.action(QStringLiteral("view.balls"))) a->setChecked(o.show_balls);
   if (QAction* a = window.action(QStringLiteral("view.mesh"))) a->setChecked(o.show_mesh);
   if (QAction* a = window.action(QStringLiteral("view.wireframe"))) a->setChecked(o.mesh_wireframe);
+  if (QAction* a = window.action(QStringLiteral("view.mesh_outline"))) a->setChecked(o.mesh_outline);
   if (QAction* a = window.action(QStringLiteral("view.color_by_type")))
     a->setChecked(o.color_by_type);
   window.show();
@@ -226,7 +284,41 @@ int main(int argc, char** argv) {
   } else if (!batch) {
     QTimer::singleShot(0, &window, [&window] { window.Trigger(QStringLiteral("file.open")); });
   }
-  if (!batch) return app.exec();
+  const Camera::Preset preset = args.view == "side"  ? Camera::Preset::kSide
+                                : args.view == "top" ? Camera::Preset::kTop
+                                                     : Camera::Preset::kFront;
+  if (!batch) {
+    // The view options apply once, when the document is first shown (the
+    // selection read answers a moment later: framing it waits for it).
+    const bool framing = !args.focus.empty() || args.frame_selection || args.zoom != 1 ||
+                         args.view != QLatin1String("front");
+    if (framing) {
+      auto applied = std::make_shared<bool>(false);
+      auto apply = [&window, &args, preset, applied] {
+        if (*applied) return;  // the first document only
+        *applied = true;
+        // Once the reads in flight (the selection's among them) have
+        // answered, or after 5 s.
+        auto* wait = new QTimer(&window);
+        auto started = std::make_shared<QElapsedTimer>();
+        started->start();
+        QObject::connect(wait, &QTimer::timeout, &window, [&window, &args, preset, wait, started] {
+          if (window.session()->running() > 0 && started->elapsed() < 5000) return;
+          wait->stop();
+          wait->deleteLater();
+          window.viewport()->SetPreset(preset);
+          std::string error = ApplyFraming(args, window);
+          if (!error.empty()) window.ShowError(QString::fromStdString(error));
+        });
+        wait->start(50);
+      };
+      if (window.IsReady())
+        apply();
+      else
+        QObject::connect(&window, &MainWindow::ready, &window, apply);
+    }
+    return app.exec();
+  }
 
   int exit_code = 1;
   QObject::connect(window.model(), &DocumentModel::failed, &app, [&](const QString& m) {
@@ -241,9 +333,6 @@ int main(int argc, char** argv) {
       app.exit(1);
       return;
     }
-    Camera::Preset preset = args.view == "side"  ? Camera::Preset::kSide
-                            : args.view == "top" ? Camera::Preset::kTop
-                                                 : Camera::Preset::kFront;
     v->SetPreset(preset);
     // Let the layout settle and the panels' reads (history) answer first.
     auto* settle = new QTimer(&app);
@@ -256,6 +345,14 @@ int main(int argc, char** argv) {
         return;
       settle->stop();
       Viewport* v = window.viewport();
+      // The mesh and the selection are in: fit again, then frame.
+      v->SetPreset(preset);
+      std::string framing_error = ApplyFraming(args, window);
+      if (!framing_error.empty()) {
+        std::fprintf(stderr, "skeletonlab-desktop: %s\n", framing_error.c_str());
+        app.exit(1);
+        return;
+      }
       if (args.measure_seconds > 0) {
         v->StartMeasuring();
         QTimer::singleShot(int(args.measure_seconds * 1000), &app, [&] {

@@ -1,7 +1,7 @@
 # Tests of the desktop editor. desktop_tests drives real windows against a
 # skeletonlab-server process under Xvfb (Mesa's OpenGL; Qt's offscreen
-# platform has none); desktop_model_tests (the model library alone) and
-# desktop_catalog_tests need no display. They link the desktop libraries and
+# platform has none); desktop_model_tests (the model library alone),
+# desktop_catalog_tests and desktop_view_tests need no display. They link the desktop libraries and
 # the client library only (no core), so they do not use skeletonlab_add_test.
 find_package(Qt5 5.12 REQUIRED COMPONENTS Test)
 find_program(SKELETONLAB_XVFB_RUN xvfb-run)
@@ -20,9 +20,19 @@ target_link_libraries(desktop_catalog_tests PRIVATE skeletonlab::desktop GTest::
 gtest_discover_tests(desktop_catalog_tests TEST_PREFIX desktop. DISCOVERY_TIMEOUT 60
                      PROPERTIES TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
 
+# The view's parts without a display or a server: the camera's framing, the
+# node lists of --focus, marker sizes, the quality report's text and the
+# progress bar.
+add_executable(desktop_view_tests view_test.cc)
+target_link_libraries(desktop_view_tests PRIVATE skeletonlab::desktop GTest::gtest
+                      skeletonlab_warnings)
+gtest_discover_tests(desktop_view_tests TEST_PREFIX desktop. DISCOVERY_TIMEOUT 60
+                     PROPERTIES TIMEOUT 120 ENVIRONMENT "QT_QPA_PLATFORM=offscreen")
+
 add_executable(desktop_tests
   desktop_test.cc
   desktop_test_util.cc
+  framing_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/../client/server_process.cc
 )
 target_include_directories(desktop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../client)
@@ -30,7 +40,8 @@ target_link_libraries(desktop_tests PRIVATE skeletonlab::desktop skeletonlab_fre
                       skeletonlab_warnings)
 target_compile_definitions(desktop_tests PRIVATE
   SKELETONLAB_SERVER_BINARY="$<TARGET_FILE:skeletonlab-server>"
-  SKELETONLAB_DESKTOP_BINARY="$<TARGET_FILE:skeletonlab-desktop>")
+  SKELETONLAB_DESKTOP_BINARY="$<TARGET_FILE:skeletonlab-desktop>"
+  SKELETONLAB_TEST_DATA_DIR="${SKELETONLAB_TEST_DATA_DIR}")
 add_dependencies(desktop_tests skeletonlab-server skeletonlab-desktop)
 if(SKELETONLAB_XVFB_RUN)
   # One CTest entry per test, each in its own X server (-a picks a free one).
@@ -56,11 +67,29 @@ if(SKELETONLAB_XVFB_RUN)
     AnnotationActionsFromTheirShortcuts
     ProtectionChoiceOfAnAutomaticOperationsDialog
   )
+  # The view (framing_test.cc): framing, zoom, marker sizes, thin meshes.
+  set(_desktop_view_cases
+    FocusFramesTheGivenNodes
+    ZoomMultipliesTheFramedViewsZoom
+    FrameSelectionFramesTheSelectedNodes
+    FitLeavesAFarOutlierOutInsteadOfMakingTheRestAClump
+    NodeMarkersKeepAMinimumAndAMaximumPixelSize
+    CrowdedJointsLeaveTheirLinksDrawn
+    AMeshThinnerThanAPixelIsOutlined
+    TheHemibrainNeuronWithItsOpenMesh
+  )
+  set(_desktop_suite_cases)
   foreach(_case ${_desktop_cases})
-    add_test(NAME desktop.DesktopTest.${_case}
+    list(APPEND _desktop_suite_cases DesktopTest.${_case})
+  endforeach()
+  foreach(_case ${_desktop_view_cases})
+    list(APPEND _desktop_suite_cases DesktopViewTest.${_case})
+  endforeach()
+  foreach(_case ${_desktop_suite_cases})
+    add_test(NAME desktop.${_case}
              COMMAND ${SKELETONLAB_XVFB_RUN} -a -s "-screen 0 1280x1024x24"
-                     $<TARGET_FILE:desktop_tests> --gtest_filter=DesktopTest.${_case})
-    set_tests_properties(desktop.DesktopTest.${_case} PROPERTIES TIMEOUT 180
+                     $<TARGET_FILE:desktop_tests> --gtest_filter=${_case})
+    set_tests_properties(desktop.${_case} PROPERTIES TIMEOUT 180
                          ENVIRONMENT "LIBGL_ALWAYS_SOFTWARE=1;QT_QPA_PLATFORM=xcb")
   endforeach()
 else()

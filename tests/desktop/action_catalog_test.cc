@@ -1,7 +1,8 @@
 // The action catalogue (tools/operations.h) without a window: every action
 // keeps its id, label, menu, place, shortcut, mode and toolbar entry (the
 // annotations' among them: set type, tag, untag, lock, unlock, select by type
-// or tag, colour by type); every operation of the descriptor has its action,
+// or tag, colour by type) and the view's framing (frame selection, zoom in
+// and out) and mesh outline; every operation of the descriptor has its action,
 // with the descriptor's group and summary; the formats in the import tooltip
 // are the descriptor's; no two actions enabled together share a shortcut.
 #include <gtest/gtest.h>
@@ -67,10 +68,15 @@ const Expected kExpected[] = {
     {"view.side", "Side view", "View", "2", ActionScope::kAlways, true, false},
     {"view.top", "Top view", "View", "3", ActionScope::kAlways, true, false},
     {"view.fit", "Fit", "View", "F", ActionScope::kAlways, true, false},
+    {"view.frame_selection", "Frame selection", "View", "Shift+F", ActionScope::kAlways, true,
+     false},
+    {"view.zoom_in", "Zoom in", "View", "+", ActionScope::kAlways, false, false},
+    {"view.zoom_out", "Zoom out", "View", "-", ActionScope::kAlways, false, false},
     {"view.balls", "Show balls", "View", "O", ActionScope::kAlways, true, true},
     {"view.color_by_type", "Colour by type", "View", "V", ActionScope::kAlways, true, true},
     {"view.mesh", "Show mesh", "View", "H", ActionScope::kAlways, true, true},
     {"view.wireframe", "Mesh as wireframe", "View", "Shift+H", ActionScope::kAlways, false, true},
+    {"view.mesh_outline", "Mesh outline", "View", "Alt+H", ActionScope::kAlways, false, true},
     {"add-node", "Add node", "Node", "A", ActionScope::kNodeMode, true, true},
     {"remove", "Remove", "Node", "Del", ActionScope::kNodeMode, true, false},
     {"midpoint", "Midpoint", "Node", "I", ActionScope::kNodeMode, true, false},

@@ -20,9 +20,7 @@ QString NodeList(const std::vector<std::uint64_t>& nodes) {
 // The sentence for a reason token, or an empty string.
 QString Sentence(const std::string& reason) {
   static const std::map<std::string, const char*> kText = {
-      {"WOULD_SPLIT",
-       "it would split the skeleton into separate parts. For a branching node, transfer its links "
-       "to a neighbour instead of detaching them"},
+      {"WOULD_SPLIT", "it would split the skeleton into separate parts"},
       {"NOT_A_JOINT", "it needs a joint: a node with exactly two links"},
       {"NOT_A_NEIGHBOR", "the node chosen to receive the links is not a neighbour"},
       {"NOT_LINKED", "the two nodes are not linked"},
@@ -35,8 +33,8 @@ QString Sentence(const std::string& reason) {
       {"UNKNOWN_DOCUMENT", "the document does not exist (any more)"},
       {"UNKNOWN_MESH", "the mesh does not exist on the server"},
       {"UNKNOWN_COMMENT", "the comment no longer exists"},
-      {"NO_MESH", "the document has no mesh attached: attach one first (File > Attach mesh)"},
-      {"MESH_NOT_CLOSED", "the document's mesh is not closed, so inside and outside are undefined"},
+      {"NO_MESH", "the document has no mesh attached"},
+      {"MESH_NOT_CLOSED", "the mesh is not closed, so inside and outside are undefined"},
       {"MESH_NOT_MANIFOLD", "the mesh is not manifold"},
       {"WOULD_LEAVE_MESH", "a node would leave the mesh (keep inside is on)"},
       {"CANNOT_MOVE_INSIDE", "a node could not be moved inside the mesh"},
@@ -76,8 +74,11 @@ QString Sentence(const std::string& reason) {
       {"TRUNCATED", "the file ends too early"},
       {"COUNT_MISMATCH", "the file's counts do not match its content"},
       {"ROLE", "your role on this document does not allow it"},
-      {"NODE_LOCKED",
-       "a node it would move, resize or remove is locked: unlock it first (Node > Unlock, Alt+L)"},
+      {"NODE_LOCKED", "a node it would move, resize or remove is locked"},
+      {"NOT_STORED", "the server could not store the edit"},
+      {"SHUTTING_DOWN", "the server is shutting down"},
+      {"NOT_AUTHOR", "only a comment's author can edit it"},
+      {"HAS_REPLIES", "the comment has replies: delete them first"},
       {"BAD_TAG",
        "a tag must be 1 to 64 bytes of text, without control characters or a leading or "
        "trailing space"},
@@ -113,20 +114,49 @@ QString CodeSentence(grpc::StatusCode code) {
   }
 }
 
+// What the desktop adds to a refusal: where in its own menus the way out is.
+// The server's message says what happened; this only says where to click.
+QString DesktopHint(const std::string& reason) {
+  static const std::map<std::string, const char*> kHint = {
+      {"NODE_LOCKED", "Unlock first: Node > Unlock (Alt+L)."},
+      {"NO_MESH", "Attach a mesh first: File > Attach mesh."},
+      {"CLIPBOARD_EMPTY", "Copy some nodes first."},
+      {"NOT_STORED", "Nothing changed; try again later."},
+  };
+  auto it = kHint.find(reason);
+  return it == kHint.end() ? QString() : QString::fromUtf8(it->second);
+}
+
 }  // namespace
 
+// One sentence says what happened, once: the server's own message when the
+// refusal has a reason (it names the nodes and the way out), else this
+// client's sentence for the reason or the code, with the transport's message
+// in parentheses. Then the desktop's hint, the conflicts when the message does
+// not name them, the line of a file, and the code and reason.
 QString ReadableError(const client::Error& error, const QString& action) {
-  QString why = Sentence(error.reason);
-  if (why.isEmpty()) why = CodeSentence(error.code);
   QString server_message = QString::fromStdString(error.message);
+  if (error.code == grpc::StatusCode::CANCELLED)
+    return QStringLiteral("%1 was cancelled. [CANCELLED]").arg(action);
   QString text;
-  if (why.isEmpty()) {
-    text = QStringLiteral("%1 failed: %2").arg(action, server_message);
+  bool message_names_nodes = false;
+  if (!error.reason.empty() && !server_message.isEmpty()) {
+    text = QStringLiteral("%1 was refused: %2").arg(action, server_message);
+    message_names_nodes = true;
   } else {
-    text = QStringLiteral("%1 was refused: %2.").arg(action, why);
-    if (!server_message.isEmpty()) text += QStringLiteral(" (%1)").arg(server_message);
+    QString why = Sentence(error.reason);
+    if (why.isEmpty()) why = CodeSentence(error.code);
+    if (why.isEmpty()) {
+      text = QStringLiteral("%1 failed: %2").arg(action, server_message);
+    } else {
+      text = QStringLiteral("%1 was refused: %2").arg(action, why);
+      if (!server_message.isEmpty()) text += QStringLiteral(" (%1)").arg(server_message);
+    }
   }
-  if (!error.conflicts.empty()) {
+  if (!text.endsWith(QLatin1Char('.'))) text += QLatin1Char('.');
+  QString hint = DesktopHint(error.reason);
+  if (!hint.isEmpty()) text += QLatin1Char(' ') + hint;
+  if (!error.conflicts.empty() && !server_message.contains(QStringLiteral(" was changed by "))) {
     QStringList who;
     for (const client::NodeConflictInfo& c : error.conflicts)
       who << QStringLiteral("node %1 was changed by %2 at revision %3")
@@ -134,7 +164,7 @@ QString ReadableError(const client::Error& error, const QString& action) {
                  .arg(QString::fromStdString(c.user))
                  .arg(c.revision);
     text += QStringLiteral(" Since then: %1.").arg(who.join(QStringLiteral("; ")));
-  } else if (!error.nodes.empty()) {
+  } else if (!error.nodes.empty() && !message_names_nodes) {
     text += QStringLiteral(" Nodes concerned: %1.").arg(NodeList(error.nodes));
   }
   if (error.line > 0) text += QStringLiteral(" Line %1.").arg(error.line);

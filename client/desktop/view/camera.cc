@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace skeletonlab::desktop {
 
@@ -9,26 +10,109 @@ namespace {
 constexpr double kPi = 3.14159265358979323846;
 }
 
-void Camera::Fit(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
+void Camera::SetScene(const std::array<double, 3>& lo, const std::array<double, 3>& hi) {
   QVector3D a(lo[0], lo[1], lo[2]), b(hi[0], hi[1], hi[2]);
-  target_ = (a + b) * 0.5f;
   scene_radius_ = std::max(1e-6, 0.5 * static_cast<double>((b - a).length()));
-  // The box's half extents across and along the current view direction.
+}
+
+std::size_t Camera::Frame(const std::vector<QVector3D>& points, const FrameOptions& o,
+                          std::vector<char>* kept_out) {
+  const std::size_t n = points.size();
+  if (kept_out) kept_out->assign(n, 1);
+  if (n == 0) return 0;
   const QVector3D r = Right(), u = Up(), f = Forward();
-  double half_w = 0, half_h = 0, half_d = 0;
-  for (int corner = 0; corner < 8; ++corner) {
-    QVector3D c((corner & 1) ? b.x() : a.x(), (corner & 2) ? b.y() : a.y(),
-                (corner & 4) ? b.z() : a.z());
-    QVector3D d = c - target_;
-    half_w = std::max(half_w, std::abs(double(QVector3D::dotProduct(d, r))));
-    half_h = std::max(half_h, std::abs(double(QVector3D::dotProduct(d, u))));
-    half_d = std::max(half_d, std::abs(double(QVector3D::dotProduct(d, f))));
+  // The points in view coordinates: across (right, up) and along the view.
+  std::vector<std::array<double, 3>> c(n);
+  for (std::size_t i = 0; i < n; ++i)
+    c[i] = {QVector3D::dotProduct(points[i], r), QVector3D::dotProduct(points[i], u),
+            QVector3D::dotProduct(points[i], f)};
+  constexpr double kInf = std::numeric_limits<double>::infinity();
+  std::array<std::array<double, 2>, 3> keep{{{-kInf, kInf}, {-kInf, kInf}, {-kInf, kInf}}};
+  if (o.robust && n >= 100) {
+    // Per axis, the range between the quantiles; the bulk's size is the
+    // largest of the three. A point farther than that beyond the range on
+    // some axis is an outlier: keeping it would at least double the framed
+    // extent for a handful of points.
+    std::vector<double> v(n);
+    const std::size_t a = std::min(n / 2, std::size_t(o.outlier_fraction * double(n)));
+    const std::size_t b = n - 1 - a;
+    double qlo[3], qhi[3], size = 0;
+    for (int k = 0; k < 3; ++k) {
+      for (std::size_t i = 0; i < n; ++i) v[i] = c[i][k];
+      std::nth_element(v.begin(), v.begin() + a, v.end());
+      qlo[k] = v[a];
+      std::nth_element(v.begin(), v.begin() + b, v.end());
+      qhi[k] = v[b];
+      size = std::max(size, qhi[k] - qlo[k]);
+    }
+    if (size > 0)
+      for (int k = 0; k < 3; ++k) keep[k] = {qlo[k] - size, qhi[k] + size};
   }
-  double aspect = size_.height() > 0 ? double(size_.width()) / size_.height() : 1.0;
-  double t = std::tan(fov_degrees_ * kPi / 360.0);
-  // The box's nearest face fills the view, with a margin.
-  double fit = std::max(half_h / t, half_w / (t * aspect)) * 1.08;
-  distance_ = std::max(fit + half_d, scene_radius_ * 1e-3);
+  double lo[3] = {kInf, kInf, kInf}, hi[3] = {-kInf, -kInf, -kInf};
+  std::vector<char> kept(n, 1);
+  std::size_t left_out = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (int k = 0; k < 3; ++k)
+      if (c[i][k] < keep[k][0] || c[i][k] > keep[k][1]) kept[i] = 0;
+    if (!kept[i]) {
+      ++left_out;
+      continue;
+    }
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], c[i][k]);
+      hi[k] = std::max(hi[k], c[i][k]);
+    }
+  }
+  double cx = (lo[0] + hi[0]) / 2, cy = (lo[1] + hi[1]) / 2;
+  const double cz = (lo[2] + hi[2]) / 2;
+  const double aspect = size_.height() > 0 ? double(size_.width()) / size_.height() : 1.0;
+  const double t = std::tan(fov_degrees_ * kPi / 360.0);
+  const double keep_in = std::clamp(1.0 - o.margin, 0.05, 1.0);
+  const double tx = t * aspect * keep_in, ty = t * keep_in;
+  const double extent = std::max({hi[0] - lo[0], hi[1] - lo[1], hi[2] - lo[2], 0.0});
+  // In front of every point, and far enough for the smallest extent asked.
+  const double d_min = std::max({(cz - lo[2]) + 0.05 * extent,
+                                 o.min_half_extent / std::min(tx, ty), 1e-9});
+  // A point at depth (d + dz) projects inside the view when its offsets
+  // across are within tan(half angle) of that depth.
+  auto distance_for = [&](double x0, double y0) {
+    double d = d_min;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!kept[i]) continue;
+      const double dx = std::abs(c[i][0] - x0), dy = std::abs(c[i][1] - y0), dz = c[i][2] - cz;
+      d = std::max({d, dx / tx - dz, dy / ty - dz});
+    }
+    return d;
+  };
+  double d = distance_for(cx, cy);
+  // In perspective the near points look larger: centre what is seen, not the
+  // extent (a few passes converge).
+  for (int pass = 0; pass < 4; ++pass) {
+    double sx0 = kInf, sx1 = -kInf, sy0 = kInf, sy1 = -kInf;
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!kept[i]) continue;
+      const double depth = std::max(d + c[i][2] - cz, 1e-12);
+      const double sx = (c[i][0] - cx) / depth, sy = (c[i][1] - cy) / depth;
+      sx0 = std::min(sx0, sx);
+      sx1 = std::max(sx1, sx);
+      sy0 = std::min(sy0, sy);
+      sy1 = std::max(sy1, sy);
+    }
+    const double mx = (sx0 + sx1) / 2, my = (sy0 + sy1) / 2;
+    if (std::abs(mx) < 1e-4 * tx && std::abs(my) < 1e-4 * ty) break;
+    cx += mx * d;
+    cy += my * d;
+    d = distance_for(cx, cy);
+  }
+  target_ = r * float(cx) + u * float(cy) + f * float(cz);
+  distance_ = d;
+  if (kept_out) *kept_out = std::move(kept);
+  return left_out;
+}
+
+void Camera::ZoomBy(double factor) {
+  if (!(factor > 0) || !std::isfinite(factor)) return;
+  distance_ = std::clamp(distance_ / factor, scene_radius_ * 1e-4, scene_radius_ * 1e3);
 }
 
 void Camera::SetPreset(Preset preset) {

@@ -1,5 +1,6 @@
 // Camera: an orbit camera around a target point, with the presets the paper's
-// users asked for (front, side, top) and a fit to the scene's bounds.
+// users asked for (front, side, top) and a framing of any set of points (the
+// whole document, the selection, --focus).
 //
 // Conventions: y is up. Front looks at the scene from +z, side from +x, top
 // from +y. Yaw turns about the vertical axis, pitch tilts towards the top
@@ -12,6 +13,7 @@
 #include <QSize>
 #include <QVector3D>
 #include <array>
+#include <vector>
 
 namespace skeletonlab::desktop {
 
@@ -22,9 +24,34 @@ class Camera {
   void SetViewport(QSize size) { size_ = size; }
   QSize viewport() const { return size_; }
 
-  // Looks at the centre of the box from far enough to see all of it, keeping
-  // the current direction.
-  void Fit(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+  // The scene's bounds: they set the near and far planes and the zoom
+  // limits, and nothing else (the view does not move).
+  void SetScene(const std::array<double, 3>& lo, const std::array<double, 3>& hi);
+
+  struct FrameOptions {
+    // Fraction of the view's half width and half height left free on each
+    // side.
+    double margin = 0.05;
+    // Never closer than to show this half extent (model units) across the
+    // smaller side of the view: framing one node, or nodes at one place.
+    double min_half_extent = 0;
+    // Leave out far outliers: the points beyond the `outlier_fraction` and
+    // 1 - `outlier_fraction` quantiles of any axis by more than the rest's
+    // extent (keeping them would leave the rest at most half the view); the
+    // view frames the rest. Needs 100 points or more.
+    bool robust = false;
+    double outlier_fraction = 0.005;
+  };
+  // Centres the points in the view and comes as close as lets each of them
+  // (at its own depth, in perspective) fall inside the view with the margin,
+  // keeping the current direction. Returns how many points were left out as
+  // outliers (robust only), and in *kept (optional) 1 for each point framed,
+  // 0 for each left out; nothing changes without points.
+  std::size_t Frame(const std::vector<QVector3D>& points, const FrameOptions& options,
+                    std::vector<char>* kept = nullptr);
+  // Multiplies the zoom by `factor` (> 1 closer): the distance is divided by it,
+  // within the zoom limits.
+  void ZoomBy(double factor);
   void SetPreset(Preset preset);
   // Mouse-driven motion: pixels dragged; zoom steps (> 0 closer).
   void Orbit(double dx_pixels, double dy_pixels);

@@ -554,7 +554,7 @@ CheckDialog::CheckDialog(const v1::CheckReport& r, QWidget* parent) : QDialog(pa
   setWindowTitle(QStringLiteral("Quality report (revision %1)").arg(r.revision()));
   setObjectName(QStringLiteral("dialog.check"));
   auto* layout = new QVBoxLayout(this);
-  auto* text = new QTextBrowser;
+  auto* text = text_ = new QTextBrowser;
   QString html = QStringLiteral("<table cellspacing=4>");
   auto row = [&](const QString& k, const QString& v) {
     html += QStringLiteral("<tr><td>%1</td><td align=right><b>%2</b></td></tr>").arg(k, v);
@@ -577,16 +577,45 @@ CheckDialog::CheckDialog(const v1::CheckReport& r, QWidget* parent) : QDialog(pa
           .arg(r.ring_branches()));
   row(QStringLiteral("Components"), num(r.components()));
   row(QStringLiteral("Loops"), num(r.loops()));
-  row(QStringLiteral("Nodes outside the mesh"),
-      r.has_mesh() ? num(r.nodes_outside()) : QStringLiteral("no mesh"));
+  // has_mesh: a closed mesh (inside and outside are defined); mesh_attached:
+  // any mesh, whose distances and sections the server measures even open.
+  const bool any_mesh = r.has_mesh() || r.mesh_attached();
+  const QString open_mesh = QStringLiteral("the mesh is open: inside/outside is not defined");
+  const QString no_mesh = QStringLiteral("no mesh");
+  row(QStringLiteral("Mesh"), r.has_mesh()        ? QStringLiteral("closed")
+                              : r.mesh_attached() ? QStringLiteral("open (or not manifold)")
+                                                  : no_mesh);
+  row(QStringLiteral("Nodes outside the mesh"), r.has_mesh()        ? num(r.nodes_outside())
+                                                : r.mesh_attached() ? open_mesh
+                                                                    : no_mesh);
+  if (r.mesh_attached()) {
+    row(QStringLiteral("Distance to the surface (mean / largest)"),
+        r.surface_distance_mean() < 0
+            ? QStringLiteral("not measured")
+            : QStringLiteral("%1 / %2 (node %3)")
+                  .arg(QString::number(r.surface_distance_mean(), 'g', 6),
+                       QString::number(r.surface_distance_max(), 'g', 6))
+                  .arg(r.farthest_from_surface()));
+  } else if (!any_mesh) {
+    row(QStringLiteral("Distance to the surface (mean / largest)"), no_mesh);
+  }
   row(QStringLiteral("Spurious candidates (end balls intersect)"), num(r.spurious_candidates()));
   row(QStringLiteral("Leaf balls intersecting other balls"), num(r.intersecting_leaf_balls()));
   row(QStringLiteral("Zero radii / non-finite radii"),
       QStringLiteral("%1 / %2").arg(r.zero_radii()).arg(r.non_finite_radii()));
   row(QStringLiteral("Duplicate positions"), num(r.duplicate_positions()));
   row(QStringLiteral("Total length"), QString::number(r.total_length(), 'g', 6));
-  row(QStringLiteral("Centeredness (mean offset / section radius)"),
-      r.centeredness() < 0 ? QStringLiteral("no mesh") : QString::number(r.centeredness(), 'g', 4));
+  QString centeredness;
+  if (r.centeredness() >= 0) {
+    centeredness = QString::number(r.centeredness(), 'g', 4);
+    if (r.centeredness_nodes() > 0)
+      centeredness += QStringLiteral(" (largest %1, over %2 nodes)")
+                          .arg(QString::number(r.max_centeredness(), 'g', 4))
+                          .arg(r.centeredness_nodes());
+  } else {
+    centeredness = any_mesh ? QStringLiteral("no closed section found") : no_mesh;
+  }
+  row(QStringLiteral("Centeredness (mean offset / section radius)"), centeredness);
   if (r.typed()) {
     // A typed neuron: each component should have one soma.
     row(QStringLiteral("Somas (groups of type-1 nodes)"), num(std::uint64_t(r.somas_size())));
@@ -606,6 +635,13 @@ CheckDialog::CheckDialog(const v1::CheckReport& r, QWidget* parent) : QDialog(pa
     auto* b =
         buttons->addButton(QStringLiteral("Select nodes outside"), QDialogButtonBox::ActionRole);
     connect(b, &QPushButton::clicked, this, [this, outside] { emit selectNodes(outside); });
+  }
+  if (r.mesh_attached() && r.surface_distance_max() > 0) {
+    const std::uint64_t farthest = r.farthest_from_surface();
+    auto* b = buttons->addButton(QStringLiteral("Select farthest from surface"),
+                                 QDialogButtonBox::ActionRole);
+    b->setToolTip(QStringLiteral("Node %1, the farthest from the mesh's surface").arg(farthest));
+    connect(b, &QPushButton::clicked, this, [this, farthest] { emit selectNodes({farthest}); });
   }
   std::vector<std::uint64_t> somas(r.somas().begin(), r.somas().end());
   std::vector<std::uint64_t> unsettled(r.components_without_soma().begin(),
@@ -633,6 +669,8 @@ CheckDialog::CheckDialog(const v1::CheckReport& r, QWidget* parent) : QDialog(pa
   layout->addWidget(buttons);
   resize(520, 440);
 }
+
+QString CheckDialog::text() const { return text_->toPlainText(); }
 
 // ---------------------------------------------------------------- shortcuts
 

@@ -27,6 +27,7 @@ class QListWidget;
 class QSpinBox;
 class QStackedWidget;
 class QTableWidget;
+class QTextBrowser;
 class QPushButton;
 class QRadioButton;
 class QSlider;
@@ -201,14 +202,23 @@ class SlideDialog : public QDialog {
 };
 
 // The quality report of check (docs/architecture.md, "Check and extract").
+// With a closed mesh it counts the nodes outside; with an open one it says
+// that inside and outside are not defined there, and shows what the server
+// still measured: the distances to the surface and the centeredness where
+// sections close. "no mesh" only without a mesh.
 class CheckDialog : public QDialog {
   Q_OBJECT
  public:
   CheckDialog(const v1::CheckReport& report, QWidget* parent);
+  // The report as shown, in plain text.
+  QString text() const;
 
  signals:
   void selectNodes(const std::vector<std::uint64_t>& nodes);
   void selectBranches(const std::vector<LinkPair>& branches);
+
+ private:
+  QTextBrowser* text_ = nullptr;
 };
 
 // The shortcut table (Help > Shortcuts).

@@ -216,6 +216,22 @@ const std::map<QString, Painter>& Painters() {
          }
          Dot(p, QPointF(16, 16), kRed, 4);
        }},
+      {"view.frame_selection",
+       [](QPainter& p) {
+         p.setPen(QPen(kInk, 2));
+         for (QPointF c : {QPointF(5, 5), QPointF(27, 5), QPointF(5, 27), QPointF(27, 27)}) {
+           double sx = c.x() < 16 ? 1 : -1, sy = c.y() < 16 ? 1 : -1;
+           p.drawLine(c, c + QPointF(6 * sx, 0));
+           p.drawLine(c, c + QPointF(0, 6 * sy));
+         }
+         Line(p, QPointF(11, 20), QPointF(21, 12), 1.6);
+         p.setPen(QPen(kOrange, 1.6));
+         p.setBrush(Qt::NoBrush);
+         p.drawEllipse(QPointF(11, 20), 4.2, 4.2);
+         p.drawEllipse(QPointF(21, 12), 4.2, 4.2);
+         Dot(p, QPointF(11, 20), kGreen, 2.2);
+         Dot(p, QPointF(21, 12), kRed, 2.2);
+       }},
       {"view.balls",
        [](QPainter& p) {
          p.setPen(QPen(kBlue, 1.2));

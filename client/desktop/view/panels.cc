@@ -16,6 +16,8 @@
 #include <QToolButton>
 #include <QTreeWidget>
 #include <QVBoxLayout>
+#include <algorithm>
+#include <cmath>
 #include <map>
 
 #include "client/desktop/model/error_text.h"
@@ -604,9 +606,13 @@ void ProgressPanel::Track(Job* job) {
   connect(cancel, &QToolButton::clicked, job, &Job::cancel);
   connect(cancel, &QToolButton::clicked, cancel, [cancel] { cancel->setEnabled(false); });
   connect(job, &Job::progress, bar, [bar, label, job](double f, const QString& stage) {
+    // A known fraction moves the bar; an unknown one (-1: a stage that cannot
+    // tell how far it is) makes it a busy indicator again.
     if (f >= 0) {
       bar->setRange(0, 1000);
-      bar->setValue(int(f * 1000));
+      bar->setValue(int(std::lround(std::min(f, 1.0) * 1000)));
+    } else {
+      bar->setRange(0, 0);
     }
     if (!stage.isEmpty()) label->setText(QStringLiteral("%1: %2").arg(job->title(), stage));
   });

@@ -12,7 +12,8 @@
 //                  on one selects its nodes (Shift+click adds them)
 //   MessageBar     the last refusal or notice, readable, above the view
 //   ProgressPanel  long operations with a progress bar and Cancel, in the
-//                  status bar
+//                  status bar: the bar follows the job's fraction, and is a
+//                  busy indicator while the fraction is unknown (-1)
 #pragma once
 
 #include <QFrame>

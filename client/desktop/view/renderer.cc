@@ -48,7 +48,18 @@ layout(location = 6) in float a_type;
 layout(location = 7) in float a_locked;
 uniform mat4 u_view_projection;
 uniform mat4 u_preview;
-uniform float u_point_size;
+// Marker sizes (Renderer::MarkerPixels): pixels per model unit at depth 1,
+// the bounds in pixels, the typical link and the fractions of it that ends
+// and joints may take, and what rings add.
+uniform float u_pixels_per_unit;
+uniform float u_min_pixels;
+uniform float u_max_pixels;
+uniform float u_joint_min_pixels;
+uniform float u_link;  // the typical link, model units (0: no cap)
+uniform float u_end_fill;
+uniform float u_joint_fill;
+uniform float u_size_add;
+uniform int u_hide_crowded_joints;
 uniform float u_joint_scale;
 uniform int u_uniform_color;
 uniform vec4 u_color;
@@ -75,9 +86,31 @@ void main() {
   vec4 p = vec4(a_pos, 1.0);
   if (a_moving > 0.5) p = u_preview * p;
   gl_Position = u_view_projection * p;
-  // Joints are drawn smaller: the eye finds ends, branchings and
+  // The ball's width on screen within the bounds, no wider than the typical
+  // link there. Joints are drawn smaller: the eye finds ends, branchings and
   // articulations first (and locked nodes, whose square needs the room).
-  gl_PointSize = joint && a_locked < 0.5 ? u_point_size * u_joint_scale : u_point_size;
+  // A joint whose links are shorter on screen than its smallest marker is
+  // left to its links (a neuron seen whole: its branches read as lines,
+  // with the ends and branchings as dots); a ring around one still shows.
+  float ppu = u_pixels_per_unit / max(gl_Position.w, 1e-9);
+  float link = u_link * ppu;
+  float size = clamp(2.0 * a_radius * ppu, u_min_pixels, u_max_pixels);
+  if (joint && a_locked < 0.5) {
+    size *= u_joint_scale;
+    if (link > 0.0) {
+      if (u_hide_crowded_joints != 0 && u_joint_fill * link < u_joint_min_pixels) {
+        gl_Position = vec4(2.0, 2.0, 2.0, 1.0);
+        gl_PointSize = 1.0;
+        v_color = vec4(0.0);
+        return;
+      }
+      size = min(size, u_joint_fill * link);
+    }
+    size = max(size, u_joint_min_pixels);
+  } else if (link > 0.0) {
+    size = min(size, max(u_min_pixels, u_end_fill * link));
+  }
+  gl_PointSize = size + u_size_add;
   v_color = u_uniform_color != 0 ? u_color : vec4(NodeColor(a_kind, a_type) * u_shade, 1.0);
 }
 )";
@@ -273,6 +306,39 @@ void main() {
 }
 )";
 
+// The mesh outline: the mesh's back faces drawn with every vertex pushed out
+// along its normal as seen on screen by u_expand pixels (an "inverted hull":
+// its silhouette is that many pixels wider all round, however thin the mesh
+// is on screen), in the outline colour, then its front faces as they are in
+// the fill colour; what stays of the first is a band of u_expand pixels
+// around the mesh's outline. Both opaque colours, already blended with the
+// background: overlapping faces do not darken.
+const char* kHullVertex = R"(#version 330
+layout(location = 0) in vec3 a_pos;
+layout(location = 5) in vec3 a_normal;
+uniform mat4 u_view_projection;
+uniform vec2 u_clip_per_pixel;
+uniform float u_expand;
+void main() {
+  vec4 c = u_view_projection * vec4(a_pos, 1.0);
+  if (u_expand != 0.0) {
+    vec4 n = u_view_projection * vec4(a_normal, 0.0);
+    // Where the normal points on screen: the derivative of c.xy / c.w along
+    // it (times c.w squared).
+    vec2 d = (n.xy * c.w - c.xy * n.w) / max(u_clip_per_pixel, vec2(1e-9));
+    float len = length(d);
+    if (len > 1e-9 && c.w > 0.0) c.xy += d / len * u_clip_per_pixel * u_expand * c.w;
+  }
+  gl_Position = c;
+}
+)";
+
+const char* kHullFragment = R"(#version 330
+uniform vec4 u_color;
+out vec4 frag_color;
+void main() { frag_color = u_color; }
+)";
+
 // A vertex shader that colours nodes: the version line, the colour
 // functions, then its body.
 std::string WithColors(const char* body) {
@@ -367,8 +433,9 @@ bool Renderer::Initialize(QString* error) {
   ball_program_ = Build(WithColors(kBallVertex), kBallFragment, error);
   soma_program_ = Build(kSomaVertex, kSomaFragment, error);
   mesh_program_ = Build(kMeshVertex, kMeshFragment, error);
+  outline_program_ = Build(kHullVertex, kHullFragment, error);
   if (!node_program_ || !ring_program_ || !line_program_ || !ball_program_ || !soma_program_ ||
-      !mesh_program_)
+      !mesh_program_ || !outline_program_)
     return false;
 
   glGenVertexArrays(1, &node_vao_);
@@ -408,6 +475,7 @@ void Renderer::Release() {
   ball_program_.reset();
   soma_program_.reset();
   mesh_program_.reset();
+  outline_program_.reset();
   initialized_ = false;
   node_capacity_ = link_capacity_ = node_slots_ = link_count_ = 0;
 }
@@ -430,6 +498,73 @@ void Renderer::BindNodeAttributes(GLuint divisor) {
   glVertexAttribPointer(kMoving, 1, GL_FLOAT, GL_FALSE, sizeof(float), nullptr);
   for (GLuint a : {kPos, kRadius, kKind, kType, kLocked, kMoving})
     glVertexAttribDivisor(a, divisor);
+}
+
+float Renderer::MarkerPixels(float ball_pixels, float link_pixels, bool joint, const Options& o) {
+  float size = std::clamp(ball_pixels, o.node_min_pixels, o.node_max_pixels);
+  if (joint) {
+    size *= o.joint_scale;
+    if (link_pixels > 0) {
+      if (o.joint_spacing_fill * link_pixels < o.joint_min_pixels) return 0;
+      size = std::min(size, o.joint_spacing_fill * link_pixels);
+    }
+    return std::max(size, o.joint_min_pixels);
+  }
+  if (link_pixels > 0)
+    size = std::min(size, std::max(o.node_min_pixels, o.end_spacing_fill * link_pixels));
+  return size;
+}
+
+void Renderer::SetMarkerUniforms(QOpenGLShaderProgram* p, const QMatrix4x4& projection,
+                                 const Options& o, QSize px, float size_add,
+                                 bool hide_crowded_joints) {
+  // Pixels per model unit at depth 1 (in device pixels, the viewport's).
+  p->setUniformValue("u_pixels_per_unit", float(projection(1, 1) * 0.5 * px.height()));
+  p->setUniformValue("u_min_pixels", o.node_min_pixels);
+  p->setUniformValue("u_max_pixels", o.node_max_pixels);
+  p->setUniformValue("u_joint_min_pixels", o.joint_min_pixels);
+  p->setUniformValue("u_joint_scale", o.joint_scale);
+  p->setUniformValue("u_link", std::max(o.link_length, 0.0f));
+  p->setUniformValue("u_end_fill", o.end_spacing_fill);
+  p->setUniformValue("u_joint_fill", o.joint_spacing_fill);
+  p->setUniformValue("u_size_add", size_add);
+  p->setUniformValue("u_hide_crowded_joints", hide_crowded_joints ? 1 : 0);
+}
+
+void Renderer::DrawMeshOutline(const QMatrix4x4& vp, const Options& o, QSize px) {
+  // Under everything else: no depth test, no depth writes.
+  glDisable(GL_DEPTH_TEST);
+  glDepthMask(GL_FALSE);
+  glDisable(GL_BLEND);
+  glDisable(GL_CULL_FACE);
+  auto over_background = [&](QVector3D rgb, float alpha) {
+    QVector3D bg = Rgb(o.background);
+    return QVector4D(bg * (1 - alpha) + rgb * alpha, 1.0f);
+  };
+  glBindVertexArray(mesh_vao_);
+  outline_program_->bind();
+  outline_program_->setUniformValue("u_view_projection", vp);
+  outline_program_->setUniformValue(
+      "u_clip_per_pixel", QVector2D(2.0f / std::max(1, px.width()), 2.0f / std::max(1, px.height())));
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, mesh_ibo_);
+  // The band from the back faces, then the mesh itself from the front
+  // faces (each face is drawn once; where a hole shows back faces, it is
+  // outlined too).
+  glEnable(GL_CULL_FACE);
+  if (mesh_inward_) glFrontFace(GL_CW);
+  glCullFace(GL_FRONT);
+  outline_program_->setUniformValue("u_expand", mesh_inward_ ? -kOutlinePixels : kOutlinePixels);
+  outline_program_->setUniformValue("u_color", over_background(QVector3D(0.16f, 0.30f, 0.58f), 0.8f));
+  glDrawElements(GL_TRIANGLES, GLsizei(mesh_face_count_ * 3), GL_UNSIGNED_INT, nullptr);
+  glCullFace(GL_BACK);
+  outline_program_->setUniformValue("u_expand", 0.0f);
+  outline_program_->setUniformValue("u_color", over_background(QVector3D(0.45f, 0.58f, 0.80f), 0.16f));
+  glDrawElements(GL_TRIANGLES, GLsizei(mesh_face_count_ * 3), GL_UNSIGNED_INT, nullptr);
+  glFrontFace(GL_CCW);
+  glDisable(GL_CULL_FACE);
+  glBindVertexArray(0);
+  glDepthMask(GL_TRUE);
+  glEnable(GL_DEPTH_TEST);
 }
 
 void Renderer::Sync(DocumentMirror& mirror) {
@@ -533,6 +668,22 @@ void Renderer::SetMesh(const MeshGeometry* mesh) {
   glBindBuffer(GL_ARRAY_BUFFER, 0);
   mesh_face_count_ = mesh->faces.size() / 3;
   mesh_edge_count_ = mesh->edges.size() / 2;
+  // Which way the faces turn: the signed volume they enclose (about the
+  // bounds' centre, for precision). Negative: wound inwards, so that the
+  // outline pushes the vertices the other way and draws the other faces.
+  {
+    const double c[3] = {(mesh->lo[0] + mesh->hi[0]) / 2, (mesh->lo[1] + mesh->hi[1]) / 2,
+                         (mesh->lo[2] + mesh->hi[2]) / 2};
+    auto at = [&](std::uint32_t v, int k) { return double(mesh->positions[3 * v + k]) - c[k]; };
+    double volume = 0;
+    for (std::size_t f = 0; f + 2 < mesh->faces.size(); f += 3) {
+      const std::uint32_t a = mesh->faces[f], b = mesh->faces[f + 1], d = mesh->faces[f + 2];
+      volume += at(a, 0) * (at(b, 1) * at(d, 2) - at(b, 2) * at(d, 1)) -
+                at(a, 1) * (at(b, 0) * at(d, 2) - at(b, 2) * at(d, 0)) +
+                at(a, 2) * (at(b, 0) * at(d, 1) - at(b, 1) * at(d, 0));
+    }
+    mesh_inward_ = volume < 0;
+  }
   uploaded_bytes_ += mesh->positions.size() * 8 + mesh->faces.size() * 4 + mesh->edges.size() * 4;
 }
 
@@ -587,6 +738,9 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
   if (compat_context_) glEnable(GL_POINT_SPRITE);
   const QMatrix4x4 vp = projection * view;
 
+  if (o.show_mesh && o.mesh_outline && !o.mesh_wireframe && mesh_face_count_ > 0)
+    DrawMeshOutline(vp, o, px);
+
   if (node_slots_ > 0 && soma_count_ > 0) {
     // Somas, opaque, before what they may hide.
     glBindVertexArray(ball_vao_);
@@ -600,7 +754,9 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     soma_program_->setUniformValue("u_projection", projection);
     soma_program_->setUniformValue("u_preview", preview);
     // In device pixels (the viewport's), like the points' sizes.
-    soma_program_->setUniformValue("u_min_pixels", o.node_size * 1.3f);
+    // A radius, at least the widest marker's: the soma's own marker, inside
+    // the ball, never shows past it.
+    soma_program_->setUniformValue("u_min_pixels", o.node_max_pixels * 1.1f);
     soma_program_->setUniformValue("u_viewport_height", float(px.height()));
     soma_program_->setUniformValue("u_color", Rgb(TypeColor(kSomaType)));
     glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(node_slots_));
@@ -615,8 +771,9 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     line_program_->bind();
     line_program_->setUniformValue("u_view_projection", vp);
     line_program_->setUniformValue("u_preview", preview);
-    line_program_->setUniformValue("u_point_size", 1.0f);
-    line_program_->setUniformValue("u_joint_scale", 1.0f);
+    // Every link end is where its node is (a hidden joint's too).
+    SetMarkerUniforms(line_program_.get(), projection, o, px, 0, false);
+    line_program_->setUniformValue("u_joint_scale", 1.0f);  // every link end is drawn
     line_program_->setUniformValue("u_uniform_color", o.color_by_type ? 0 : 1);
     line_program_->setUniformValue("u_color", QVector4D(0.30f, 0.32f, 0.36f, 1.0f));
     line_program_->setUniformValue("u_shade", 0.85f);
@@ -644,8 +801,7 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     node_program_->bind();
     node_program_->setUniformValue("u_view_projection", vp);
     node_program_->setUniformValue("u_preview", preview);
-    node_program_->setUniformValue("u_point_size", o.node_size);
-    node_program_->setUniformValue("u_joint_scale", o.joint_scale);
+    SetMarkerUniforms(node_program_.get(), projection, o, px, 0, true);
     node_program_->setUniformValue("u_uniform_color", 0);
     node_program_->setUniformValue("u_shade", 1.0f);
     SetNodeColors(node_program_.get(), o.color_by_type);
@@ -654,10 +810,10 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     ring_program_->bind();
     ring_program_->setUniformValue("u_view_projection", vp);
     ring_program_->setUniformValue("u_preview", preview);
-    ring_program_->setUniformValue("u_joint_scale", o.joint_scale);
     ring_program_->setUniformValue("u_shade", 1.0f);
     ring_program_->setUniformValue("u_uniform_color", 1);
-    ring_program_->setUniformValue("u_point_size", o.node_size + 9.0f);
+    // Rings mark every selected node, crowded or not.
+    SetMarkerUniforms(ring_program_.get(), projection, o, px, 9.0f, false);
     SetNodeColors(ring_program_.get(), o.color_by_type);
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, highlight_ibo_);
     for (std::size_t g = 0; g < highlights_.size(); ++g) {

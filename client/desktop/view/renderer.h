@@ -7,6 +7,14 @@
 // than a quarter changed). Nothing is rebuilt per frame.
 //
 // What it draws, in order:
+//   mesh outline with the shaded mesh (optional, on by default), before
+//                anything else: the mesh's back faces with their vertices
+//                pushed out along their normals by 1.5 pixels on screen, in
+//                the outline colour, then its front faces as they are in a
+//                faint fill over them, both without depth (each face drawn
+//                once); a band of 1.5 pixels stays all round the mesh's
+//                outline however thin it is on screen (a neuron's tubes of
+//                a pixel), under the skeleton, which it never hides
 //   links        lines between node slots (an index buffer into the nodes)
 //   highlights   selected branches as wide lines and selected nodes as rings,
 //                one group per user in the user's colour
@@ -16,7 +24,19 @@
 //   nodes        point sprites shaded as small spheres, coloured by kind:
 //                branching red, leaf green, articulation blue, joint neutral
 //                grey, isolated violet; or by SWC type (TypeColor, links too);
-//                a locked node is a square in a dark frame
+//                a locked node is a square in a dark frame. A marker is as
+//                wide as the node's ball on screen, within
+//                [node_min_pixels, node_max_pixels] (joints joint_scale of
+//                that, at least joint_min_pixels), and, so that neighbours
+//                do not merge, no wider than the document's typical link
+//                seen at the node's depth times end_spacing_fill (ends,
+//                branchings: 1.5 links) or joint_spacing_fill (joints).
+//                A neuron whose radii are a pixel on screen shows dots of
+//                the smallest size at its ends and branchings; a skeleton
+//                with huge radii markers of the largest size, never a blob.
+//                Joints whose links are shorter on screen than their
+//                smallest marker are left to their links (unless locked;
+//                a selected one keeps its ring)
 //   balls        optional translucent spheres of each node's radius
 //                (instanced camera-facing quads)
 //   mesh         optional, translucent shaded (back faces, then front faces)
@@ -60,8 +80,18 @@ class Renderer : protected QOpenGLExtraFunctions {
     bool show_mesh = true;
     bool mesh_wireframe = false;
     bool color_by_type = false;  // nodes (and links) by SWC type instead of by kind
-    float node_size = 9;      // pixels
-    float joint_scale = 0.6;  // joints are drawn this much smaller
+    bool mesh_outline = true;    // the shaded mesh's outline and fill underneath
+    // Node markers (diameters in device pixels; see above). Joints are drawn
+    // joint_scale as wide, and never under joint_min_pixels.
+    float node_min_pixels = 6;
+    float node_max_pixels = 11;
+    float joint_min_pixels = 2.5f;
+    float joint_scale = 0.6f;
+    // The document's typical link length (model units; 0: no cap) and how
+    // much of it on screen a marker may take.
+    float link_length = 0;
+    float end_spacing_fill = 1.5f;
+    float joint_spacing_fill = 0.8f;
     QColor background{236, 239, 243};
   };
 
@@ -90,6 +120,11 @@ class Renderer : protected QOpenGLExtraFunctions {
   void Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const QMatrix4x4& preview,
             const Options& options, QSize viewport_pixels);
 
+  // The diameter in pixels of a node marker as the node shader computes it:
+  // `ball_pixels` the node's ball diameter on screen, `link_pixels` the
+  // typical link on screen (0: no cap); 0 for a joint left to its links.
+  static float MarkerPixels(float ball_pixels, float link_pixels, bool joint, const Options& o);
+
   std::size_t uploaded_bytes() const { return uploaded_bytes_; }
   std::size_t mesh_faces() const { return mesh_face_count_; }
 
@@ -98,11 +133,20 @@ class Renderer : protected QOpenGLExtraFunctions {
                    bool all);
   void UploadLinks(const DocumentMirror& mirror, const std::vector<std::uint32_t>& links, bool all);
   void BindNodeAttributes(GLuint divisor);
+  // The node shaders' marker-size uniforms.
+  void SetMarkerUniforms(QOpenGLShaderProgram* p, const QMatrix4x4& projection, const Options& o,
+                         QSize viewport_pixels, float size_add, bool hide_crowded_joints);
+  // The mesh's outline and faint fill, under what follows.
+  void DrawMeshOutline(const QMatrix4x4& view_projection, const Options& o,
+                       QSize viewport_pixels);
 
   bool initialized_ = false;
   std::unique_ptr<QOpenGLShaderProgram> node_program_, ring_program_, line_program_, ball_program_,
-      soma_program_, mesh_program_;
+      soma_program_, mesh_program_, outline_program_;
   GLuint node_vao_ = 0, ball_vao_ = 0, mesh_vao_ = 0;
+  // The width of the mesh's outline band, in device pixels.
+  static constexpr float kOutlinePixels = 1.5f;
+  bool mesh_inward_ = false;  // the mesh's faces are wound inwards
   GLuint node_vbo_ = 0, moving_vbo_ = 0, link_ibo_ = 0, quad_vbo_ = 0;
   GLuint highlight_ibo_ = 0;
   GLuint mesh_vbo_ = 0, mesh_nbo_ = 0, mesh_ibo_ = 0, mesh_edge_ibo_ = 0;

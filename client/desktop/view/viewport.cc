@@ -5,6 +5,7 @@
 #include <QPainter>
 #include <QPainterPath>
 #include <QTimer>
+#include <algorithm>
 #include <cmath>
 #include <unordered_set>
 
@@ -49,7 +50,7 @@ Viewport::Viewport(DocumentModel* model, Commander* commander, QWidget* parent)
   connect(interaction_->drag(), &DragStream::settled, this, &Viewport::OnDragSettled);
   connect(model_, &DocumentModel::reset, this, &Viewport::OnReset);
   connect(model_, &DocumentModel::changed, this, [this](const ChangeInfo& info) {
-    if (info.added || info.removed) highlights_dirty_ = true;
+    if (info.added || info.removed) highlights_dirty_ = link_length_dirty_ = true;
     // Branch highlights follow links, which any change may touch.
     if (!model_->selection().branches.empty()) highlights_dirty_ = true;
     for (const auto& p : model_->others())
@@ -104,14 +105,14 @@ void Viewport::initializeGL() {
 void Viewport::resizeGL(int w, int h) { camera_.SetViewport(QSize(w, h)); }
 
 void Viewport::OnReset() {
-  highlights_dirty_ = true;
+  highlights_dirty_ = link_length_dirty_ = true;
   if (!fitted_ && model_->mirror().node_count() > 0) Fit();
   update();
 }
 
 void Viewport::OnDragSettled() { update(); }
 
-void Viewport::Fit() {
+bool Viewport::UpdateScene() {
   std::array<double, 3> lo{}, hi{};
   bool have = model_->mirror().Bounds(&lo, &hi);
   if (const auto& mesh = model_->mesh()) {
@@ -128,13 +129,109 @@ void Viewport::Fit() {
       have = true;
     }
   }
-  if (!have) return;
+  if (!have) return false;
   camera_.SetViewport(size());
-  camera_.Fit(lo, hi);
+  camera_.SetScene(lo, hi);
+  return true;
+}
+
+double Viewport::link_length() {
+  if (!link_length_dirty_) return link_length_;
+  link_length_dirty_ = false;
+  const DocumentMirror& m = model_->mirror();
+  const auto& links = m.link_slots();
+  const auto& rec = m.records();
+  // The median over at most 20 000 links, evenly spread.
+  std::vector<float> lengths;
+  const std::size_t step = std::max<std::size_t>(1, links.size() / 20000);
+  lengths.reserve(links.size() / step + 1);
+  for (std::size_t i = 0; i < links.size(); i += step) {
+    const NodeRecord& a = rec[links[i][0]];
+    const NodeRecord& b = rec[links[i][1]];
+    lengths.push_back(std::hypot(a.x - b.x, a.y - b.y, a.z - b.z));
+  }
+  if (lengths.empty()) return link_length_ = 0;
+  std::nth_element(lengths.begin(), lengths.begin() + lengths.size() / 2, lengths.end());
+  return link_length_ = lengths[lengths.size() / 2];
+}
+
+std::size_t Viewport::Fit() {
+  if (!UpdateScene()) return 0;
+  const DocumentMirror& m = model_->mirror();
+  std::vector<QVector3D> points;
+  points.reserve(m.node_count());
+  double radius_sum = 0;
+  for (const NodeRecord& r : m.records()) {
+    if (r.kind < 0) continue;
+    points.emplace_back(r.x, r.y, r.z);
+    radius_sum += r.radius;
+  }
+  const std::size_t nodes = points.size();
+  if (const auto& mesh = model_->mesh()) {
+    // Every vertex of a mesh up to 200 000 of them, else evenly spread ones.
+    const std::size_t vertices = mesh->positions.size() / 3;
+    const std::size_t step = std::max<std::size_t>(1, vertices / 200000);
+    for (std::size_t v = 0; v < vertices; v += step)
+      points.emplace_back(mesh->positions[3 * v], mesh->positions[3 * v + 1],
+                          mesh->positions[3 * v + 2]);
+  }
+  if (points.empty()) return 0;
+  Camera::FrameOptions o;
+  o.robust = true;
+  // A lone node (or nodes at one place) shows its ball twice over.
+  o.min_half_extent =
+      std::max(camera_.scene_radius() * 1e-6, nodes ? 2.0 * radius_sum / double(nodes) : 0.0);
+  std::vector<char> kept;
+  camera_.Frame(points, o, &kept);
+  std::size_t left_out = 0;
+  for (std::size_t i = 0; i < nodes; ++i) left_out += kept[i] ? 0 : 1;
   fitted_ = true;
-  // Dense documents get smaller nodes so that the shape stays readable.
-  std::size_t n = model_->mirror().node_count();
-  options_.node_size = n > 20000 ? 4.5f : n > 2000 ? 7.0f : 10.0f;
+  update();
+  return left_out;
+}
+
+bool Viewport::FrameNodes(const std::vector<std::uint64_t>& ids) {
+  const DocumentMirror& m = model_->mirror();
+  std::vector<QVector3D> points;
+  double max_radius = 0;
+  QVector3D lo(1e30f, 1e30f, 1e30f), hi(-1e30f, -1e30f, -1e30f);
+  for (std::uint64_t id : ids) {
+    if (!m.Has(id)) continue;
+    const NodeRecord& r = m.Node(id);
+    points.emplace_back(r.x, r.y, r.z);
+    max_radius = std::max(max_radius, double(r.radius));
+    for (int k = 0; k < 3; ++k) {
+      lo[k] = std::min(lo[k], points.back()[k]);
+      hi[k] = std::max(hi[k], points.back()[k]);
+    }
+  }
+  if (points.empty() || !UpdateScene()) return false;
+  Camera::FrameOptions o;
+  o.margin = 0.08;
+  // Nodes closer together than a typical link (one node, a pair): their
+  // surroundings too, two links and their balls across each way.
+  const double spread = double((hi - lo).length());
+  const double link = link_length();
+  o.min_half_extent = std::max(camera_.scene_radius() * 1e-6,
+                               spread < link ? std::max(2 * link, 3 * max_radius) : 0.0);
+  camera_.Frame(points, o);
+  fitted_ = true;
+  update();
+  return true;
+}
+
+bool Viewport::FrameSelection() {
+  const DocumentMirror& m = model_->mirror();
+  const SelectionSet& sel = model_->selection();
+  std::vector<std::uint64_t> ids(sel.nodes.begin(), sel.nodes.end());
+  for (const LinkPair& b : sel.branches) {
+    if (auto path = m.Branch(b)) ids.insert(ids.end(), path->nodes.begin(), path->nodes.end());
+  }
+  return FrameNodes(ids);
+}
+
+void Viewport::ZoomBy(double factor) {
+  camera_.ZoomBy(factor);
   update();
 }
 
@@ -223,6 +320,7 @@ void Viewport::paintGL() {
     moving_slots_.clear();
   }
   QMatrix4x4 preview = drag->active() ? drag->Preview(model_->revision()) : QMatrix4x4();
+  options_.link_length = float(link_length());
   const qreal dpr = devicePixelRatioF();
   renderer_.Draw(camera_.View(), camera_.Projection(), preview, options_,
                  QSize(int(width() * dpr), int(height() * dpr)));

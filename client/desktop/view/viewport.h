@@ -35,9 +35,26 @@ class Viewport : public QOpenGLWidget {
   Renderer::Options& options() { return options_; }
   void SetOptions(const Renderer::Options& o);
 
-  // Fits the camera to the document (and mesh).
-  void Fit();
+  // Fits the camera to the document and its mesh, in the current direction:
+  // every node and mesh vertex as close as the view allows (in perspective,
+  // each at its own depth), except far outliers (a handful of nodes or mesh
+  // parts that would leave the rest a clump in the middle; see
+  // Camera::FrameOptions). Returns how many nodes were left out.
+  std::size_t Fit();
+  // Frames the nodes of `ids` that the document has (nodes closer together
+  // than the typical link, a single node, with their surroundings: two
+  // links, and three times their radius, each way). False, changing
+  // nothing, when it has none of them.
+  bool FrameNodes(const std::vector<std::uint64_t>& ids);
+  // Frames the caller's selection: its nodes and every node of its
+  // branches. False when nothing is selected.
+  bool FrameSelection();
+  // Multiplies the zoom by `factor` (> 1 closer), about the view's centre.
+  void ZoomBy(double factor);
   void SetPreset(Camera::Preset preset);
+  // The document's typical link length (the median, model units; 0 without
+  // links): the spacing the node markers keep.
+  double link_length();
   // Briefly marks nodes (the ones a refusal named).
   void Flash(const std::vector<std::uint64_t>& nodes);
 
@@ -78,6 +95,9 @@ class Viewport : public QOpenGLWidget {
   void PaintTypeLegend(QPainter& p, const QFont& font);
   void OnReset();
   void OnDragSettled();
+  // The scene's bounds (nodes' balls and mesh) into the camera; false when
+  // there is nothing.
+  bool UpdateScene();
 
   DocumentModel* model_;
   Commander* commander_;
@@ -92,6 +112,8 @@ class Viewport : public QOpenGLWidget {
   bool mesh_dirty_ = true;
   std::vector<std::uint32_t> moving_slots_;
   bool fitted_ = false;
+  bool link_length_dirty_ = true;
+  double link_length_ = 0;
   std::vector<std::uint64_t> flash_;
   QElapsedTimer flash_timer_;
   std::uint64_t frames_ = 0;

@@ -1,6 +1,7 @@
 // The View menu: the mode (what a click selects and which operations are
-// enabled), the handle, the camera presets, and what is drawn (balls, the
-// colours by kind or by type, the mesh).
+// enabled), the handle, the camera presets, framing (the whole document, the
+// selection) and zoom, and what is drawn (balls, the colours by kind or by
+// type, the mesh and its outline).
 #include "client/desktop/tools/actions/action.h"
 
 namespace skeletonlab::desktop {
@@ -136,10 +137,51 @@ const ActionRegistration kFit{{
     .label = "Fit",
     .menu = "View",
     .shortcut = "F",
-    .tip = "Show the whole document",
+    .tip = "Show the whole document (a few far outlying nodes aside)",
     .order = 100,
     .toolbar = true,
-    .run = [](ActionContext& c) { c.viewport()->Fit(); },
+    .run =
+        [](ActionContext& c) {
+          std::size_t left_out = c.viewport()->Fit();
+          if (left_out > 0)
+            c.Info(QStringLiteral("%1 far outlying node%2 left out of the view, so that the rest "
+                                  "is not a clump (Ctrl+A, Shift+F frames every node)")
+                       .arg(left_out)
+                       .arg(left_out == 1 ? QString() : QStringLiteral("s")));
+        },
+}};
+const ActionRegistration kFrameSelection{{
+    .id = "view.frame_selection",
+    .label = "Frame selection",
+    .menu = "View",
+    .shortcut = "Shift+F",
+    .tip = "Bring the selected nodes and branches to fill the view",
+    .order = 101,
+    .toolbar = true,
+    .run =
+        [](ActionContext& c) {
+          if (!c.viewport()->FrameSelection())
+            c.Info(QStringLiteral("Nothing selected to frame (F shows the whole document)"));
+        },
+}};
+constexpr double kZoomStep = 1.25;
+const ActionRegistration kZoomIn{{
+    .id = "view.zoom_in",
+    .label = "Zoom in",
+    .menu = "View",
+    .shortcut = "+",
+    .tip = "Come closer (1.25 times), about the view's centre",
+    .order = 102,
+    .run = [](ActionContext& c) { c.viewport()->ZoomBy(kZoomStep); },
+}};
+const ActionRegistration kZoomOut{{
+    .id = "view.zoom_out",
+    .label = "Zoom out",
+    .menu = "View",
+    .shortcut = "-",
+    .tip = "Step back (1.25 times), about the view's centre",
+    .order = 103,
+    .run = [](ActionContext& c) { c.viewport()->ZoomBy(1 / kZoomStep); },
 }};
 const ActionRegistration kBalls{{
     .id = "view.balls",
@@ -188,6 +230,17 @@ const ActionRegistration kWireframe{{
     .checkable = true,
     .run = Toggle("view.wireframe", &Renderer::Options::mesh_wireframe),
     .checked = Shows(&Renderer::Options::mesh_wireframe),
+}};
+const ActionRegistration kMeshOutline{{
+    .id = "view.mesh_outline",
+    .label = "Mesh outline",
+    .menu = "View",
+    .shortcut = "Alt+H",
+    .tip = "Outline the shaded mesh, under the skeleton, so that thin parts stay visible",
+    .order = 135,
+    .checkable = true,
+    .run = Toggle("view.mesh_outline", &Renderer::Options::mesh_outline),
+    .checked = Shows(&Renderer::Options::mesh_outline),
 }};
 
 }  // namespace
