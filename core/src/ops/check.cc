@@ -165,6 +165,22 @@ void CheckSomas(const Skeleton& s, const ComponentLabels& labels, CheckReport* r
   std::sort(r->components_with_several_somas.begin(), r->components_with_several_somas.end());
 }
 
+// Whether `p`, in the plane of the closed `curve` with unit normal `n`, lies
+// inside the curve's polygon (even-odd rule in the plane's basis).
+bool AroundInPlane(const SectionCurve& curve, const Vec3& n, const Vec3& p) {
+  Vec3 u, v;
+  mesh_internal::PlaneBasis(n, &u, &v);
+  const double px = p.dot(u), py = p.dot(v);
+  bool inside = false;
+  const std::size_t k = curve.points.size();
+  for (std::size_t i = 0, j = k - 1; i < k; j = i++) {
+    const double xi = curve.points[i].dot(u), yi = curve.points[i].dot(v);
+    const double xj = curve.points[j].dot(u), yj = curve.points[j].dot(v);
+    if ((yi > py) != (yj > py) && px < (xj - xi) * (py - yi) / (yj - yi) + xi) inside = !inside;
+  }
+  return inside;
+}
+
 }  // namespace
 
 StatusOr<CheckReport> Check(const Skeleton& s, const CheckParams& p,
@@ -264,6 +280,10 @@ StatusOr<CheckReport> Check(const Skeleton& s, const CheckParams& p,
     Vec3 centroid;
     double area = 0;
     if (c == nullptr || !mesh_internal::AreaCentroid(*c, normals[0], &centroid, &area)) continue;
+    // Only a section that closes around the node measures its centring: a
+    // node outside the nearest closed curve (a sliver of a non-manifold mesh,
+    // or a node outside the shape) has no section of its own.
+    if (!AroundInPlane(*c, normals[0], at)) continue;
     double value = (at - centroid).norm() / std::sqrt(area / std::numbers::pi);
     sum += value;
     max = std::max(max, value);

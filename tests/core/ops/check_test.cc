@@ -161,6 +161,27 @@ TEST(CheckTest, WithAMeshOutsideNodesAndCenteredness) {
   EXPECT_NEAR(r->surface_distance_mean, (5 * 2.0 + 1.5 + std::sqrt(5.0)) / 7, 1e-2);
 }
 
+TEST(CheckTest, CenterednessOnlyWhereTheSectionClosesAroundTheNode) {
+  // A chain parallel to the cylinder's axis but outside it (3 from the axis,
+  // radius 2): every plane cuts the circle of the cylinder, which does not
+  // hold the node, so nothing is measured (once it gave 3 / 2 = 1.5 each).
+  CylinderSurface cylinder(Vec3(0, 0, 0), Vec3(0, 0, 10), 2.0);
+  Skeleton outside = Build({{0, 3, 0, 3, 0.5}, {1, 3, 0, 5, 0.5}, {2, 3, 0, 7, 0.5}},
+                           {{0, 1}, {1, 2}});
+  StatusOr<CheckReport> r = Check(outside, CheckParams{}, &cylinder);
+  ASSERT_OK(r);
+  EXPECT_EQ(r->centeredness_nodes, 0u);
+  EXPECT_EQ(r->centeredness, -1);
+  EXPECT_EQ(r->outside_nodes.size(), 3u);
+  // The same chain inside (1.5 from the axis) is measured at every node.
+  Skeleton inside = Build({{0, 1.5, 0, 3, 0.5}, {1, 1.5, 0, 5, 0.5}, {2, 1.5, 0, 7, 0.5}},
+                          {{0, 1}, {1, 2}});
+  r = Check(inside, CheckParams{}, &cylinder);
+  ASSERT_OK(r);
+  EXPECT_EQ(r->centeredness_nodes, 3u);
+  EXPECT_GT(r->centeredness, 0.5);
+}
+
 TEST(CheckTest, SurfaceDistancesNeedAMesh) {
   StatusOr<CheckReport> r = Check(MakeChain(4), CheckParams{}, nullptr);
   ASSERT_OK(r);

@@ -19,7 +19,9 @@
 // centroid of the nearest closed component of the section by its plane P_i
 // (recenter's planes), divided by that section's equivalent radius
 // sqrt(area / pi); reported as the mean and the maximum over the nodes where
-// a closed section was found (0 is perfectly centred).
+// that closed section surrounds the node (0 is perfectly centred). A node
+// outside its nearest closed curve (outside the shape, or beside a sliver of
+// a non-manifold mesh) is not measured.
 //
 // Parameters:
 //   spurious_scale        >= 0, default 1.0.
