@@ -25,6 +25,16 @@ void Line(QPainter& p, QPointF a, QPointF b, double w = 1.8, QColor col = kInk) 
   p.drawLine(a, b);
 }
 
+// The four corners of a viewfinder, for the framing icons.
+void FrameCorners(QPainter& p) {
+  p.setPen(QPen(kInk, 2));
+  for (QPointF c : {QPointF(5, 5), QPointF(27, 5), QPointF(5, 27), QPointF(27, 27)}) {
+    double sx = c.x() < 16 ? 1 : -1, sy = c.y() < 16 ? 1 : -1;
+    p.drawLine(c, c + QPointF(6 * sx, 0));
+    p.drawLine(c, c + QPointF(0, 6 * sy));
+  }
+}
+
 // A badge in the lower right: '+', '-', 'x'.
 void Badge(QPainter& p, char symbol, QColor col) {
   QPointF c(24, 24);
@@ -208,22 +218,12 @@ const std::map<QString, Painter>& Painters() {
        }},
       {"view.fit",
        [](QPainter& p) {
-         p.setPen(QPen(kInk, 2));
-         for (QPointF c : {QPointF(5, 5), QPointF(27, 5), QPointF(5, 27), QPointF(27, 27)}) {
-           double sx = c.x() < 16 ? 1 : -1, sy = c.y() < 16 ? 1 : -1;
-           p.drawLine(c, c + QPointF(6 * sx, 0));
-           p.drawLine(c, c + QPointF(0, 6 * sy));
-         }
+         FrameCorners(p);
          Dot(p, QPointF(16, 16), kRed, 4);
        }},
       {"view.frame_selection",
        [](QPainter& p) {
-         p.setPen(QPen(kInk, 2));
-         for (QPointF c : {QPointF(5, 5), QPointF(27, 5), QPointF(5, 27), QPointF(27, 27)}) {
-           double sx = c.x() < 16 ? 1 : -1, sy = c.y() < 16 ? 1 : -1;
-           p.drawLine(c, c + QPointF(6 * sx, 0));
-           p.drawLine(c, c + QPointF(0, 6 * sy));
-         }
+         FrameCorners(p);
          Line(p, QPointF(11, 20), QPointF(21, 12), 1.6);
          p.setPen(QPen(kOrange, 1.6));
          p.setBrush(Qt::NoBrush);
