@@ -138,17 +138,9 @@ v1::NextUnreviewedResponse DocumentState::NextUnreviewed(const std::string& user
   const std::optional<std::string> who = team ? std::nullopt : std::optional<std::string>(user);
   v1::NextUnreviewedResponse out;
   auto consider = [&](std::span<const NodeId> nodes, const Branch* b) {
+    // A looping branch or a ring lists its first node again at its end.
+    if (nodes.size() > 1 && nodes.front() == nodes.back()) nodes = nodes.first(nodes.size() - 1);
     std::vector<NodeId> open = reviews_.Uncovered(nodes, who);
-    // A looping branch or ring lists its first node twice.
-    std::vector<NodeId> seen;
-    open.erase(std::remove_if(open.begin(), open.end(),
-                              [&](NodeId n) {
-                                if (std::find(seen.begin(), seen.end(), n) != seen.end())
-                                  return true;
-                                seen.push_back(n);
-                                return false;
-                              }),
-               open.end());
     if (open.empty()) return;
     out.set_remaining(out.remaining() + 1);
     if (out.found()) return;

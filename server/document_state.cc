@@ -456,7 +456,11 @@ StatusOr<v1::ApplyCommandsResponse> DocumentState::ApplyCommands(
     SKL_RETURN_IF_ERROR(doc_.CheckRevision(request.expected_revision()));
   CommandEnv env;
   env.surface = mesh_ ? mesh_->surface.get() : nullptr;
-  env.clipboard = ClipboardOf(user);
+  // Only a paste reads the clipboard, and a clipboard not in memory costs a
+  // store read: other batches never look.
+  if (std::any_of(request.commands().begin(), request.commands().end(),
+                  [](const v1::Command& c) { return c.op_case() == v1::Command::kPaste; }))
+    env.clipboard = ClipboardOf(user);
   auto copied = std::make_shared<std::optional<ops::Clipboard>>();
   std::vector<BatchCommand> commands;
   std::vector<std::string> names;
