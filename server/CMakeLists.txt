@@ -25,6 +25,7 @@ add_library(skeletonlab_server_lib STATIC
   convert/convert.cc
   convert/formats.cc
   convert/text.cc
+  document_annotations.cc
   document_comments.cc
   document_review.cc
   document_reviews.cc

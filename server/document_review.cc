@@ -9,6 +9,7 @@
 #include "document_state.h"
 #include "skeletonlab/graph/topology.h"
 #include "skeletonlab/ops/common.h"
+#include "skeletonlab/text/counted.h"
 
 namespace skeletonlab::server {
 namespace {
@@ -95,7 +96,21 @@ StatusOr<v1::ReviewStatus> DocumentState::Review(const std::string& user,
     }
     if (!changed.empty()) {
       // Stored first: memory follows only what is durable.
-      SKL_RETURN_IF_ERROR(shared_->store->PutReviews(id_, user, DocumentReviews::Blob(after)));
+      std::string what = Counted(changed.size(), "node", "nodes");
+      if (r.has_branch())
+        what += " of branch " + std::to_string(r.branch().a()) + "-" + std::to_string(r.branch().b());
+      else if (r.all())
+        what += clear ? " (every mark)" : " (every node)";
+      SKL_RETURN_IF_ERROR(shared_->store->PutAnnotations(
+          id_, {{.kind = AnnotationRow::Kind::kReview,
+                 .key = user,
+                 .state = DocumentReviews::Blob(after),
+                 .revision = revision,
+                 .time_ms = now,
+                 .user = user,
+                 .op = clear ? "clear-review" : "review",
+                 .summary = std::move(what),
+                 .nodes = changed.size()}}));
       std::map<std::string, UserMarks> adopt;
       adopt.emplace(user, std::move(after));
       std::unique_lock lock(state_mu_);
@@ -123,6 +138,54 @@ v1::ReviewStatus DocumentState::ReviewStatusNow() const {
   out.set_document(id_);
   out.set_revision(doc_.revision());
   ToProto(reviews_.Summary(doc_.skeleton()), &out);
+  return out;
+}
+
+namespace {
+
+// Every user's fresh marks on nodes of `s`.
+void AddMarks(const DocumentReviews& reviews, const Skeleton& s, v1::ReviewStatus* out) {
+  for (const auto& [user, marks] : reviews.all()) {
+    v1::UserReviewMarks* m = nullptr;
+    for (const auto& [node, mark] : marks) {
+      if (!mark.fresh() || !s.Contains(node)) continue;
+      if (m == nullptr) {
+        m = out->add_marks();
+        m->set_user(user);
+      }
+      m->add_nodes(Value(node));
+    }
+  }
+}
+
+}  // namespace
+
+StatusOr<DocumentReviews> DocumentState::ReviewsAt(std::uint64_t revision) const {
+  SKL_ASSIGN_OR_RETURN(auto rows,
+                       shared_->store->AnnotationsAt(id_, AnnotationRow::Kind::kReview, revision));
+  DocumentReviews then;
+  for (const AnnotationRow& a : rows) SKL_RETURN_IF_ERROR(then.Load(a.key, a.state));
+  return then;
+}
+
+StatusOr<v1::ReviewStatus> DocumentState::ReviewStatusAt(std::optional<std::uint64_t> revision,
+                                                         bool include_marks) const {
+  SKL_ASSIGN_OR_RETURN(std::optional<std::uint64_t> past, PastRevision(revision));
+  if (!past) {
+    v1::ReviewStatus out = ReviewStatusNow();
+    if (include_marks) {
+      std::shared_lock lock(state_mu_);
+      AddMarks(reviews_, doc_.skeleton(), &out);
+    }
+    return out;
+  }
+  SKL_ASSIGN_OR_RETURN(Skeleton s, SkeletonAt(*past));
+  SKL_ASSIGN_OR_RETURN(DocumentReviews then, ReviewsAt(*past));
+  v1::ReviewStatus out;
+  out.set_document(id_);
+  out.set_revision(*past);
+  ToProto(then.Summary(s), &out);
+  if (include_marks) AddMarks(then, s, &out);
   return out;
 }
 
@@ -154,10 +217,16 @@ v1::NextUnreviewedResponse DocumentState::NextUnreviewed(const std::string& user
   return out;
 }
 
-std::vector<DocumentReview> DocumentState::ReviewMarks() const {
+StatusOr<std::vector<DocumentReview>> DocumentState::ReviewMarks(
+    std::optional<std::uint64_t> revision) const {
+  SKL_ASSIGN_OR_RETURN(std::optional<std::uint64_t> past, PastRevision(revision));
+  std::optional<DocumentReviews> then;
+  if (past) {
+    SKL_ASSIGN_OR_RETURN(then, ReviewsAt(*past));
+  }
   std::shared_lock lock(state_mu_);
   std::vector<DocumentReview> out;
-  for (const auto& [user, marks] : reviews_.all())
+  for (const auto& [user, marks] : (then ? *then : reviews_).all())
     for (const auto& [node, m] : marks)
       out.push_back({user, node, m.revision, m.time_ms, m.stale_revision, m.stale_by});
   return out;
@@ -244,10 +313,24 @@ Status DocumentState::ImportAnnotations(const std::string& user, const DocumentE
     m.stale_by = r.stale_revision ? r.stale_by : std::string();
     marks[r.user][r.node] = m;
   }
+  // Journaled at the import's revision, unlisted: the import is the event.
+  std::vector<AnnotationRow> rows;
+  const std::int64_t now = NowMs();
   for (const auto& [id, c] : comments)
-    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), DocumentComments::Blob(c)));
+    rows.push_back({.kind = AnnotationRow::Kind::kComment,
+                    .key = c.id(),
+                    .state = DocumentComments::Blob(c),
+                    .revision = doc_.revision(),
+                    .time_ms = now,
+                    .user = user});
   for (const auto& [u, m] : marks)
-    SKL_RETURN_IF_ERROR(shared_->store->PutReviews(id_, u, DocumentReviews::Blob(m)));
+    rows.push_back({.kind = AnnotationRow::Kind::kReview,
+                    .key = u,
+                    .state = DocumentReviews::Blob(m),
+                    .revision = doc_.revision(),
+                    .time_ms = now,
+                    .user = user});
+  SKL_RETURN_IF_ERROR(shared_->store->PutAnnotations(id_, rows));
   {
     std::unique_lock lock(state_mu_);
     for (const auto& [id, c] : comments)

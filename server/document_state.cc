@@ -363,7 +363,12 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
   // (reviews_ changes only under command_mu_, which this holds.)
   std::map<std::string, UserMarks> staled = reviews_.Staled(edit, prepared.revision, user);
   for (const auto& [reviewer, marks] : staled)
-    rec.reviews.emplace_back(reviewer, DocumentReviews::Blob(marks));
+    rec.annotations.push_back({.kind = AnnotationRow::Kind::kReview,
+                               .key = reviewer,
+                               .state = DocumentReviews::Blob(marks),
+                               .revision = prepared.revision,
+                               .time_ms = now,
+                               .user = user});
   // The last moment a call may still be stopped: after this, it commits.
   if (stop) SKL_RETURN_IF_ERROR(stop());
   Status st = shared_->store->Commit(rec);
@@ -379,7 +384,7 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
   // Comments anchored to a node follow it, and keep its last position when it goes.
   // (comments_ changes only under command_mu_, which this holds.)
   std::vector<DocumentComments::Anchoring> moved_comments = comments_.Moved(edit);
-  std::vector<std::pair<std::string, std::string>> comment_rows;
+  std::vector<AnnotationRow> comment_rows;
   {
     std::unique_lock lock(state_mu_);
     // Branch comments follow their branch (found before the skeleton moves on).
@@ -405,12 +410,24 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
       recent_.pop_front();
     }
     if (!request_id.empty()) RememberRequestLocked(user, request_id, response);
-    comment_rows = comments_.Move(moved_comments);
-    for (auto& row : comments_.Follow(branch_comments, doc_.skeleton()))
-      comment_rows.push_back(std::move(row));
+    auto journal = [&](std::vector<std::pair<std::string, std::string>> rows) {
+      for (auto& [cid, blob] : rows)
+        comment_rows.push_back({.kind = AnnotationRow::Kind::kComment,
+                                .key = std::move(cid),
+                                .state = std::move(blob),
+                                .revision = rec.revision.revision,
+                                .time_ms = now,
+                                .user = user});
+    };
+    journal(comments_.Move(moved_comments));
+    journal(comments_.Follow(branch_comments, doc_.skeleton()));
     reviews_.Adopt(std::move(staled));
   }
-  for (const auto& [cid, blob] : comment_rows) shared_->store->PutComment(id_, cid, blob).ok();
+  // After the commit (a comment that follows its node is not worth refusing
+  // the edit for): a failure leaves the stored comment at its old place, and
+  // is logged.
+  if (Status st = shared_->store->PutAnnotations(id_, comment_rows); !st.ok())
+    Log(LogLevel::kError, "comment anchors not stored", {{"document", id_}, {"error", st.ToString()}});
   hub_.Publish(event);
   return Status::Ok();
 }
@@ -800,34 +817,6 @@ StatusOr<v1::GetDocumentResponse> DocumentState::Get(std::optional<std::uint64_t
   return r;
 }
 
-StatusOr<v1::ListRevisionsResponse> DocumentState::ListRevisions(
-    const v1::ListRevisionsRequest& req) const {
-  std::uint64_t top = revision();
-  if (!req.page_token().empty()) {
-    char* end = nullptr;
-    top = std::strtoull(req.page_token().c_str(), &end, 10);
-    if (end == nullptr || *end != '\0')
-      return Status::InvalidArgument("bad page token").WithReason("BAD_PAGE_TOKEN");
-  }
-  std::uint32_t size = req.page_size() == 0 ? 50 : std::min<std::uint32_t>(req.page_size(), 1000);
-  std::uint64_t from = top + 1 > size ? top + 1 - size : 0;
-  SKL_ASSIGN_OR_RETURN(auto rows, shared_->store->Revisions(id_, from, top));
-  v1::ListRevisionsResponse out;
-  for (auto it = rows.rbegin(); it != rows.rend(); ++it) {
-    v1::Revision* r = out.add_revisions();
-    r->set_revision(it->revision);
-    r->set_author(it->author);
-    r->set_time_ms(it->time_ms);
-    r->set_op(it->op);
-    r->set_kind(it->kind);
-    r->set_summary(it->summary);
-    if (it->of_revision) r->set_of_revision(*it->of_revision);
-    if (req.include_deltas()) r->mutable_delta()->ParseFromString(it->delta);
-  }
-  if (from > 0) out.set_next_page_token(std::to_string(from - 1));
-  return out;
-}
-
 Status DocumentState::FlushRow() {
   std::lock_guard seq(command_mu_);
   DocumentRow row;
@@ -842,60 +831,6 @@ Status DocumentState::FlushRow() {
   std::unique_lock lock(state_mu_);
   row_dirty_ = false;
   return Status::Ok();
-}
-
-StatusOr<v1::Comment> DocumentState::AddComment(const std::string& user,
-                                                const v1::AddCommentRequest& r) {
-  SKL_RETURN_IF_ERROR(DocumentComments::CheckNew(r));
-  v1::Comment c;
-  {
-    std::lock_guard seq(command_mu_);
-    {
-      std::unique_lock lock(state_mu_);
-      SKL_ASSIGN_OR_RETURN(c, comments_.Add(user, r, doc_.skeleton(), doc_.revision(), NowMs()));
-    }
-    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), DocumentComments::Blob(c)));
-  }
-  PublishComment(v1::CommentEvent::ADDED, c, user);
-  return c;
-}
-
-StatusOr<v1::Comment> DocumentState::EditComment(const std::string& user,
-                                                 const std::string& comment,
-                                                 std::optional<std::string> text,
-                                                 std::optional<bool> resolved) {
-  v1::Comment c;
-  v1::CommentEvent::Kind kind = v1::CommentEvent::EDITED;
-  {
-    std::lock_guard seq(command_mu_);
-    {
-      std::unique_lock lock(state_mu_);
-      SKL_ASSIGN_OR_RETURN(
-          c, comments_.Update(user, comment, text, resolved, doc_.revision(), NowMs(), &kind));
-    }
-    SKL_RETURN_IF_ERROR(shared_->store->PutComment(id_, c.id(), DocumentComments::Blob(c)));
-  }
-  PublishComment(kind, c, user);
-  return c;
-}
-
-Status DocumentState::DeleteComment(const std::string& user, const std::string& comment) {
-  v1::Comment c;
-  {
-    std::lock_guard seq(command_mu_);
-    {
-      std::unique_lock lock(state_mu_);
-      SKL_ASSIGN_OR_RETURN(c, comments_.Delete(user, comment, row_.owner));
-    }
-    SKL_RETURN_IF_ERROR(shared_->store->DeleteComment(id_, comment));
-  }
-  PublishComment(v1::CommentEvent::DELETED, c, user);
-  return Status::Ok();
-}
-
-std::vector<v1::Comment> DocumentState::Comments(bool include_resolved) const {
-  std::shared_lock lock(state_mu_);
-  return comments_.List(include_resolved);
 }
 
 }  // namespace skeletonlab::server

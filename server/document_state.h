@@ -157,6 +157,10 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
                                     std::optional<std::string> text, std::optional<bool> resolved);
   Status DeleteComment(const std::string& user, const std::string& comment);
   std::vector<v1::Comment> Comments(bool include_resolved) const;
+  // The comments as they were while `revision` was current (nullopt: now),
+  // from the annotation journal. NOT_FOUND for a revision not reached.
+  StatusOr<std::vector<v1::Comment>> CommentsAt(std::optional<std::uint64_t> revision,
+                                                bool include_resolved) const;
 
   // --- review marks (document_reviews.h; document_review.cc) ---
   // Marks (clear false) or clears the caller's marks on the request's target,
@@ -166,8 +170,14 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   StatusOr<v1::ReviewStatus> Review(const std::string& user, const v1::ReviewRequest& r,
                                     bool clear);
   v1::ReviewStatus ReviewStatusNow() const;
-  // Every review mark, by user then node, for a native JSON export.
-  std::vector<DocumentReview> ReviewMarks() const;
+  // The status as it was while `revision` was current (nullopt: now), against
+  // that revision's skeleton; `include_marks` lists each user's fresh marks.
+  // NOT_FOUND for a revision not reached.
+  StatusOr<v1::ReviewStatus> ReviewStatusAt(std::optional<std::uint64_t> revision,
+                                            bool include_marks) const;
+  // Every review mark, by user then node, for a native JSON export: as they
+  // were while `revision` was current (nullopt: now).
+  StatusOr<std::vector<DocumentReview>> ReviewMarks(std::optional<std::uint64_t> revision) const;
   // The comments and review marks of an imported native JSON file, kept as
   // they were (authors, times, resolver, threads, anchors, staleness) on the
   // new document; what cannot be anchored is said in `report` (comments
@@ -213,6 +223,13 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
     v1::Delta message;
     std::string blob;  // the message, serialized
   };
+
+  // nullopt for the current revision (or none given: read memory), the
+  // revision for an older one (read the journal); NOT_FOUND
+  // (UNKNOWN_REVISION) past the current one.
+  StatusOr<std::optional<std::uint64_t>> PastRevision(std::optional<std::uint64_t> revision) const;
+  // Every user's review marks as they were while `revision` was current.
+  StatusOr<DocumentReviews> ReviewsAt(std::uint64_t revision) const;
 
   // Reads the top step of `user`'s undo (0) or redo (1) stack back from the
   // store when memory dropped its edit. REQUIRES: command_mu_ held.

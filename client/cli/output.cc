@@ -291,14 +291,18 @@ Json SelectionJson(const v1::Selection& s) {
 }
 
 Json RevisionJson(const v1::Revision& r) {
-  return Json{{"revision", r.revision()},
-              {"author", r.author()},
-              {"time", FormatTime(r.time_ms())},
-              {"time_ms", r.time_ms()},
-              {"op", r.op()},
-              {"kind", r.kind()},
-              {"summary", r.summary()},
-              {"of_revision", r.has_of_revision() ? Json(r.of_revision()) : Json(nullptr)}};
+  Json j{{"revision", r.revision()},
+         {"author", r.author()},
+         {"time", FormatTime(r.time_ms())},
+         {"time_ms", r.time_ms()},
+         {"op", r.op()},
+         {"kind", r.kind()},
+         {"summary", r.summary()},
+         {"of_revision", r.has_of_revision() ? Json(r.of_revision()) : Json(nullptr)}};
+  // Annotations listed beside the revisions say what they are about.
+  if (r.kind() == "comment") j["comment"] = r.comment();
+  if (r.kind() == "review") j["nodes"] = r.nodes();
+  return j;
 }
 
 namespace {

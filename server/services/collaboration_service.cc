@@ -107,8 +107,12 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
     return RunUnary(ctx, *env_, "ListComments", req->document(), [=, this](const std::string& user) {
       auto doc = env_->registry->Get(req->document(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
-      for (v1::Comment& c : (*doc)->Comments(req->include_resolved()))
-        if (req->author().empty() || c.author() == req->author()) *resp->add_comments() = c;
+      auto comments = (*doc)->CommentsAt(
+          req->has_revision() ? std::optional<std::uint64_t>(req->revision()) : std::nullopt,
+          req->include_resolved());
+      if (!comments.ok()) return ToGrpc(comments.status());
+      for (v1::Comment& c : *comments)
+        if (req->author().empty() || c.author() == req->author()) *resp->add_comments() = std::move(c);
       return grpc::Status::OK;
     });
   }
@@ -129,7 +133,11 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
                     [=, this](const std::string& user) {
       auto doc = env_->registry->Get(req->document(), user, Access::kRead);
       if (!doc.ok()) return ToGrpc(doc.status());
-      *resp = (*doc)->ReviewStatusNow();
+      auto status = (*doc)->ReviewStatusAt(
+          req->has_revision() ? std::optional<std::uint64_t>(req->revision()) : std::nullopt,
+          req->include_marks());
+      if (!status.ok()) return ToGrpc(status.status());
+      *resp = std::move(status).value();
       return grpc::Status::OK;
     });
   }

@@ -194,8 +194,13 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         if (!s.ok()) return ToGrpc(s.status());
         DocumentExtras extras;
         extras.name = (*doc)->Describe(user).name();
-        for (const v1::Comment& c : (*doc)->Comments(true)) extras.comments.push_back(CommentToCore(c));
-        extras.reviews = (*doc)->ReviewMarks();
+        // The comments and marks as they were at the exported revision.
+        auto comments = (*doc)->CommentsAt(RequestedRevision(*req), true);
+        if (!comments.ok()) return ToGrpc(comments.status());
+        for (const v1::Comment& c : *comments) extras.comments.push_back(CommentToCore(c));
+        auto marks = (*doc)->ReviewMarks(RequestedRevision(*req));
+        if (!marks.ok()) return ToGrpc(marks.status());
+        extras.reviews = std::move(marks).value();
         ExportReport report;
         data_ = WriteSkeleton(*s, *format, &report, &extras);
         v1::ExportReport* r = first_.mutable_report();

@@ -27,7 +27,8 @@ namespace {
 //   3  revisions: of_revision, the revision an undo, redo or restore undid,
 //      redid or restored (NULL for the others, and for rows of version 2)
 //   4  reviews: each user's review marks on a document
-constexpr int kSchemaVersion = 4;
+//   5  annotations: the journal of comments and review marks
+constexpr int kSchemaVersion = 5;
 
 // The schema of kSchemaVersion, for a new store. Every statement is also
 // harmless on a store already at this version (IF NOT EXISTS).
@@ -73,6 +74,11 @@ CREATE TABLE IF NOT EXISTS mesh_users(
 CREATE TABLE IF NOT EXISTS reviews(
   doc TEXT NOT NULL, user TEXT NOT NULL, marks BLOB NOT NULL,
   PRIMARY KEY(doc, user)) WITHOUT ROWID;
+CREATE TABLE IF NOT EXISTS annotations(
+  seq INTEGER PRIMARY KEY AUTOINCREMENT, doc TEXT NOT NULL, revision INTEGER NOT NULL,
+  time INTEGER NOT NULL, user TEXT NOT NULL, kind INTEGER NOT NULL, key TEXT NOT NULL,
+  op TEXT NOT NULL, summary TEXT NOT NULL, nodes INTEGER NOT NULL, state BLOB NOT NULL);
+CREATE INDEX IF NOT EXISTS annotations_by_revision ON annotations(doc, revision, seq);
 )sql";
 
 // The upgrade from version `to` - 1 to `to`, run in one transaction with the
@@ -106,6 +112,21 @@ ALTER TABLE revisions ADD COLUMN of_revision INTEGER;
 CREATE TABLE IF NOT EXISTS reviews(
   doc TEXT NOT NULL, user TEXT NOT NULL, marks BLOB NOT NULL,
   PRIMARY KEY(doc, user)) WITHOUT ROWID;
+)sql"},
+    // The journal is new: an upgraded store knows its annotations as they are
+    // now, from the document's current revision on (reads of earlier
+    // revisions show none), and lists none of them in `log`.
+    {5, R"sql(
+CREATE TABLE IF NOT EXISTS annotations(
+  seq INTEGER PRIMARY KEY AUTOINCREMENT, doc TEXT NOT NULL, revision INTEGER NOT NULL,
+  time INTEGER NOT NULL, user TEXT NOT NULL, kind INTEGER NOT NULL, key TEXT NOT NULL,
+  op TEXT NOT NULL, summary TEXT NOT NULL, nodes INTEGER NOT NULL, state BLOB NOT NULL);
+INSERT INTO annotations(doc, revision, time, user, kind, key, op, summary, nodes, state)
+  SELECT c.doc, d.revision, d.update_time, '', 0, c.id, '', '', 0, c.data
+  FROM comments c JOIN documents d ON d.id = c.doc ORDER BY c.doc, c.id;
+INSERT INTO annotations(doc, revision, time, user, kind, key, op, summary, nodes, state)
+  SELECT r.doc, d.revision, d.update_time, '', 1, r.user, '', '', 0, r.marks
+  FROM reviews r JOIN documents d ON d.id = r.doc ORDER BY r.doc, r.user;
 )sql"},
 };
 
@@ -284,7 +305,7 @@ class SqliteStore final : public Store {
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = Status::Ok();
     for (const char* table : {"documents", "revisions", "snapshots", "stacks", "selections",
-                              "comments", "shares", "requests", "reviews"}) {
+                              "comments", "shares", "requests", "reviews", "annotations"}) {
       std::string sql = std::string("DELETE FROM ") + table +
                         (std::string(table) == "documents" ? " WHERE id=?" : " WHERE doc=?");
       Stmt q(db_, sql.c_str());
@@ -306,8 +327,8 @@ class SqliteStore final : public Store {
       for (const StackChange& c : r.stack_changes) SKL_RETURN_IF_ERROR(ApplyStack(r.document, c));
       for (const auto& [user, blob] : r.selections)
         SKL_RETURN_IF_ERROR(PutSelectionLocked(r.document, user, blob));
-      for (const auto& [user, blob] : r.reviews)
-        SKL_RETURN_IF_ERROR(PutReviewsLocked(r.document, user, blob));
+      for (const AnnotationRow& a : r.annotations)
+        SKL_RETURN_IF_ERROR(PutAnnotationLocked(r.document, a));
       if (!r.request_id.empty()) {
         Stmt& q = S("INSERT OR REPLACE INTO requests(doc,user,request_id,revision,response) "
                     "VALUES(?,?,?,?,?)");
@@ -410,28 +431,81 @@ class SqliteStore final : public Store {
     return PutSelectionLocked(doc, user, blob);
   }
 
-  Status PutReviews(const std::string& doc, const std::string& user,
-                    const std::string& blob) override {
+  Status PutAnnotations(const std::string& doc,
+                        const std::vector<AnnotationRow>& rows) override {
+    if (rows.empty()) return Status::Ok();
     std::lock_guard lock(mu_);
-    return PutReviewsLocked(doc, user, blob);
+    SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
+    Status st = Status::Ok();
+    for (const AnnotationRow& a : rows) {
+      st = PutAnnotationLocked(doc, a);
+      if (!st.ok()) break;
+    }
+    return Finish(st);
   }
 
-  Status PutComment(const std::string& doc, const std::string& id,
-                    const std::string& blob) override {
+  StatusOr<std::vector<AnnotationRow>> ListedAnnotations(const std::string& doc,
+                                                         std::uint64_t revision,
+                                                         std::uint64_t seq,
+                                                         std::size_t limit) override {
     std::lock_guard lock(mu_);
-    Stmt& q = S("INSERT OR REPLACE INTO comments(doc,id,data) VALUES(?,?,?)");
+    Stmt& q = S("SELECT seq,revision,time,user,kind,key,op,summary,nodes FROM annotations "
+                "WHERE doc=? AND op<>'' AND (revision<? OR (revision=? AND (?=0 OR seq<=?))) "
+                "ORDER BY revision DESC, seq DESC LIMIT ?");
     q.BindText(1, doc);
-    q.BindText(2, id);
-    q.Bind(3, blob);
-    return Done(q);
+    q.Bind(2, static_cast<std::int64_t>(revision));
+    q.Bind(3, static_cast<std::int64_t>(revision));
+    q.Bind(4, static_cast<std::int64_t>(seq));
+    q.Bind(5, static_cast<std::int64_t>(seq));
+    q.Bind(6, static_cast<std::int64_t>(limit));
+    std::vector<AnnotationRow> out;
+    int rc;
+    while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) {
+      AnnotationRow a;
+      a.seq = static_cast<std::uint64_t>(q.Int(0));
+      a.revision = static_cast<std::uint64_t>(q.Int(1));
+      a.time_ms = q.Int(2);
+      a.user = q.Text(3);
+      a.kind = static_cast<AnnotationRow::Kind>(q.Int(4));
+      a.key = q.Text(5);
+      a.op = q.Text(6);
+      a.summary = q.Text(7);
+      a.nodes = static_cast<std::uint64_t>(q.Int(8));
+      out.push_back(std::move(a));
+    }
+    q.Reset();
+    if (rc != SQLITE_DONE) return Error("reading the annotation journal");
+    return out;
   }
 
-  Status DeleteComment(const std::string& doc, const std::string& id) override {
+  StatusOr<std::vector<AnnotationRow>> AnnotationsAt(const std::string& doc,
+                                                     AnnotationRow::Kind kind,
+                                                     std::uint64_t revision) override {
     std::lock_guard lock(mu_);
-    Stmt& q = S("DELETE FROM comments WHERE doc=? AND id=?");
+    // The last change per key at or before the revision (seq grows with time).
+    Stmt& q = S("SELECT a.seq,a.revision,a.time,a.user,a.key,a.state FROM annotations a "
+                "JOIN (SELECT key, MAX(seq) AS last FROM annotations "
+                "WHERE doc=? AND kind=? AND revision<=? GROUP BY key) l ON a.seq = l.last "
+                "WHERE length(a.state) > 0 ORDER BY a.key");
     q.BindText(1, doc);
-    q.BindText(2, id);
-    return Done(q);
+    q.Bind(2, static_cast<std::int64_t>(kind));
+    q.Bind(3, static_cast<std::int64_t>(revision));
+    std::vector<AnnotationRow> out;
+    int rc;
+    while ((rc = sqlite3_step(q.get())) == SQLITE_ROW) {
+      AnnotationRow a;
+      a.kind = kind;
+      a.seq = static_cast<std::uint64_t>(q.Int(0));
+      a.revision = static_cast<std::uint64_t>(q.Int(1));
+      a.time_ms = q.Int(2);
+      a.user = q.Text(3);
+      a.key = q.Text(4);
+      a.state = q.Blob(5);
+      out.push_back(std::move(a));
+    }
+    q.Reset();
+    if (rc != SQLITE_DONE) return Error("reading the annotation journal");
+    return out;
   }
 
   Status PutShare(const std::string& doc, const std::string& user,
@@ -765,15 +839,32 @@ class SqliteStore final : public Store {
     return Done(d);
   }
 
-  // An empty blob: the user has no marks left, and the row goes.
-  Status PutReviewsLocked(const std::string& doc, const std::string& user,
-                          const std::string& blob) {
-    Stmt& q = blob.empty() ? S("DELETE FROM reviews WHERE doc=? AND user=?")
-                           : S("INSERT OR REPLACE INTO reviews(doc,user,marks) VALUES(?,?,?)");
+  // The annotation's current state (an empty one deletes its row) and its
+  // journal entry.
+  Status PutAnnotationLocked(const std::string& doc, const AnnotationRow& a) {
+    const bool comment = a.kind == AnnotationRow::Kind::kComment;
+    Stmt& q = a.state.empty()
+                  ? (comment ? S("DELETE FROM comments WHERE doc=? AND id=?")
+                             : S("DELETE FROM reviews WHERE doc=? AND user=?"))
+                  : (comment ? S("INSERT OR REPLACE INTO comments(doc,id,data) VALUES(?,?,?)")
+                             : S("INSERT OR REPLACE INTO reviews(doc,user,marks) VALUES(?,?,?)"));
     q.BindText(1, doc);
-    q.BindText(2, user);
-    if (!blob.empty()) q.Bind(3, blob);
-    return Done(q);
+    q.BindText(2, a.key);
+    if (!a.state.empty()) q.Bind(3, a.state);
+    SKL_RETURN_IF_ERROR(Done(q));
+    Stmt& j = S("INSERT INTO annotations(doc,revision,time,user,kind,key,op,summary,nodes,state) "
+                "VALUES(?,?,?,?,?,?,?,?,?,?)");
+    j.BindText(1, doc);
+    j.Bind(2, static_cast<std::int64_t>(a.revision));
+    j.Bind(3, a.time_ms);
+    j.BindText(4, a.user);
+    j.Bind(5, static_cast<std::int64_t>(a.kind));
+    j.BindText(6, a.key);
+    j.BindText(7, a.op);
+    j.BindText(8, a.summary);
+    j.Bind(9, static_cast<std::int64_t>(a.nodes));
+    j.Bind(10, a.state);
+    return Done(j);
   }
 
   Status PutSelectionLocked(const std::string& doc, const std::string& user,

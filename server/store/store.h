@@ -78,6 +78,33 @@ struct StackChange {
   std::string step;        // kPut: serialized StoredStep
 };
 
+// One change to an annotation (a comment, or one user's review marks) and the
+// journal entry that records it. The store keeps each annotation's current
+// state (for loading) and, in its journal, every state it had with the
+// revision current at the time (for `log` and for reads of an old revision).
+// Annotations make no revision of their own: several changes may carry the
+// same revision, and the journal's order (seq) says which came first.
+struct AnnotationRow {
+  enum class Kind { kComment = 0, kReview = 1 };
+  Kind kind = Kind::kComment;
+  // The comment's id, or the user whose marks these are.
+  std::string key;
+  // What the annotation is after the change: a serialized v1::Comment, or the
+  // user's StoredReviews (records.proto). Empty: it is gone (a deleted
+  // comment, a user without marks).
+  std::string state;
+  std::uint64_t revision = 0;  // the document revision current at the change
+  std::int64_t time_ms = 0;
+  std::string user;  // who made the change
+  // What `log` shows ("comment", "reply", "resolve", "review", ...). Empty for
+  // a change that follows from an edit (a comment following its node, marks
+  // going stale): journaled, not listed.
+  std::string op;
+  std::string summary;
+  std::uint64_t nodes = 0;  // review changes: how many nodes' marks changed
+  std::uint64_t seq = 0;    // given by the store; read back in lists
+};
+
 // Everything one committed revision writes, in one transaction.
 struct CommitRecord {
   std::string document;
@@ -91,8 +118,9 @@ struct CommitRecord {
   std::vector<StackChange> stack_changes;
   // Selections changed by the commit (deleted nodes leave them): user -> blob.
   std::vector<std::pair<std::string, std::string>> selections;
-  // Review marks the commit makes stale: user -> blob of all their marks.
-  std::vector<std::pair<std::string, std::string>> reviews;
+  // Annotations the commit changes, journaled with it (review marks it makes
+  // stale: each user's marks as they are after it).
+  std::vector<AnnotationRow> annotations;
   // The idempotency record of the request, when it had a request id.
   std::string request_user, request_id, request_response;
   // A full snapshot (serialized StoredSnapshot), when due, of the document at
@@ -177,13 +205,23 @@ class Store {
 
   virtual Status PutSelection(const std::string& doc, const std::string& user,
                               const std::string& blob) = 0;
-  // One user's review marks (server/document_reviews.h); an empty blob
-  // deletes them.
-  virtual Status PutReviews(const std::string& doc, const std::string& user,
-                            const std::string& blob) = 0;
-  virtual Status PutComment(const std::string& doc, const std::string& id,
-                            const std::string& blob) = 0;
-  virtual Status DeleteComment(const std::string& doc, const std::string& id) = 0;
+  // Writes annotations' new states and journals the changes, in one
+  // transaction, in the order given.
+  virtual Status PutAnnotations(const std::string& doc,
+                                const std::vector<AnnotationRow>& rows) = 0;
+  // The journal's listed changes (op not empty) at or before the position
+  // (revision, seq) — all of `revision`'s when seq is 0 — newest first, at
+  // most `limit`. Their state is not read.
+  virtual StatusOr<std::vector<AnnotationRow>> ListedAnnotations(const std::string& doc,
+                                                                 std::uint64_t revision,
+                                                                 std::uint64_t seq,
+                                                                 std::size_t limit) = 0;
+  // Every annotation of `kind` as it was while `revision` was current: per
+  // key, the last change made at or before it, when that left something;
+  // ordered by key.
+  virtual StatusOr<std::vector<AnnotationRow>> AnnotationsAt(const std::string& doc,
+                                                             AnnotationRow::Kind kind,
+                                                             std::uint64_t revision) = 0;
   virtual Status PutShare(const std::string& doc, const std::string& user,
                           const std::string& role) = 0;  // empty role revokes
   // The documents shared with `user`: (document id, role), by id.

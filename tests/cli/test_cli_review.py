@@ -292,3 +292,80 @@ def test_restore_keeps_annotations_and_stales_marks(cli):
     s = status(cli, doc)
     assert s["stale"] == [{"user": "alice", "nodes": [3], "changed_by": "local", "revision": 2}]
     assert [x["id"] for x in cli.ok("comments", doc)["comments"]] == [c["id"]]
+
+
+def test_log_lists_annotations_beside_the_edits(cli):
+    doc = doc_of(cli)
+    r0 = cli.ok("info", doc)["revision"]
+    c = cli.ok("comment", doc, "--node", "5", "--text", "is 5 real?\nsecond line", user="alice")
+    cli.ok("review", "mark", doc, "--branch", "1-4", user="bob")
+    cli.ok("apply", doc, "move", "--nodes", "2", "--translation", "0,1,0", user="carol")
+    cli.ok("comment", doc, "--reply", c["id"], "--text", "looks spurious", user="bob")
+    cli.ok("comment", doc, "--resolve", c["id"], user="carol")
+    log = cli.ok("log", doc, "--limit", "0")["revisions"]
+    top = [(e["revision"], e["kind"], e["op"], e["author"]) for e in log[:5]]
+    # Newest first; an annotation follows (is listed before) the revision
+    # that was current when it was made.
+    assert top == [
+        (r0 + 1, "comment", "resolve", "carol"),
+        (r0 + 1, "comment", "reply", "bob"),
+        (r0 + 1, "edit", "move", "carol"),
+        (r0, "review", "review", "bob"),
+        (r0, "comment", "comment", "alice")]
+    assert log[4]["comment"] == c["id"]
+    assert log[4]["summary"] == c["id"] + ' on node 5: "is 5 real?\u2026"'
+    assert log[3]["nodes"] == 3 and log[3]["summary"] == "3 nodes of branch 1-4"
+    # Staleness and anchors that follow edits are not listed on their own.
+    assert [e["kind"] for e in log].count("review") == 1
+    # --edits-only: the revisions as before.
+    edits = cli.ok("log", doc, "--limit", "0", "--edits-only")["revisions"]
+    assert [e["kind"] for e in edits] == [e["kind"] for e in log
+                                          if e["kind"] not in ("comment", "review")]
+    # Paging through the merged listing gives the same entries in order.
+    paged = [(e["revision"], e["kind"], e["op"]) for e in
+             cli.ok("log", doc, "--limit", "3")["revisions"]]
+    assert paged == [(e["revision"], e["kind"], e["op"]) for e in log[:3]]
+    text = cli.run("log", doc, json_out=False).out
+    assert "resolve" in text and "review" in text and "3 nodes of branch 1-4" in text, text
+
+
+def test_old_revisions_read_annotations_as_they_were(cli, tmp_path):
+    doc = doc_of(cli)
+    r0 = cli.ok("info", doc)["revision"]
+    c = cli.ok("comment", doc, "--node", "5", "--text", "first", user="alice")
+    cli.ok("review", "mark", doc, "--nodes", "2,3", user="bob")
+    # r0 + 1: the move stales bob's mark on 2; the comment is edited,
+    # resolved, and bob clears his mark on 3.
+    cli.ok("apply", doc, "move", "--nodes", "2", "--translation", "0,1,0", user="carol")
+    cli.ok("comment", doc, "--edit", c["id"], "--text", "second", user="alice")
+    cli.ok("comment", doc, "--resolve", c["id"], user="carol")
+    cli.ok("review", "clear", doc, "--nodes", "3", user="bob")
+    # r0 + 2: node 5 goes, orphaning the comment.
+    cli.ok("apply", doc, "remove", "--nodes", "5", user="carol")
+    d = cli.ok("comment", doc, "--node", "3", "--text", "later", user="alice")
+
+    then = cli.ok("comments", doc, "--all", "--revision", r0)["comments"]
+    assert [(x["id"], x["text"], x["resolved"], x["orphaned"]) for x in then] == [
+        (c["id"], "first", False, False)]
+    mid = cli.ok("comments", doc, "--all", "--revision", r0 + 1)["comments"]
+    assert [(x["text"], x["resolved_by"], x["orphaned"]) for x in mid] == [
+        ("second", "carol", False)]
+    now = cli.ok("comments", doc, "--all")["comments"]
+    assert [(x["id"], x["orphaned"]) for x in now] == [(c["id"], True), (d["id"], False)]
+    assert cli.ok("comments", doc, "--all", "--revision", r0 + 2)["comments"] == now
+
+    s = cli.ok("review", "status", doc, "--revision", r0)
+    assert (s["revision"], s["nodes"], s["coverage"], s["stale"]) == (
+        r0, 7, {"bob": pytest.approx(2 / 7)}, [])
+    s = cli.ok("review", "status", doc, "--revision", r0 + 1)
+    assert s["coverage"] == {"bob": 0.0} and s["stale"] == [
+        {"user": "bob", "nodes": [2], "changed_by": "carol", "revision": r0 + 1}]
+    cli.refused("comments", doc, "--revision", r0 + 9, code="NOT_FOUND")
+    cli.refused("review", "status", doc, "--revision", r0 + 9, code="NOT_FOUND")
+
+    # An export of an old revision writes its annotations as they were.
+    out = tmp_path / "old.json"
+    cli.ok("export", doc, str(out), "--revision", r0)
+    old = json.loads(out.read_text())
+    assert [x["text"] for x in old["comments"]] == ["first"]
+    assert sorted(m["node"] for m in old["reviews"]) == [2, 3]

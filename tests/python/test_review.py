@@ -521,3 +521,34 @@ def test_marks_staleness_and_threads_survive_a_restart():
             assert not any(x.orphaned for x in alice.comments(include_resolved=True))
     finally:
         stop_server(srv)
+
+
+def test_history_lists_annotations_and_old_revisions_read_them(team):
+    alice, bob = team["alice"], team["bob"]
+    r0 = alice.revision
+    c = alice.comment("arm end", node=3)
+    bob.review(branch=(0, 1))
+    alice.move(nodes=[3], translation=(0, 0, 1))
+    bob.resolve_comment(c)
+    # Without annotations, the history is the revisions only.
+    assert all(not r.is_annotation for r in alice.history())
+    log = alice.history(limit=4, annotations=True)
+    assert [(r.revision, r.kind, r.op, r.author) for r in log] == [
+        (r0 + 1, "comment", "resolve", "bob"),
+        (r0 + 1, "edit", "move", "alice"),
+        (r0, "review", "review", "bob"),
+        (r0, "comment", "comment", "alice")]
+    assert log[0].comment == c.id and log[2].nodes == 4 and log[1].nodes is None
+    # As they were at r0: the comment open, bob's marks all fresh.
+    (then,) = alice.comments(include_resolved=True, revision=r0)
+    assert not then.resolved and then.resolved_by is None
+    (now,) = alice.comments(include_resolved=True)
+    assert now.resolved and now.resolved_by == "bob"
+    s = alice.review_status(revision=r0, include_marks=True)
+    assert s.revision == r0 and s.coverage == {"bob": 0.4}
+    assert s.marks == {"bob": [0, 1, 2, 3]} and stale_of(s) == []
+    s = alice.review_status(include_marks=True)
+    assert s.marks == {"bob": [0, 1, 2]}
+    assert stale_of(s) == [("bob", [3], "alice", r0 + 1)]
+    with pytest.raises(skeletonlab.NotFound):
+        alice.comments(revision=r0 + 5)

@@ -189,24 +189,49 @@ TEST(StoreTest, SchemaOneIsUpgradedInPlaceAndItsRowsAwaitTheirCounts) {
     // Version 4: review marks, written alone and with a commit, gone with an
     // empty blob.
     EXPECT_TRUE(loaded->reviews.empty());
-    ASSERT_TRUE((*s)->PutReviews("d1", "alice", "marks-a").ok());
+    using Kind = server::AnnotationRow::Kind;
+    ASSERT_TRUE((*s)->PutAnnotations("d1", {{.kind = Kind::kReview, .key = "alice",
+                                             .state = "marks-a", .revision = 3,
+                                             .user = "alice", .op = "review"}})
+                    .ok());
     server::CommitRecord staling;
     staling.document = "d1";
     staling.revision.revision = 4;
     staling.revision.kind = staling.revision.op = "edit";
     staling.nodes = 3;
-    staling.reviews = {{"bob", "marks-b"}};
+    staling.annotations = {{.kind = Kind::kReview, .key = "bob", .state = "marks-b",
+                            .revision = 4, .user = "carol"}};
     ASSERT_TRUE((*s)->Commit(staling).ok());
     loaded = (*s)->LoadDocument("d1");
     ASSERT_TRUE(loaded.ok());
     using Rows = std::vector<std::pair<std::string, std::string>>;
     EXPECT_EQ(loaded->reviews, (Rows{{"alice", "marks-a"}, {"bob", "marks-b"}}));
-    ASSERT_TRUE((*s)->PutReviews("d1", "alice", "").ok());
+    ASSERT_TRUE((*s)->PutAnnotations("d1", {{.kind = Kind::kReview, .key = "alice",
+                                             .revision = 4, .user = "alice",
+                                             .op = "clear-review"}})
+                    .ok());
     loaded = (*s)->LoadDocument("d1");
     ASSERT_TRUE(loaded.ok());
     EXPECT_EQ(loaded->reviews, (Rows{{"bob", "marks-b"}}));
+    // Version 5: the journal keeps every state with its revision.
+    auto at3 = (*s)->AnnotationsAt("d1", Kind::kReview, 3);
+    ASSERT_TRUE(at3.ok());
+    ASSERT_EQ(at3->size(), 1u);
+    EXPECT_EQ(at3->front().key, "alice");
+    EXPECT_EQ(at3->front().state, "marks-a");
+    auto at4 = (*s)->AnnotationsAt("d1", Kind::kReview, 4);
+    ASSERT_TRUE(at4.ok());
+    ASSERT_EQ(at4->size(), 1u);
+    EXPECT_EQ(at4->front().key, "bob");
+    // Listed: only the changes with an op, newest first.
+    auto listed = (*s)->ListedAnnotations("d1", 4, 0, 10);
+    ASSERT_TRUE(listed.ok());
+    ASSERT_EQ(listed->size(), 2u);
+    EXPECT_EQ(listed->at(0).op, "clear-review");
+    EXPECT_EQ(listed->at(1).op, "review");
+    EXPECT_EQ(listed->at(1).revision, 3u);
   }
-  EXPECT_EQ(SchemaVersion(db), "4");
+  EXPECT_EQ(SchemaVersion(db), "5");
   auto again = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
   ASSERT_TRUE(again.ok()) << again.status().ToString();
   auto rows = (*again)->ListDocuments();
@@ -217,6 +242,52 @@ TEST(StoreTest, SchemaOneIsUpgradedInPlaceAndItsRowsAwaitTheirCounts) {
 // Counts are of one revision: a row written at a later revision without them
 // (a commit, or LoadDocument finding later revisions) has none, and is named
 // for repair until a write brings them.
+// A store of schema 4 has comments and marks but no journal: the upgrade
+// journals them as they are, at the document's revision, unlisted.
+TEST(StoreTest, SchemaFourAnnotationsAreJournaledAtTheCurrentRevision) {
+  TempDir dir;
+  std::string db = dir.path() + "/skeletonlab.db";
+  {
+    auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    server::DocumentRow row;
+    row.id = "d1";
+    row.name = "old";
+    row.owner = "alice";
+    server::RevisionRow first;
+    first.kind = first.op = "create";
+    ASSERT_TRUE((*s)->CreateDocument(row, first, "").ok());
+    ASSERT_TRUE((*s)->UpdateDocumentRow("d1", 7, 7000, 0, SomeCounts()).ok());
+  }
+  // What a server of version 4 left: rows, no journal.
+  Sql(db, "DROP TABLE annotations; UPDATE meta SET value='4' WHERE key='schema_version';"
+          "INSERT INTO comments(doc,id,data) VALUES('d1','c1',x'0a026331');"
+          "INSERT INTO reviews(doc,user,marks) VALUES('d1','bob',x'0801');");
+  {
+    auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
+    ASSERT_TRUE(s.ok()) << s.status().ToString();
+    using Kind = server::AnnotationRow::Kind;
+    for (Kind kind : {Kind::kComment, Kind::kReview}) {
+      auto now = (*s)->AnnotationsAt("d1", kind, 7);
+      ASSERT_TRUE(now.ok()) << now.status().ToString();
+      ASSERT_EQ(now->size(), 1u);
+      EXPECT_EQ(now->front().key, kind == Kind::kComment ? "c1" : "bob");
+      EXPECT_EQ(now->front().revision, 7u);
+      auto before = (*s)->AnnotationsAt("d1", kind, 6);
+      ASSERT_TRUE(before.ok());
+      EXPECT_TRUE(before->empty());
+    }
+    auto listed = (*s)->ListedAnnotations("d1", 7, 0, 10);
+    ASSERT_TRUE(listed.ok());
+    EXPECT_TRUE(listed->empty());
+    auto loaded = (*s)->LoadDocument("d1");
+    ASSERT_TRUE(loaded.ok());
+    EXPECT_EQ(loaded->comments.size(), 1u);
+    EXPECT_EQ(loaded->reviews.size(), 1u);
+  }
+  EXPECT_EQ(SchemaVersion(db), "5");
+}
+
 TEST(StoreTest, CountsAreOfTheRowsRevision) {
   TempDir dir;
   auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
@@ -283,10 +354,10 @@ TEST(StoreTest, NewerSchemaIsLeftUntouched) {
   TempDir dir;
   std::string db = dir.path() + "/skeletonlab.db";
   Sql(db, kSchemaV1);
-  Sql(db, "UPDATE meta SET value='5' WHERE key='schema_version'");
+  Sql(db, "UPDATE meta SET value='99' WHERE key='schema_version'");
   auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
   EXPECT_EQ(s.status().code(), StatusCode::kFailedPrecondition);
-  EXPECT_EQ(SchemaVersion(db), "5");
+  EXPECT_EQ(SchemaVersion(db), "99");
   // No column of version 2 was added.
   Sql(db, "INSERT INTO documents VALUES('d2', 'x', 'bob', 1, 1, 0, '', 0)");
 }

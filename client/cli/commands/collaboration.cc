@@ -171,6 +171,7 @@ int RunComments(Context& ctx, const ParsedArgs& a) {
   v1::ListCommentsRequest req;
   req.set_document(a.positionals[0]);
   req.set_include_resolved(a.Has("all"));
+  if (auto rev = RevisionArg(a, "revision")) req.set_revision(*rev);
   auto r = ctx.client->ListComments(req, ctx.Call());
   if (!r.ok()) return Refused(ctx, r.error());
   // Threads: each first comment with its replies, oldest first; a reply is
@@ -283,7 +284,9 @@ std::vector<CommandSpec> CollaborationCommands() {
                           {"delete", "COMMENT", "delete it"}}),
                1, 1, RunComment, nullptr});
   c.push_back({"comments", "DOC", "the document's open comments", "",
-               WithHelp({{"all", "", "include resolved comments"}}), 1, 1, RunComments, nullptr});
+               WithHelp({{"all", "", "include resolved comments"},
+                         {"revision", "R", "as they were while revision R was current"}}),
+               1, 1, RunComments, nullptr});
   c.push_back({"share", "DOC USER ROLE", "share a document as editor or viewer (owner only)",
                "ROLE is editor (may edit), viewer (may read, watch, select and comment) or none\n"
                "(revokes USER's access). Roles restrict only on a server with authentication.",

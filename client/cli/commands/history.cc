@@ -21,6 +21,7 @@ int RunLog(Context& ctx, const ParsedArgs& a) {
   std::uint64_t limit = a.Has("limit") ? ParseUint(a.Get("limit"), "--limit") : 20;
   v1::ListRevisionsRequest req;
   req.set_document(a.positionals[0]);
+  req.set_include_annotations(!a.Has("edits-only"));
   std::vector<v1::Revision> revisions;
   for (;;) {
     std::uint64_t want = limit == 0 ? 1000 : std::min<std::uint64_t>(1000, limit - revisions.size());
@@ -143,9 +144,12 @@ int RunWatch(Context& ctx, const ParsedArgs& a) {
 
 std::vector<CommandSpec> HistoryCommands() {
   std::vector<CommandSpec> c;
-  c.push_back({"log", "DOC", "the document's revisions, newest first", "",
-               WithHelp({{"limit", "N", "at most N revisions (default 20; 0 for all)"}}), 1, 1,
-               RunLog, nullptr});
+  c.push_back({"log", "DOC", "the document's revisions, newest first, with its comments and reviews",
+               "Comments and review marks make no revision: each is listed after the revision "
+               "that was current when it was made (kinds comment and review).",
+               WithHelp({{"limit", "N", "at most N entries (default 20; 0 for all)"},
+                         {"edits-only", "", "only the revisions, without comments and reviews"}}),
+               1, 1, RunLog, nullptr});
   c.push_back({"restore", "DOC REVISION", "make an old revision current (as a new revision)", "",
                WithHelp({}), 2, 2, RunRestore, nullptr});
   c.push_back({"watch", "DOC", "print the document's events as they happen (Ctrl-C stops)",

@@ -106,6 +106,7 @@ int RunReviewClear(Context& ctx, const ParsedArgs& a) { return RunReviewChange(c
 int RunReviewStatus(Context& ctx, const ParsedArgs& a) {
   v1::ReviewStatusRequest req;
   req.set_document(a.positionals[0]);
+  if (auto rev = RevisionArg(a, "revision")) req.set_revision(*rev);
   auto r = ctx.client->GetReviewStatus(req, ctx.Call());
   if (!r.ok()) return Refused(ctx, r.error());
   if (ctx.json)
@@ -161,8 +162,10 @@ std::vector<CommandSpec> ReviewCommands() {
   c.push_back({"review clear", "DOC (--branch A-B | --nodes IDS | --all)",
                "clear your review marks", "", WithHelp(target), 1, 1, RunReviewClear, nullptr});
   c.push_back({"review status", "DOC", "review coverage per user and for the team, stale marks",
-               "Coverage is the fraction of the current nodes with a fresh mark.", WithHelp({}), 1,
-               1, RunReviewStatus, nullptr});
+               "Coverage is the fraction of the current nodes with a fresh mark. With --revision, "
+               "the marks as they were while revision R was current, against its nodes.",
+               WithHelp({{"revision", "R", "as they were while revision R was current"}}), 1, 1,
+               RunReviewStatus, nullptr});
   c.push_back({"review next", "DOC [--team]",
                "the next branch with nodes you have not reviewed",
                "Branches in a stable order (by name). With --team: nodes nobody has reviewed.",

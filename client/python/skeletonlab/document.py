@@ -318,15 +318,20 @@ class Document(Operations):
 
     # ------------------------------------------------------------ history
 
-    def history(self, limit: Optional[int] = None, include_deltas: bool = False) -> List[Revision]:
-        """Committed revisions, newest first (at most `limit`)."""
+    def history(self, limit: Optional[int] = None, include_deltas: bool = False,
+                annotations: bool = False) -> List[Revision]:
+        """Committed revisions, newest first (at most `limit` entries). With
+        `annotations`, comment and review changes too (kinds "comment" and
+        "review"), each after the revision that was current when it was
+        made, like the CLI's ``log``."""
         out: List[Revision] = []
         token = ""
         while limit is None or len(out) < limit:
             size = 1000 if limit is None else min(1000, limit - len(out))
             req = history_pb2.ListRevisionsRequest(document=self.id, page_size=size,
                                                    page_token=token,
-                                                   include_deltas=include_deltas)
+                                                   include_deltas=include_deltas,
+                                                   include_annotations=bool(annotations))
             resp = self._client._call(self._client._history.ListRevisions, req)
             out.extend(Revision.from_proto(r, include_deltas) for r in resp.revisions)
             token = resp.next_page_token
@@ -427,13 +432,16 @@ class Document(Operations):
         return Comment.from_proto(self._client._call(self._client._collaboration.AddComment, req))
 
     def comments(self, include_resolved: bool = False,
-                 author: Optional[str] = None) -> List[Comment]:
+                 author: Optional[str] = None,
+                 revision: Optional[int] = None) -> List[Comment]:
         """The document's comments, oldest first: the open ones, or all with
         `include_resolved`; only those written by `author` when given.
         Replies are listed like other comments (``c.reply_to`` names their
-        thread)."""
+        thread). With `revision`, the comments as they were while that
+        revision was current (text, resolved state, anchors)."""
         req = collaboration_pb2.ListCommentsRequest(document=self.id,
-                                                    include_resolved=include_resolved)
+                                                    include_resolved=include_resolved,
+                                                    **read_revision(revision))
         if author is not None:
             if not isinstance(author, str) or not author:
                 raise bad_parameter(f"author is a user name, got {author!r}")
@@ -517,12 +525,17 @@ class Document(Operations):
             link_to_proto(branch, req.branch)
         return req
 
-    def review_status(self) -> ReviewStatus:
+    def review_status(self, revision: Optional[int] = None,
+                      include_marks: bool = False) -> ReviewStatus:
         """Every user's review coverage (``status.coverage``: {user:
         fraction}), the team's (``status.any``: the fraction of nodes with a
         fresh mark of anyone) and the stale marks (``status.stale``: who
-        changed which reviewed nodes at which revision)."""
-        req = collaboration_pb2.ReviewStatusRequest(document=self.id)
+        changed which reviewed nodes at which revision). With `revision`, as
+        they were while that revision was current, against its nodes; with
+        `include_marks`, ``status.marks`` lists each user's fresh nodes."""
+        req = collaboration_pb2.ReviewStatusRequest(document=self.id,
+                                                    include_marks=bool(include_marks),
+                                                    **read_revision(revision))
         return ReviewStatus.from_proto(
             self._client._call(self._client._collaboration.GetReviewStatus, req))
 

@@ -1088,6 +1088,8 @@ class ReviewStatus:
             changed (a node already freshly marked by the caller at this
             revision, or one without a mark to clear, is not listed); empty
             from :meth:`Document.review_status`.
+        marks: with ``review_status(include_marks=True)``, each user's
+            freshly marked nodes ({user: [node, ...]} increasing); else empty.
     """
 
     document: str
@@ -1098,6 +1100,7 @@ class ReviewStatus:
     any: float
     stale: List[StaleReviews]
     changed: List[int]
+    marks: Dict[str, List[int]] = dataclasses.field(default_factory=dict)
 
     @property
     def coverage(self) -> Dict[str, float]:
@@ -1114,7 +1117,8 @@ class ReviewStatus:
         """Converts the API message (private to the package)."""
         return cls(s.document, s.revision, s.nodes,
                    [ReviewCoverage.from_proto(u) for u in s.users], s.any_fresh, s.any,
-                   [StaleReviews.from_proto(x) for x in s.stale], list(s.changed))
+                   [StaleReviews.from_proto(x) for x in s.stale], list(s.changed),
+                   {m.user: list(m.nodes) for m in s.marks})
 
 
 @dataclasses.dataclass(frozen=True)
@@ -1146,15 +1150,25 @@ class NextUnreviewed:
 
 @dataclasses.dataclass(frozen=True)
 class Revision:
-    """One committed revision in the history.
+    """One committed revision in the history, or (with
+    ``history(annotations=True)``) a comment or review change listed beside
+    them.
 
     Attributes:
-        kind: "edit", "undo", "redo", "restore", "import" or "create".
-        op: operation names of the batch joined by "+".
-        summary: "+1 node, -2 links".
+        revision: the revision; for an annotation, the revision that was
+            current when it was made (annotations make no revision).
+        kind: "edit", "undo", "redo", "restore", "import" or "create"; for
+            annotations "comment" or "review".
+        op: operation names of the batch joined by "+"; for annotations
+            "comment", "reply", "edit-comment", "resolve", "reopen",
+            "delete-comment", "review" or "clear-review".
+        summary: "+1 node, -2 links"; for annotations what it was about
+            ('c3 on node 5: "off centre"', "12 nodes of branch 3-9").
         delta: the Delta, when asked for (include_deltas), else None.
         of_revision: for an undo or redo, the revision whose step it undid
             or redid; for a restore, the revision it restored; else None.
+        comment: for kind "comment", the comment's id; else None.
+        nodes: for kind "review", how many nodes' marks changed; else None.
     """
 
     revision: int
@@ -1165,6 +1179,13 @@ class Revision:
     summary: str
     delta: Optional[Delta]
     of_revision: Optional[int] = None
+    comment: Optional[str] = None
+    nodes: Optional[int] = None
+
+    @property
+    def is_annotation(self) -> bool:
+        """True for a comment or review change (not a revision of its own)."""
+        return self.kind in ("comment", "review")
 
     @property
     def time(self) -> datetime.datetime:
@@ -1175,8 +1196,11 @@ class Revision:
     def from_proto(cls, r, with_delta: bool) -> "Revision":
         """Converts the API message (private to the package)."""
         return cls(r.revision, r.author, r.time_ms, r.op, r.kind, r.summary,
-                   Delta.from_proto(r.delta) if with_delta else None,
-                   r.of_revision if r.HasField("of_revision") else None)
+                   Delta.from_proto(r.delta) if with_delta and r.kind not in
+                   ("comment", "review") else None,
+                   r.of_revision if r.HasField("of_revision") else None,
+                   r.comment if r.kind == "comment" else None,
+                   r.nodes if r.kind == "review" else None)
 
 
 @dataclasses.dataclass(frozen=True)
