@@ -385,6 +385,7 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
   // (comments_ changes only under command_mu_, which this holds.)
   std::vector<DocumentComments::Anchoring> moved_comments = comments_.Moved(edit);
   std::vector<AnnotationRow> comment_rows;
+  std::vector<v1::Comment> anchored;  // comments the edit moved, orphaned or anchored again
   {
     std::unique_lock lock(state_mu_);
     // Branch comments follow their branch (found before the skeleton moves on).
@@ -411,13 +412,16 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
     }
     if (!request_id.empty()) RememberRequestLocked(user, request_id, response);
     auto journal = [&](std::vector<std::pair<std::string, std::string>> rows) {
-      for (auto& [cid, blob] : rows)
+      for (auto& [cid, blob] : rows) {
+        if (auto it = comments_.all().find(cid); it != comments_.all().end())
+          anchored.push_back(it->second);
         comment_rows.push_back({.kind = AnnotationRow::Kind::kComment,
                                 .key = std::move(cid),
                                 .state = std::move(blob),
                                 .revision = rec.revision.revision,
                                 .time_ms = now,
                                 .user = user});
+      }
     };
     journal(comments_.Move(moved_comments));
     journal(comments_.Follow(branch_comments, doc_.skeleton()));
@@ -429,6 +433,8 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
   if (Status st = shared_->store->PutAnnotations(id_, comment_rows); !st.ok())
     Log(LogLevel::kError, "comment anchors not stored", {{"document", id_}, {"error", st.ToString()}});
   hub_.Publish(event);
+  // Watchers see the comments the edit moved, orphaned or anchored again.
+  for (const v1::Comment& c : anchored) PublishComment(v1::CommentEvent::EDITED, c, user);
   return Status::Ok();
 }
 

@@ -162,6 +162,17 @@ ReplicaState::Outcome ReplicaState::Feed(const v1::WatchEvent& event,
       events->push_back(std::move(e));
       return Outcome::kApplied;
     }
+    case v1::WatchEvent::kReview: {
+      const v1::ReviewEvent& re = event.review();
+      ReplicaEvent e;
+      e.kind = ReplicaEvent::Kind::kReview;
+      e.revision = data_.revision;
+      e.user = re.user();
+      e.review_kind = re.kind() == v1::ReviewEvent::CLEARED ? "CLEARED" : "MARKED";
+      e.review_nodes.assign(re.nodes().begin(), re.nodes().end());
+      events->push_back(std::move(e));
+      return Outcome::kApplied;
+    }
     case v1::WatchEvent::kHeartbeat: {
       if (data_.has_snapshot && event.heartbeat().revision() > data_.revision) {
         if (++heartbeats_ahead_ >= 2) {

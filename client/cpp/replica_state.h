@@ -88,6 +88,7 @@ struct ReplicaEvent {
     kChange,      // one committed revision was applied
     kPresence,    // who is watching and their selections
     kComment,     // a comment was added, edited, resolved, reopened or deleted
+    kReview,      // a user marked nodes reviewed or cleared marks (no revision)
     kConnection,  // the feed connected or was lost (see connected, message)
   };
   Kind kind = Kind::kChange;
@@ -109,7 +110,11 @@ struct ReplicaEvent {
   // kComment: "ADDED", "EDITED", "RESOLVED", "REOPENED" or "DELETED", by `user`.
   std::string comment_kind;
   CommentInfo comment;
+  // kComment and kReview: who.
   std::string user;
+  // kReview: "MARKED" or "CLEARED", and the nodes whose mark changed.
+  std::string review_kind;
+  std::vector<std::uint64_t> review_nodes;
   // kConnection.
   bool connected = false;
   std::string message;

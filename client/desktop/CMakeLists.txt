@@ -1,7 +1,8 @@
 # skeletonlab-desktop: the Qt5 editor. Three parts that the tests drive, and
 # the executable. Uses the client library only (never core).
 #
-#   skeletonlab::desktop_model  model/: the document, its mirror, the session.
+#   skeletonlab::desktop_model  model/: the document, its mirror, the session,
+#                               the review marks.
 #                               Qt5::Core and Qt5::Gui only: the build refuses
 #                               a widget there.
 #   skeletonlab::desktop        tools/ (gestures, the action catalogue, one
@@ -19,6 +20,7 @@ add_library(skeletonlab_desktop_model STATIC
   model/document_mirror.cc
   model/document_model.cc
   model/error_text.cc
+  model/review_marks.cc
   model/session.cc
 )
 add_library(skeletonlab::desktop_model ALIAS skeletonlab_desktop_model)
@@ -53,6 +55,7 @@ add_library(skeletonlab_desktop_lib OBJECT
   tools/actions/help.cc
   tools/actions/link.cc
   tools/actions/lock.cc
+  tools/actions/members.cc
   tools/actions/merge.cc
   tools/actions/midpoint.cc
   tools/actions/move.cc
@@ -63,6 +66,7 @@ add_library(skeletonlab_desktop_lib OBJECT
   tools/actions/remove_branch.cc
   tools/actions/remove_spurious.cc
   tools/actions/resample.cc
+  tools/actions/review.cc
   tools/actions/select.cc
   tools/actions/set_radius.cc
   tools/actions/set_type.cc

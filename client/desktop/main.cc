@@ -18,6 +18,7 @@
 #include <memory>
 #include <string>
 
+#include "client/desktop/model/review_marks.h"
 #include "client/desktop/tools/node_list.h"
 #include "client/desktop/view/dialogs.h"
 #include "client/desktop/view/main_window.h"
@@ -51,6 +52,9 @@ options:
   --colour-by kind|type
                        colour nodes by kind (default) or by SWC type, with
                        the legend of the types (also --color-by)
+  --review             start in review mode: review marks in each reviewer's
+                       colour, stale ones dashed, the coverage in the status
+                       bar (for screenshots too)
   --no-mesh            hide the mesh
   --wireframe          draw the mesh as a wireframe
   --no-outline         no outline under the shaded mesh
@@ -68,7 +72,7 @@ struct Args {
   skeletonlab::client::ConnectionOptions connection;
   QString document, screenshot, window_screenshot, view = QStringLiteral("front");
   bool balls = false, no_mesh = false, wireframe = false, shortcuts = false;
-  bool color_by_type = false, no_outline = false;
+  bool color_by_type = false, no_outline = false, review = false;
   std::vector<std::uint64_t> focus;
   bool frame_selection = false;
   double zoom = 1;
@@ -157,6 +161,8 @@ int ParseArgs(int argc, char** argv, Args* a) {
       std::string by = v;
       if (by != "kind" && by != "type") return 2;
       a->color_by_type = by == "type";
+    } else if (arg == "--review") {
+      a->review = true;
     } else if (arg == "--no-mesh") {
       a->no_mesh = true;
     } else if (arg == "--wireframe") {
@@ -272,6 +278,7 @@ int main(int argc, char** argv) {
   if (QAction* a = window.action(QStringLiteral("view.mesh_outline"))) a->setChecked(o.mesh_outline);
   if (QAction* a = window.action(QStringLiteral("view.color_by_type")))
     a->setChecked(o.color_by_type);
+  if (args.review) window.viewport()->SetReviewMode(true);
   window.show();
   if (!window.Connect()) {
     if (batch) {
@@ -340,8 +347,12 @@ int main(int argc, char** argv) {
     started->start();
     settle->start(50);
     QObject::connect(settle, &QTimer::timeout, &app, [&, settle, started] {
+      // (The review marks too: their read follows the snapshot.)
       if (started->elapsed() < 200 ||
-          (window.session()->running() > 0 && started->elapsed() < 5000))
+          ((window.session()->running() > 0 ||
+            (args.review &&
+             (window.model()->review()->busy() || !window.model()->review()->marks().known))) &&
+           started->elapsed() < 5000))
         return;
       settle->stop();
       Viewport* v = window.viewport();

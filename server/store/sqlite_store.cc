@@ -1,5 +1,12 @@
 // The embedded store on SQLite (WAL mode). One connection guarded by a mutex;
-// prepared statements are cached. Every Commit is one transaction.
+// prepared statements are cached.
+//
+// Group commit: commits that arrive while another is being written wait, and
+// the next of them to go writes all that waited in one transaction (each in a
+// savepoint of its own, so that one record's failure fails only its caller).
+// A lone commit never waits: it is written at once, alone. Every caller
+// returns only after the transaction holding its record committed, so the
+// durability promise is the same as with one transaction per commit.
 #include <fcntl.h>
 #include <sqlite3.h>
 #include <sys/file.h>
@@ -8,7 +15,9 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <condition_variable>
 #include <cstring>
+#include <deque>
 #include <filesystem>
 #include <map>
 #include <mutex>
@@ -317,36 +326,22 @@ class SqliteStore final : public Store {
   }
 
   Status Commit(const CommitRecord& r) override {
-    std::lock_guard lock(mu_);
-    SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
-    Status st = [&]() -> Status {
-      SKL_RETURN_IF_ERROR(InsertRevision(r.document, r.revision));
-      if (r.write_row)
-        SKL_RETURN_IF_ERROR(UpdateRowLocked(r.document, r.revision.revision, r.update_time_ms,
-                                            r.nodes, r.counts));
-      for (const StackChange& c : r.stack_changes) SKL_RETURN_IF_ERROR(ApplyStack(r.document, c));
-      for (const auto& [user, blob] : r.selections)
-        SKL_RETURN_IF_ERROR(PutSelectionLocked(r.document, user, blob));
-      for (const AnnotationRow& a : r.annotations)
-        SKL_RETURN_IF_ERROR(PutAnnotationLocked(r.document, a));
-      if (!r.request_id.empty()) {
-        Stmt& q = S("INSERT OR REPLACE INTO requests(doc,user,request_id,revision,response) "
-                    "VALUES(?,?,?,?,?)");
-        q.BindText(1, r.document);
-        q.BindText(2, r.request_user);
-        q.BindText(3, r.request_id);
-        q.Bind(4, static_cast<std::int64_t>(r.revision.revision));
-        q.Bind(5, r.request_response);
-        SKL_RETURN_IF_ERROR(Done(q));
-        Stmt& trim = S("DELETE FROM requests WHERE doc=? AND revision < ?");
-        trim.BindText(1, r.document);
-        trim.Bind(2, static_cast<std::int64_t>(r.revision.revision) - kRequestsKept);
-        SKL_RETURN_IF_ERROR(Done(trim));
-      }
-      if (r.snapshot) SKL_RETURN_IF_ERROR(InsertSnapshot(r.document, r.snapshot_revision, *r.snapshot));
-      return Status::Ok();
-    }();
-    return Finish(st);
+    PendingCommit mine{&r};
+    std::unique_lock q(group_mu_);
+    waiting_.push_back(&mine);
+    // Wait while another caller writes; it may take this record along.
+    group_cv_.wait(q, [&] { return mine.done || !writing_; });
+    if (mine.done) return mine.status;
+    writing_ = true;
+    std::vector<PendingCommit*> group(waiting_.begin(), waiting_.end());
+    waiting_.clear();
+    q.unlock();
+    WriteGroup(group);
+    q.lock();
+    writing_ = false;
+    for (PendingCommit* p : group) p->done = true;
+    group_cv_.notify_all();
+    return mine.status;
   }
 
   Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
@@ -915,8 +910,85 @@ class SqliteStore final : public Store {
     return Status::Ok();
   }
 
+  // One caller's commit while it waits for its group.
+  struct PendingCommit {
+    const CommitRecord* record;
+    Status status = Status::Ok();
+    bool done = false;
+  };
+
+  // Writes the group in one transaction: each record in a savepoint, so a
+  // record that fails is rolled back alone; a failed COMMIT fails them all.
+  void WriteGroup(const std::vector<PendingCommit*>& group) {
+    std::lock_guard lock(mu_);
+    if (Status st = Done(S("BEGIN IMMEDIATE")); !st.ok()) {
+      for (PendingCommit* p : group) p->status = st;
+      return;
+    }
+    if (group.size() == 1) {
+      group[0]->status = Finish(CommitLocked(*group[0]->record));
+      return;
+    }
+    bool any = false;
+    for (PendingCommit* p : group) {
+      Status st = Done(S("SAVEPOINT record"));
+      if (st.ok()) st = CommitLocked(*p->record);
+      if (st.ok()) {
+        st = Done(S("RELEASE record"));
+      } else {
+        Done(S("ROLLBACK TO record")).ok();
+        Done(S("RELEASE record")).ok();
+      }
+      p->status = st;
+      any = any || st.ok();
+    }
+    if (!any) {
+      Done(S("ROLLBACK")).ok();
+      return;
+    }
+    Status end = Done(S("COMMIT"));
+    if (!end.ok()) {
+      Done(S("ROLLBACK")).ok();
+      for (PendingCommit* p : group)
+        if (p->status.ok()) p->status = end;
+    }
+  }
+
+  Status CommitLocked(const CommitRecord& r) {
+    SKL_RETURN_IF_ERROR(InsertRevision(r.document, r.revision));
+    if (r.write_row)
+      SKL_RETURN_IF_ERROR(UpdateRowLocked(r.document, r.revision.revision, r.update_time_ms,
+                                          r.nodes, r.counts));
+    for (const StackChange& c : r.stack_changes) SKL_RETURN_IF_ERROR(ApplyStack(r.document, c));
+    for (const auto& [user, blob] : r.selections)
+      SKL_RETURN_IF_ERROR(PutSelectionLocked(r.document, user, blob));
+    for (const AnnotationRow& a : r.annotations)
+      SKL_RETURN_IF_ERROR(PutAnnotationLocked(r.document, a));
+    if (!r.request_id.empty()) {
+      Stmt& q = S("INSERT OR REPLACE INTO requests(doc,user,request_id,revision,response) "
+                  "VALUES(?,?,?,?,?)");
+      q.BindText(1, r.document);
+      q.BindText(2, r.request_user);
+      q.BindText(3, r.request_id);
+      q.Bind(4, static_cast<std::int64_t>(r.revision.revision));
+      q.Bind(5, r.request_response);
+      SKL_RETURN_IF_ERROR(Done(q));
+      Stmt& trim = S("DELETE FROM requests WHERE doc=? AND revision < ?");
+      trim.BindText(1, r.document);
+      trim.Bind(2, static_cast<std::int64_t>(r.revision.revision) - kRequestsKept);
+      SKL_RETURN_IF_ERROR(Done(trim));
+    }
+    if (r.snapshot) SKL_RETURN_IF_ERROR(InsertSnapshot(r.document, r.snapshot_revision, *r.snapshot));
+    return Status::Ok();
+  }
+
   std::mutex mu_;
   sqlite3* db_;
+  // Group commit (Commit): the callers waiting, and whether one is writing.
+  std::mutex group_mu_;
+  std::condition_variable group_cv_;
+  std::deque<PendingCommit*> waiting_;
+  bool writing_ = false;
   int lock_fd_;
   int upgraded_from_ = 0;
   std::map<std::string, std::unique_ptr<Stmt>> statements_;

@@ -6,11 +6,16 @@
 //     service lives in this driver), and their ratio (target <= 1.3), and of a
 //     read that touches no store (the server's floor for a unary call);
 //   - the same move on a 1 000 000-node document, and the 1M/10k ratio (<= 1.5);
-//   - edits per second from 8 concurrent clients;
+//   - a client that is not ours: the same edit and a grpc.health.v1 Check,
+//     alternated on one channel through the generic stub (raw bytes), and the
+//     edit's cost over the health check (target <= 40 us at p50);
+//   - edits per second from 8 concurrent clients on one document, and on 8
+//     documents (one each: their commits share store transactions);
 //   - p50/p99 delivery latency of a change to 32 watchers (target p99 < 5 ms).
 // It is a benchmark, not a test: it asserts nothing.
 //
-//   skeletonlab-bench [--server-binary PATH] [--edits N] [--big-nodes N]
+//   skeletonlab-bench [--server-binary PATH] [--edits N] [--big-nodes N] [--sync normal|full]
+#include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <netinet/in.h>
 #include <signal.h>
@@ -24,6 +29,7 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
+#include <future>
 #include <map>
 #include <mutex>
 #include <string>
@@ -170,20 +176,60 @@ std::vector<double> TimeEchoes(skeletonlab::bench::Echo::Stub* echo, const std::
   return us;
 }
 
+// One unary call through the generic stub, as a client that knows nothing of
+// the project sends it: the method's name and the request's bytes. Returns
+// the round trip in microseconds (negative when the call failed).
+double GenericCall(grpc::GenericStub* stub, const std::string& method, const std::string& bytes) {
+  grpc::Slice slice(bytes);
+  grpc::ByteBuffer req(&slice, 1);
+  grpc::ByteBuffer resp;
+  grpc::ClientContext ctx;
+  std::promise<grpc::Status> done;
+  auto t0 = Clock::now();
+  stub->UnaryCall(&ctx, method, grpc::StubOptions(), &req, &resp,
+                  [&done](grpc::Status st) { done.set_value(std::move(st)); });
+  grpc::Status st = done.get_future().get();
+  double us = std::chrono::duration<double, std::micro>(Clock::now() - t0).count();
+  return st.ok() ? us : -1;
+}
+
+// Edits per second from `clients` concurrent clients, each on its own
+// channel, client c editing docs[c % docs.size()].
+double Throughput(int port, const std::vector<std::string>& docs, int clients, int per) {
+  std::atomic<int> done{0};
+  auto t0 = Clock::now();
+  std::vector<std::thread> threads;
+  for (int c = 0; c < clients; ++c) {
+    threads.emplace_back([&, c] {
+      grpc::ChannelArguments a;
+      a.SetInt("skeletonlab.client", c);  // a distinct channel per client
+      auto ch = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(port),
+                                          grpc::InsecureChannelCredentials(), a);
+      auto stub = v1::EditService::NewStub(ch);
+      TimeMoves(stub.get(), docs[c % docs.size()], per, 10'000);
+      done += per;
+    });
+  }
+  for (auto& t : threads) t.join();
+  return done / std::chrono::duration<double>(Clock::now() - t0).count();
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
   std::string binary = SKELETONLAB_SERVER_BINARY;
   int edits_n = 2000;
   int big = 1'000'000;
+  std::string sync = "normal";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--server-binary" && i + 1 < argc) binary = argv[++i];
     else if (a == "--edits" && i + 1 < argc) edits_n = std::atoi(argv[++i]);
     else if (a == "--big-nodes" && i + 1 < argc) big = std::atoi(argv[++i]);
+    else if (a == "--sync" && i + 1 < argc) sync = argv[++i];
     else {
       std::fprintf(stderr, "usage: skeletonlab-bench [--server-binary PATH] [--edits N] "
-                           "[--big-nodes N]\n");
+                           "[--big-nodes N] [--sync normal|full]\n");
       return 2;
     }
   }
@@ -195,7 +241,8 @@ int main(int argc, char** argv) {
   if (pid == 0) {
     std::string listen = "127.0.0.1:" + std::to_string(port);
     execl(binary.c_str(), binary.c_str(), "--listen", listen.c_str(), "--data-dir", dir.c_str(),
-          "--log-level", "warning", "--max-watchers", "1000", static_cast<char*>(nullptr));
+          "--log-level", "warning", "--max-watchers", "1000", "--sync", sync.c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   grpc::ChannelArguments args;
@@ -244,28 +291,38 @@ int main(int argc, char** argv) {
   TimeMoves(edits.get(), large, 200, big);
   Stats move1m = Summarize(TimeMoves(edits.get(), large, edits_n, big));
 
-  // 3. Throughput from 8 concurrent clients (each on its own channel).
+  // 3. A client that is not ours: raw bytes through the generic stub, the
+  // edit and a health check alternated on one channel.
+  std::vector<double> foreign_edit_us, health_us;
+  {
+    grpc::GenericStub generic(channel);
+    for (int i = 0; i < edits_n + 200; ++i) {
+      std::string edit =
+          MoveRequest(small, (i * 7919) % 10'000, i % 2 ? 0.01 : -0.01).SerializeAsString();
+      double e = GenericCall(&generic, "/skeletonlab.v1.EditService/ApplyCommands", edit);
+      double h = GenericCall(&generic, "/grpc.health.v1.Health/Check", "");
+      if (e < 0 || h < 0) {
+        std::fprintf(stderr, "a generic call failed\n");
+        return 1;
+      }
+      if (i < 200) continue;  // warm up
+      foreign_edit_us.push_back(e);
+      health_us.push_back(h);
+    }
+  }
+  Stats foreign = Summarize(foreign_edit_us), health = Summarize(health_us);
+
+  // 4. Throughput from 8 concurrent clients (each on its own channel): on one
+  // document, and on 8 (one each).
   constexpr int kClients = 8;
   int per = std::max(1, edits_n / 2);
-  std::atomic<int> done{0};
-  auto tp0 = Clock::now();
-  std::vector<std::thread> clients;
-  for (int c = 0; c < kClients; ++c) {
-    clients.emplace_back([&, c] {
-      grpc::ChannelArguments a;
-      a.SetInt("skeletonlab.client", c);  // a distinct channel per client
-      auto ch = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(port),
-                                          grpc::InsecureChannelCredentials(), a);
-      auto stub = v1::EditService::NewStub(ch);
-      TimeMoves(stub.get(), small, per, 10'000);
-      done += per;
-    });
-  }
-  for (auto& t : clients) t.join();
-  double tp_s = std::chrono::duration<double>(Clock::now() - tp0).count();
-  double edits_per_s = done / tp_s;
+  double edits_per_s = Throughput(port, {small}, kClients, per);
+  std::vector<std::string> eight;
+  for (int c = 0; c < kClients; ++c) eight.push_back(CreateChain(docs.get(), 10'000));
+  for (const std::string& d : eight) TimeMoves(edits.get(), d, 20, 10'000);  // load them
+  double edits_per_s_8docs = Throughput(port, eight, kClients, per);
 
-  // 4. Delivery to 32 watchers.
+  // 5. Delivery to 32 watchers.
   constexpr int kWatchers = 32;
   int deliveries = std::min(500, edits_n);
   std::mutex mu;
@@ -343,17 +400,25 @@ int main(int argc, char** argv) {
   std::printf("%-44s %8.1fus %8.1fus\n", "one-node move, 10 000 nodes", move10k.p50, move10k.p99);
   std::printf("%-44s %8.1fus %8.1fus\n", "one-node move, big document", move1m.p50, move1m.p99);
   std::printf("%-44s %8.1fus %8.1fus\n", "delivery to 32 watchers", delivery.p50, delivery.p99);
+  std::printf("%-44s %8.1fus %8.1fus\n", "generic client: health check", health.p50, health.p99);
+  std::printf("%-44s %8.1fus %8.1fus\n", "generic client: the same move", foreign.p50, foreign.p99);
   std::printf("move/echo ratio p50 %.2f (p99 %.2f), target <= 1.3\n", ratio, ratio99);
   std::printf("big/10k move ratio p50 %.2f, target <= 1.5 (big document: %d nodes, created in "
               "%.2f s)\n", size_ratio, big, create_s);
-  std::printf("edits per second, 8 clients: %.0f\n", edits_per_s);
+  std::printf("generic client: the move costs %.1f us over the health check at p50, target <= 40\n",
+              foreign.p50 - health.p50);
+  std::printf("edits per second, 8 clients: %.0f on one document, %.0f on 8 documents\n",
+              edits_per_s, edits_per_s_8docs);
   std::printf(
       "{\"echo_p50_us\":%.1f,\"echo_p99_us\":%.1f,\"read_p50_us\":%.1f,\"read_p99_us\":%.1f,"
       "\"move_10k_p50_us\":%.1f,\"move_10k_p99_us\":%.1f,"
       "\"move_big_p50_us\":%.1f,\"move_big_p99_us\":%.1f,\"big_nodes\":%d,\"move_echo_ratio\":%.3f,"
       "\"move_echo_ratio_p99\":%.3f,\"big_small_ratio\":%.3f,\"edits_per_second_8_clients\":%.0f,"
-      "\"delivery_p50_us\":%.1f,\"delivery_p99_us\":%.1f,\"watchers\":%d}\n",
+      "\"delivery_p50_us\":%.1f,\"delivery_p99_us\":%.1f,\"watchers\":%d,"
+      "\"edits_per_second_8_documents\":%.0f,\"generic_health_p50_us\":%.1f,"
+      "\"generic_move_p50_us\":%.1f,\"generic_move_over_health_us\":%.1f}\n",
       echo10k.p50, echo10k.p99, read10k.p50, read10k.p99, move10k.p50, move10k.p99, move1m.p50, move1m.p99, big, ratio,
-      ratio99, size_ratio, edits_per_s, delivery.p50, delivery.p99, kWatchers);
+      ratio99, size_ratio, edits_per_s, delivery.p50, delivery.p99, kWatchers, edits_per_s_8docs,
+      health.p50, foreign.p50, foreign.p50 - health.p50);
   return 0;
 }

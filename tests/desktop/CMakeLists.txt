@@ -33,6 +33,7 @@ add_executable(desktop_tests
   desktop_test.cc
   desktop_test_util.cc
   framing_test.cc
+  review_test.cc
   ${CMAKE_CURRENT_SOURCE_DIR}/../client/server_process.cc
 )
 target_include_directories(desktop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/../client)
@@ -78,12 +79,25 @@ if(SKELETONLAB_XVFB_RUN)
     AMeshThinnerThanAPixelIsOutlined
     TheHemibrainNeuronWithItsOpenMesh
   )
+  # Reviewing (review_test.cc): review mode's keys, the reviewers' colours,
+  # next unreviewed, comment threads and orphans, the members dialog.
+  set(_desktop_review_cases
+    ReviewModeKeysMarkAndClearOnTheServer
+    ReviewersInTheirColoursAndStaleMarksDashed
+    NextUnreviewedSelectsAndFramesTheBranch
+    CommentThreadsNestRepliesAndShowWhoResolved
+    OrphanedCommentShowsItsMarker
+    MembersDialogSharesWithAViewer
+  )
   set(_desktop_suite_cases)
   foreach(_case ${_desktop_cases})
     list(APPEND _desktop_suite_cases DesktopTest.${_case})
   endforeach()
   foreach(_case ${_desktop_view_cases})
     list(APPEND _desktop_suite_cases DesktopViewTest.${_case})
+  endforeach()
+  foreach(_case ${_desktop_review_cases})
+    list(APPEND _desktop_suite_cases DesktopReviewTest.${_case})
   endforeach()
   foreach(_case ${_desktop_suite_cases})
     add_test(NAME desktop.${_case}

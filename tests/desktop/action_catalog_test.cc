@@ -1,10 +1,10 @@
 // The action catalogue (tools/operations.h) without a window: every action
 // keeps its id, label, menu, place, shortcut, mode and toolbar entry (the
 // annotations' among them: set type, tag, untag, lock, unlock, select by type
-// or tag, colour by type) and the view's framing (frame selection, zoom in
-// and out) and mesh outline; every operation of the descriptor has its action,
-// with the descriptor's group and summary; the formats in the import tooltip
-// are the descriptor's; no two actions enabled together share a shortcut.
+// or tag, colour by type), the view's framing (frame selection, zoom in
+// and out) and mesh outline, and the review menu and the members dialog; every operation of the
+// descriptor has its action, with the descriptor's group and summary; the formats in the import
+// tooltip are the descriptor's; no two actions enabled together share a shortcut.
 #include <gtest/gtest.h>
 
 #include <QGuiApplication>
@@ -111,6 +111,16 @@ const Expected kExpected[] = {
     {"transform-all", "Transform all...", "Skeleton", "Alt+T", ActionScope::kAlways, false, false},
     {"align-to-mesh", "Align to mesh", "Skeleton", "Alt+A", ActionScope::kAlways, false, false},
     {"check", "Check...", "Skeleton", "Alt+C", ActionScope::kAlways, true, false},
+    {"review.mode", "Review mode", "Review", "Ctrl+R", ActionScope::kAlways, true, true},
+    {"review.show", "Show review marks", "Review", "Alt+M", ActionScope::kAlways, false, true},
+    {"review.mark", "Mark reviewed", "Review", "Space", ActionScope::kAlways, false, false},
+    {"review.clear", "Clear my review marks", "Review", "Backspace", ActionScope::kAlways, false,
+     false},
+    {"review.next", "Next unreviewed branch", "Review", "Shift+N", ActionScope::kAlways, true,
+     false},
+    {"review.next_team", "Next branch nobody reviewed", "Review", "Alt+N", ActionScope::kAlways,
+     false, false},
+    {"document.members", "Members...", "Document", "", ActionScope::kAlways, false, false},
     {"help.shortcuts", "Shortcuts", "Help", "F1", ActionScope::kAlways, false, false},
 };
 

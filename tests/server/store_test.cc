@@ -4,8 +4,11 @@
 #include <gtest/gtest.h>
 #include <sqlite3.h>
 
+#include <atomic>
 #include <fstream>
 #include <optional>
+#include <thread>
+#include <vector>
 
 #include "server_test_util.h"
 #include "store/store.h"
@@ -347,6 +350,63 @@ TEST(StoreTest, CountsAreOfTheRowsRevision) {
   behind = (*s)->DocumentsBehindTheirRevisions();
   ASSERT_TRUE(behind.ok());
   EXPECT_TRUE(behind->empty());
+}
+
+// Group commit: commits from many threads to different documents all land,
+// in order per document, and a record that cannot be written (a revision
+// that exists) fails its own caller only, whoever it was grouped with.
+TEST(StoreTest, ConcurrentCommitsLandAndAFailureStaysWithItsCaller) {
+  TempDir dir;
+  auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
+  ASSERT_TRUE(s.ok()) << s.status().ToString();
+  constexpr int kDocs = 6, kCommits = 150;
+  for (int d = 0; d < kDocs; ++d) {
+    server::DocumentRow row;
+    row.id = "d" + std::to_string(d);
+    row.name = row.id;
+    row.owner = "alice";
+    server::RevisionRow first;
+    first.kind = first.op = "create";
+    ASSERT_TRUE((*s)->CreateDocument(row, first, "").ok());
+  }
+  std::atomic<int> failures{0}, refused_duplicates{0};
+  std::vector<std::thread> writers;
+  for (int d = 0; d < kDocs; ++d) {
+    writers.emplace_back([&, d] {
+      for (int i = 1; i <= kCommits; ++i) {
+        server::CommitRecord c;
+        c.document = "d" + std::to_string(d);
+        c.revision.revision = static_cast<std::uint64_t>(i);
+        c.revision.kind = c.revision.op = "edit";
+        c.revision.delta = std::string(100 + i, 'x');
+        c.nodes = static_cast<std::uint64_t>(i);
+        if (!(*s)->Commit(c).ok()) ++failures;
+      }
+    });
+  }
+  // One more writer keeps committing revision 0 again, which exists.
+  writers.emplace_back([&] {
+    for (int i = 0; i < kCommits; ++i) {
+      server::CommitRecord c;
+      c.document = "d0";
+      c.revision.revision = 0;
+      c.revision.kind = c.revision.op = "edit";
+      if (!(*s)->Commit(c).ok()) ++refused_duplicates;
+    }
+  });
+  for (auto& t : writers) t.join();
+  EXPECT_EQ(failures.load(), 0);
+  EXPECT_EQ(refused_duplicates.load(), kCommits);
+  for (int d = 0; d < kDocs; ++d) {
+    auto revs = (*s)->Revisions("d" + std::to_string(d), 0, kCommits);
+    ASSERT_TRUE(revs.ok());
+    ASSERT_EQ(revs->size(), static_cast<std::size_t>(kCommits + 1));
+    for (int i = 1; i <= kCommits; ++i) {
+      EXPECT_EQ(revs->at(i).revision, static_cast<std::uint64_t>(i));
+      EXPECT_EQ(revs->at(i).delta.size(), static_cast<std::size_t>(100 + i));
+    }
+    EXPECT_EQ(revs->at(0).kind, "create");
+  }
 }
 
 // A store of a newer schema is refused before anything in it changes.

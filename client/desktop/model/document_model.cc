@@ -3,8 +3,10 @@
 #include <QDateTime>
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "client/desktop/model/error_text.h"
+#include "client/desktop/model/review_marks.h"
 
 namespace skeletonlab::desktop {
 
@@ -82,7 +84,24 @@ std::shared_ptr<MeshGeometry> BuildMeshGeometry(client::MeshData data) {
 }
 
 DocumentModel::DocumentModel(Session* session, QObject* parent)
-    : QObject(parent), session_(session) {}
+    : QObject(parent), session_(session) {
+  review_ = new ReviewTracker(session_, this);
+}
+
+QColor DocumentModel::UserColor(const std::string& user) const {
+  for (const client::PresenceInfo& p : presence_)
+    if (p.user == user) {
+      QColor c(QString::fromStdString(p.color));
+      if (c.isValid()) return c;
+    }
+  auto it = colors_.find(user);
+  if (it != colors_.end()) return it->second;
+  // The server's palette and choice (a stable colour per user name).
+  static const char* kPalette[] = {"#e6194b", "#3cb44b", "#4363d8", "#f58231", "#911eb4",
+                                   "#42d4f4", "#f032e6", "#bfef45", "#469990", "#9a6324"};
+  return QColor(QString::fromLatin1(
+      kPalette[std::hash<std::string>{}(user) % (sizeof kPalette / sizeof *kPalette)]));
+}
 
 DocumentModel::~DocumentModel() { Close(); }
 
@@ -123,6 +142,7 @@ void DocumentModel::Close() {
   mesh_.reset();
   mesh_loading_.clear();
   connected_ = false;
+  if (review_) review_->Clear();
 }
 
 void DocumentModel::Drain() {
@@ -168,6 +188,9 @@ void DocumentModel::Drain() {
         else
           comments_[e.comment.id] = e.comment;
         emit commentsChanged();
+        break;
+      case client::ReplicaEvent::Kind::kReview:
+        if (!reread) emit reviewsChanged();
         break;
       case client::ReplicaEvent::Kind::kConnection:
         connected_ = e.connected;
@@ -243,6 +266,10 @@ void DocumentModel::SetOwnSelection(const v1::Selection& selection) {
 
 void DocumentModel::ApplyPresence(const std::vector<client::PresenceInfo>& presence) {
   presence_ = presence;
+  for (const client::PresenceInfo& p : presence_) {
+    QColor c(QString::fromStdString(p.color));
+    if (c.isValid()) colors_[p.user] = c;
+  }
   others_.clear();
   const std::string me = session_->user().toStdString();
   for (const client::PresenceInfo& p : presence_) {

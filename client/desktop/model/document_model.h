@@ -9,9 +9,10 @@
 //
 // Besides the skeleton it keeps: the caller's own selection (set from the
 // server's answers and from presence), the other users' presence and
-// selections, the comments, and the attached mesh's arrays once downloaded
-// (with per-vertex normals and the edge list, computed off the interface
-// thread).
+// selections, the comments, the review marks (review(), read from the server
+// by a ReviewTracker, model/review_marks.h), and the attached mesh's arrays
+// once downloaded (with per-vertex normals and the edge list, computed off
+// the interface thread).
 //
 // Errors: a replica that stops for good (document deleted, access refused)
 // emits failed() with a readable message; a lost connection emits
@@ -20,6 +21,7 @@
 // Thread-safety: interface thread only.
 #pragma once
 
+#include <QColor>
 #include <QObject>
 #include <QString>
 #include <atomic>
@@ -32,6 +34,8 @@
 #include "client/desktop/model/session.h"
 
 namespace skeletonlab::desktop {
+
+class ReviewTracker;
 
 // A downloaded mesh, ready to draw.
 struct MeshGeometry {
@@ -97,6 +101,12 @@ class DocumentModel : public QObject {
   // Everyone watching, the caller included.
   const std::vector<client::PresenceInfo>& presence() const { return presence_; }
   const std::map<std::string, client::CommentInfo>& comments() const { return comments_; }
+  // The review marks (read from the server while active).
+  ReviewTracker* review() const { return review_; }
+  // The colour the server gives `user` in presence ("#rrggbb" as a QColor):
+  // the user's presence colour, or the one last seen for them, or the
+  // server's palette's (server/document_watch.cc) for a user never seen.
+  QColor UserColor(const std::string& user) const;
 
   const std::shared_ptr<MeshGeometry>& mesh() const { return mesh_; }
   // Downloads the attached mesh again (after attaching one).
@@ -112,6 +122,7 @@ class DocumentModel : public QObject {
   void selectionChanged();               // the caller's selection
   void presenceChanged();
   void commentsChanged();
+  void reviewsChanged();                 // someone marked or cleared review marks
   void meshChanged();
   void connectionChanged(bool connected, const QString& message);
   void failed(const QString& message);
@@ -134,6 +145,9 @@ class DocumentModel : public QObject {
   std::vector<client::PresenceInfo> presence_;
   std::vector<client::PresenceInfo> others_;
   std::map<std::string, client::CommentInfo> comments_;
+  ReviewTracker* review_ = nullptr;
+  // Presence colours seen, by user (users who left keep theirs).
+  std::map<std::string, QColor> colors_;
   std::shared_ptr<MeshGeometry> mesh_;
   std::string mesh_loading_;
   std::int64_t last_latency_ms_ = 0;

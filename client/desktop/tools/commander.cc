@@ -1,6 +1,7 @@
 #include "client/desktop/tools/commander.h"
 
 #include "client/desktop/model/error_text.h"
+#include "client/desktop/model/review_marks.h"
 
 namespace skeletonlab::desktop {
 
@@ -208,6 +209,70 @@ void Commander::FetchSelection() {
   req.set_document(model_->document().toStdString());
   SelectionCall([req](client::Client& c) { return c.GetSelection(req); },
                 QStringLiteral("Reading the selection"));
+}
+
+void Commander::ReviewCall(v1::ReviewRequest request, bool clear, const QString& label,
+                           ReviewDone done) {
+  if (model_->document().isEmpty()) return;
+  request.set_document(model_->document().toStdString());
+  ++in_flight_;
+  // On the edit lane: marks follow the edits made before them.
+  session_->Edit<v1::ReviewStatus>(
+      [request, clear](client::Client& c) {
+        return clear ? c.ClearReview(request) : c.MarkReviewed(request);
+      },
+      this,
+      [this, clear, label, done](client::Result<v1::ReviewStatus> r) {
+        --in_flight_;
+        if (!r.ok()) {
+          Report(r.error(), label);
+        } else {
+          model_->review()->Adopt(*r);
+          const std::size_t n = std::size_t(r->changed_size());
+          QString what =
+              n == 0 ? (clear ? QStringLiteral("%1: none of your marks were there")
+                              : QStringLiteral("%1: already reviewed by you at this revision"))
+                           .arg(label)
+              : clear ? QStringLiteral("%1: cleared your marks on %2")
+                            .arg(label, Counted(n, "node", "nodes"))
+                      : QStringLiteral("%1: %2 marked reviewed at revision %3")
+                            .arg(label, Counted(n, "node", "nodes"))
+                            .arg(r->revision());
+          QString coverage = model_->review()->CoverageText(session_->user());
+          emit info(coverage.isEmpty() ? what : QStringLiteral("%1 (%2)").arg(what, coverage));
+        }
+        if (done) done(r);
+        emit answered();
+      });
+}
+
+void Commander::MarkReviewed(v1::ReviewRequest request, const QString& label, ReviewDone done) {
+  ReviewCall(std::move(request), false, label, std::move(done));
+}
+
+void Commander::ClearReview(v1::ReviewRequest request, const QString& label, ReviewDone done) {
+  ReviewCall(std::move(request), true, label, std::move(done));
+}
+
+void Commander::NextUnreviewed(bool team,
+                               std::function<void(const v1::NextUnreviewedResponse&)> done) {
+  if (model_->document().isEmpty()) return;
+  v1::NextUnreviewedRequest req;
+  req.set_document(model_->document().toStdString());
+  req.set_team(team);
+  ++in_flight_;
+  const std::string document = req.document();
+  session_->Read<v1::NextUnreviewedResponse>(
+      [req](client::Client& c) { return c.NextUnreviewed(req); }, this,
+      [this, document, team, done](client::Result<v1::NextUnreviewedResponse> r) {
+        --in_flight_;
+        if (!r.ok())
+          Report(r.error(), team ? QStringLiteral("Next unreviewed (team)")
+                                 : QStringLiteral("Next unreviewed"));
+        else if (document == model_->document().toStdString() && done)
+          done(*r);
+        emit answered();
+      });
 }
 
 }  // namespace skeletonlab::desktop

@@ -7,6 +7,7 @@
 //   commander.Apply({cmd}, "Move", {.merge_key = key});     // one drag step
 //   commander.ApplyLong({cmd}, "Recenter");                 // progress, cancel
 //   commander.Select(request);  commander.Undo();  commander.UndoSelection();
+//   commander.MarkReviewed(request, "Mark reviewed");  commander.NextUnreviewed(false, done);
 //
 // Results arrive through callbacks and signals on the interface thread. The
 // skeleton shown is always the change feed's: a successful command is not
@@ -64,6 +65,16 @@ class Commander : public QObject {
   // Reads the caller's selection (and learns the caller's user name).
   void FetchSelection();
 
+  // Review marks (annotations: no revision; a viewer may review). The
+  // request's document is set here; the answer's counts go to the model's
+  // ReviewTracker, a refusal to error(). `done` runs after that (ok or not).
+  using ReviewDone = std::function<void(const client::Result<v1::ReviewStatus>&)>;
+  void MarkReviewed(v1::ReviewRequest request, const QString& label, ReviewDone done = {});
+  void ClearReview(v1::ReviewRequest request, const QString& label, ReviewDone done = {});
+  // The first branch with nodes the caller (`team`: anyone) has no fresh
+  // mark on. A refusal goes to error() and `done` is not called.
+  void NextUnreviewed(bool team, std::function<void(const v1::NextUnreviewedResponse&)> done);
+
   // Counts of commands sent and answered, for tests and the status bar.
   int in_flight() const { return in_flight_; }
 
@@ -78,6 +89,7 @@ class Commander : public QObject {
   void Report(const client::Error& e, const QString& label);
   void SelectionCall(std::function<client::Result<v1::Selection>(client::Client&)> call,
                      const QString& label);
+  void ReviewCall(v1::ReviewRequest request, bool clear, const QString& label, ReviewDone done);
 
   Session* session_;
   DocumentModel* model_;

@@ -46,9 +46,10 @@ QString Sentence(const std::string& summary) {
 
 // The document menus: their actions are disabled without an open document.
 bool DocumentMenu(const QString& menu) {
-  static const std::set<QString> kMenus = {QStringLiteral("Edit"), QStringLiteral("Select"),
-                                           QStringLiteral("Node"), QStringLiteral("Branch"),
-                                           QStringLiteral("Skeleton")};
+  static const std::set<QString> kMenus = {QStringLiteral("Edit"),     QStringLiteral("Select"),
+                                           QStringLiteral("Node"),     QStringLiteral("Branch"),
+                                           QStringLiteral("Skeleton"), QStringLiteral("Review"),
+                                           QStringLiteral("Document")};
   return kMenus.count(menu) > 0;
 }
 
@@ -75,6 +76,7 @@ ActionSpec Resolve(const ActionDef& def) {
   spec.needs_document = def.needs_document || DocumentMenu(spec.menu);
   spec.run = def.run;
   spec.checked = def.checked;
+  spec.enabled = def.enabled;
   return spec;
 }
 
@@ -125,10 +127,11 @@ std::vector<ActionSpec> Build() {
 ActionRegistration::ActionRegistration(ActionDef def) { Registered().push_back(std::move(def)); }
 
 const std::vector<QString>& ActionMenus() {
-  static const std::vector<QString> kMenus = {
-      QStringLiteral("File"), QStringLiteral("Edit"),   QStringLiteral("Select"),
-      QStringLiteral("View"), QStringLiteral("Node"),   QStringLiteral("Branch"),
-      QStringLiteral("Skeleton"), QStringLiteral("Help")};
+  static const std::vector<QString> kMenus = {QStringLiteral("File"),     QStringLiteral("Edit"),
+                                              QStringLiteral("Select"),   QStringLiteral("View"),
+                                              QStringLiteral("Node"),     QStringLiteral("Branch"),
+                                              QStringLiteral("Skeleton"), QStringLiteral("Review"),
+                                              QStringLiteral("Document"), QStringLiteral("Help")};
   return kMenus;
 }
 

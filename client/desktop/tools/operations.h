@@ -56,9 +56,14 @@ struct ActionDef {
   bool toolbar = false;              // shown on the toolbar
   bool checkable = false;
   bool needs_document = false;  // disabled without an open document (implied by the menus
-                                // Edit, Select, Node, Branch and Skeleton)
+                                // Edit, Select, Node, Branch, Skeleton, Review and Document)
   ActionHandler run = nullptr;
   ActionState checked = nullptr;  // a checkable action's state, read whenever the window updates
+  // Whether the action may run now (besides its scope and document), read
+  // whenever the window updates; unset: always ("Mark reviewed" only in
+  // review mode). Two actions with one shortcut must never be enabled
+  // together.
+  ActionState enabled = nullptr;
 };
 
 // Registers an action at load time (a file-scope constant in its file).
@@ -80,6 +85,7 @@ struct ActionSpec {
   const v1::Operation* operation = nullptr;  // the operation it sends, if any
   ActionHandler run;
   ActionState checked;
+  ActionState enabled;
 };
 
 // The menus, in menu-bar order.

@@ -141,6 +141,186 @@ void OpenDocumentDialog::Refresh() {
       });
 }
 
+// ---------------------------------------------------------------- members
+
+MembersDialog::MembersDialog(Session* session, const QString& document, QWidget* parent)
+    : QDialog(parent), session_(session), document_(document) {
+  setWindowTitle(QStringLiteral("Members of %1").arg(document));
+  setObjectName(QStringLiteral("dialog.members"));
+  resize(480, 360);
+  note_ = new QLabel(QStringLiteral("Loading..."));
+  note_->setWordWrap(true);
+  table_ = new QTableWidget(0, 3);
+  table_->setObjectName(QStringLiteral("members"));
+  table_->setHorizontalHeaderLabels({QStringLiteral("User"), QStringLiteral("Role"), QString()});
+  table_->horizontalHeader()->setStretchLastSection(true);
+  table_->setSelectionMode(QAbstractItemView::NoSelection);
+  table_->setEditTriggers(QAbstractItemView::NoEditTriggers);
+  table_->verticalHeader()->hide();
+  // Add a member: a user name and a role.
+  add_row_ = new QWidget;
+  auto* row = new QHBoxLayout(add_row_);
+  row->setContentsMargins(0, 0, 0, 0);
+  user_ = new QLineEdit;
+  user_->setObjectName(QStringLiteral("members.user"));
+  user_->setPlaceholderText(QStringLiteral("user name"));
+  role_ = new QComboBox;
+  role_->setObjectName(QStringLiteral("members.role"));
+  role_->addItems({QStringLiteral("viewer"), QStringLiteral("editor")});
+  role_->setToolTip(QStringLiteral(
+      "A viewer reads, exports, selects, comments and reviews; an editor may also edit"));
+  add_ = new QPushButton(QStringLiteral("Add"));
+  add_->setObjectName(QStringLiteral("members.add"));
+  row->addWidget(new QLabel(QStringLiteral("Share with")));
+  row->addWidget(user_, 1);
+  row->addWidget(new QLabel(QStringLiteral("as")));
+  row->addWidget(role_);
+  row->addWidget(add_);
+  auto add = [this] {
+    const QString user = user_->text().trimmed();
+    if (user.isEmpty()) {
+      status_->setText(QStringLiteral("Type the name of the user to share with."));
+      return;
+    }
+    Share(user, role_->currentText());
+  };
+  connect(add_, &QPushButton::clicked, this, add);
+  connect(user_, &QLineEdit::returnPressed, this, add);
+  add_row_->setEnabled(false);
+  status_ = new QLabel;
+  status_->setWordWrap(true);
+  status_->setTextInteractionFlags(Qt::TextSelectableByMouse);
+  auto* buttons = new QDialogButtonBox(QDialogButtonBox::Close);
+  auto* refresh = buttons->addButton(QStringLiteral("Refresh"), QDialogButtonBox::ResetRole);
+  connect(refresh, &QPushButton::clicked, this, &MembersDialog::Reload);
+  connect(buttons, &QDialogButtonBox::rejected, this, &QDialog::reject);
+  auto* layout = new QVBoxLayout(this);
+  layout->addWidget(note_);
+  layout->addWidget(table_, 1);
+  layout->addWidget(add_row_);
+  layout->addWidget(status_);
+  layout->addWidget(buttons);
+  Reload();
+}
+
+void MembersDialog::Reload() {
+  v1::GetDocumentRequest req;
+  req.set_id(document_.toStdString());
+  req.set_view(v1::BASIC);
+  session_->Read<v1::GetDocumentResponse>(
+      [req](client::Client& c) { return c.GetDocument(req); }, this,
+      [this](client::Result<v1::GetDocumentResponse> r) {
+        if (!r.ok()) {
+          const QString text = ReadableError(r.error(), QStringLiteral("Reading the members"));
+          status_->setText(text);
+          emit error(text);
+          return;
+        }
+        const v1::Document& d = r->document();
+        std::vector<std::pair<std::string, std::string>> shares;
+        for (const v1::DocumentShare& s : d.shares()) shares.emplace_back(s.user(), s.role());
+        Show(d.owner(), d.role(), shares);
+      });
+}
+
+void MembersDialog::Show(const std::string& owner, const std::string& role,
+                         const std::vector<std::pair<std::string, std::string>>& shares) {
+  loaded_ = true;
+  owner_name_ = owner;
+  owner_ = role == "owner";
+  const QString me = session_->user();
+  const QString owner_text = QString::fromStdString(owner);
+  if (owner_) {
+    note_->setText(QStringLiteral(
+        "You own this document. Editors may do everything you may except sharing and deleting "
+        "it; viewers read, export, select, comment and review."));
+  } else if (!role.empty()) {
+    note_->setText(QStringLiteral("Only the owner, %1, can change who may see this document; you "
+                                  "are %2 %3 of it (read-only).")
+                       .arg(owner_text,
+                            role == "editor" ? QStringLiteral("an") : QStringLiteral("a"),
+                            QString::fromStdString(role)));
+  } else {
+    note_->setText(
+        QStringLiteral("Only the owner, %1, can change who may see this document (read-only). "
+                       "You have no role of your own on it: this server runs without "
+                       "authentication, where roles restrict nothing.")
+            .arg(owner_text));
+  }
+  add_row_->setVisible(owner_);
+  add_row_->setEnabled(owner_);
+  table_->setRowCount(0);
+  auto add_row = [&](const QString& user, const QString& role_text) {
+    const int row = table_->rowCount();
+    table_->insertRow(row);
+    table_->setItem(row, 0, new QTableWidgetItem(user));
+    table_->setItem(row, 1, new QTableWidgetItem(role_text));
+    return row;
+  };
+  add_row(owner_text + (me == owner_text ? QStringLiteral(" (you)") : QString()),
+          QStringLiteral("owner"));
+  for (const auto& [user, r] : shares) {
+    const QString name = QString::fromStdString(user);
+    const int row = add_row(name, QString::fromStdString(r));
+    if (!owner_) continue;
+    // The owner changes a role in place, or removes the member.
+    auto* box = new QComboBox;
+    box->setObjectName(QStringLiteral("members.role.%1").arg(name));
+    box->addItems({QStringLiteral("viewer"), QStringLiteral("editor")});
+    box->setCurrentText(QString::fromStdString(r));
+    connect(box, &QComboBox::currentTextChanged, this,
+            [this, name](const QString& role) { Share(name, role); });
+    table_->setCellWidget(row, 1, box);
+    auto* remove = new QPushButton(QStringLiteral("Remove"));
+    remove->setObjectName(QStringLiteral("members.remove.%1").arg(name));
+    remove->setToolTip(QStringLiteral("Revoke %1's access (their open views close)").arg(name));
+    connect(remove, &QPushButton::clicked, this, [this, name] { Share(name, QString()); });
+    table_->setCellWidget(row, 2, remove);
+  }
+  if (!owner_ && !role.empty() && me != owner_text && shares.empty())
+    add_row(me + QStringLiteral(" (you)"), QString::fromStdString(role));
+  table_->resizeColumnsToContents();
+}
+
+void MembersDialog::Share(const QString& user, const QString& role) {
+  if (!owner_) {
+    status_->setText(QStringLiteral("Only the owner, %1, can share this document.")
+                         .arg(QString::fromStdString(owner_name_)));
+    return;
+  }
+  v1::ShareDocumentRequest req;
+  req.set_id(document_.toStdString());
+  req.set_user(user.toStdString());
+  req.set_role(role.toStdString());
+  const QString label = role.isEmpty() ? QStringLiteral("Removing %1").arg(user)
+                                       : QStringLiteral("Sharing with %1 as %2").arg(user, role);
+  status_->setText(label + QStringLiteral("..."));
+  session_->Edit<v1::ShareDocumentResponse>(
+      [req](client::Client& c) { return c.ShareDocument(req); }, this,
+      [this, label, user, role](client::Result<v1::ShareDocumentResponse> r) {
+        ++shares_answered_;
+        if (!r.ok()) {
+          const QString text = ReadableError(r.error(), label);
+          status_->setText(text);
+          emit error(text);
+          // The list as the server has it (a role box the refusal left wrong).
+          Reload();
+          return;
+        }
+        std::vector<std::pair<std::string, std::string>> shares;
+        for (const v1::DocumentShare& s : r->shares()) shares.emplace_back(s.user(), s.role());
+        Show(owner_name_, "owner", shares);
+        status_->setText(role.isEmpty()
+                             ? QStringLiteral("%1 no longer has access.").arg(user)
+                             : QStringLiteral("%1 is now %2 %3.")
+                                   .arg(user,
+                                        role == QLatin1String("editor") ? QStringLiteral("an")
+                                                                        : QStringLiteral("a"),
+                                        role));
+        if (!role.isEmpty()) user_->clear();
+      });
+}
+
 // ---------------------------------------------------------------- parameters
 
 ParameterDialog::ParameterDialog(const QString& title, const QString& explanation, QWidget* parent)

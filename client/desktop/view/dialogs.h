@@ -221,6 +221,54 @@ class CheckDialog : public QDialog {
   QTextBrowser* text_ = nullptr;
 };
 
+// The document's members (Document > Members...): its owner and everyone it
+// is shared with, with their roles, as the server says (GetDocument). The
+// owner adds a user as editor or viewer, changes a member's role or removes
+// them (DocumentService.ShareDocument; the list follows the answer). Anyone
+// else sees the owner and their own role, read-only, and is told that only
+// the owner can share. Refusals are shown in the dialog, readable
+// (ReadableError), and sent to error().
+class MembersDialog : public QDialog {
+  Q_OBJECT
+ public:
+  MembersDialog(Session* session, const QString& document, QWidget* parent);
+  // Reads the members again (asynchronously).
+  void Reload();
+  // Owner only: shares with `user` as `role` ("editor" or "viewer"), or
+  // removes them (empty role).
+  void Share(const QString& user, const QString& role);
+
+  bool is_owner() const { return owner_; }
+  bool loaded() const { return loaded_; }
+  // Answers of ShareDocument so far (for tests).
+  int shares_answered() const { return shares_answered_; }
+  QTableWidget* table() const { return table_; }
+  QLineEdit* user_edit() const { return user_; }
+  QComboBox* role_box() const { return role_; }
+  QPushButton* add_button() const { return add_; }
+  QLabel* note() const { return note_; }
+  QLabel* status() const { return status_; }
+
+ signals:
+  void error(const QString& message);
+
+ private:
+  void Show(const std::string& owner, const std::string& role,
+            const std::vector<std::pair<std::string, std::string>>& shares);
+
+  Session* session_;
+  QString document_;
+  bool owner_ = false, loaded_ = false;
+  int shares_answered_ = 0;
+  std::string owner_name_;
+  QTableWidget* table_;
+  QLabel *note_, *status_;
+  QWidget* add_row_;
+  QLineEdit* user_;
+  QComboBox* role_;
+  QPushButton* add_;
+};
+
 // The shortcut table (Help > Shortcuts).
 class ShortcutsDialog : public QDialog {
   Q_OBJECT

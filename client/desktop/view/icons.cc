@@ -427,6 +427,29 @@ const std::map<QString, Painter>& Painters() {
          p.drawLine(QPointF(10, 16), QPointF(14, 21));
          p.drawLine(QPointF(14, 21), QPointF(22, 9));
        }},
+      {"review.mode",
+       [](QPainter& p) {
+         // A branch in a reviewer's colour, one node of it ringed stale, and
+         // a tick.
+         const QColor reviewer(67, 99, 216);
+         Line(p, QPointF(4, 26), QPointF(12, 16), 3.2, reviewer);
+         Line(p, QPointF(12, 16), QPointF(21, 12), 1.8);
+         Dot(p, QPointF(4, 26), kGreen, 3);
+         Dot(p, QPointF(12, 16), reviewer, 3.4);
+         p.setPen(QPen(QColor(214, 96, 0), 1.6, Qt::DashLine));
+         p.setBrush(Qt::NoBrush);
+         p.drawEllipse(QPointF(21, 12), 5, 5);
+         Dot(p, QPointF(21, 12), kGrey, 2.4);
+         p.setPen(QPen(kGreen, 2.6, Qt::SolidLine, Qt::RoundCap));
+         p.drawLine(QPointF(18, 26), QPointF(22, 29));
+         p.drawLine(QPointF(22, 29), QPointF(29, 19));
+       }},
+      {"review.next",
+       [](QPainter& p) {
+         FrameCorners(p);
+         Chain(p, QColor(150, 150, 145), 1.8);
+         Arrow(p, QPointF(20, 26), QPointF(27, 19), kOrange);
+       }},
   };
   return kPainters;
 }

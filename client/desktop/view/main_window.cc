@@ -9,6 +9,7 @@
 #include <QToolBar>
 #include <QVBoxLayout>
 
+#include "client/desktop/model/review_marks.h"
 #include "client/desktop/tools/operations.h"
 #include "client/desktop/view/icons.h"
 
@@ -58,6 +59,15 @@ MainWindow::MainWindow(client::ConnectionOptions options, QWidget* parent) : QMa
   connect(model_, &DocumentModel::selectionChanged, this, [this] {
     UpdateStatus();
     UpdateActions();
+    UpdateReviewStatus();  // the caller's name is known from the first answer
+  });
+  connect(model_->review(), &ReviewTracker::changed, this, &MainWindow::UpdateReviewStatus);
+  connect(viewport_, &Viewport::reviewChanged, this, [this] {
+    UpdateActions();
+    UpdateReviewStatus();
+    // Reviewing goes with the comments: their dock comes to the front.
+    if (viewport_->review_mode())
+      if (auto* dock = findChild<QDockWidget*>(QStringLiteral("dock.comments"))) dock->raise();
   });
   connect(model_, &DocumentModel::meshChanged, this, [this] {
     UpdateStatus();
@@ -212,12 +222,16 @@ void MainWindow::BuildStatusBar() {
   status_counts_ = new QLabel;
   status_counts_->setObjectName(QStringLiteral("status.counts"));
   status_mode_ = new QLabel;
+  status_review_ = new QLabel;
+  status_review_->setObjectName(QStringLiteral("status.review"));
+  status_review_->hide();
   status_hover_ = new QLabel;
   progress_ = new ProgressPanel;
   statusBar()->addWidget(status_connection_);
   statusBar()->addWidget(status_document_);
   statusBar()->addWidget(status_counts_);
   statusBar()->addWidget(status_mode_);
+  statusBar()->addWidget(status_review_);
   statusBar()->addWidget(status_hover_, 1);
   statusBar()->addPermanentWidget(progress_);
 }
@@ -232,10 +246,21 @@ void MainWindow::UpdateActions() {
     if (spec.scope == ActionScope::kNodeMode) enabled = node_mode;
     if (spec.scope == ActionScope::kBranchMode) enabled = !node_mode;
     if (!open && spec.needs_document) enabled = false;
+    if (enabled && spec.enabled && !spec.enabled(context_)) enabled = false;
     a->setEnabled(enabled);
     if (spec.checked) a->setChecked(spec.checked(context_));
   }
-  status_mode_->setText(node_mode ? QStringLiteral("Node mode") : QStringLiteral("Branch mode"));
+  QString mode = node_mode ? QStringLiteral("Node mode") : QStringLiteral("Branch mode");
+  if (viewport_->review_mode()) mode += QStringLiteral(", reviewing");
+  status_mode_->setText(mode);
+}
+
+void MainWindow::UpdateReviewStatus() {
+  const QString text = model_->review()->CoverageText(session_->user());
+  const bool shown = viewport_->review_visible() && !text.isEmpty();
+  status_review_->setText(text);
+  status_review_->setToolTip(model_->review()->Details());
+  status_review_->setVisible(shown);
 }
 
 void MainWindow::UpdateStatus() {

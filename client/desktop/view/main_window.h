@@ -3,8 +3,9 @@
 // tools/actions/), the viewport in the middle with the message bar above it,
 // docks for presence, annotations (tags, types, locks), history and
 // comments (the annotations dock says what the selected node carries), and
-// a status bar with the connection, the revision, the counts, the mode and
-// the progress of long operations.
+// a status bar with the connection, the revision, the counts, the mode, the
+// review coverage (while review marks are shown) and the progress of long
+// operations.
 //
 // A triggered action runs its handler with the window's ActionContext
 // (tools/action_context.h): it gathers what it needs from the selection, asks
@@ -61,6 +62,9 @@ class MainWindow : public QMainWindow {
   void ShowError(const QString& text, const std::vector<std::uint64_t>& nodes = {});
   // The status bar and the title again (after a change of connection).
   void UpdateStatus();
+  // The review coverage in the status bar ("reviewed: you 80%, team 90%, 3
+  // stale"), shown while review marks are.
+  QLabel* review_status() const { return status_review_; }
 
  signals:
   void ready();
@@ -74,6 +78,7 @@ class MainWindow : public QMainWindow {
   void BuildDocks();
   void BuildStatusBar();
   void UpdateActions();
+  void UpdateReviewStatus();
   void CheckReady();
 
   Session* session_;
@@ -88,7 +93,8 @@ class MainWindow : public QMainWindow {
   ProgressPanel* progress_;
   ActionContext context_{this};
   QMap<QString, QAction*> actions_;
-  QLabel *status_connection_, *status_document_, *status_counts_, *status_mode_, *status_hover_;
+  QLabel *status_connection_, *status_document_, *status_counts_, *status_mode_, *status_review_,
+      *status_hover_;
   bool ready_emitted_ = false;
 };
 

@@ -2,19 +2,23 @@
 
 #include <QApplication>
 #include <QCheckBox>
+#include <QComboBox>
 #include <QDateTime>
 #include <QHBoxLayout>
 #include <QHeaderView>
 #include <QInputDialog>
 #include <QLabel>
+#include <QLineEdit>
 #include <QListWidget>
 #include <QMessageBox>
 #include <QPainter>
 #include <QProgressBar>
 #include <QPushButton>
+#include <QSignalBlocker>
 #include <QTimer>
 #include <QToolButton>
 #include <QTreeWidget>
+#include <QTreeWidgetItemIterator>
 #include <QVBoxLayout>
 #include <algorithm>
 #include <cmath>
@@ -68,6 +72,9 @@ HistoryPanel::HistoryPanel(Commander* commander, QWidget* parent)
   DocumentModel* model = commander_->model();
   connect(model, &DocumentModel::reset, this, &HistoryPanel::Reload);
   connect(model, &DocumentModel::changed, this, &HistoryPanel::Append);
+  // Comments (and review marks, re-read with them) are listed beside the
+  // revisions: a change of comments re-reads the list.
+  connect(model, &DocumentModel::commentsChanged, this, &HistoryPanel::Reload);
 }
 
 void HistoryPanel::Reload() {
@@ -76,6 +83,7 @@ void HistoryPanel::Reload() {
   v1::ListRevisionsRequest req;
   req.set_document(model->document().toStdString());
   req.set_page_size(500);
+  req.set_include_annotations(true);
   commander_->session()->Read<v1::ListRevisionsResponse>(
       [req](client::Client& c) { return c.ListRevisions(req); }, this,
       [this](client::Result<v1::ListRevisionsResponse> r) {
@@ -85,10 +93,16 @@ void HistoryPanel::Reload() {
         // An undo, redo or restore names the revision it acted on (and that
         // revision's operation when the list holds it).
         std::map<std::uint64_t, std::string> ops;
-        for (const v1::Revision& rev : r->revisions()) ops[rev.revision()] = rev.op();
+        const auto annotation = [](const v1::Revision& rev) {
+          return rev.kind() == "comment" || rev.kind() == "review";
+        };
+        for (const v1::Revision& rev : r->revisions())
+          if (!annotation(rev)) ops[rev.revision()] = rev.op();
         // Newest first, as the server sends them.
         for (const v1::Revision& rev : r->revisions()) {
           QString op = QString::fromStdString(rev.op());
+          // A comment or review made while this revision was current.
+          if (annotation(rev)) op = QString::fromStdString(rev.kind()) + QStringLiteral(": ") + op;
           if (rev.has_of_revision()) {
             op = QStringLiteral("%1 of %2")
                      .arg(QString::fromStdString(rev.kind()))
@@ -100,6 +114,8 @@ void HistoryPanel::Reload() {
               {QString::number(rev.revision()), QString::fromStdString(rev.author()), op,
                TimeText(rev.time_ms()), QString::fromStdString(rev.summary())});
           item->setData(0, Qt::UserRole, QVariant::fromValue<qulonglong>(rev.revision()));
+          if (annotation(rev))
+            for (int c = 0; c < 5; ++c) item->setForeground(c, QBrush(QColor(110, 110, 120)));
           tree_->addTopLevelItem(item);
           newest_ = std::max<std::uint64_t>(newest_, rev.revision());
         }
@@ -142,6 +158,55 @@ void HistoryPanel::RestoreSelected() {
 
 // ---------------------------------------------------------------- comments
 
+namespace {
+// A comment whose anchor is gone: a red ring with a slash.
+QIcon OrphanMarker() {
+  QPixmap pm(14, 14);
+  pm.fill(Qt::transparent);
+  QPainter p(&pm);
+  p.setRenderHint(QPainter::Antialiasing);
+  p.setPen(QPen(QColor(200, 40, 40), 1.8));
+  p.setBrush(QColor(255, 235, 235));
+  p.drawEllipse(QRectF(1.5, 1.5, 11, 11));
+  p.drawLine(QPointF(3.5, 10.5), QPointF(10.5, 3.5));
+  return QIcon(pm);
+}
+
+QString DateTimeText(std::int64_t ms) {
+  if (ms <= 0) return QString();
+  QDateTime t = QDateTime::fromMSecsSinceEpoch(ms);
+  return t.date() == QDate::currentDate() ? t.toString(QStringLiteral("HH:mm"))
+                                          : t.toString(QStringLiteral("yyyy-MM-dd HH:mm"));
+}
+
+bool HasBranch(const v1::Comment& c) {
+  return c.has_branch() && (c.branch().a() != 0 || c.branch().b() != 0);
+}
+}  // namespace
+
+QString CommentsPanel::OrphanText(const v1::Comment& c) {
+  if (!c.orphaned()) return QString();
+  return HasBranch(c) && !c.has_node() ? QStringLiteral("orphaned: its branch is gone")
+                                       : QStringLiteral("orphaned: its node is gone");
+}
+
+QString CommentsPanel::ResolvedText(const v1::Comment& c) {
+  if (!c.resolved()) return QString();
+  QString text =
+      c.resolved_by().empty()
+          ? QStringLiteral("resolved")
+          : QStringLiteral("resolved by %1").arg(QString::fromStdString(c.resolved_by()));
+  QString when = DateTimeText(c.resolved_time_ms());
+  if (!when.isEmpty())
+    text +=
+        (when.contains(QLatin1Char('-')) ? QStringLiteral(" on ") : QStringLiteral(" at ")) + when;
+  return text;
+}
+
+QString CommentsPanel::StateText(const QTreeWidgetItem* item) {
+  return item ? item->data(kText, Qt::UserRole).toString() : QString();
+}
+
 CommentsPanel::CommentsPanel(Commander* commander, QWidget* parent)
     : QWidget(parent), commander_(commander) {
   tree_ = new QTreeWidget;
@@ -149,33 +214,86 @@ CommentsPanel::CommentsPanel(Commander* commander, QWidget* parent)
   tree_->setColumnCount(4);
   tree_->setHeaderLabels({QStringLiteral("#"), QStringLiteral("On"), QStringLiteral("Author"),
                           QStringLiteral("Comment")});
-  tree_->setRootIsDecorated(false);
+  tree_->setRootIsDecorated(true);
+  tree_->setWordWrap(false);
   tree_->header()->setStretchLastSection(true);
-  show_resolved_ = new QCheckBox(QStringLiteral("Show resolved"));
+  // Filters: author (the server's ListComments filter), state and anchor.
+  author_ = new QComboBox;
+  author_->setObjectName(QStringLiteral("comments.author"));
+  author_->setEditable(true);
+  author_->setInsertPolicy(QComboBox::NoInsert);
+  author_->addItem(QString());
+  author_->lineEdit()->setPlaceholderText(QStringLiteral("any author"));
+  author_->setToolTip(QStringLiteral("Only this author's comments (empty: everyone's)"));
+  state_ = new QComboBox;
+  state_->setObjectName(QStringLiteral("comments.state"));
+  state_->addItems({QStringLiteral("Open"), QStringLiteral("Resolved"), QStringLiteral("All")});
+  state_->setToolTip(QStringLiteral("Open threads, resolved threads, or both"));
+  anchor_ = new QComboBox;
+  anchor_->setObjectName(QStringLiteral("comments.anchor"));
+  anchor_->addItems({QStringLiteral("Any anchor"), QStringLiteral("On nodes"),
+                     QStringLiteral("On branches"), QStringLiteral("On the document"),
+                     QStringLiteral("Orphaned")});
+  anchor_->setToolTip(
+      QStringLiteral("What the comments are on; orphaned: their node or branch is gone"));
+  auto* filters = new QHBoxLayout;
+  filters->addWidget(author_, 2);
+  filters->addWidget(state_, 1);
+  filters->addWidget(anchor_, 1);
   auto* add = new QPushButton(QStringLiteral("Add"));
   add->setToolTip(QStringLiteral("Comment on the selected node or branch, or on the document"));
+  auto* reply = new QPushButton(QStringLiteral("Reply"));
+  reply->setObjectName(QStringLiteral("comments.reply"));
+  reply->setToolTip(QStringLiteral("Reply to the chosen comment's thread"));
   auto* edit = new QPushButton(QStringLiteral("Edit"));
   auto* resolve = new QPushButton(QStringLiteral("Resolve"));
   resolve->setToolTip(QStringLiteral("Resolve the comment, or reopen a resolved one"));
   auto* remove = new QPushButton(QStringLiteral("Delete"));
   auto* buttons = new QHBoxLayout;
-  for (QWidget* w : {static_cast<QWidget*>(add), static_cast<QWidget*>(edit),
-                     static_cast<QWidget*>(resolve), static_cast<QWidget*>(remove)})
+  for (QWidget* w :
+       {static_cast<QWidget*>(add), static_cast<QWidget*>(reply), static_cast<QWidget*>(edit),
+        static_cast<QWidget*>(resolve), static_cast<QWidget*>(remove)})
     buttons->addWidget(w);
   auto* layout = new QVBoxLayout(this);
   layout->setContentsMargins(2, 2, 2, 2);
+  layout->addLayout(filters);
   layout->addWidget(tree_);
-  layout->addWidget(show_resolved_);
   layout->addLayout(buttons);
 
+  throttle_ = new QTimer(this);
+  throttle_->setSingleShot(true);
+  throttle_->setInterval(300);
+  connect(throttle_, &QTimer::timeout, this, [this] {
+    if (pending_ && !in_flight_) {
+      pending_ = false;
+      Read();
+    }
+  });
   DocumentModel* model = commander_->model();
-  connect(model, &DocumentModel::commentsChanged, this, &CommentsPanel::Rebuild);
-  connect(show_resolved_, &QCheckBox::toggled, this, &CommentsPanel::Rebuild);
+  // The feed says when a comment changed; an edit may orphan a comment or
+  // anchor it again (no comment event for that): read after edits too.
+  connect(model, &DocumentModel::commentsChanged, this, &CommentsPanel::Reload);
+  connect(model, &DocumentModel::reset, this, &CommentsPanel::Reload);
+  connect(model, &DocumentModel::changed, this, &CommentsPanel::Reload);
+  connect(author_, &QComboBox::currentTextChanged, this, &CommentsPanel::Reload);
+  connect(state_, qOverload<int>(&QComboBox::currentIndexChanged), this, &CommentsPanel::Reload);
+  connect(anchor_, qOverload<int>(&QComboBox::currentIndexChanged), this, &CommentsPanel::Rebuild);
   connect(add, &QPushButton::clicked, this, [this] {
     bool ok = false;
     QString text = QInputDialog::getMultiLineText(this, QStringLiteral("Add comment"),
                                                   QStringLiteral("Comment:"), QString(), &ok);
     if (ok && !text.trimmed().isEmpty()) AddOnSelection(text.trimmed());
+  });
+  connect(reply, &QPushButton::clicked, this, [this] {
+    QString id = SelectedId();
+    if (id.isEmpty()) {
+      emit message(QStringLiteral("Reply needs a comment: choose one in the list first."), true);
+      return;
+    }
+    bool ok = false;
+    QString text = QInputDialog::getMultiLineText(this, QStringLiteral("Reply"),
+                                                  QStringLiteral("Reply:"), QString(), &ok);
+    if (ok && !text.trimmed().isEmpty()) Reply(id, text.trimmed());
   });
   auto call = [this](const QString& label,
                      std::function<client::Result<v1::Comment>(client::Client&)> f) {
@@ -184,14 +302,19 @@ CommentsPanel::CommentsPanel(Commander* commander, QWidget* parent)
           if (!r.ok()) emit message(ReadableError(r.error(), label), true);
         });
   };
-  connect(edit, &QPushButton::clicked, this, [this, call] {
+  auto listed = [this](const QString& id) -> const v1::Comment* {
+    for (const v1::Comment& c : listed_)
+      if (QString::fromStdString(c.id()) == id) return &c;
+    return nullptr;
+  };
+  connect(edit, &QPushButton::clicked, this, [this, call, listed] {
     QString id = SelectedId();
-    auto it = commander_->model()->comments().find(id.toStdString());
-    if (it == commander_->model()->comments().end()) return;
+    const v1::Comment* c = listed(id);
+    if (!c) return;
     bool ok = false;
     QString text = QInputDialog::getMultiLineText(this, QStringLiteral("Edit comment"),
                                                   QStringLiteral("Comment:"),
-                                                  QString::fromStdString(it->second.text), &ok);
+                                                  QString::fromStdString(c->text()), &ok);
     if (!ok) return;
     v1::EditCommentRequest req;
     req.set_document(commander_->model()->document().toStdString());
@@ -200,15 +323,16 @@ CommentsPanel::CommentsPanel(Commander* commander, QWidget* parent)
     call(QStringLiteral("Editing the comment"),
          [req](client::Client& c) { return c.EditComment(req); });
   });
-  connect(resolve, &QPushButton::clicked, this, [this, call] {
+  connect(resolve, &QPushButton::clicked, this, [this, call, listed] {
     QString id = SelectedId();
-    auto it = commander_->model()->comments().find(id.toStdString());
-    if (it == commander_->model()->comments().end()) return;
+    const v1::Comment* c = listed(id);
+    if (!c) return;
     v1::ResolveCommentRequest req;
     req.set_document(commander_->model()->document().toStdString());
     req.set_comment(id.toStdString());
-    req.set_resolved(!it->second.resolved);
-    call(QStringLiteral("Resolving the comment"),
+    req.set_resolved(!c->resolved());
+    call(c->resolved() ? QStringLiteral("Reopening the comment")
+                       : QStringLiteral("Resolving the comment"),
          [req](client::Client& c) { return c.ResolveComment(req); });
   });
   connect(remove, &QPushButton::clicked, this, [this] {
@@ -229,27 +353,48 @@ CommentsPanel::CommentsPanel(Commander* commander, QWidget* parent)
             emit message(ReadableError(r.error(), QStringLiteral("Deleting the comment")), true);
         });
   });
-  connect(tree_, &QTreeWidget::itemDoubleClicked, this, [this](QTreeWidgetItem* item) {
-    auto it =
-        commander_->model()->comments().find(item->data(0, Qt::UserRole).toString().toStdString());
-    if (it == commander_->model()->comments().end()) return;
-    const client::CommentInfo& c = it->second;
+  connect(tree_, &QTreeWidget::itemDoubleClicked, this, [this, listed](QTreeWidgetItem* item) {
+    const v1::Comment* c = listed(item->data(kNumber, Qt::UserRole).toString());
+    if (!c) return;
     const DocumentMirror& m = commander_->model()->mirror();
-    QVector3D pos(c.x, c.y, c.z);
-    if (c.node && m.Has(*c.node)) {
-      const NodeRecord& r = m.Node(*c.node);
+    QVector3D pos(c->position().x(), c->position().y(), c->position().z());
+    if (c->has_node() && m.Has(c->node())) {
+      const NodeRecord& r = m.Node(c->node());
       pos = QVector3D(r.x, r.y, r.z);
-      commander_->SelectNodes({*c.node}, v1::SetSelectionRequest::REPLACE);
-    } else if (c.branch && m.Linked(c.branch->first, c.branch->second)) {
-      commander_->SelectBranches({*c.branch}, v1::SetSelectionRequest::REPLACE);
+      commander_->SelectNodes({c->node()}, v1::SetSelectionRequest::REPLACE);
+    } else if (HasBranch(*c) && !c->orphaned() && m.Linked(c->branch().a(), c->branch().b())) {
+      commander_->SelectBranches({{c->branch().a(), c->branch().b()}},
+                                 v1::SetSelectionRequest::REPLACE);
     }
     emit goTo(pos);
   });
 }
 
+CommentsPanel::StateFilter CommentsPanel::state() const {
+  return static_cast<StateFilter>(std::max(0, state_->currentIndex()));
+}
+
+CommentsPanel::AnchorFilter CommentsPanel::anchor() const {
+  return static_cast<AnchorFilter>(std::max(0, anchor_->currentIndex()));
+}
+
+void CommentsPanel::SetFilter(const QString& author, StateFilter state, AnchorFilter anchor) {
+  QSignalBlocker a(author_), s(state_), n(anchor_);
+  author_->setEditText(author);
+  state_->setCurrentIndex(int(state));
+  anchor_->setCurrentIndex(int(anchor));
+  Reload();
+}
+
 QString CommentsPanel::SelectedId() const {
   QTreeWidgetItem* item = tree_->currentItem();
-  return item ? item->data(0, Qt::UserRole).toString() : QString();
+  return item ? item->data(kNumber, Qt::UserRole).toString() : QString();
+}
+
+QTreeWidgetItem* CommentsPanel::Item(const QString& id) const {
+  for (QTreeWidgetItemIterator it(tree_); *it; ++it)
+    if ((*it)->data(kNumber, Qt::UserRole).toString() == id) return *it;
+  return nullptr;
 }
 
 void CommentsPanel::AddOnSelection(const QString& text) {
@@ -271,31 +416,154 @@ void CommentsPanel::AddOnSelection(const QString& text) {
       });
 }
 
-void CommentsPanel::Rebuild() {
-  QString current = SelectedId();
-  tree_->clear();
-  int index = 0;
-  for (const auto& [id, c] : commander_->model()->comments()) {
-    ++index;
-    if (c.resolved && !show_resolved_->isChecked()) continue;
-    QString anchor = c.node ? QStringLiteral("node %1").arg(*c.node)
-                     : c.branch
-                         ? QStringLiteral("branch %1-%2").arg(c.branch->first).arg(c.branch->second)
-                         : QStringLiteral("document");
-    auto* item =
-        new QTreeWidgetItem({QString::number(index), anchor, QString::fromStdString(c.author),
-                             QString::fromStdString(c.text)});
-    item->setData(0, Qt::UserRole, QString::fromStdString(id));
-    item->setToolTip(3, QString::fromStdString(c.text));
-    if (c.resolved) {
-      QFont f = item->font(3);
-      f.setStrikeOut(true);
-      item->setFont(3, f);
-    }
-    tree_->addTopLevelItem(item);
-    if (QString::fromStdString(id) == current) tree_->setCurrentItem(item);
+void CommentsPanel::Reply(const QString& comment, const QString& text) {
+  v1::AddCommentRequest req;
+  req.set_document(commander_->model()->document().toStdString());
+  req.set_text(text.toStdString());
+  req.set_reply_to(comment.toStdString());
+  commander_->session()->Edit<v1::Comment>(
+      [req](client::Client& c) { return c.AddComment(req); }, this,
+      [this](client::Result<v1::Comment> r) {
+        if (!r.ok()) emit message(ReadableError(r.error(), QStringLiteral("Replying")), true);
+      });
+}
+
+void CommentsPanel::Reload() {
+  if (commander_->model()->document().isEmpty()) return;
+  if (in_flight_ || throttle_->isActive()) {
+    pending_ = true;
+    return;
   }
-  for (int c = 0; c < 3; ++c) tree_->resizeColumnToContents(c);
+  Read();
+}
+
+void CommentsPanel::Read() {
+  const std::string document = commander_->model()->document().toStdString();
+  v1::ListCommentsRequest req;
+  req.set_document(document);
+  // The server filters by author and leaves resolved comments out for
+  // "Open"; threads and anchors are sorted out here.
+  req.set_include_resolved(state() != StateFilter::kOpen);
+  req.set_author(author_->currentText().trimmed().toStdString());
+  in_flight_ = true;
+  commander_->session()->Read<v1::ListCommentsResponse>(
+      [req](client::Client& c) { return c.ListComments(req); }, this,
+      [this, document](client::Result<v1::ListCommentsResponse> r) {
+        in_flight_ = false;
+        ++reads_;
+        throttle_->start();
+        if (document != commander_->model()->document().toStdString()) return;
+        if (!r.ok()) {
+          emit message(ReadableError(r.error(), QStringLiteral("Reading the comments")), true);
+          return;
+        }
+        listed_.assign(r->comments().begin(), r->comments().end());
+        Rebuild();
+      });
+}
+
+void CommentsPanel::Rebuild() {
+  const QString current = SelectedId();
+  const auto& all = commander_->model()->comments();
+  // The numbers of the view's markers (every comment, by id).
+  std::map<std::string, int> numbers;
+  int index = 0;
+  for (const auto& [id, c] : all) numbers[id] = ++index;
+  auto number = [&](const std::string& id) {
+    auto it = numbers.find(id);
+    return it == numbers.end() ? QString() : QString::number(it->second);
+  };
+  // A thread's state is its first comment's (the model knows every comment,
+  // also those the list leaves out).
+  auto thread_resolved = [&](const v1::Comment& c) {
+    if (c.reply_to().empty()) return c.resolved();
+    for (const v1::Comment& o : listed_)
+      if (o.id() == c.reply_to()) return o.resolved();
+    auto it = all.find(c.reply_to());
+    return it != all.end() && it->second.resolved;
+  };
+  const StateFilter st = state();
+  const AnchorFilter an = anchor();
+  auto shown = [&](const v1::Comment& c) {
+    if (st == StateFilter::kResolved && !thread_resolved(c)) return false;
+    if (st == StateFilter::kOpen && thread_resolved(c)) return false;
+    switch (an) {
+      case AnchorFilter::kNode:
+        return c.has_node();
+      case AnchorFilter::kBranch:
+        return !c.has_node() && HasBranch(c);
+      case AnchorFilter::kDocument:
+        return !c.has_node() && !HasBranch(c);
+      case AnchorFilter::kOrphaned:
+        return c.orphaned();
+      default:
+        return true;
+    }
+  };
+  tree_->clear();
+  std::map<std::string, QTreeWidgetItem*> threads;
+  QStringList authors;
+  for (const v1::Comment& c : listed_) {
+    const QString author = QString::fromStdString(c.author());
+    if (!authors.contains(author)) authors << author;
+    if (!shown(c)) continue;
+    QString on = c.has_node() ? QStringLiteral("node %1").arg(c.node())
+                 : HasBranch(c)
+                     ? QStringLiteral("branch %1-%2").arg(c.branch().a()).arg(c.branch().b())
+                     : QStringLiteral("document");
+    if (c.orphaned()) on += QStringLiteral(" (gone)");
+    // What is said of its state, under its text: orphaned (a thread's
+    // first comment says it for the thread), who resolved it and when.
+    QStringList state;
+    if (c.reply_to().empty() || !threads.count(c.reply_to())) {
+      if (!OrphanText(c).isEmpty()) state << OrphanText(c);
+    }
+    if (!ResolvedText(c).isEmpty()) state << ResolvedText(c);
+    const QString state_text = state.join(QStringLiteral("; "));
+    QString text = QString::fromStdString(c.text());
+    if (!state_text.isEmpty()) text += QStringLiteral("\n") + state_text;
+    auto* item = new QTreeWidgetItem({number(c.id()), on, author, text});
+    item->setData(kNumber, Qt::UserRole, QString::fromStdString(c.id()));
+    item->setData(kText, Qt::UserRole, state_text.isEmpty() ? QStringLiteral("open") : state_text);
+    QString tip = text;
+    if (!c.reply_to().empty())
+      tip += QStringLiteral("\n(a reply to %1)").arg(QString::fromStdString(c.reply_to()));
+    item->setToolTip(kText, tip);
+    if (c.orphaned()) {
+      item->setIcon(kOn, OrphanMarker());
+      item->setToolTip(
+          kOn, OrphanText(c) + QStringLiteral(": the comment keeps its last position (an undo "
+                                              "that brings it back anchors it again)"));
+      item->setForeground(kOn, QColor(180, 30, 30));
+    }
+    if (c.resolved())
+      for (int col : {int(kText), int(kAuthor), int(kOn)})
+        item->setForeground(col, QColor(125, 125, 125));
+    auto parent = c.reply_to().empty() ? threads.end() : threads.find(c.reply_to());
+    if (parent != threads.end()) {
+      parent->second->addChild(item);
+      parent->second->setExpanded(true);
+    } else {
+      if (!c.reply_to().empty()) {
+        // Its thread's first comment is not listed (another author's).
+        QString root = number(c.reply_to());
+        item->setText(kOn, root.isEmpty() ? on + QStringLiteral(", a reply")
+                                          : on + QStringLiteral(", reply to #%1").arg(root));
+      }
+      tree_->addTopLevelItem(item);
+      if (c.reply_to().empty()) threads[c.id()] = item;
+    }
+    if (QString::fromStdString(c.id()) == current) tree_->setCurrentItem(item);
+  }
+  // The authors seen, to pick from (the typed text stays).
+  const QString typed = author_->currentText();
+  {
+    QSignalBlocker block(author_);
+    for (const QString& a : authors)
+      if (author_->findText(a) < 0) author_->addItem(a);
+    author_->setEditText(typed);
+  }
+  for (int c = 0; c < kText; ++c) tree_->resizeColumnToContents(c);
 }
 
 // ---------------------------------------------------------------- presence

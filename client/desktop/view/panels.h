@@ -2,9 +2,14 @@
 //   HistoryPanel   every revision (number, author, operation, time, summary),
 //                  newest first, kept current by the change feed; Restore
 //                  makes the chosen revision current as a new one
-//   CommentsPanel  review comments (anchor, author, text, state); add on the
-//                  selection, edit, resolve or reopen, delete; double-click
-//                  goes to the anchor
+//   CommentsPanel  review comments as threads (replies under their thread's
+//                  first comment), read from the server (ListComments) with
+//                  filters by author, state (open, resolved, all) and anchor
+//                  (node, branch, document, orphaned); anchor, author, text,
+//                  state (who resolved it and when; an orphaned comment says
+//                  its node or branch is gone, with a marker); add on the
+//                  selection, reply, edit, resolve or reopen, delete;
+//                  double-click goes to the anchor
 //   PresencePanel  who has the document open, in their colour, and what they
 //                  have selected
 //   AnnotationsPanel  the selected node's type, lock and tags; the document's
@@ -20,11 +25,13 @@
 #include <QWidget>
 #include <map>
 #include <string>
+#include <vector>
 
 #include "client/desktop/model/document_model.h"
 #include "client/desktop/tools/commander.h"
 
 class QCheckBox;
+class QComboBox;
 class QLabel;
 class QListWidget;
 class QPushButton;
@@ -55,21 +62,58 @@ class HistoryPanel : public QWidget {
 class CommentsPanel : public QWidget {
   Q_OBJECT
  public:
+  // Which comments the panel lists: by thread state, and by anchor.
+  enum class StateFilter { kOpen = 0, kResolved = 1, kAll = 2 };
+  enum class AnchorFilter { kAny = 0, kNode = 1, kBranch = 2, kDocument = 3, kOrphaned = 4 };
+  // Columns. The comment's cell says its state under its text (orphaned, who
+  // resolved it and when); StateText() reads it from a row.
+  enum Column { kNumber = 0, kOn = 1, kAuthor = 2, kText = 3 };
+
   CommentsPanel(Commander* commander, QWidget* parent = nullptr);
   QTreeWidget* tree() const { return tree_; }
   // Adds a comment on the selection (a node, else a branch, else the document).
   void AddOnSelection(const QString& text);
+  // Replies to a comment (the reply joins its thread: AddCommentRequest.reply_to).
+  void Reply(const QString& comment, const QString& text);
+  // Reads the comments again (at most one read in flight, one after it).
+  void Reload();
+  // The filters: `author` empty for everyone.
+  void SetFilter(const QString& author, StateFilter state, AnchorFilter anchor);
+  QComboBox* author_filter() const { return author_; }
+  QComboBox* state_filter() const { return state_; }
+  QComboBox* anchor_filter() const { return anchor_; }
+  // The row of a comment (a reply's is a child of its thread's first
+  // comment); nullptr when it is not listed.
+  QTreeWidgetItem* Item(const QString& id) const;
+  // Answers read so far (for tests).
+  int reads() const { return reads_; }
+  // A row's state as shown: "open", "orphaned: its node is gone", "resolved
+  // by alice at 15:46", or both of the last joined by "; ".
+  static QString StateText(const QTreeWidgetItem* item);
+  // "orphaned: its node is gone" / "orphaned: its branch is gone"; empty for
+  // a comment that is not orphaned.
+  static QString OrphanText(const v1::Comment& c);
+  // "resolved by alice at 15:46" (a date for another day); empty while open.
+  static QString ResolvedText(const v1::Comment& c);
 
  signals:
   void goTo(const QVector3D& position);
   void message(const QString& text, bool error);
 
  private:
+  void Read();
   void Rebuild();
   QString SelectedId() const;
+  StateFilter state() const;
+  AnchorFilter anchor() const;
   Commander* commander_;
   QTreeWidget* tree_;
-  QCheckBox* show_resolved_;
+  QComboBox *author_, *state_, *anchor_;
+  // The last answer, as the server ordered it (by creation).
+  std::vector<v1::Comment> listed_;
+  QTimer* throttle_;
+  bool in_flight_ = false, pending_ = false;
+  int reads_ = 0;
 };
 
 class PresencePanel : public QWidget {

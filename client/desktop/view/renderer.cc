@@ -143,17 +143,27 @@ void main() {
 }
 )";
 
-// Rings around selected nodes. A soma's node lies inside its ball: its ring
-// is drawn in front of everything.
+// Rings around selected nodes (u_style 0), discs behind reviewed nodes (1)
+// and dashed rings around stale marks (2). A soma's node lies inside its
+// ball: its ring is drawn in front of everything (a reviewed soma gets a
+// ring, its disc would hide inside the ball).
 const char* kRingFragment = R"(#version 330
 in vec4 v_color;
 flat in float v_type;
+uniform int u_style;
 out vec4 frag_color;
 void main() {
   vec2 c = gl_PointCoord * 2.0 - 1.0;
   float r2 = dot(c, c);
-  if (r2 > 1.0 || r2 < 0.42) discard;
-  gl_FragDepth = (v_type > 0.5 && v_type < 1.5) ? 0.0 : gl_FragCoord.z;
+  if (r2 > 1.0) discard;
+  bool soma = v_type > 0.5 && v_type < 1.5;
+  if (u_style == 2) {
+    // Ten dashes round the ring.
+    if (r2 < 0.5 || fract(atan(c.y, c.x) * 1.5915494) > 0.55) discard;
+  } else if (u_style == 0 || soma) {
+    if (r2 < 0.42) discard;
+  }
+  gl_FragDepth = soma ? 0.0 : gl_FragCoord.z;
   frag_color = v_color;
 }
 )";
@@ -452,7 +462,7 @@ bool Renderer::Initialize(QString* error) {
   mesh_nbo_ = buffers[6];
   mesh_ibo_ = buffers[7];
   mesh_edge_ibo_ = buffers[8];
-  glDeleteBuffers(1, &buffers[9]);
+  review_ibo_ = buffers[9];
 
   const float quad[] = {-1, -1, 1, -1, -1, 1, 1, 1};
   glBindBuffer(GL_ARRAY_BUFFER, quad_vbo_);
@@ -464,9 +474,9 @@ bool Renderer::Initialize(QString* error) {
 
 void Renderer::Release() {
   if (!initialized_) return;
-  GLuint buffers[] = {node_vbo_, moving_vbo_, link_ibo_, quad_vbo_,     highlight_ibo_,
-                      mesh_vbo_, mesh_nbo_,   mesh_ibo_, mesh_edge_ibo_};
-  glDeleteBuffers(9, buffers);
+  GLuint buffers[] = {node_vbo_, moving_vbo_, link_ibo_, quad_vbo_,      highlight_ibo_,
+                      mesh_vbo_, mesh_nbo_,   mesh_ibo_, mesh_edge_ibo_, review_ibo_};
+  glDeleteBuffers(10, buffers);
   GLuint vaos[] = {node_vao_, ball_vao_, mesh_vao_};
   glDeleteVertexArrays(3, vaos);
   node_program_.reset();
@@ -687,11 +697,15 @@ void Renderer::SetMesh(const MeshGeometry* mesh) {
   uploaded_bytes_ += mesh->positions.size() * 8 + mesh->faces.size() * 4 + mesh->edges.size() * 4;
 }
 
-void Renderer::SetHighlights(std::vector<HighlightGroup> groups) {
-  highlights_ = std::move(groups);
+namespace {
+
+// The groups' node and link slots in one index list, and for each group its
+// (node offset, node count, link offset, link count) in it.
+std::vector<std::uint32_t> PackGroups(const std::vector<Renderer::HighlightGroup>& groups,
+                                      std::vector<std::array<std::size_t, 4>>* ranges) {
   std::vector<std::uint32_t> all;
-  highlight_ranges_.clear();
-  for (const HighlightGroup& g : highlights_) {
+  ranges->clear();
+  for (const Renderer::HighlightGroup& g : groups) {
     std::array<std::size_t, 4> r{};
     r[0] = all.size();
     r[1] = g.node_slots.size();
@@ -699,13 +713,34 @@ void Renderer::SetHighlights(std::vector<HighlightGroup> groups) {
     r[2] = all.size();
     r[3] = g.link_slots.size();
     all.insert(all.end(), g.link_slots.begin(), g.link_slots.end());
-    highlight_ranges_.push_back(r);
+    ranges->push_back(r);
   }
+  return all;
+}
+
+}  // namespace
+
+void Renderer::UploadIndices(GLuint ibo, const std::vector<std::uint32_t>& all) {
   glBindVertexArray(node_vao_);
-  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, highlight_ibo_);
+  glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, ibo);
   glBufferData(GL_ELEMENT_ARRAY_BUFFER, all.size() * 4, all.empty() ? nullptr : all.data(),
                GL_DYNAMIC_DRAW);
   glBindVertexArray(0);
+}
+
+void Renderer::SetHighlights(std::vector<HighlightGroup> groups) {
+  highlights_ = std::move(groups);
+  UploadIndices(highlight_ibo_, PackGroups(highlights_, &highlight_ranges_));
+}
+
+void Renderer::SetReview(ReviewLayer layer) {
+  review_ = std::move(layer);
+  std::vector<std::uint32_t> all = PackGroups(review_.reviewers, &review_ranges_);
+  review_stale_offset_ = all.size();
+  all.insert(all.end(), review_.stale_slots.begin(), review_.stale_slots.end());
+  review_stale_links_offset_ = all.size();
+  all.insert(all.end(), review_.stale_link_slots.begin(), review_.stale_link_slots.end());
+  UploadIndices(review_ibo_, all);
 }
 
 void Renderer::SetMoving(const std::vector<std::uint32_t>& slot_list) {
@@ -784,6 +819,26 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
       glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, link_ibo_);
       glDrawElements(GL_LINES, GLsizei(link_count_ * 2), GL_UNSIGNED_INT, nullptr);
     }
+    // Reviewed links, in each reviewer's colour; stale ones in the stale
+    // colour.
+    if (!review_ranges_.empty() || !review_.stale_link_slots.empty()) {
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, review_ibo_);
+      glLineWidth(node_slots_ > 20000 ? 2.5f : 4.0f);
+      line_program_->setUniformValue("u_uniform_color", 1);
+      for (std::size_t g = 0; g < review_ranges_.size(); ++g) {
+        const auto& r = review_ranges_[g];
+        if (r[3] == 0) continue;
+        const QColor& c = review_.reviewers[g].color;
+        line_program_->setUniformValue("u_color", QVector4D(c.redF(), c.greenF(), c.blueF(), 1));
+        glDrawElements(GL_LINES, GLsizei(r[3]), GL_UNSIGNED_INT, reinterpret_cast<void*>(r[2] * 4));
+      }
+      if (!review_.stale_link_slots.empty()) {
+        const QColor& c = review_.stale_color;
+        line_program_->setUniformValue("u_color", QVector4D(c.redF(), c.greenF(), c.blueF(), 1));
+        glDrawElements(GL_LINES, GLsizei(review_.stale_link_slots.size()), GL_UNSIGNED_INT,
+                       reinterpret_cast<void*>(review_stale_links_offset_ * 4));
+      }
+    }
     // Selected branches.
     glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, highlight_ibo_);
     glLineWidth(5.0f);
@@ -797,6 +852,28 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     }
     glLineWidth(1.0f);
 
+    // Reviewed nodes: a disc in the reviewer's colour behind the node
+    // (crowded joints too: a reviewed branch reads as a coloured line).
+    if (!review_ranges_.empty()) {
+      ring_program_->bind();
+      ring_program_->setUniformValue("u_view_projection", vp);
+      ring_program_->setUniformValue("u_preview", preview);
+      ring_program_->setUniformValue("u_shade", 1.0f);
+      ring_program_->setUniformValue("u_uniform_color", 1);
+      ring_program_->setUniformValue("u_style", 1);
+      SetMarkerUniforms(ring_program_.get(), projection, o, px, 8.0f, false);
+      SetNodeColors(ring_program_.get(), o.color_by_type);
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, review_ibo_);
+      for (std::size_t g = 0; g < review_ranges_.size(); ++g) {
+        const auto& r = review_ranges_[g];
+        if (r[1] == 0) continue;
+        const QColor& c = review_.reviewers[g].color;
+        ring_program_->setUniformValue("u_color", QVector4D(c.redF(), c.greenF(), c.blueF(), 1));
+        glDrawElements(GL_POINTS, GLsizei(r[1]), GL_UNSIGNED_INT,
+                       reinterpret_cast<void*>(r[0] * 4));
+      }
+    }
+
     // Nodes.
     node_program_->bind();
     node_program_->setUniformValue("u_view_projection", vp);
@@ -806,12 +883,23 @@ void Renderer::Draw(const QMatrix4x4& view, const QMatrix4x4& projection, const 
     node_program_->setUniformValue("u_shade", 1.0f);
     SetNodeColors(node_program_.get(), o.color_by_type);
     glDrawArrays(GL_POINTS, 0, GLsizei(node_slots_));
-    // Selected nodes: rings around them, one group per user.
     ring_program_->bind();
     ring_program_->setUniformValue("u_view_projection", vp);
     ring_program_->setUniformValue("u_preview", preview);
     ring_program_->setUniformValue("u_shade", 1.0f);
     ring_program_->setUniformValue("u_uniform_color", 1);
+    // Stale marks: a dashed ring, outside the selection's.
+    if (!review_.stale_slots.empty()) {
+      ring_program_->setUniformValue("u_style", 2);
+      SetMarkerUniforms(ring_program_.get(), projection, o, px, 14.0f, false);
+      const QColor& c = review_.stale_color;
+      ring_program_->setUniformValue("u_color", QVector4D(c.redF(), c.greenF(), c.blueF(), 1));
+      glBindBuffer(GL_ELEMENT_ARRAY_BUFFER, review_ibo_);
+      glDrawElements(GL_POINTS, GLsizei(review_.stale_slots.size()), GL_UNSIGNED_INT,
+                     reinterpret_cast<void*>(review_stale_offset_ * 4));
+    }
+    // Selected nodes: rings around them, one group per user.
+    ring_program_->setUniformValue("u_style", 0);
     // Rings mark every selected node, crowded or not.
     SetMarkerUniforms(ring_program_.get(), projection, o, px, 9.0f, false);
     SetNodeColors(ring_program_.get(), o.color_by_type);

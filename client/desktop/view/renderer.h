@@ -16,6 +16,11 @@
 //                outline however thin it is on screen (a neuron's tubes of
 //                a pixel), under the skeleton, which it never hides
 //   links        lines between node slots (an index buffer into the nodes)
+//   review       (review mode, or review marks shown) each reviewer's fresh
+//                marks in the reviewer's colour: the links between two of
+//                their marked nodes as wide lines, and a disc behind each
+//                marked node; stale marks as a dashed ring (stale_color),
+//                and the links between two of them in that colour
 //   highlights   selected branches as wide lines and selected nodes as rings,
 //                one group per user in the user's colour
 //   somas        nodes of type 1 as opaque outlined spheres of their radius,
@@ -113,6 +118,16 @@ class Renderer : protected QOpenGLExtraFunctions {
   void Sync(DocumentMirror& mirror);
   void SetMesh(const MeshGeometry* mesh);
   void SetHighlights(std::vector<HighlightGroup> groups);
+  // Review marks: one group per reviewer (nodes with a fresh mark of theirs,
+  // links between two of them), drawn in order (the last on top), and the
+  // slots of nodes with a stale mark. Empty: none drawn.
+  struct ReviewLayer {
+    std::vector<HighlightGroup> reviewers;
+    std::vector<std::uint32_t> stale_slots;
+    std::vector<std::uint32_t> stale_link_slots;  // pairs: links between two stale marks
+    QColor stale_color{214, 96, 0};
+  };
+  void SetReview(ReviewLayer layer);
   // Marks node slots as moving (drawn through the preview transform).
   void SetMoving(const std::vector<std::uint32_t>& slot_list);
   void ClearMoving();
@@ -156,7 +171,14 @@ class Renderer : protected QOpenGLExtraFunctions {
   std::vector<std::uint32_t> moving_slots_;
   std::vector<HighlightGroup> highlights_;
   bool highlights_dirty_ = false;
+  // Uploads an index list into `ibo` (bound with the node vertex array).
+  void UploadIndices(GLuint ibo, const std::vector<std::uint32_t>& all);
   std::vector<std::array<std::size_t, 4>> highlight_ranges_;  // node off, count, link off, count
+  GLuint review_ibo_ = 0;
+  ReviewLayer review_;
+  std::vector<std::array<std::size_t, 4>> review_ranges_;  // as highlight_ranges_
+  std::size_t review_stale_offset_ = 0;                    // into review_ibo_
+  std::size_t review_stale_links_offset_ = 0;
   std::size_t mesh_face_count_ = 0, mesh_edge_count_ = 0;
   // Above this many faces the shaded mesh is drawn in one pass (front faces).
   static constexpr std::size_t kDenseMeshFaces = 250000;

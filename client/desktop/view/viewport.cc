@@ -1,5 +1,6 @@
 #include "client/desktop/view/viewport.h"
 
+#include <QKeySequence>
 #include <QOpenGLContext>
 #include <QOpenGLFunctions>
 #include <QPainter>
@@ -9,6 +10,8 @@
 #include <cmath>
 #include <unordered_set>
 
+#include "client/desktop/model/review_marks.h"
+#include "client/desktop/tools/operations.h"
 #include "client/desktop/tools/picking.h"
 
 namespace skeletonlab::desktop {
@@ -50,7 +53,7 @@ Viewport::Viewport(DocumentModel* model, Commander* commander, QWidget* parent)
   connect(interaction_->drag(), &DragStream::settled, this, &Viewport::OnDragSettled);
   connect(model_, &DocumentModel::reset, this, &Viewport::OnReset);
   connect(model_, &DocumentModel::changed, this, [this](const ChangeInfo& info) {
-    if (info.added || info.removed) highlights_dirty_ = link_length_dirty_ = true;
+    if (info.added || info.removed) highlights_dirty_ = link_length_dirty_ = review_dirty_ = true;
     // Branch highlights follow links, which any change may touch.
     if (!model_->selection().branches.empty()) highlights_dirty_ = true;
     for (const auto& p : model_->others())
@@ -67,6 +70,10 @@ Viewport::Viewport(DocumentModel* model, Commander* commander, QWidget* parent)
     update();
   });
   connect(model_, &DocumentModel::commentsChanged, this, qOverload<>(&Viewport::update));
+  connect(model_->review(), &ReviewTracker::changed, this, [this] {
+    review_dirty_ = true;
+    if (review_visible()) update();
+  });
   connect(model_, &DocumentModel::meshChanged, this, [this] {
     mesh_dirty_ = true;
     if (!fitted_ || model_->mesh()) Fit();
@@ -98,14 +105,14 @@ void Viewport::initializeGL() {
     return;
   }
   gl_ready_ = true;
-  highlights_dirty_ = mesh_dirty_ = true;
+  highlights_dirty_ = mesh_dirty_ = review_dirty_ = true;
   emit glReady();
 }
 
 void Viewport::resizeGL(int w, int h) { camera_.SetViewport(QSize(w, h)); }
 
 void Viewport::OnReset() {
-  highlights_dirty_ = link_length_dirty_ = true;
+  highlights_dirty_ = link_length_dirty_ = review_dirty_ = true;
   if (!fitted_ && model_->mirror().node_count() > 0) Fit();
   update();
 }
@@ -288,6 +295,101 @@ void Viewport::RebuildHighlights() {
   renderer_.SetHighlights(std::move(groups));
 }
 
+void Viewport::SetReviewMode(bool on) {
+  if (on == review_mode_) return;
+  review_mode_ = on;
+  model_->review()->SetActive(review_visible());
+  review_dirty_ = true;
+  update();
+  emit reviewChanged();
+}
+
+void Viewport::SetShowReview(bool on) {
+  if (on == show_review_) return;
+  show_review_ = on;
+  model_->review()->SetActive(review_visible());
+  review_dirty_ = true;
+  update();
+  emit reviewChanged();
+}
+
+void Viewport::RebuildReview() {
+  Renderer::ReviewLayer layer;
+  review_shown_ = ReviewShown();
+  const ReviewMarks& rm = model_->review()->marks();
+  if (review_visible() && rm.known && rm.document == model_->document().toStdString()) {
+    const DocumentMirror& m = model_->mirror();
+    const std::string me = commander_->session()->user().toStdString();
+    // The others by name, the caller last (drawn over them).
+    std::vector<std::string> users;
+    for (const auto& [user, nodes] : rm.fresh)
+      if (user != me && !nodes.empty()) users.push_back(user);
+    if (auto it = rm.fresh.find(me); it != rm.fresh.end() && !it->second.empty())
+      users.push_back(me);
+    // Links in a reviewer's colour join two nodes of theirs: the users of
+    // each slot as bits (the first 64 reviewers; more share no links).
+    std::vector<std::uint64_t> mask(m.records().size(), 0);
+    for (std::size_t u = 0; u < users.size(); ++u) {
+      Renderer::HighlightGroup g;
+      g.color = model_->UserColor(users[u]);
+      for (std::uint64_t id : rm.fresh.at(users[u]))
+        if (auto slot = m.SlotOf(id)) {
+          g.node_slots.push_back(*slot);
+          if (u < 64) mask[*slot] |= std::uint64_t(1) << u;
+        }
+      layer.reviewers.push_back(std::move(g));
+    }
+    if (!users.empty()) {
+      for (const auto& pair : m.link_slots()) {
+        std::uint64_t common = mask[pair[0]] & mask[pair[1]];
+        for (std::size_t u = 0; common && u < users.size() && u < 64; ++u, common >>= 1)
+          if (common & 1) {
+            layer.reviewers[u].link_slots.push_back(pair[0]);
+            layer.reviewers[u].link_slots.push_back(pair[1]);
+          }
+      }
+    }
+    for (std::size_t u = 0; u < users.size(); ++u)
+      review_shown_.reviewers.push_back({users[u], layer.reviewers[u].color,
+                                         layer.reviewers[u].node_slots.size(),
+                                         layer.reviewers[u].link_slots.size() / 2});
+    std::vector<char> stale(m.records().size(), 0);
+    for (std::uint64_t id : rm.StaleNodes())
+      if (auto slot = m.SlotOf(id)) {
+        layer.stale_slots.push_back(*slot);
+        stale[*slot] = 1;
+      }
+    if (!layer.stale_slots.empty())
+      for (const auto& pair : m.link_slots())
+        if (stale[pair[0]] && stale[pair[1]]) {
+          layer.stale_link_slots.push_back(pair[0]);
+          layer.stale_link_slots.push_back(pair[1]);
+        }
+    review_shown_.stale = layer.stale_slots.size();
+  }
+  renderer_.SetReview(std::move(layer));
+}
+
+std::optional<Viewport::ReviewTarget> Viewport::ReviewTargetAt(QPoint p) const {
+  const DocumentMirror& m = model_->mirror();
+  ReviewTarget t;
+  if (auto id = PickNode(m, camera_, p, Interaction::kNodeTolerance)) {
+    const auto& nb = m.Neighbors(*id);
+    // A lone node, or a branching node (it ends several branches): itself.
+    if (nb.size() != 1 && nb.size() != 2) {
+      t.nodes = {*id};
+      return t;
+    }
+    t.branch = LinkPair(std::min(*id, nb[0]), std::max(*id, nb[0]));
+    return t;
+  }
+  if (auto link = PickLink(m, camera_, p, Interaction::kLinkTolerance)) {
+    t.branch = LinkPair(std::min(link->first, link->second), std::max(link->first, link->second));
+    return t;
+  }
+  return std::nullopt;
+}
+
 void Viewport::paintGL() {
   if (!gl_ready_) return;
   QElapsedTimer frame_timer;
@@ -303,6 +405,10 @@ void Viewport::paintGL() {
   if (highlights_dirty_ || !flash_.empty()) {
     RebuildHighlights();
     highlights_dirty_ = false;
+  }
+  if (review_dirty_) {
+    RebuildReview();
+    review_dirty_ = false;
   }
   DragStream* drag = interaction_->drag();
   if (drag->active()) {
@@ -365,26 +471,48 @@ void Viewport::PaintOverlay() {
     p.drawText(rect(), Qt::AlignCenter, empty);
   }
 
-  // Comment markers (unresolved), at their anchor's current position.
+  // Comment markers (unresolved), at their anchor's current position: one
+  // per anchor, numbered by its first comment, "+" when more (a thread's
+  // replies, other comments) share it.
+  struct Marker {
+    QVector3D pos;
+    int number = 0;
+    int more = 0;
+  };
+  std::map<std::pair<int, LinkPair>, Marker> markers;
   int index = 0;
   for (const auto& [cid, c] : model_->comments()) {
     ++index;
     if (c.resolved) continue;
     QVector3D pos(c.x, c.y, c.z);
-    if (c.node && m.Has(*c.node)) {
-      const NodeRecord& r = m.Node(*c.node);
-      pos = QVector3D(r.x, r.y, r.z);
-    } else if (c.branch && m.Has(c.branch->first) && m.Has(c.branch->second)) {
-      const NodeRecord& a = m.Node(c.branch->first);
-      const NodeRecord& b = m.Node(c.branch->second);
-      pos = QVector3D((a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2);
-    } else if (!c.node && !c.branch) {
+    std::pair<int, LinkPair> key;
+    if (c.node) {
+      key = {0, {*c.node, 0}};
+      if (m.Has(*c.node)) {
+        const NodeRecord& r = m.Node(*c.node);
+        pos = QVector3D(r.x, r.y, r.z);
+      }
+    } else if (c.branch) {
+      key = {1, *c.branch};
+      if (m.Has(c.branch->first) && m.Has(c.branch->second)) {
+        const NodeRecord& a = m.Node(c.branch->first);
+        const NodeRecord& b = m.Node(c.branch->second);
+        pos = QVector3D((a.x + b.x) / 2, (a.y + b.y) / 2, (a.z + b.z) / 2);
+      }
+    } else {
       continue;  // document comments live in the panel
     }
+    auto [it, first] = markers.try_emplace(key, Marker{pos, index, 0});
+    if (!first) ++it->second.more;
+  }
+  for (const auto& [key, marker] : markers) {
     double depth = 0;
-    QPointF s = camera_.Project(pos, &depth);
+    QPointF s = camera_.Project(marker.pos, &depth);
     if (depth <= 0) continue;
-    QRectF bubble(s.x() + 6, s.y() - 26, 22, 16);
+    const QString label =
+        QString::number(marker.number) + (marker.more ? QStringLiteral("+") : QString());
+    QRectF bubble(s.x() + 6, s.y() - 26,
+                  std::max(22, QFontMetrics(small).horizontalAdvance(label) + 10), 16);
     QPainterPath path;
     path.addRoundedRect(bubble, 4, 4);
     path.moveTo(bubble.left() + 3, bubble.bottom());
@@ -395,7 +523,7 @@ void Viewport::PaintOverlay() {
     p.drawPath(path);
     p.setFont(small);
     p.setPen(Qt::black);
-    p.drawText(bubble, Qt::AlignCenter, QString::number(index));
+    p.drawText(bubble, Qt::AlignCenter, label);
   }
 
   // Other users: their name beside their selection.
@@ -513,16 +641,33 @@ void Viewport::PaintOverlay() {
 
   // Prompt of the current mode.
   QString prompt = interaction_->Prompt();
+  if (prompt.isEmpty() && review_mode_) {
+    auto key = [](const char* id) {
+      const ActionSpec* a = FindAction(id);
+      return a ? QKeySequence(a->shortcut).toString(QKeySequence::NativeText) : QString();
+    };
+    prompt = QStringLiteral(
+                 "Review mode: %1 marks the selection (or the branch under the cursor) "
+                 "reviewed, %2 clears your marks, %3 next unreviewed (%4: by anyone)")
+                 .arg(key("review.mark"), key("review.clear"), key("review.next"),
+                      key("review.next_team"));
+  }
+  double below_prompt = 10;
   if (!prompt.isEmpty()) {
+    // One line, or wrapped when the view is narrower.
     QFontMetrics fm(font());
-    QRectF box(width() / 2.0 - fm.horizontalAdvance(prompt) / 2.0 - 12, 10,
-               fm.horizontalAdvance(prompt) + 24, fm.height() + 12);
+    const int max_w = std::max(100, width() - 44);
+    QRect text =
+        fm.boundingRect(QRect(0, 0, max_w, 10000), Qt::AlignCenter | Qt::TextWordWrap, prompt);
+    QRectF box(width() / 2.0 - text.width() / 2.0 - 12, 10, text.width() + 24, text.height() + 12);
     p.setPen(Qt::NoPen);
     p.setBrush(QColor(30, 40, 60, 200));
     p.drawRoundedRect(box, 6, 6);
     p.setPen(Qt::white);
-    p.drawText(box, Qt::AlignCenter, prompt);
+    p.drawText(box, Qt::AlignCenter | Qt::TextWordWrap, prompt);
+    below_prompt = box.bottom() + 8;
   }
+  if (review_visible() && m.node_count() > 0) PaintReviewLegend(p, small, below_prompt);
 
   // Axis triad, bottom left.
   QPointF origin(36, height() - 36);
@@ -538,6 +683,83 @@ void Viewport::PaintOverlay() {
     p.drawText(e + QPointF(2, -2), QString::fromLatin1(names[a]));
   }
   p.end();
+}
+
+void Viewport::PaintReviewLegend(QPainter& p, const QFont& font, double top) {
+  const ReviewMarks& rm = model_->review()->marks();
+  const std::string me = commander_->session()->user().toStdString();
+  struct Row {
+    QColor color;
+    QString name, value;
+    bool dashed;
+  };
+  std::vector<Row> rows;
+  if (!rm.known) {
+    rows.push_back(
+        {QColor(150, 150, 150), QStringLiteral("reading the marks..."), QString(), false});
+  } else {
+    // Every user with marks (the caller first), their fresh share.
+    std::vector<const ReviewMarks::Coverage*> users;
+    for (const ReviewMarks::Coverage& c : rm.users)
+      if (c.user == me)
+        users.insert(users.begin(), &c);
+      else
+        users.push_back(&c);
+    for (const ReviewMarks::Coverage* c : users) {
+      QString name = QString::fromStdString(c->user);
+      if (c->user == me) name += QStringLiteral(" (you)");
+      rows.push_back({model_->UserColor(c->user), name, ReviewPercent(c->fresh, rm.nodes), false});
+    }
+    if (users.empty())
+      rows.push_back({QColor(150, 150, 150), QStringLiteral("no marks yet"), QString(), false});
+    rows.push_back({QColor(90, 96, 110), QStringLiteral("team"),
+                    ReviewPercent(rm.any_fresh, rm.nodes), false});
+    const std::size_t stale = rm.StaleNodes().size();
+    if (stale > 0)
+      rows.push_back({QColor(214, 96, 0), QStringLiteral("stale"), QString::number(stale), true});
+  }
+  QFont bold = font;
+  bold.setBold(true);
+  QFontMetrics fm(font), fb(bold);
+  const int line = std::max(fm.height(), 14) + 3;
+  const QString title = QStringLiteral("Reviewed");
+  int name_w = fb.horizontalAdvance(title), value_w = 0;
+  for (const Row& r : rows) {
+    name_w = std::max(name_w, fm.horizontalAdvance(r.name));
+    value_w = std::max(value_w, fm.horizontalAdvance(r.value));
+  }
+  const double w = 10 + 14 + 6 + name_w + 14 + value_w + 10;
+  const double h = 8 + line + rows.size() * line + 6;
+  // Top left, below the mode's prompt (top centre).
+  QRectF box(10, top, w, h);
+  p.setPen(QPen(QColor(180, 186, 196), 1));
+  p.setBrush(QColor(255, 255, 255, 215));
+  p.drawRoundedRect(box, 6, 6);
+  p.setFont(bold);
+  p.setPen(QColor(40, 44, 52));
+  double y = box.top() + 6;
+  p.drawText(QRectF(box.left() + 10, y, w - 20, line), Qt::AlignVCenter | Qt::AlignLeft, title);
+  p.setFont(font);
+  y += line;
+  for (const Row& r : rows) {
+    QRectF swatch(box.left() + 10, y + line / 2.0 - 6, 12, 12);
+    if (r.dashed) {
+      p.setPen(QPen(r.color, 2, Qt::DashLine));
+      p.setBrush(Qt::NoBrush);
+      p.drawEllipse(swatch.adjusted(1, 1, -1, -1));
+    } else {
+      p.setPen(QPen(r.color.darker(150), 1));
+      p.setBrush(r.color);
+      p.drawEllipse(swatch);
+    }
+    p.setPen(QColor(40, 44, 52));
+    p.drawText(QRectF(swatch.right() + 6, y, name_w + 4, line), Qt::AlignVCenter | Qt::AlignLeft,
+               r.name);
+    p.setPen(QColor(100, 106, 118));
+    p.drawText(QRectF(box.right() - 10 - value_w - 4, y, value_w + 4, line),
+               Qt::AlignVCenter | Qt::AlignRight, r.value);
+    y += line;
+  }
 }
 
 void Viewport::PaintTypeLegend(QPainter& p, const QFont& font) {
@@ -636,7 +858,13 @@ void Viewport::mousePressEvent(QMouseEvent* e) {
   if (!interaction_->MousePress(e)) QOpenGLWidget::mousePressEvent(e);
 }
 
+void Viewport::leaveEvent(QEvent* e) {
+  mouse_.reset();
+  QOpenGLWidget::leaveEvent(e);
+}
+
 void Viewport::mouseMoveEvent(QMouseEvent* e) {
+  mouse_ = e->pos();
   if (!interaction_->MouseMove(e)) {
     // Hover: name the node under the cursor in the status bar.
     if (e->buttons() == Qt::NoButton && model_->mirror().node_count() <= 200000) {

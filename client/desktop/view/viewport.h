@@ -1,8 +1,14 @@
 // Viewport: the 3D view (QOpenGLWidget). It draws the DocumentModel through
 // the Renderer, overlays with QPainter what is text or a gesture (handles, the
 // rubber band, other users' names beside their selections, comment markers,
-// prompts, an axis triad, the legend of the types when colouring by type),
-// and hands mouse input to the Interaction.
+// prompts, an axis triad, the legend of the types when colouring by type,
+// the reviewers' legend when review marks are shown), and hands mouse input
+// to the Interaction.
+//
+// Review marks (the model's ReviewTracker) are drawn in review mode or when
+// "show review marks" is on: each reviewer's fresh marks in the reviewer's
+// presence colour (DocumentModel::UserColor), the caller's over the others',
+// and stale marks as dashed rings.
 //
 // It repaints only when something changed (a model signal, a gesture, a
 // camera motion); FrameStats measures the frame rate over a continuous
@@ -15,7 +21,10 @@
 #include <QImage>
 #include <QOpenGLWidget>
 #include <QPainter>
+#include <map>
 #include <memory>
+#include <optional>
+#include <string>
 
 #include "client/desktop/model/document_model.h"
 #include "client/desktop/tools/interaction.h"
@@ -74,9 +83,40 @@ class Viewport : public QOpenGLWidget {
   // Screen position of a node (for tests and the overlay); false when unknown.
   bool NodeScreenPosition(std::uint64_t id, QPointF* out) const;
 
+  // Review mode and the "show review marks" toggle; either shows the marks
+  // (and keeps the model's ReviewTracker reading them).
+  bool review_mode() const { return review_mode_; }
+  void SetReviewMode(bool on);
+  bool show_review() const { return show_review_; }
+  void SetShowReview(bool on);
+  bool review_visible() const { return review_mode_ || show_review_; }
+  // What the review layer draws, as last built (for tests and the legend):
+  // per reviewer, in drawing order, the colour and the nodes and links drawn.
+  struct ReviewShown {
+    struct Reviewer {
+      std::string user;
+      QColor color;
+      std::size_t nodes = 0, links = 0;
+    };
+    std::vector<Reviewer> reviewers;
+    std::size_t stale = 0;  // nodes with a dashed ring
+  };
+  const ReviewShown& review_shown() const { return review_shown_; }
+  // Where the mouse last moved over the view; nullopt once it left.
+  std::optional<QPoint> mouse_position() const { return mouse_; }
+  // What marking "there" means with nothing selected: the branch under
+  // `p` (its link), or a lone node; nullopt for neither.
+  struct ReviewTarget {
+    std::optional<LinkPair> branch;
+    std::vector<std::uint64_t> nodes;
+  };
+  std::optional<ReviewTarget> ReviewTargetAt(QPoint p) const;
+
  signals:
   void glReady();
   void hoverChanged(const QString& text);
+  // Review mode or the review toggle changed.
+  void reviewChanged();
 
  protected:
   void initializeGL() override;
@@ -86,9 +126,14 @@ class Viewport : public QOpenGLWidget {
   void mouseMoveEvent(QMouseEvent* e) override;
   void mouseReleaseEvent(QMouseEvent* e) override;
   void wheelEvent(QWheelEvent* e) override;
+  void leaveEvent(QEvent* e) override;
 
  private:
   void RebuildHighlights();
+  void RebuildReview();
+  // The reviewers with their colours and coverage, and the stale marks, top
+  // left from `top` (below the prompt, where review mode says its keys).
+  void PaintReviewLegend(QPainter& p, const QFont& font, double top);
   void PaintOverlay();
   // By type: the types present (names, "type N" for custom ones) with their
   // counts and colours, and the locked nodes, top right.
@@ -109,6 +154,10 @@ class Viewport : public QOpenGLWidget {
   QString gl_error_;
   QString gl_renderer_name_;
   bool highlights_dirty_ = true;
+  bool review_mode_ = false, show_review_ = false;
+  bool review_dirty_ = true;
+  ReviewShown review_shown_;
+  std::optional<QPoint> mouse_;
   bool mesh_dirty_ = true;
   std::vector<std::uint32_t> moving_slots_;
   bool fitted_ = false;

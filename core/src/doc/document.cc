@@ -167,10 +167,12 @@ void Document::ApplyStackEffect(std::deque<HistoryStep>* stack, StackEffect effe
       return;
     case StackEffect::Kind::kReplaceTop:
       SKL_CHECK(!stack->empty());
+      history_bytes_bound_ += EditBytes(effect.step.edit);
       stack->back() = std::move(effect.step);
       return;
     case StackEffect::Kind::kPush:
       effect.step.edit = std::move(*edit);
+      history_bytes_bound_ += EditBytes(effect.step.edit);
       stack->push_back(std::move(effect.step));
       Trim(stack);
       return;
@@ -433,6 +435,7 @@ Status Document::ReloadTopStep(std::string_view user, int stack, Edit edit) {
   if (it != histories_.end()) s = stack == 0 ? &it->second.undo : &it->second.redo;
   if (s == nullptr || s->empty() || !s->back().evicted)
     return Status::InvalidArgument("no evicted top step to reload").WithReason("BAD_HISTORY");
+  history_bytes_bound_ += EditBytes(edit);
   s->back().edit = std::move(edit);
   s->back().evicted = false;
   return Status::Ok();
@@ -454,7 +457,9 @@ void Document::SetMaxHistoryBytes(std::size_t bytes) {
 
 void Document::EnforceHistoryBudget() {
   if (options_.max_history_bytes == 0) return;
+  if (history_bytes_bound_ <= options_.max_history_bytes) return;
   std::size_t total = HistoryBytes();
+  history_bytes_bound_ = total;
   if (total <= options_.max_history_bytes) return;
   // Every resident step below a top, oldest first.
   std::vector<HistoryStep*> candidates;
@@ -470,6 +475,7 @@ void Document::EnforceHistoryBudget() {
     step->edit = Edit{};  // releases the memory
     step->evicted = true;
   }
+  history_bytes_bound_ = total;
 }
 
 HistoryData Document::ExportChangeRecords() const {
@@ -527,6 +533,7 @@ Status Document::RestoreHistory(HistoryData data) {
     Trim(&h.redo);
     histories_.emplace(name, std::move(h));
   }
+  history_bytes_bound_ = HistoryBytes();
   EnforceHistoryBudget();
   return Status::Ok();
 }

@@ -285,7 +285,8 @@ class Document {
   StatusOr<Committed> Revert(std::string_view user, bool undo);
   void Trim(std::deque<HistoryStep>* stack) const;
   // Drops the oldest steps' edits from memory until the history fits in
-  // options_.max_history_bytes (the top of every stack stays).
+  // options_.max_history_bytes (the top of every stack stays). O(1) while
+  // history_bytes_bound_ says the history fits; else O(steps).
   void EnforceHistoryBudget();
 
   Skeleton skeleton_;
@@ -297,6 +298,11 @@ class Document {
   std::unordered_map<NodeId, Record> node_changes_;
   std::unordered_map<Link, Record, LinkHash> link_changes_;
   std::map<std::string, UserHistory, std::less<>> histories_;
+  // An upper bound of HistoryBytes(): exact after EnforceHistoryBudget
+  // counted, raised by every edit that enters a stack, never lowered by
+  // pops and trims (which only shrink the history). It spares a commit the
+  // walk over every step while the history is well within its budget.
+  std::size_t history_bytes_bound_ = 0;
   std::map<std::string, Selection, std::less<>> selections_;
 };
 
