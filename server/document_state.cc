@@ -75,27 +75,6 @@ void FillCounts(const Skeleton& s, v1::Document* d) {
   for (std::size_t i = 0; i < shown; ++i) (*d->mutable_tags())[*order[i].second] = order[i].first;
 }
 
-// After a large operation the allocator keeps the freed pages (a 1 000 000-node
-// smooth frees hundreds of megabytes): give them back to the system, on the
-// pool and at most once a second, so that the server's resident memory returns
-// near its working set.
-void ReleaseMemorySoon(WorkPool* pool) {
-  static std::atomic<std::int64_t> last_ms{0};
-  std::int64_t now = NowMs();
-  std::int64_t last = last_ms.load();
-  if (now - last < 1000 || !last_ms.compare_exchange_strong(last, now)) return;
-  // A little later: the reply (which holds the delta too) goes once it is sent.
-  auto trim = [] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
-    malloc_trim(0);
-  };
-  if (pool) {
-    pool->Post(trim);
-  } else {
-    trim();
-  }
-}
-
 // The call's interruption check, its refusals saying what became of the work.
 std::function<Status()> StopCheck(const LongCall* call, const char* outcome) {
   if (call == nullptr || !call->check) return nullptr;
@@ -124,6 +103,24 @@ std::string JoinOps(const std::vector<std::string>& ops) {
 }
 
 }  // namespace
+
+void ReleaseMemorySoon(WorkPool* pool) {
+  static std::atomic<std::int64_t> last_ms{0};
+  std::int64_t now = NowMs();
+  std::int64_t last = last_ms.load();
+  if (now - last < 1000 || !last_ms.compare_exchange_strong(last, now)) return;
+  // A little later: the reply (which holds the delta too) goes once it is sent.
+  auto trim = [] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    malloc_trim(0);
+  };
+  if (pool) {
+    pool->Post(trim);
+  } else {
+    trim();
+  }
+}
+
 
 DocumentState::CommitDelta::CommitDelta(const Edit& edit) {
   ToProto(edit, &message);

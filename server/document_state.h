@@ -94,6 +94,13 @@ struct LongCall {
   std::function<void(const v1::Progress&)> progress;  // may be empty
 };
 
+// After a large operation or import the allocator keeps the freed pages (a
+// 1 000 000-node smooth frees hundreds of megabytes, an import its file and
+// the parser's tables): give them back to the system, on `pool` (or here when
+// null), a moment later and at most once a second, so that the server's
+// resident memory returns near its working set.
+void ReleaseMemorySoon(WorkPool* pool);
+
 class DocumentState : public std::enable_shared_from_this<DocumentState> {
  public:
   // Creates a new document (revision 0 holds `skeleton`) in the store.

@@ -155,6 +155,8 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
             return ToGrpc(st);
           *resp->mutable_document() = (*doc)->Describe(user);
           ToProto(result->report, resp->mutable_report());
+          // The file and the parser's tables are freed with this call.
+          if (data.size() > (1u << 20)) ReleaseMemorySoon(env_->pool);
           return grpc::Status::OK;
         });
   }

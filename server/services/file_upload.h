@@ -81,6 +81,9 @@ class FileUpload final : public grpc::ServerReadReactor<Request> {
       Refuse(ToGrpc(size));
       return;
     }
+    // The declared size (within the limit, checked above) is allocated once,
+    // not grown chunk by chunk (a 43 MB file copied a dozen times).
+    if (header_.size() > data_.capacity()) data_.reserve(header_.size());
     data_.append(req_.chunk());
     ReadNext();
   }

@@ -1,5 +1,6 @@
 #include "store/record_codec.h"
 
+#include <google/protobuf/arena.h>
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
 
@@ -114,7 +115,14 @@ StatusOr<SelectionData> ParseSelection(const std::string& blob) {
 }
 
 std::string SnapshotBlob(const Skeleton& skeleton, const HistoryData& records) {
-  store_pb::StoredSnapshot snap;
+  // One message per node: on an arena they cost a bump each and are freed at
+  // once (a 1 000 000-node snapshot took a million mallocs and frees).
+  google::protobuf::ArenaOptions options;
+  options.start_block_size = 64 << 10;
+  options.max_block_size = 8 << 20;
+  google::protobuf::Arena arena(options);
+  store_pb::StoredSnapshot& snap =
+      *google::protobuf::Arena::CreateMessage<store_pb::StoredSnapshot>(&arena);
   ToProto(skeleton, snap.mutable_skeleton());
   std::map<std::string, std::uint32_t> user_index;
   auto index_of = [&](const std::string& u) {
