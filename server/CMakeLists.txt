@@ -42,6 +42,8 @@ add_library(skeletonlab_server_lib STATIC
   services/history_service.cc
   services/mesh_service.cc
   services/request_errors.cc
+  store/group_commit.cc
+  store/postgres_store.cc
   store/record_codec.cc
   store/sqlite_store.cc
   undo_stack_mirror.cc
@@ -52,7 +54,7 @@ add_library(skeletonlab::server ALIAS skeletonlab_server_lib)
 target_include_directories(skeletonlab_server_lib PUBLIC ${CMAKE_CURRENT_SOURCE_DIR} ${_rec_gen})
 target_link_libraries(skeletonlab_server_lib
   PUBLIC skeletonlab::core skeletonlab::proto gRPC::grpc++ gRPC::grpc++_reflection
-         SQLite::SQLite3
+         SQLite::SQLite3 PkgConfig::LIBPQ  # libpq: found in the top-level CMakeLists.txt
   PRIVATE OpenSSL::Crypto skeletonlab_warnings)
 
 add_executable(skeletonlab-server main.cc)

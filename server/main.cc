@@ -9,6 +9,7 @@
 
 #include "auth.h"
 #include "server.h"
+#include "store/store.h"
 
 namespace {
 
@@ -36,7 +37,11 @@ options:
   --tls-key FILE       TLS: its private key (PEM)
   --tls-client-ca FILE TLS: accept only clients with a certificate signed by one
                        of these CAs (PEM)
-  --data-dir DIR       where the store lives (default ./skeletonlab-data)
+  --data-dir DIR       where the embedded (SQLite) store lives (default
+                       ./skeletonlab-data)
+  --store URI          a PostgreSQL store instead: a libpq connection URI, e.g.
+                       'postgresql:///skeletonlab?host=/run/postgresql&user=postgres'
+                       (Unix-socket hosts included); not with --data-dir
   --sync MODE          normal (an acknowledged edit survives a crash of the
                        server) or full (it also survives power loss); default normal
   --log-level LEVEL    debug, info, warning or error (default info)
@@ -141,6 +146,7 @@ int main(int argc, char** argv) {
        std::strcmp(argv[1], "list-users") == 0))
     return UserCommand(argc, argv);
   ServerOptions o;
+  bool data_dir_given = false;
   std::size_t max_streams = static_cast<std::size_t>(o.max_streams_per_connection);
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -170,6 +176,15 @@ int main(int argc, char** argv) {
       o.listen = v;
     } else if ((a == "--data-dir" || a.rfind("--data-dir=", 0) == 0) && (v = value("--data-dir"))) {
       o.data_dir = v;
+      data_dir_given = true;
+    } else if ((a == "--store" || a.rfind("--store=", 0) == 0) && (v = value("--store"))) {
+      if (!skeletonlab::server::IsPostgresUri(v)) {
+        std::fprintf(stderr,
+                     "skeletonlab-server: --store takes a postgresql:// URI (the embedded "
+                     "store is --data-dir DIR)\n");
+        return 2;
+      }
+      o.store_uri = v;
     } else if ((a == "--auth-file" || a.rfind("--auth-file=", 0) == 0) &&
                (v = value("--auth-file"))) {
       o.auth_file = v;
@@ -228,6 +243,10 @@ int main(int argc, char** argv) {
     return 2;
   }
   o.max_streams_per_connection = static_cast<int>(max_streams);
+  if (data_dir_given && !o.store_uri.empty()) {
+    std::fprintf(stderr, "skeletonlab-server: --store and --data-dir name two stores; give one\n");
+    return 2;
+  }
   // Signals are taken by a thread with sigwait, so shutdown runs outside a handler.
   sigset_t set;
   sigemptyset(&set);

@@ -113,7 +113,11 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
     identity = std::make_unique<LocalIdentity>();
   }
   std::unique_ptr<SkeletonLabServer> s(new SkeletonLabServer());
-  SKL_ASSIGN_OR_RETURN(s->store_, OpenSqliteStore(o.data_dir, o.sync));
+  if (o.store_uri.empty()) {
+    SKL_ASSIGN_OR_RETURN(s->store_, OpenSqliteStore(o.data_dir, o.sync));
+  } else {
+    SKL_ASSIGN_OR_RETURN(s->store_, OpenPostgresStore(o.store_uri));
+  }
   s->pool_ = std::make_unique<WorkPool>(o.max_work_threads);
   ServerShared shared;
   shared.pool = s->pool_.get();
@@ -189,7 +193,7 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   Log(LogLevel::kInfo, "listening",
       {{"address", o.listen},
        {"port", std::to_string(s->port_)},
-       {"data_dir", o.data_dir},
+       {"store", o.store_uri.empty() ? "sqlite:" + o.data_dir : StoreUriForLog(o.store_uri)},
        {"auth", o.auth_file.empty() ? "none (single user)" : o.auth_file},
        {"tls", o.tls_cert.empty()        ? "off"
                : o.tls_client_ca.empty() ? "on"

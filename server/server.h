@@ -24,6 +24,9 @@ struct ServerOptions {
   // host:port (port 0 picks a free one) or unix:PATH.
   std::string listen = "127.0.0.1:50051";
   std::string data_dir = "./skeletonlab-data";
+  // A PostgreSQL store instead of the embedded one under data_dir: a libpq
+  // connection URI (postgresql://...). Empty: SQLite under data_dir.
+  std::string store_uri;
   SyncMode sync = SyncMode::kNormal;
   // Allow a non-loopback address without authentication.
   bool insecure = false;

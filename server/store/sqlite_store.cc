@@ -1,12 +1,7 @@
 // The embedded store on SQLite (WAL mode). One connection guarded by a mutex;
 // prepared statements are cached.
 //
-// Group commit: commits that arrive while another is being written wait, and
-// the next of them to go writes all that waited in one transaction (each in a
-// savepoint of its own, so that one record's failure fails only its caller).
-// A lone commit never waits: it is written at once, alone. Every caller
-// returns only after the transaction holding its record committed, so the
-// durability promise is the same as with one transaction per commit.
+// Commits go through group commit (store/group_commit.h).
 #include <fcntl.h>
 #include <sqlite3.h>
 #include <sys/file.h>
@@ -15,14 +10,13 @@
 
 #include <algorithm>
 #include <cerrno>
-#include <condition_variable>
 #include <cstring>
-#include <deque>
 #include <filesystem>
 #include <map>
 #include <mutex>
 
 #include "log.h"
+#include "store/group_commit.h"
 #include "store/store.h"
 
 namespace skeletonlab::server {
@@ -326,22 +320,13 @@ class SqliteStore final : public Store {
   }
 
   Status Commit(const CommitRecord& r) override {
-    PendingCommit mine{&r};
-    std::unique_lock q(group_mu_);
-    waiting_.push_back(&mine);
-    // Wait while another caller writes; it may take this record along.
-    group_cv_.wait(q, [&] { return mine.done || !writing_; });
-    if (mine.done) return mine.status;
-    writing_ = true;
-    std::vector<PendingCommit*> group(waiting_.begin(), waiting_.end());
-    waiting_.clear();
-    q.unlock();
-    WriteGroup(group);
-    q.lock();
-    writing_ = false;
-    for (PendingCommit* p : group) p->done = true;
-    group_cv_.notify_all();
-    return mine.status;
+    return group_.Commit(r, [this](const std::vector<const CommitRecord*>& group,
+                                   std::vector<Status>* out) {
+      std::lock_guard lock(mu_);
+      WriteInOneTransaction(
+          group, "BEGIN IMMEDIATE", [this](const std::string& sql) { return Done(S(sql.c_str())); },
+          [this](const CommitRecord& one) { return CommitLocked(one); }, out);
+    });
   }
 
   Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
@@ -910,50 +895,6 @@ class SqliteStore final : public Store {
     return Status::Ok();
   }
 
-  // One caller's commit while it waits for its group.
-  struct PendingCommit {
-    const CommitRecord* record;
-    Status status = Status::Ok();
-    bool done = false;
-  };
-
-  // Writes the group in one transaction: each record in a savepoint, so a
-  // record that fails is rolled back alone; a failed COMMIT fails them all.
-  void WriteGroup(const std::vector<PendingCommit*>& group) {
-    std::lock_guard lock(mu_);
-    if (Status st = Done(S("BEGIN IMMEDIATE")); !st.ok()) {
-      for (PendingCommit* p : group) p->status = st;
-      return;
-    }
-    if (group.size() == 1) {
-      group[0]->status = Finish(CommitLocked(*group[0]->record));
-      return;
-    }
-    bool any = false;
-    for (PendingCommit* p : group) {
-      Status st = Done(S("SAVEPOINT record"));
-      if (st.ok()) st = CommitLocked(*p->record);
-      if (st.ok()) {
-        st = Done(S("RELEASE record"));
-      } else {
-        Done(S("ROLLBACK TO record")).ok();
-        Done(S("RELEASE record")).ok();
-      }
-      p->status = st;
-      any = any || st.ok();
-    }
-    if (!any) {
-      Done(S("ROLLBACK")).ok();
-      return;
-    }
-    Status end = Done(S("COMMIT"));
-    if (!end.ok()) {
-      Done(S("ROLLBACK")).ok();
-      for (PendingCommit* p : group)
-        if (p->status.ok()) p->status = end;
-    }
-  }
-
   Status CommitLocked(const CommitRecord& r) {
     SKL_RETURN_IF_ERROR(InsertRevision(r.document, r.revision));
     if (r.write_row)
@@ -984,11 +925,7 @@ class SqliteStore final : public Store {
 
   std::mutex mu_;
   sqlite3* db_;
-  // Group commit (Commit): the callers waiting, and whether one is writing.
-  std::mutex group_mu_;
-  std::condition_variable group_cv_;
-  std::deque<PendingCommit*> waiting_;
-  bool writing_ = false;
+  GroupCommit group_;
   int lock_fd_;
   int upgraded_from_ = 0;
   std::map<std::string, std::unique_ptr<Stmt>> statements_;

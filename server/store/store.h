@@ -249,4 +249,22 @@ enum class SyncMode { kNormal, kFull };
 // refused (DATA_LOSS / FAILED_PRECONDITION), never reset.
 StatusOr<std::unique_ptr<Store>> OpenSqliteStore(const std::string& data_dir, SyncMode sync);
 
+// Opens the PostgreSQL store at `uri`, a libpq connection URI
+// ("postgresql:///skeletonlab?host=/run/postgresql&user=postgres"; Unix-socket
+// hosts included), creating its schema in an empty database and upgrading an
+// older one in place; one written by a newer version is refused
+// (FAILED_PRECONDITION), never altered. Takes a session-level advisory lock on
+// the database: FAILED_PRECONDITION while another server holds it. Every
+// Commit is one transaction, acknowledged after PostgreSQL committed it
+// (synchronous_commit as the server is configured; on by default). Meshes are
+// stored in the database, content-addressed as in SQLite. UNAVAILABLE when
+// the database cannot be reached.
+StatusOr<std::unique_ptr<Store>> OpenPostgresStore(const std::string& uri);
+
+// True for a URI OpenPostgresStore takes ("postgresql://" or "postgres://").
+bool IsPostgresUri(const std::string& uri);
+
+// The URI without its password (in user:password@ or password=...), for logs.
+std::string StoreUriForLog(const std::string& uri);
+
 }  // namespace skeletonlab::server

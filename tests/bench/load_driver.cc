@@ -15,6 +15,7 @@
 // It is a benchmark, not a test: it asserts nothing.
 //
 //   skeletonlab-bench [--server-binary PATH] [--edits N] [--big-nodes N] [--sync normal|full]
+//                     [--store URI]   (a PostgreSQL store; default: SQLite in a temporary folder)
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <netinet/in.h>
@@ -221,15 +222,17 @@ int main(int argc, char** argv) {
   int edits_n = 2000;
   int big = 1'000'000;
   std::string sync = "normal";
+  std::string store;
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--server-binary" && i + 1 < argc) binary = argv[++i];
     else if (a == "--edits" && i + 1 < argc) edits_n = std::atoi(argv[++i]);
     else if (a == "--big-nodes" && i + 1 < argc) big = std::atoi(argv[++i]);
     else if (a == "--sync" && i + 1 < argc) sync = argv[++i];
+    else if (a == "--store" && i + 1 < argc) store = argv[++i];
     else {
       std::fprintf(stderr, "usage: skeletonlab-bench [--server-binary PATH] [--edits N] "
-                           "[--big-nodes N] [--sync normal|full]\n");
+                           "[--big-nodes N] [--sync normal|full] [--store URI]\n");
       return 2;
     }
   }
@@ -240,9 +243,13 @@ int main(int argc, char** argv) {
   pid_t pid = fork();
   if (pid == 0) {
     std::string listen = "127.0.0.1:" + std::to_string(port);
-    execl(binary.c_str(), binary.c_str(), "--listen", listen.c_str(), "--data-dir", dir.c_str(),
-          "--log-level", "warning", "--max-watchers", "1000", "--sync", sync.c_str(),
-          static_cast<char*>(nullptr));
+    if (store.empty())
+      execl(binary.c_str(), binary.c_str(), "--listen", listen.c_str(), "--data-dir", dir.c_str(),
+            "--log-level", "warning", "--max-watchers", "1000", "--sync", sync.c_str(),
+            static_cast<char*>(nullptr));
+    else
+      execl(binary.c_str(), binary.c_str(), "--listen", listen.c_str(), "--store", store.c_str(),
+            "--log-level", "warning", "--max-watchers", "1000", static_cast<char*>(nullptr));
     _exit(127);
   }
   grpc::ChannelArguments args;

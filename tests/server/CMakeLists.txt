@@ -48,3 +48,11 @@ if(SKELETONLAB_BUILD_PYTHON AND EXISTS /usr/bin/python3)
     TIMEOUT 600
     ENVIRONMENT "PYTHONPATH=${SKELETONLAB_PYTHON_DIR};PYTHONDONTWRITEBYTECODE=1;SKELETONLAB_SERVER_BIN=$<TARGET_FILE:skeletonlab-server>;SKELETONLAB_CLI=$<TARGET_FILE:skeletonlab>;SKELETONLAB_TEST_CERTS=$<TARGET_FILE:skeletonlab_test_certs>")
 endif()
+
+# The store's conformance suite: the same checks through the Store interface
+# against SQLite and against a real PostgreSQL 15 started for the run
+# (skeletonlab_testing_postgres; scripts/setup installs postgresql-15). The
+# postgres tests fail, never skip, when PostgreSQL cannot start.
+skeletonlab_add_test(NAME store_conformance_tests
+  SOURCES store_conformance_test.cc
+  LIBS skeletonlab::server skeletonlab_testing_postgres PkgConfig::LIBPQ)

@@ -28,4 +28,11 @@ if(SKELETONLAB_BUILD_SERVER)
   target_include_directories(skeletonlab_testing_proto PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
   target_link_libraries(skeletonlab_testing_proto PUBLIC skeletonlab::proto
                         PRIVATE skeletonlab_warnings)
+
+  # A real PostgreSQL server in a temporary directory (postgres_server.h), for
+  # the store tests; needs PostgreSQL 15 (postgresql-15) at run time.
+  add_library(skeletonlab_testing_postgres STATIC postgres_server.cc)
+  target_include_directories(skeletonlab_testing_postgres PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/..)
+  target_link_libraries(skeletonlab_testing_postgres PUBLIC PkgConfig::LIBPQ
+                        PRIVATE skeletonlab_warnings)
 endif()
