@@ -15,6 +15,7 @@ set(_cli_tests
   test_cli_access.py
   test_cli_annotations.py
   test_cli_review.py
+  test_cli_postgres.py
 )
 foreach(t ${_cli_tests})
   get_filename_component(name ${t} NAME_WE)

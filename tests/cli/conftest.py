@@ -30,8 +30,12 @@ def free_port():
 
 
 class ServerProcess:
-    def __init__(self, extra_args=()):
+    """A server on the embedded store in a temporary folder, or with `store`
+    (a postgresql:// URI) on that database."""
+
+    def __init__(self, extra_args=(), store=None):
         self.dir = tempfile.mkdtemp(prefix="skeletonlab-cli-test-")
+        self.store = store
         self.port = free_port()
         self.address = "127.0.0.1:%d" % self.port
         self.log_path = os.path.join(self.dir, "server.log")
@@ -41,8 +45,10 @@ class ServerProcess:
     def start(self):
         log = open(self.log_path, "ab")
         self.proc = subprocess.Popen(
-            [SERVER, "--listen", self.address, "--data-dir", os.path.join(self.dir, "data"),
-             "--log-level", "warning"] + self.extra_args,
+            [SERVER, "--listen", self.address] +
+            (["--store", self.store] if self.store else
+             ["--data-dir", os.path.join(self.dir, "data")]) +
+            ["--log-level", "warning"] + self.extra_args,
             stdout=log, stderr=log, stdin=subprocess.DEVNULL)
         deadline = time.time() + 30
         while time.time() < deadline:
