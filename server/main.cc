@@ -146,7 +146,7 @@ int main(int argc, char** argv) {
        std::strcmp(argv[1], "list-users") == 0))
     return UserCommand(argc, argv);
   ServerOptions o;
-  bool data_dir_given = false;
+  bool data_dir_given = false, sync_given = false;
   std::size_t max_streams = static_cast<std::size_t>(o.max_streams_per_connection);
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -196,6 +196,7 @@ int main(int argc, char** argv) {
                (v = value("--tls-client-ca"))) {
       o.tls_client_ca = v;
     } else if ((a == "--sync" || a.rfind("--sync=", 0) == 0) && (v = value("--sync"))) {
+      sync_given = true;
       if (std::strcmp(v, "full") == 0) {
         o.sync = skeletonlab::server::SyncMode::kFull;
       } else if (std::strcmp(v, "normal") == 0) {
@@ -245,6 +246,12 @@ int main(int argc, char** argv) {
   o.max_streams_per_connection = static_cast<int>(max_streams);
   if (data_dir_given && !o.store_uri.empty()) {
     std::fprintf(stderr, "skeletonlab-server: --store and --data-dir name two stores; give one\n");
+    return 2;
+  }
+  if (sync_given && !o.store_uri.empty()) {
+    std::fprintf(stderr,
+                 "skeletonlab-server: --sync is for the embedded store; a PostgreSQL store is as "
+                 "durable as its synchronous_commit setting\n");
     return 2;
   }
   // Signals are taken by a thread with sigwait, so shutdown runs outside a handler.

@@ -88,19 +88,19 @@ struct AnnotationRow {
   enum class Kind { kComment = 0, kReview = 1 };
   Kind kind = Kind::kComment;
   // The comment's id, or the user whose marks these are.
-  std::string key;
+  std::string key = {};
   // What the annotation is after the change: a serialized v1::Comment, or the
   // user's StoredReviews (records.proto). Empty: it is gone (a deleted
   // comment, a user without marks).
-  std::string state;
+  std::string state = {};
   std::uint64_t revision = 0;  // the document revision current at the change
   std::int64_t time_ms = 0;
-  std::string user;  // who made the change
+  std::string user = {};  // who made the change
   // What `log` shows ("comment", "reply", "resolve", "review", ...). Empty for
   // a change that follows from an edit (a comment following its node, marks
   // going stale): journaled, not listed.
-  std::string op;
-  std::string summary;
+  std::string op = {};
+  std::string summary = {};
   std::uint64_t nodes = 0;  // review changes: how many nodes' marks changed
   std::uint64_t seq = 0;    // given by the store; read back in lists
 };

@@ -102,6 +102,7 @@ def test_store_arguments_are_checked(postgres):
     uri = postgres.uri("arguments")
     for args, text in (
             (["--store", uri, "--data-dir", "/nonexistent"], "name two stores"),
+            (["--store", uri, "--sync", "full"], "synchronous_commit"),
             (["--store", "mysql://x"], "postgresql:// URI")):
         p = subprocess.run([SERVER, "--listen", "127.0.0.1:0"] + args, capture_output=True,
                            text=True, timeout=60)
