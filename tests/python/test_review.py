@@ -552,3 +552,35 @@ def test_history_lists_annotations_and_old_revisions_read_them(team):
     assert stale_of(s) == [("bob", [3], "alice", r0 + 1)]
     with pytest.raises(skeletonlab.NotFound):
         alice.comments(revision=r0 + 5)
+
+
+def test_history_pages_of_any_size_list_the_same_entries(team):
+    """The merged listing of revisions and annotations, read in pages of 1, 2
+    and 3 entries, gives exactly the entries of one large page, in order."""
+    from skeletonlab._proto.v1 import history_pb2
+    alice, bob = team["alice"], team["bob"]
+    for i in range(3):
+        c = alice.comment("note %d" % i, node=3)
+        bob.review(nodes=[i])
+        alice.move(nodes=[i + 1], translation=(0, 0, 0.1))
+        bob.resolve_comment(c)
+    bob.review(nodes=[9])  # annotations after the last revision too
+    stub = alice._client._history
+
+    def listing(size):
+        out, token = [], ""
+        while True:
+            resp = alice._client._call(stub.ListRevisions, history_pb2.ListRevisionsRequest(
+                document=alice.id, page_size=size, page_token=token, include_annotations=True))
+            assert len(resp.revisions) <= size
+            out += [(r.revision, r.kind, r.op, r.comment, r.time_ms) for r in resp.revisions]
+            token = resp.next_page_token
+            if not token:
+                return out
+
+    everything = listing(1000)
+    # 4 revisions (creation and 3 moves) and 3 x 3 + 1 annotations.
+    assert len(everything) == 4 + 10
+    assert [e[1] for e in everything[:2]] == ["review", "comment"]
+    for size in (1, 2, 3):
+        assert listing(size) == everything, size
