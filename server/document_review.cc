@@ -132,14 +132,7 @@ StatusOr<v1::ReviewStatus> DocumentState::Review(const std::string& user,
   return out;
 }
 
-v1::ReviewStatus DocumentState::ReviewStatusNow() const {
-  std::shared_lock lock(state_mu_);
-  v1::ReviewStatus out;
-  out.set_document(id_);
-  out.set_revision(doc_.revision());
-  ToProto(reviews_.Summary(doc_.skeleton()), &out);
-  return out;
-}
+v1::ReviewStatus DocumentState::ReviewStatusNow() const { return ReviewStatusNow(false); }
 
 namespace {
 
@@ -160,6 +153,17 @@ void AddMarks(const DocumentReviews& reviews, const Skeleton& s, v1::ReviewStatu
 
 }  // namespace
 
+v1::ReviewStatus DocumentState::ReviewStatusNow(bool include_marks) const {
+  // One lock: the counts and the marks are of the same state.
+  std::shared_lock lock(state_mu_);
+  v1::ReviewStatus out;
+  out.set_document(id_);
+  out.set_revision(doc_.revision());
+  ToProto(reviews_.Summary(doc_.skeleton()), &out);
+  if (include_marks) AddMarks(reviews_, doc_.skeleton(), &out);
+  return out;
+}
+
 StatusOr<DocumentReviews> DocumentState::ReviewsAt(std::uint64_t revision) const {
   SKL_ASSIGN_OR_RETURN(auto rows,
                        shared_->store->AnnotationsAt(id_, AnnotationRow::Kind::kReview, revision));
@@ -171,14 +175,7 @@ StatusOr<DocumentReviews> DocumentState::ReviewsAt(std::uint64_t revision) const
 StatusOr<v1::ReviewStatus> DocumentState::ReviewStatusAt(std::optional<std::uint64_t> revision,
                                                          bool include_marks) const {
   SKL_ASSIGN_OR_RETURN(std::optional<std::uint64_t> past, PastRevision(revision));
-  if (!past) {
-    v1::ReviewStatus out = ReviewStatusNow();
-    if (include_marks) {
-      std::shared_lock lock(state_mu_);
-      AddMarks(reviews_, doc_.skeleton(), &out);
-    }
-    return out;
-  }
+  if (!past) return ReviewStatusNow(include_marks);
   SKL_ASSIGN_OR_RETURN(Skeleton s, SkeletonAt(*past));
   SKL_ASSIGN_OR_RETURN(DocumentReviews then, ReviewsAt(*past));
   v1::ReviewStatus out;

@@ -682,16 +682,12 @@ StatusOr<v1::UndoResponse> DocumentState::UndoRedo(const std::string& user, bool
 }
 
 StatusOr<Skeleton> DocumentState::SkeletonAt(std::optional<std::uint64_t> at) const {
-  std::uint64_t current;
-  {
+  SKL_ASSIGN_OR_RETURN(std::optional<std::uint64_t> past, PastRevision(at));
+  if (!past) {
     std::shared_lock lock(state_mu_);
-    current = doc_.revision();
-    if (!at || *at == current) return doc_.skeleton();
+    return doc_.skeleton();
   }
-  const std::uint64_t revision = *at;
-  if (revision > current)
-    return Status::NotFound("document " + id_ + " has no revision " + std::to_string(revision) +
-                            " (it is at " + std::to_string(current) + ")");
+  const std::uint64_t revision = *past;
   SKL_ASSIGN_OR_RETURN(auto snap, shared_->store->SnapshotAtOrBefore(id_, revision));
   SKL_ASSIGN_OR_RETURN(Skeleton s, ParseSnapshotSkeleton(snap.second));
   SKL_ASSIGN_OR_RETURN(auto revs, shared_->store->Revisions(id_, snap.first + 1, revision));

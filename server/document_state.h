@@ -177,6 +177,8 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   StatusOr<v1::ReviewStatus> Review(const std::string& user, const v1::ReviewRequest& r,
                                     bool clear);
   v1::ReviewStatus ReviewStatusNow() const;
+  // The same, with each user's fresh marks when `include_marks`.
+  v1::ReviewStatus ReviewStatusNow(bool include_marks) const;
   // The status as it was while `revision` was current (nullopt: now), against
   // that revision's skeleton; `include_marks` lists each user's fresh marks.
   // NOT_FOUND for a revision not reached.

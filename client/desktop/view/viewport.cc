@@ -295,18 +295,13 @@ void Viewport::RebuildHighlights() {
   renderer_.SetHighlights(std::move(groups));
 }
 
-void Viewport::SetReviewMode(bool on) {
-  if (on == review_mode_) return;
-  review_mode_ = on;
-  model_->review()->SetActive(review_visible());
-  review_dirty_ = true;
-  update();
-  emit reviewChanged();
-}
+void Viewport::SetReviewMode(bool on) { SetReviewFlag(&review_mode_, on); }
 
-void Viewport::SetShowReview(bool on) {
-  if (on == show_review_) return;
-  show_review_ = on;
+void Viewport::SetShowReview(bool on) { SetReviewFlag(&show_review_, on); }
+
+void Viewport::SetReviewFlag(bool* flag, bool on) {
+  if (on == *flag) return;
+  *flag = on;
   model_->review()->SetActive(review_visible());
   review_dirty_ = true;
   update();

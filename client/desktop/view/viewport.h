@@ -154,6 +154,8 @@ class Viewport : public QOpenGLWidget {
   QString gl_error_;
   QString gl_renderer_name_;
   bool highlights_dirty_ = true;
+  // Sets review mode or "show review marks" (either draws the marks).
+  void SetReviewFlag(bool* flag, bool on);
   bool review_mode_ = false, show_review_ = false;
   bool review_dirty_ = true;
   ReviewShown review_shown_;
