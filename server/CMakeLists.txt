@@ -34,6 +34,7 @@ add_library(skeletonlab_server_lib STATIC
   log.cc
   mesh_commands.cc
   registry.cc
+  forwarding.cc
   server.cc
   services/collaboration_service.cc
   services/common.cc

@@ -355,7 +355,9 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
     rec.snapshot_revision = prepared.base_revision;
     bytes_since_snapshot = rec.revision.delta.size();
   }
-  rec.write_row = rec.snapshot.has_value();
+  // A shared store's other instances list the document from its row: every
+  // commit writes it there.
+  rec.write_row = rec.snapshot.has_value() || shared_->store->shared();
   // Review marks of the nodes this changes go stale, in the same transaction.
   // (reviews_ changes only under command_mu_, which this holds.)
   std::map<std::string, UserMarks> staled = reviews_.Staled(edit, prepared.revision, user);
@@ -369,6 +371,13 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
   // The last moment a call may still be stopped: after this, it commits.
   if (stop) SKL_RETURN_IF_ERROR(stop());
   Status st = shared_->store->Commit(rec);
+  if (!st.ok() && st.reason() == "LEASE_LOST") {
+    Log(LogLevel::kWarning, "commit fenced: the lease passed to another instance",
+        {{"document", id_}});
+    return Status::Unavailable("document " + id_ +
+                               " moved to another server instance; nothing was committed")
+        .WithReason("LEASE_LOST");
+  }
   if (!st.ok()) {
     Log(LogLevel::kError, "commit not durable", {{"document", id_}, {"error", st.ToString()}});
     return Status::Unavailable("the edit could not be stored (" + st.message() +
@@ -625,7 +634,10 @@ Status DocumentState::KeepClipboard(const std::string& user, const ops::Clipboar
 }
 
 std::shared_ptr<const ops::Clipboard> DocumentState::ClipboardOf(const std::string& user) {
-  if (auto c = shared_->clipboards->Get(user)) return c;
+  // On a shared store the user may have copied through another instance
+  // since: the stored clipboard is the truth.
+  if (!shared_->store->shared())
+    if (auto c = shared_->clipboards->Get(user)) return c;
   // Not in memory since the server started: the stored one, if any.
   StatusOr<std::optional<std::string>> blob = shared_->store->GetClipboard(user);
   if (!blob.ok() || !blob->has_value()) return nullptr;
@@ -789,6 +801,11 @@ std::vector<std::pair<std::string, std::string>> DocumentState::Shares() const {
 
 void DocumentState::CloseWatchers() { hub_.CloseAll(); }
 
+void DocumentState::HandOver() {
+  handed_over_ = true;
+  hub_.CloseAll();
+}
+
 std::shared_ptr<const LiveMesh> DocumentState::mesh() const {
   std::shared_lock lock(state_mu_);
   return mesh_;
@@ -814,6 +831,17 @@ StatusOr<v1::GetDocumentResponse> DocumentState::Get(std::optional<std::uint64_t
   FillCounts(s, r.mutable_document());
   if (with_skeleton) ToProto(s, r.mutable_skeleton());
   return r;
+}
+
+Status DocumentState::FlushRowIfIdle(std::int64_t idle_ms) {
+  std::unique_lock seq(command_mu_, std::try_to_lock);
+  if (!seq.owns_lock()) return Status::Ok();
+  {
+    std::shared_lock lock(state_mu_);
+    if (!row_dirty_ || NowMs() - row_.update_time_ms < idle_ms) return Status::Ok();
+  }
+  seq.unlock();
+  return FlushRow();
 }
 
 Status DocumentState::FlushRow() {

@@ -141,9 +141,17 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   std::vector<std::pair<std::string, std::string>> Shares() const;
   // Ends every watch stream (the document was deleted).
   void CloseWatchers();
+  // The document's lease passed to another server instance (a shared store):
+  // this copy is out of date from now on. Its watch streams end with
+  // UNAVAILABLE (LEASE_LOST), so that they resume through the new holder.
+  void HandOver();
+  bool handed_over() const { return handed_over_.load(); }
   // Writes the stored row's revision, update time and node count when commits
   // left them behind (at shutdown, and to repair a listing after a crash).
   Status FlushRow();
+  // FlushRow when the last commit is at least `idle_ms` old and no command
+  // runs (never waits for one).
+  Status FlushRowIfIdle(std::int64_t idle_ms);
 
   // --- reads ---
   StatusOr<v1::GetDocumentResponse> Get(std::optional<std::uint64_t> revision, bool with_skeleton,
@@ -277,6 +285,7 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   const std::string id_;
 
   std::mutex command_mu_;  // the command sequence
+  std::atomic<bool> handed_over_{false};
   mutable std::shared_mutex state_mu_;
   // Guarded by state_mu_:
   Document doc_;

@@ -41,7 +41,15 @@ options:
                        ./skeletonlab-data)
   --store URI          a PostgreSQL store instead: a libpq connection URI, e.g.
                        'postgresql:///skeletonlab?host=/run/postgresql&user=postgres'
-                       (Unix-socket hosts included); not with --data-dir
+                       (Unix-socket hosts included); not with --data-dir.
+                       Several servers may share one database: each document
+                       is then served by one of them at a time, and the others
+                       forward its calls there (docs/instances.md)
+  --advertise HOST:PORT  with --store: where the other servers reach this one
+                       (default: the --listen address)
+  --lease-seconds S    with --store: how long a document stays with a server
+                       that stopped answering before another takes it over
+                       (default 5; 0.1 to 600)
   --sync MODE          normal (an acknowledged edit survives a crash of the
                        server) or full (it also survives power loss); default normal
   --log-level LEVEL    debug, info, warning or error (default info)
@@ -146,7 +154,7 @@ int main(int argc, char** argv) {
        std::strcmp(argv[1], "list-users") == 0))
     return UserCommand(argc, argv);
   ServerOptions o;
-  bool data_dir_given = false, sync_given = false;
+  bool data_dir_given = false, sync_given = false, advertise_given = false;
   std::size_t max_streams = static_cast<std::size_t>(o.max_streams_per_connection);
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
@@ -185,6 +193,24 @@ int main(int argc, char** argv) {
         return 2;
       }
       o.store_uri = v;
+    } else if ((a == "--advertise" || a.rfind("--advertise=", 0) == 0) &&
+               (v = value("--advertise"))) {
+      if (std::strlen(v) == 0 || std::strchr(v, ':') == nullptr) {
+        std::fprintf(stderr, "skeletonlab-server: --advertise takes HOST:PORT or unix:PATH\n");
+        return 2;
+      }
+      o.advertise = v;
+      advertise_given = true;
+    } else if ((a == "--lease-seconds" || a.rfind("--lease-seconds=", 0) == 0) &&
+               (v = value("--lease-seconds"))) {
+      char* end = nullptr;
+      double seconds = std::strtod(v, &end);
+      if (end == v || *end != '\0' || !(seconds >= 0.1 && seconds <= 600)) {
+        std::fprintf(stderr, "skeletonlab-server: --lease-seconds is a number from 0.1 to 600\n");
+        return 2;
+      }
+      o.lease = std::chrono::milliseconds(static_cast<std::int64_t>(seconds * 1000));
+      advertise_given = true;
     } else if ((a == "--auth-file" || a.rfind("--auth-file=", 0) == 0) &&
                (v = value("--auth-file"))) {
       o.auth_file = v;
@@ -246,6 +272,12 @@ int main(int argc, char** argv) {
   o.max_streams_per_connection = static_cast<int>(max_streams);
   if (data_dir_given && !o.store_uri.empty()) {
     std::fprintf(stderr, "skeletonlab-server: --store and --data-dir name two stores; give one\n");
+    return 2;
+  }
+  if (advertise_given && o.store_uri.empty()) {
+    std::fprintf(stderr,
+                 "skeletonlab-server: --advertise and --lease-seconds are for servers sharing a "
+                 "PostgreSQL --store\n");
     return 2;
   }
   if (sync_given && !o.store_uri.empty()) {

@@ -25,22 +25,175 @@ std::string Registry::NewId() {
   return id;
 }
 
-bool Registry::IsLoaded(const std::string& id) {
-  std::lock_guard lock(mu_);
-  return loaded_.count(id) > 0;
-}
+namespace {
 
-StatusOr<std::shared_ptr<DocumentState>> Registry::Get(const std::string& id,
-                                                       const std::string& user, Access access) {
+// Ids are short and plain (NewId); anything else names no document, and is
+// neither looked up nor quoted back.
+Status CheckId(const std::string& id) {
   if (id.empty())
     return Status::InvalidArgument("no document id given").WithReason("NO_DOCUMENT");
-  // Ids are short and plain (NewId); anything else names no document, and is
-  // neither looked up nor quoted back.
   if (id.size() > 64 || !std::all_of(id.begin(), id.end(), [](char c) {
         return (c >= 'a' && c <= 'z') || (c >= 'A' && c <= 'Z') || (c >= '0' && c <= '9') ||
                c == '-' || c == '_';
       }))
     return Status::NotFound("no such document").WithReason("UNKNOWN_DOCUMENT");
+  return Status::Ok();
+}
+
+}  // namespace
+
+bool Registry::IsLoaded(const std::string& id) {
+  std::lock_guard lock(mu_);
+  if (loaded_.count(id) == 0) return false;
+  if (!shares_store()) return true;
+  auto h = held_.find(id);
+  return h != held_.end() && std::chrono::steady_clock::now() < h->second.until;
+}
+
+std::chrono::milliseconds Registry::TrustedLease() const {
+  return std::chrono::milliseconds(shared_.store->lease_ms() * 7 / 10);
+}
+
+StatusOr<Placement> Registry::Place(const std::string& id, bool load) {
+  SKL_RETURN_IF_ERROR(CheckId(id));
+  if (shares_store()) {
+    const auto now = std::chrono::steady_clock::now();
+    bool known = false;
+    {
+      std::lock_guard lock(mu_);
+      auto h = held_.find(id);
+      if (h != held_.end() && now < h->second.until) {
+        known = true;
+      } else if (auto e = elsewhere_.find(id); e != elsewhere_.end() && now < e->second.until) {
+        return Placement{false, e->second.address};
+      }
+    }
+    if (!known) {
+      StatusOr<Lease> lease = shared_.store->AcquireLease(id);
+      if (!lease.ok()) {
+        if (lease.status().code() == StatusCode::kNotFound)
+          return Status::NotFound("no document " + id).WithReason("UNKNOWN_DOCUMENT");
+        return lease.status();
+      }
+      const auto trusted = std::min<std::chrono::milliseconds>(
+          TrustedLease(), std::chrono::milliseconds(std::max<std::int64_t>(lease->remaining_ms, 0)));
+      bool stale = false;
+      {
+        std::lock_guard lock(mu_);
+        auto h = held_.find(id);
+        // In memory, but someone else held it in between (or holds it now):
+        // what memory has is not the document any more.
+        stale = loaded_.count(id) > 0 &&
+                (!lease->mine || h == held_.end() || h->second.epoch != lease->epoch);
+        if (lease->mine) {
+          held_[id] = {lease->epoch, now + trusted};
+          elsewhere_.erase(id);
+        } else {
+          held_.erase(id);
+          elsewhere_[id] = {lease->address, now + trusted};
+        }
+      }
+      if (stale) HandOver(id, "another server instance held it meanwhile", lease->mine);
+      if (!lease->mine) return Placement{false, lease->address};
+    }
+  }
+  if (load) SKL_RETURN_IF_ERROR(Find(id).status());
+  return Placement{};
+}
+
+bool Registry::LeaseLost(const std::string& id) {
+  if (!shares_store() || shared_.store->Holds(id)) return false;
+  HandOver(id, "a write found its lease taken over", false);
+  return true;
+}
+
+void Registry::HandOver(const std::string& id, const char* why, bool keep_lease) {
+  std::shared_ptr<DocumentState> doc;
+  {
+    std::lock_guard lock(mu_);
+    auto it = loaded_.find(id);
+    if (it != loaded_.end()) {
+      doc = it->second;
+      loaded_.erase(it);
+      RebalanceHistoryLocked();
+    }
+    if (!keep_lease) held_.erase(id);
+  }
+  if (!doc) return;
+  doc->HandOver();
+  Log(LogLevel::kWarning, "document handed over", {{"document", id}, {"why", why}});
+}
+
+void Registry::RenewLeases() {
+  if (!shares_store()) return;
+  const auto start = std::chrono::steady_clock::now();
+  StatusOr<std::vector<std::string>> lost = shared_.store->RenewLeases();
+  if (!lost.ok()) {
+    // Not renewed: the leases stop being trusted when they run out, and
+    // calls then ask the store again.
+    Log(LogLevel::kWarning, "leases not renewed", {{"error", lost.status().ToString()}});
+    return;
+  }
+  for (const std::string& id : *lost)
+    HandOver(id, "its lease passed to another server instance", false);
+  {
+    std::lock_guard lock(mu_);
+    for (auto& [id, h] : held_) h.until = std::max(h.until, start + TrustedLease());
+  }
+  // Other instances list documents from their rows: the rows of documents
+  // held here follow (their counts once the document is idle a moment).
+  const std::int64_t idle_ms = std::max<std::int64_t>(shared_.store->lease_ms() / 5, 50);
+  for (const std::shared_ptr<DocumentState>& doc : Loaded()) {
+    Status st = doc->FlushRowIfIdle(idle_ms);
+    if (!st.ok())
+      Log(LogLevel::kWarning, "document row not written",
+          {{"document", doc->id()}, {"error", st.ToString()}});
+  }
+}
+
+void Registry::ReleaseLeases() {
+  if (!shares_store()) return;
+  std::vector<std::string> ids;
+  {
+    std::lock_guard lock(mu_);
+    for (const auto& [id, h] : held_) ids.push_back(id);
+    held_.clear();
+  }
+  for (const std::string& id : ids) {
+    Status st = shared_.store->ReleaseLease(id);
+    if (!st.ok())
+      Log(LogLevel::kWarning, "lease not released", {{"document", id}, {"error", st.ToString()}});
+  }
+}
+
+StatusOr<std::shared_ptr<DocumentState>> Registry::Get(const std::string& id,
+                                                       const std::string& user, Access access) {
+  SKL_ASSIGN_OR_RETURN(Placement where, Place(id));
+  if (!where.local)
+    return Status::Unavailable("document " + id + " is served by the server instance at " +
+                               where.address + "; try again")
+        .WithReason("HELD_ELSEWHERE");
+  SKL_ASSIGN_OR_RETURN(std::shared_ptr<DocumentState> doc, Find(id));
+  if (!enforce_access_) return doc;
+  std::string role = doc->RoleOf(user);
+  if (role.empty()) return Status::NotFound("no document " + id).WithReason("UNKNOWN_DOCUMENT");
+  bool ok = false;
+  switch (access) {
+    case Access::kRead:
+    case Access::kComment: ok = true; break;
+    case Access::kEdit: ok = role == "owner" || role == "editor"; break;
+    case Access::kOwn: ok = role == "owner"; break;
+  }
+  if (!ok)
+    return Status::PermissionDenied(
+               user + " is " + (role == "editor" ? "an editor" : "a " + role) + " of document " +
+               id + (access == Access::kOwn ? "; only its owner can share or delete it"
+                                            : " and cannot edit it"))
+        .WithReason("ROLE");
+  return doc;
+}
+
+StatusOr<std::shared_ptr<DocumentState>> Registry::Find(const std::string& id) {
   std::shared_ptr<DocumentState> doc;
   std::shared_ptr<std::mutex> loader;
   {
@@ -75,22 +228,6 @@ StatusOr<std::shared_ptr<DocumentState>> Registry::Get(const std::string& id,
       RebalanceHistoryLocked();
     }
   }
-  if (!enforce_access_) return doc;
-  std::string role = doc->RoleOf(user);
-  if (role.empty()) return Status::NotFound("no document " + id).WithReason("UNKNOWN_DOCUMENT");
-  bool ok = false;
-  switch (access) {
-    case Access::kRead:
-    case Access::kComment: ok = true; break;
-    case Access::kEdit: ok = role == "owner" || role == "editor"; break;
-    case Access::kOwn: ok = role == "owner"; break;
-  }
-  if (!ok)
-    return Status::PermissionDenied(
-               user + " is " + (role == "editor" ? "an editor" : "a " + role) + " of document " +
-               id + (access == Access::kOwn ? "; only its owner can share or delete it"
-                                            : " and cannot edit it"))
-        .WithReason("ROLE");
   return doc;
 }
 
@@ -104,6 +241,8 @@ StatusOr<std::shared_ptr<DocumentState>> Registry::Create(const std::string& nam
                                                        owner, std::move(skeleton), kind, mesh_id));
   std::lock_guard lock(mu_);
   loaded_[id] = doc;
+  // Its creator holds its lease from the start (epoch 1: Store::CreateDocument).
+  if (shares_store()) held_[id] = {1, std::chrono::steady_clock::now() + TrustedLease()};
   RebalanceHistoryLocked();
   return doc;
 }
@@ -130,6 +269,7 @@ Status Registry::Delete(const std::string& id, const std::string& user) {
   {
     std::lock_guard lock(mu_);
     loaded_.erase(id);
+    held_.erase(id);
     RebalanceHistoryLocked();  // the others share what it held
   }
   doc->CloseWatchers();
@@ -197,6 +337,9 @@ StatusOr<std::vector<v1::Document>> Registry::List(const std::string& user) {
 }
 
 Status Registry::RepairListings() {
+  // A shared store's rows are written by every commit; their counts by the
+  // holder (RenewLeases), never by an instance that does not hold them.
+  if (shares_store()) return Status::Ok();
   SKL_ASSIGN_OR_RETURN(std::vector<std::string> behind,
                        shared_.store->DocumentsBehindTheirRevisions());
   for (const std::string& id : behind) {

@@ -5,6 +5,7 @@
 // document work happens under it.
 #pragma once
 
+#include <chrono>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -16,6 +17,14 @@
 namespace skeletonlab::server {
 
 enum class Access { kRead, kComment, kEdit, kOwn };
+
+// Where a document's calls are served: here, or by the server instance at
+// `address` that holds its lease (a store shared by several instances,
+// docs/instances.md).
+struct Placement {
+  bool local = true;
+  std::string address;
+};
 
 class Registry {
  public:
@@ -30,8 +39,29 @@ class Registry {
   // not do this.
   StatusOr<std::shared_ptr<DocumentState>> Get(const std::string& id, const std::string& user,
                                                Access access);
-  // Whether the document is in memory (Get then costs no store read).
+  // Whether the document is in memory and, on a shared store, its lease is
+  // held and known valid (Get then costs no store read).
   bool IsLoaded(const std::string& id);
+
+  // Whether the store is shared with other server instances (documents are
+  // leased; their calls may have to be forwarded).
+  bool shares_store() const { return shared_.store->shared(); }
+  // Where the document's calls go: here (its lease taken or renewed; loaded
+  // too when `load`), or the holder's address. NOT_FOUND (UNKNOWN_DOCUMENT)
+  // when it does not exist. No access check: the instance that serves the
+  // call checks it.
+  StatusOr<Placement> Place(const std::string& id, bool load = false);
+  // After a call on the document failed: whether its lease was lost meanwhile
+  // (a write was fenced). The document is then handed over (see Renew).
+  bool LeaseLost(const std::string& id);
+  // Renews the leases of the documents held here (shared stores; called
+  // periodically), hands over the ones lost: out of memory, their watchers
+  // ended with UNAVAILABLE (LEASE_LOST) so that they resume through the new
+  // holder. Writes the listing rows of documents idle since the last renewal.
+  void RenewLeases();
+  // Gives every lease up (at shutdown, after FlushRows): other instances take
+  // the documents over at once.
+  void ReleaseLeases();
   // Creates a document owned by `owner` with a fresh id.
   StatusOr<std::shared_ptr<DocumentState>> Create(const std::string& name,
                                                   const std::string& owner, Skeleton skeleton,
@@ -63,6 +93,15 @@ class Registry {
 
  private:
   std::string NewId();
+  // Drops a document whose lease passed to another instance (see RenewLeases).
+  // `keep_lease`: it is held here again, with a new epoch (reloaded on next use).
+  void HandOver(const std::string& id, const char* why, bool keep_lease);
+  // The document in memory, loaded from the store when needed (no lease or
+  // access check).
+  StatusOr<std::shared_ptr<DocumentState>> Find(const std::string& id);
+  // How long a renewed lease is trusted here without asking the store again:
+  // less than its length, for the time a renewal takes and clocks that drift.
+  std::chrono::milliseconds TrustedLease() const;
   // After a document joined the loaded ones: every loaded document's share of
   // the server's history budget. REQUIRES: mu_ held.
   void RebalanceHistoryLocked();
@@ -72,6 +111,18 @@ class Registry {
   std::mutex mu_;
   std::map<std::string, std::shared_ptr<DocumentState>> loaded_;
   std::map<std::string, std::shared_ptr<std::mutex>> loading_;  // one loader per id
+  // Shared stores: the leases held here (epoch, trusted until) and the
+  // holders of documents held elsewhere, as last read (address, until).
+  struct Held {
+    std::uint64_t epoch = 0;
+    std::chrono::steady_clock::time_point until;
+  };
+  struct Elsewhere {
+    std::string address;
+    std::chrono::steady_clock::time_point until;
+  };
+  std::map<std::string, Held> held_;
+  std::map<std::string, Elsewhere> elsewhere_;
   std::mutex mesh_mu_;
   std::map<std::string, std::shared_ptr<const LiveMesh>> meshes_;
 };

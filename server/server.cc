@@ -67,6 +67,31 @@ Status CheckKeyPair(const std::string& cert_pem, const std::string& key_pem) {
   return st;
 }
 
+// Where other instances reach this one: --advertise, or the listening
+// address with the bound port when it asked for any (port 0).
+std::string AdvertisedAddress(const ServerOptions& o, int bound_port) {
+  if (!o.advertise.empty()) return o.advertise;
+  if (o.listen.rfind("unix:", 0) == 0 || bound_port == 0) return o.listen;
+  std::size_t colon = o.listen.rfind(':');
+  if (colon == std::string::npos) return o.listen;
+  std::string host = o.listen.substr(0, colon);
+  if (host == "0.0.0.0" || host == "[::]" || host.empty()) host = "localhost";
+  return host + ":" + std::to_string(bound_port);
+}
+
+// How this instance calls the others: TLS when it serves TLS, trusting the
+// certificates its own --tls-cert chain vouches for (the instances of one
+// deployment share a certificate or its CA) and presenting its certificate
+// as a client certificate (for --tls-client-ca).
+StatusOr<std::shared_ptr<grpc::ChannelCredentials>> PeerCredentials(const ServerOptions& o) {
+  if (o.tls_cert.empty()) return grpc::InsecureChannelCredentials();
+  grpc::SslCredentialsOptions ssl;
+  SKL_ASSIGN_OR_RETURN(ssl.pem_root_certs, ReadPemFile(o.tls_cert, "certificate"));
+  SKL_ASSIGN_OR_RETURN(ssl.pem_private_key, ReadPemFile(o.tls_key, "key"));
+  ssl.pem_cert_chain = ssl.pem_root_certs;
+  return grpc::SslCredentials(ssl);
+}
+
 // The listening credentials: TLS when a certificate is given.
 StatusOr<std::shared_ptr<grpc::ServerCredentials>> Credentials(const ServerOptions& o) {
   if (o.tls_cert.empty() != o.tls_key.empty())
@@ -116,7 +141,14 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   if (o.store_uri.empty()) {
     SKL_ASSIGN_OR_RETURN(s->store_, OpenSqliteStore(o.data_dir, o.sync));
   } else {
-    SKL_ASSIGN_OR_RETURN(s->store_, OpenPostgresStore(o.store_uri));
+    PostgresOptions pg;
+    pg.address = AdvertisedAddress(o, 0);
+    pg.lease_ms = std::max<std::int64_t>(o.lease.count(), 100);
+    SKL_ASSIGN_OR_RETURN(s->store_, OpenPostgresStore(o.store_uri, pg));
+  }
+  if (s->store_->shared()) {
+    SKL_ASSIGN_OR_RETURN(std::shared_ptr<grpc::ChannelCredentials> peers, PeerCredentials(o));
+    s->forwarder_ = std::make_unique<Forwarder>(std::move(peers));
   }
   s->pool_ = std::make_unique<WorkPool>(o.max_work_threads);
   ServerShared shared;
@@ -137,6 +169,7 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   s->env_.limits = o.limits;
   s->env_.shutting_down = &s->shutting_down_;
   s->env_.pool = s->pool_.get();
+  s->env_.forwarder = s->forwarder_.get();
   s->services_.push_back(MakeDocumentService(&s->env_));
   s->services_.push_back(MakeEditService(&s->env_));
   s->services_.push_back(MakeHistoryService(&s->env_));
@@ -162,6 +195,11 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   builder.experimental().SetInterceptorCreators(std::move(interceptors));
   s->server_ = builder.BuildAndStart();
   if (!s->server_) return Status::Unavailable("cannot listen on " + o.listen);
+  if (s->forwarder_) {
+    // The address the others reach this instance at, now that the port is bound.
+    s->store_->SetAdvertisedAddress(AdvertisedAddress(o, s->port_));
+    s->forwarder_->SetSelf(s->InProcessChannel());
+  }
   s->server_->GetHealthCheckService()->SetServingStatus(true);
   int interval = o.heartbeat_seconds > 0 ? o.heartbeat_seconds : 5;
   SkeletonLabServer* raw = s.get();
@@ -175,6 +213,19 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
       lock.lock();
     }
   });
+  if (s->store_->shared()) {
+    const auto period = std::max(o.lease / 5, std::chrono::milliseconds(20));
+    s->leases_ = std::thread([raw, period] {
+      std::unique_lock lock(raw->stop_mu_);
+      while (!raw->stopped_) {
+        raw->stop_cv_.wait_for(lock, period);
+        if (raw->stopped_) break;
+        lock.unlock();
+        raw->registry_->RenewLeases();
+        lock.lock();
+      }
+    });
+  }
   if (auth) {
     // Calls re-read a changed auth file as they come; this thread does it
     // when none come, so that a revocation still ends the streams it should.
@@ -194,6 +245,7 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
       {{"address", o.listen},
        {"port", std::to_string(s->port_)},
        {"store", o.store_uri.empty() ? "sqlite:" + o.data_dir : StoreUriForLog(o.store_uri)},
+       {"advertise", s->forwarder_ ? AdvertisedAddress(o, s->port_) : std::string("-")},
        {"auth", o.auth_file.empty() ? "none (single user)" : o.auth_file},
        {"tls", o.tls_cert.empty()        ? "off"
                : o.tls_client_ca.empty() ? "on"
@@ -228,6 +280,9 @@ void SkeletonLabServer::Shutdown(int grace_seconds) {
     stopped_ = true;
   }
   stop_cv_.notify_all();
+  if (leases_.joinable()) leases_.join();
+  // Other instances take this one's documents over at once.
+  registry_->ReleaseLeases();
   if (heartbeat_.joinable()) heartbeat_.join();
   if (auth_reload_.joinable()) auth_reload_.join();
   Log(LogLevel::kInfo, "stopped");

@@ -12,6 +12,7 @@
 #include <thread>
 
 #include "call_context.h"
+#include "forwarding.h"
 #include "log.h"
 #include "registry.h"
 #include "services/services.h"
@@ -27,6 +28,13 @@ struct ServerOptions {
   // A PostgreSQL store instead of the embedded one under data_dir: a libpq
   // connection URI (postgresql://...). Empty: SQLite under data_dir.
   std::string store_uri;
+  // With a PostgreSQL store, several instances may serve the same documents
+  // (docs/instances.md): the address the others forward this instance's
+  // documents' calls to. Empty: `listen` (with the bound port when it is 0).
+  std::string advertise;
+  // How long a document's lease lasts without renewal: after the holder
+  // dies, another instance takes the document over within about this long.
+  std::chrono::milliseconds lease = std::chrono::seconds(5);
   SyncMode sync = SyncMode::kNormal;
   // Allow a non-loopback address without authentication.
   bool insecure = false;
@@ -91,6 +99,7 @@ class SkeletonLabServer {
   SkeletonLabServer() = default;
 
   std::unique_ptr<Store> store_;
+  std::unique_ptr<Forwarder> forwarder_;  // shared stores only
   ClipboardStore<ops::Clipboard> clipboards_;
   std::unique_ptr<Registry> registry_;
   std::unique_ptr<Identity> identity_;
@@ -104,6 +113,7 @@ class SkeletonLabServer {
   int port_ = 0;
   std::thread heartbeat_;
   std::thread auth_reload_;  // with an auth file: AuthIdentity::Reload every auth_recheck
+  std::thread leases_;       // shared stores: Registry::RenewLeases, five times a lease
   std::mutex stop_mu_;
   std::condition_variable stop_cv_;
   bool stopped_ = false;

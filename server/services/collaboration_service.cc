@@ -23,7 +23,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
   ServerUnaryReactor* UndoSelection(CallbackServerContext* ctx,
                                     const v1::SelectionHistoryRequest* req,
@@ -48,7 +48,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       if (!doc.ok()) return ToGrpc(doc.status());
       *resp = (*doc)->Presence();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   ServerUnaryReactor* AddComment(CallbackServerContext* ctx, const v1::AddCommentRequest* req,
@@ -63,7 +63,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
   ServerUnaryReactor* EditComment(CallbackServerContext* ctx, const v1::EditCommentRequest* req,
                                   v1::Comment* resp) override {
@@ -77,7 +77,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
   ServerUnaryReactor* ResolveComment(CallbackServerContext* ctx,
                                      const v1::ResolveCommentRequest* req,
@@ -90,17 +90,17 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
   ServerUnaryReactor* DeleteComment(CallbackServerContext* ctx,
                                     const v1::DeleteCommentRequest* req,
-                                    v1::DeleteCommentResponse*) override {
+                                    v1::DeleteCommentResponse* resp) override {
     return RunOnDocument(ctx, *env_, "DeleteComment", req->document(), Access::kComment, true,
       [=, this](const std::string& user, const std::shared_ptr<DocumentState>& doc,
                  const LongCall& call) -> grpc::Status {
       (void)call;
       return ToGrpc(doc->DeleteComment(user, req->comment()));
-    });
+    }, {req, resp});
   }
   ServerUnaryReactor* ListComments(CallbackServerContext* ctx, const v1::ListCommentsRequest* req,
                                    v1::ListCommentsResponse* resp) override {
@@ -114,7 +114,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       for (v1::Comment& c : *comments)
         if (req->author().empty() || c.author() == req->author()) *resp->add_comments() = std::move(c);
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   // Review marks: anyone who may comment may review (a viewer too).
@@ -139,7 +139,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       if (!status.ok()) return ToGrpc(status.status());
       *resp = std::move(status).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
   ServerUnaryReactor* NextUnreviewed(CallbackServerContext* ctx,
                                      const v1::NextUnreviewedRequest* req,
@@ -150,7 +150,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       if (!doc.ok()) return ToGrpc(doc.status());
       *resp = (*doc)->NextUnreviewed(user, req->team());
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
  private:
@@ -164,7 +164,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   ServerUnaryReactor* History(CallbackServerContext* ctx, const v1::SelectionHistoryRequest* req,
@@ -177,7 +177,7 @@ class CollaborationServiceImpl final : public v1::CollaborationService::Callback
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   ServiceEnv* env_;

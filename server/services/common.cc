@@ -30,6 +30,53 @@ grpc::Status Admit(grpc::CallbackServerContext* ctx, const ServiceEnv& env, std:
   return grpc::Status::OK;
 }
 
+// A shared store: sends the call on to the instance that holds `document`
+// when that is another one, and finishes `reactor` with its answer. False when
+// the call is served here: no shared store, no document or nothing to forward
+// with, a caller who is not admitted (refused here), the document held here
+// or taken here now, a store error (the body meets it too), or a call
+// forwarded too often already.
+bool SendOn(grpc::CallbackServerContext* ctx, const ServiceEnv& env, const char* method,
+            const std::string& document, const Forwardable& forward,
+            grpc::ServerUnaryReactor* reactor) {
+  if (env.forwarder == nullptr || document.empty() || forward.request == nullptr ||
+      Hops(*ctx) >= kMaxHops)
+    return false;
+  StatusOr<std::string> user = env.identity->UserOf(*ctx);
+  if (!user.ok()) return false;
+  StatusOr<Placement> where = env.registry->Place(document);
+  if (!where.ok() || where->local) return false;
+  auto start = std::chrono::steady_clock::now();
+  std::string address = where->address;
+  env.forwarder->Unary(*ctx, address, MethodPath(method), *forward.request, forward.response,
+                       [reactor, method, document, address, start, u = *user](grpc::Status st) {
+                         Log(LogLevel::kInfo, "forwarded",
+                             {{"method", method},
+                              {"user", u},
+                              {"document", document},
+                              {"to", address},
+                              {"code", std::string(StatusCodeName(
+                                           static_cast<StatusCode>(st.error_code())))},
+                              {"ms", std::to_string(std::chrono::duration<double, std::milli>(
+                                                        std::chrono::steady_clock::now() - start)
+                                                        .count())}});
+                         reactor->Finish(st);
+                       });
+  return true;
+}
+
+// After a call failed: when its document's lease was lost meanwhile (a write
+// was fenced), the call is sent on to the new holder.
+bool SendOnAfterLostLease(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
+                          const char* method, const std::string& document,
+                          const Forwardable& forward, grpc::ServerUnaryReactor* reactor,
+                          const grpc::Status& st) {
+  if (st.ok() || env.forwarder == nullptr || document.empty() ||
+      !env.registry->LeaseLost(document))
+    return false;
+  return SendOn(ctx, env, method, document, forward, reactor);
+}
+
 }  // namespace
 
 std::function<Status()> CallCheck(const std::atomic<bool>* client_gone,
@@ -60,17 +107,22 @@ std::function<Status()> CallCheck(const std::atomic<bool>* client_gone,
 
 grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
                                    const char* method, const std::string& document,
-                                   std::function<grpc::Status(const std::string& user)> body) {
+                                   std::function<grpc::Status(const std::string& user)> body,
+                                   Forwardable forward) {
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   // The body runs on the pool: a read may convert a large document or read
   // the store, and gRPC's threads must stay free for everyone else.
-  env.pool->Post([ctx, &env, method, document, body = std::move(body), reactor] {
+  env.pool->Post([ctx, &env, method, document, body = std::move(body), reactor, forward] {
+    if (!env.registry->IsLoaded(document) &&
+        SendOn(ctx, env, method, document, forward, reactor))
+      return;
     std::string user;
     grpc::Status st = Guarded(method, user, document, [&]() -> grpc::Status {
       grpc::Status admitted = Admit(ctx, env, &user);
       if (!admitted.ok()) return admitted;
       return body(user);
     });
+    if (SendOnAfterLostLease(ctx, env, method, document, forward, reactor, st)) return;
     reactor->Finish(st);
   });
   return reactor;
@@ -78,7 +130,8 @@ grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const Servi
 
 grpc::ServerUnaryReactor* RunOnDocument(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
                                         const char* method, const std::string& document,
-                                        Access access, bool quick, DocumentBody body) {
+                                        Access access, bool quick, DocumentBody body,
+                                        Forwardable forward) {
   grpc::ServerUnaryReactor* reactor = ctx->DefaultReactor();
   struct Call {
     grpc::CallbackServerContext* ctx;
@@ -87,6 +140,7 @@ grpc::ServerUnaryReactor* RunOnDocument(grpc::CallbackServerContext* ctx, const 
     std::string document;
     Access access;
     DocumentBody body;
+    Forwardable forward;
     grpc::ServerUnaryReactor* reactor;
     std::string user;
     std::chrono::steady_clock::time_point start = std::chrono::steady_clock::now();
@@ -117,6 +171,7 @@ grpc::ServerUnaryReactor* RunOnDocument(grpc::CallbackServerContext* ctx, const 
         };
         return body(user, doc, call);
       });
+      if (SendOnAfterLostLease(ctx, *env, method, document, forward, reactor, st)) return;
       reactor->Finish(st);
     }
   };
@@ -127,6 +182,7 @@ grpc::ServerUnaryReactor* RunOnDocument(grpc::CallbackServerContext* ctx, const 
   call->document = document;
   call->access = access;
   call->body = std::move(body);
+  call->forward = forward;
   call->reactor = reactor;
 
   grpc::Status admitted = Admit(ctx, env, &call->user);
@@ -151,6 +207,9 @@ grpc::ServerUnaryReactor* RunOnDocument(grpc::CallbackServerContext* ctx, const 
   }
   // Loading reads the store: on the pool, then the document's sequence.
   env.pool->Post([call, queue] {
+    if (SendOn(call->ctx, *call->env, call->method, call->document, call->forward,
+               call->reactor))
+      return;
     StatusOr<std::shared_ptr<DocumentState>> doc =
         call->env->registry->Get(call->document, call->user, call->access);
     if (!doc.ok()) {

@@ -5,6 +5,7 @@
 #include "convert/formats.h"
 #include "convert/text.h"
 #include "services/file_upload.h"
+#include "services/forwarded_stream.h"
 #include "services/services.h"
 
 namespace skeletonlab::server {
@@ -43,7 +44,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   ServerUnaryReactor* ListDocuments(CallbackServerContext* ctx,
@@ -83,15 +84,15 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
           if (!st.ok()) return ToGrpc(st);
           *resp = doc->Describe(user);
           return grpc::Status::OK;
-        });
+        }, {req, resp});
   }
 
   ServerUnaryReactor* DeleteDocument(CallbackServerContext* ctx,
                                      const v1::DeleteDocumentRequest* req,
-                                     v1::DeleteDocumentResponse*) override {
+                                     v1::DeleteDocumentResponse* resp) override {
     return RunUnary(ctx, *env_, "DeleteDocument", req->id(), [=, this](const std::string& user) {
       return ToGrpc(env_->registry->Delete(req->id(), user));
-    });
+    }, {req, resp});
   }
 
   ServerUnaryReactor* ShareDocument(CallbackServerContext* ctx, const v1::ShareDocumentRequest* req,
@@ -122,7 +123,7 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
         share->set_role(r);
       }
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   grpc::ServerReadReactor<v1::ImportDocumentRequest>* ImportDocument(
@@ -163,11 +164,16 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
 
   grpc::ServerWriteReactor<v1::ExportDocumentResponse>* ExportDocument(
       CallbackServerContext* ctx, const v1::ExportDocumentRequest* req) override {
+    if (auto* f = ForwardedStream<v1::ExportDocumentResponse>::IfNotHeld(
+            ctx, env_, "ExportDocument", req->id(), *req))
+      return f;
     return new ExportReactor(ctx, env_, req);
   }
 
   grpc::ServerWriteReactor<v1::WatchEvent>* Watch(CallbackServerContext* ctx,
                                                   const v1::WatchRequest* req) override {
+    if (auto* f = ForwardedStream<v1::WatchEvent>::IfNotHeld(ctx, env_, "Watch", req->id(), *req))
+      return f;
     return new WatchReactor(ctx, env_, req);
   }
 
@@ -390,6 +396,15 @@ class DocumentServiceImpl final : public v1::DocumentService::CallbackService {
       }
       if (credentials_->revoked()) {
         Stop(ToGrpc(CredentialsRevoked()));
+        return;
+      }
+      if (watcher_->closed() && doc_->handed_over()) {
+        // Another server instance serves the document now: reconnecting
+        // resumes the feed through it.
+        Stop(ToGrpc(Status::Unavailable("document " + doc_id_ +
+                                        " moved to another server instance; watch it again "
+                                        "to resume")
+                        .WithReason("LEASE_LOST")));
         return;
       }
       if (watcher_->closed()) {

@@ -3,6 +3,7 @@
 #include "commands.h"
 #include "convert/convert.h"
 #include "mesh_commands.h"
+#include "services/forwarded_stream.h"
 #include "services/services.h"
 #include "services/streaming_job.h"
 
@@ -51,11 +52,14 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   grpc::ServerWriteReactor<v1::ApplyCommandsEvent>* ApplyCommandsWithProgress(
       CallbackServerContext* ctx, const v1::ApplyCommandsRequest* req) override {
+    if (auto* f = ForwardedStream<v1::ApplyCommandsEvent>::IfNotHeld(
+            ctx, env_, "ApplyCommandsWithProgress", req->document(), *req))
+      return f;
     StatusOr<std::string> u = env_->identity->UserOf(*ctx);
     std::string user = u.ok() ? *u : std::string();
     v1::ApplyCommandsRequest request = *req;
@@ -115,7 +119,7 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
       *resp = std::move(r).value();
       resp->set_revision(req->has_revision() ? req->revision() : (*doc)->revision());
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   grpc::ServerWriteReactor<v1::ExtractSkeletonEvent>* ExtractSkeleton(
@@ -179,7 +183,7 @@ class EditServiceImpl final : public v1::EditService::CallbackService {
                       if (!r.ok()) return StatusWithConflicts(r.status(), conflicts);
                       *resp = std::move(r).value();
                       return grpc::Status::OK;
-                    });
+                    }, {req, resp});
   }
 
   ServiceEnv* env_;

@@ -22,7 +22,7 @@ class HistoryServiceImpl final : public v1::HistoryService::CallbackService {
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   ServerUnaryReactor* RestoreRevision(CallbackServerContext* ctx,
@@ -35,7 +35,7 @@ class HistoryServiceImpl final : public v1::HistoryService::CallbackService {
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
  private:

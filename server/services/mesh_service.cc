@@ -52,7 +52,7 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
       if (!mesh.ok()) return ToGrpc(mesh.status());
       *resp = (*mesh)->info;
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   ServerUnaryReactor* AttachMesh(CallbackServerContext* ctx, const v1::AttachMeshRequest* req,
@@ -72,7 +72,7 @@ class MeshServiceImpl final : public v1::MeshService::CallbackService {
       if (!r.ok()) return ToGrpc(r.status());
       *resp = std::move(r).value();
       return grpc::Status::OK;
-    });
+    }, {req, resp});
   }
 
   grpc::ServerWriteReactor<v1::MeshChunk>* DownloadMesh(CallbackServerContext* ctx,

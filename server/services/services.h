@@ -11,6 +11,7 @@
 #include <optional>
 
 #include "call_context.h"
+#include "forwarding.h"
 #include "registry.h"
 #include "work_pool.h"
 #include "skeletonlab/v1/collaboration.grpc.pb.h"
@@ -38,6 +39,17 @@ struct ServiceEnv {
   Limits limits;
   std::atomic<bool>* shutting_down = nullptr;
   WorkPool* pool = nullptr;  // where handlers' work runs (work_pool.h)
+  // A store shared with other instances: sends calls on to the instance that
+  // holds their document (forwarding.h). Null otherwise.
+  Forwarder* forwarder = nullptr;
+};
+
+// A unary call's request and response, for sending the call on to the
+// instance that holds its document (a shared store): both null for calls that
+// are always served here.
+struct Forwardable {
+  const google::protobuf::Message* request = nullptr;
+  google::protobuf::Message* response = nullptr;
 };
 
 std::unique_ptr<grpc::Service> MakeDocumentService(ServiceEnv* env);
@@ -63,9 +75,13 @@ Status CheckStreamedFileSize(const char* what, std::size_t header_bytes, std::si
 // the caller (UNAUTHENTICATED / INVALID_ARGUMENT when that fails), runs
 // body(user) inside Guarded and finishes the reactor. The body runs after the
 // handler returned: it captures the request and response pointers by value.
+// On a shared store, a call for a document held by another instance is sent
+// on to it (`forward`) instead; one whose body found the lease lost meanwhile
+// is sent on to the new holder.
 grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
                                    const char* method, const std::string& document,
-                                   std::function<grpc::Status(const std::string& user)> body);
+                                   std::function<grpc::Status(const std::string& user)> body,
+                                   Forwardable forward = {});
 
 // The body of a call that changes a document: the caller, the document (access
 // already checked) and the call's interruption check.
@@ -77,10 +93,11 @@ using DocumentBody = std::function<grpc::Status(
 // thread. A `quick` call on an idle sequence runs at once on the calling
 // thread (no hand-off). A call that lost its client, its deadline or the
 // server while it was queued does nothing. Loading the document, when needed,
-// happens on the pool.
+// happens on the pool. Forwarded like RunUnary.
 grpc::ServerUnaryReactor* RunOnDocument(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
                                         const char* method, const std::string& document,
-                                        Access access, bool quick, DocumentBody body);
+                                        Access access, bool quick, DocumentBody body,
+                                        Forwardable forward = {});
 
 // The interruption check of a call (LongCall::check) running on the calling
 // thread: CANCELLED once *client_gone (may be null), UNAVAILABLE once the

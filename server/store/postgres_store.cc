@@ -1,8 +1,10 @@
 // The PostgreSQL store (libpq): the same tables and blobs as the SQLite store,
 // one connection guarded by a mutex, statements prepared once, every value
 // sent and read in binary. Commits go through group commit
-// (store/group_commit.h). A session-level advisory lock keeps a second server
-// off the same database until documents are leased one by one.
+// (store/group_commit.h). Several servers may share the database: each
+// document is leased to one of them at a time (table leases), and every write
+// of a document's rows checks, in its own transaction, that the writer still
+// holds the lease it took (fencing; docs/instances.md).
 #include <arpa/inet.h>
 #include <libpq-fe.h>
 
@@ -11,6 +13,8 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <random>
+#include <set>
 
 #include "log.h"
 #include "store/group_commit.h"
@@ -23,7 +27,8 @@ namespace {
 //   1  the first: documents, revisions, snapshots, stacks, selections,
 //      comments, shares, requests, clipboards, meshes, mesh users, reviews and
 //      the annotation journal, as in SQLite schema 5
-constexpr int kSchemaVersion = 1;
+//   2  leases: which server instance holds which document
+constexpr int kSchemaVersion = 2;
 
 // Text compares byte by byte (COLLATE "C"), as in SQLite, whatever the
 // database's collation: listings keep one order on both stores.
@@ -70,17 +75,41 @@ CREATE TABLE IF NOT EXISTS annotations(
   time BIGINT NOT NULL, usr TEXT COLLATE "C" NOT NULL, kind BIGINT NOT NULL, key TEXT COLLATE "C" NOT NULL,
   op TEXT COLLATE "C" NOT NULL, summary TEXT COLLATE "C" NOT NULL, nodes BIGINT NOT NULL, state BYTEA NOT NULL);
 CREATE INDEX IF NOT EXISTS annotations_by_revision ON annotations(doc, revision, seq);
+CREATE TABLE IF NOT EXISTS leases(
+  doc TEXT COLLATE "C" PRIMARY KEY, holder TEXT COLLATE "C" NOT NULL, address TEXT COLLATE "C" NOT NULL,
+  epoch BIGINT NOT NULL, expires BIGINT NOT NULL);
 )sql";
 
-// The upgrades from version `to` - 1 to `to` (none yet past the first).
+// The upgrades from version `to` - 1 to `to`. (2 adds a table, which kSchema
+// creates when absent.)
 struct Migration {
   int to;
   const char* sql;
 };
-const Migration kMigrations[] = {{1, ""}};
+const Migration kMigrations[] = {{1, ""}, {2, ""}};
 
-// Every server of this project takes this advisory lock on its database.
-constexpr std::int64_t kServerLock = 0x736b6c6162;  // "sklab"
+// The database's clock in milliseconds: lease expiries are read and written
+// by one clock, whatever the instances' clocks say.
+// The lock servers take while they read or write the schema (transaction
+// level: released when the transaction ends).
+constexpr std::int64_t kSchemaLock = 0x736b6c6162;  // "sklab"
+
+#define SKL_NOW_MS "(extract(epoch from clock_timestamp()) * 1000)::bigint"
+
+std::string RandomInstanceId() {
+  static const char kHex[] = "0123456789abcdef";
+  std::random_device rd;
+  std::mt19937_64 rng((static_cast<std::uint64_t>(rd()) << 32) ^ rd());
+  std::string id;
+  for (int i = 0; i < 16; ++i) id.push_back(kHex[rng() % 16]);
+  return id;
+}
+
+Status LeaseLost(const std::string& doc) {
+  return Status::Unavailable("this server instance no longer holds document " + doc +
+                                    "; another one took it over")
+      .WithReason("LEASE_LOST");
+}
 
 #define SKL_DOCUMENT_COLUMNS                                                           \
   "id,name,owner,create_time,update_time,revision,mesh,nodes,links,components,loops," \
@@ -130,36 +159,37 @@ bool IsNull(const PGresult* r, int row, int col) { return PQgetisnull(r, row, co
 
 class PostgresStore final : public Store {
  public:
-  explicit PostgresStore(PGconn* conn) : conn_(conn) {}
+  PostgresStore(PGconn* conn, PostgresOptions options)
+      : conn_(conn), options_(std::move(options)) {
+    if (options_.instance.empty()) options_.instance = RandomInstanceId();
+    options_.lease_ms = std::max<std::int64_t>(options_.lease_ms, 100);
+  }
   ~PostgresStore() override { PQfinish(conn_); }
 
-  // The advisory lock, the schema: created in an empty database, upgraded in
-  // place from an older version, a newer one refused before anything changes.
+  // The schema: created in an empty database, upgraded in place from an older
+  // version, a newer one refused before anything changes.
   Status Init() {
-    SKL_ASSIGN_OR_RETURN(ResultPtr lock, Query("SELECT pg_try_advisory_lock($1)",
-                                                {Param::Int(kServerLock)}));
-    if (PQntuples(lock.get()) != 1 || PQgetvalue(lock.get(), 0, 0)[0] == 0)
-      return Status::FailedPrecondition(
-          "another SkeletonLab server holds this database (one server per database until "
-          "documents are leased)");
     SKL_RETURN_IF_ERROR(Exec("SET client_min_messages = warning"));
-    int version = 0;
-    SKL_ASSIGN_OR_RETURN(ResultPtr has, Query("SELECT to_regclass('meta') IS NOT NULL", {}));
-    if (PQgetvalue(has.get(), 0, 0)[0] != 0) {
-      SKL_ASSIGN_OR_RETURN(ResultPtr v,
-                           Query("SELECT value FROM meta WHERE key='schema_version'", {}));
-      if (PQntuples(v.get()) == 1) {
-        version = std::atoi(Bytes(v.get(), 0, 0).c_str());
-        if (version < 1) return Status(StatusCode::kDataLoss, "the store has a bad schema version");
+    // Servers starting together on one database: one at a time reads and
+    // writes the schema (a lock held until this transaction ends).
+    return InTransaction([&]() -> Status {
+      SKL_RETURN_IF_ERROR(Run("SELECT pg_advisory_xact_lock($1)", {Param::Int(kSchemaLock)}));
+      int version = 0;
+      SKL_ASSIGN_OR_RETURN(ResultPtr has, Query("SELECT to_regclass('meta') IS NOT NULL", {}));
+      if (PQgetvalue(has.get(), 0, 0)[0] != 0) {
+        SKL_ASSIGN_OR_RETURN(ResultPtr v,
+                             Query("SELECT value FROM meta WHERE key='schema_version'", {}));
+        if (PQntuples(v.get()) == 1) {
+          version = std::atoi(Bytes(v.get(), 0, 0).c_str());
+          if (version < 1)
+            return Status(StatusCode::kDataLoss, "the store has a bad schema version");
+        }
       }
-    }
-    if (version > kSchemaVersion)
-      return Status::FailedPrecondition(
-          "the store was written by a newer SkeletonLab (schema " + std::to_string(version) +
-          ", this server knows " + std::to_string(kSchemaVersion) + "); refusing to open it");
-    if (version == kSchemaVersion) return Status::Ok();
-    SKL_RETURN_IF_ERROR(Exec("BEGIN"));
-    Status st = [&]() -> Status {
+      if (version > kSchemaVersion)
+        return Status::FailedPrecondition(
+            "the store was written by a newer SkeletonLab (schema " + std::to_string(version) +
+            ", this server knows " + std::to_string(kSchemaVersion) + "); refusing to open it");
+      if (version == kSchemaVersion) return Status::Ok();
       if (version > 0) {
         for (const Migration& m : kMigrations) {
           if (m.to <= version || m.sql[0] == '\0') continue;
@@ -169,17 +199,12 @@ class PostgresStore final : public Store {
         }
       }
       SKL_RETURN_IF_ERROR(Exec(kSchema));
-      return Run("INSERT INTO meta(key,value) VALUES('schema_version',$1) "
-                 "ON CONFLICT(key) DO UPDATE SET value=EXCLUDED.value",
-                 {Param::Text(std::to_string(kSchemaVersion))});
-    }();
-    if (!st.ok()) {
-      Exec("ROLLBACK").ok();
-      return st;
-    }
-    SKL_RETURN_IF_ERROR(Exec("COMMIT"));
-    if (version != 0) upgraded_from_ = version;
-    return Status::Ok();
+      SKL_RETURN_IF_ERROR(Run("INSERT INTO meta(key,value) VALUES('schema_version',$1) "
+                              "ON CONFLICT(key) DO UPDATE SET value=EXCLUDED.value",
+                              {Param::Text(std::to_string(kSchemaVersion))}));
+      if (version != 0) upgraded_from_ = version;
+      return Status::Ok();
+    });
   }
   int upgraded_from() const { return upgraded_from_; }
 
@@ -197,8 +222,100 @@ class PostgresStore final : public Store {
                               "$16,$17,$18)",
                               p));
       SKL_RETURN_IF_ERROR(InsertRevision(row.id, first));
-      return InsertSnapshot(row.id, row.revision, snapshot);
+      SKL_RETURN_IF_ERROR(InsertSnapshot(row.id, row.revision, snapshot));
+      // Its creator holds it from the start.
+      SKL_RETURN_IF_ERROR(Run("INSERT INTO leases(doc,holder,address,epoch,expires) "
+                              "VALUES($1,$2,$3,1," SKL_NOW_MS " + $4)",
+                              {Param::Text(row.id), Param::Text(options_.instance),
+                               Param::Text(options_.address), Param::Int(options_.lease_ms)}));
+      held_[row.id] = 1;
+      return Status::Ok();
     });
+  }
+
+  bool shared() const override { return true; }
+  void SetAdvertisedAddress(const std::string& address) override {
+    std::lock_guard lock(mu_);
+    options_.address = address;
+  }
+  std::int64_t lease_ms() const override { return options_.lease_ms; }
+
+  StatusOr<Lease> AcquireLease(const std::string& doc) override {
+    std::lock_guard lock(mu_);
+    // Taken when nobody holds it, it expired, this instance holds it, or the
+    // holder named this instance's address (gone: this one listens there).
+    // The epoch rises whenever it passes to another instance.
+    SKL_ASSIGN_OR_RETURN(
+        ResultPtr taken,
+        Query("INSERT INTO leases(doc,holder,address,epoch,expires) "
+              "SELECT $1,$2,$3,1," SKL_NOW_MS " + $4 WHERE EXISTS(SELECT 1 FROM documents "
+              "WHERE id=$1) ON CONFLICT(doc) DO UPDATE SET holder=EXCLUDED.holder, "
+              "address=EXCLUDED.address, epoch=CASE WHEN leases.holder=EXCLUDED.holder THEN "
+              "leases.epoch ELSE leases.epoch+1 END, expires=EXCLUDED.expires "
+              "WHERE leases.holder=EXCLUDED.holder OR leases.expires<=" SKL_NOW_MS
+              " OR (leases.address=EXCLUDED.address AND leases.address<>'') "
+              "RETURNING epoch, expires - " SKL_NOW_MS,
+              {Param::Text(doc), Param::Text(options_.instance), Param::Text(options_.address),
+               Param::Int(options_.lease_ms)}));
+    Lease l;
+    if (PQntuples(taken.get()) == 1) {
+      l.holder = options_.instance;
+      l.address = options_.address;
+      l.epoch = Uint(taken.get(), 0, 0);
+      l.remaining_ms = Int(taken.get(), 0, 1);
+      l.mine = true;
+      // (A new epoch for a document held before: someone held it in between;
+      // the registry compares epochs and reloads.)
+      held_[doc] = l.epoch;
+      return l;
+    }
+    SKL_ASSIGN_OR_RETURN(ResultPtr other,
+                         Query("SELECT holder, address, epoch, expires - " SKL_NOW_MS
+                               " FROM leases WHERE doc=$1",
+                               {Param::Text(doc)}));
+    if (PQntuples(other.get()) == 0) return Status::NotFound("no document " + doc);
+    l.holder = Bytes(other.get(), 0, 0);
+    l.address = Bytes(other.get(), 0, 1);
+    l.epoch = Uint(other.get(), 0, 2);
+    l.remaining_ms = Int(other.get(), 0, 3);
+    if (held_.erase(doc) > 0) lost_.insert(doc);
+    return l;
+  }
+
+  StatusOr<std::vector<std::string>> RenewLeases() override {
+    std::lock_guard lock(mu_);
+    std::vector<std::string> lost(lost_.begin(), lost_.end());
+    lost_.clear();
+    if (held_.empty()) return lost;
+    SKL_ASSIGN_OR_RETURN(ResultPtr r,
+                         Query("UPDATE leases SET expires=" SKL_NOW_MS " + $2 WHERE holder=$1 "
+                               "RETURNING doc, epoch",
+                               {Param::Text(options_.instance), Param::Int(options_.lease_ms)}));
+    std::map<std::string, std::uint64_t> renewed;
+    for (int i = 0; i < PQntuples(r.get()); ++i)
+      renewed.emplace(Bytes(r.get(), i, 0), Uint(r.get(), i, 1));
+    for (auto it = held_.begin(); it != held_.end();) {
+      auto found = renewed.find(it->first);
+      if (found == renewed.end() || found->second != it->second) {
+        lost.push_back(it->first);
+        it = held_.erase(it);
+      } else {
+        ++it;
+      }
+    }
+    return lost;
+  }
+
+  bool Holds(const std::string& doc) override {
+    std::lock_guard lock(mu_);
+    return held_.count(doc) > 0;
+  }
+
+  Status ReleaseLease(const std::string& doc) override {
+    std::lock_guard lock(mu_);
+    if (held_.erase(doc) == 0) return Status::Ok();
+    return Run("UPDATE leases SET holder='', address='', expires=0 WHERE doc=$1 AND holder=$2",
+               {Param::Text(doc), Param::Text(options_.instance)});
   }
 
   StatusOr<std::vector<DocumentRow>> ListDocuments() override {
@@ -270,26 +387,32 @@ class PostgresStore final : public Store {
   Status RenameDocument(const std::string& id, const std::string& name,
                         std::int64_t time_ms) override {
     std::lock_guard lock(mu_);
-    return Run("UPDATE documents SET name=$1, update_time=$2 WHERE id=$3",
-               {Param::Text(name), Param::Int(time_ms), Param::Text(id)});
+    return FencedLocked(id, [&] {
+      return Run("UPDATE documents SET name=$1, update_time=$2 WHERE id=$3",
+                 {Param::Text(name), Param::Int(time_ms), Param::Text(id)});
+    });
   }
 
   Status SetDocumentMesh(const std::string& id, const std::string& mesh) override {
     std::lock_guard lock(mu_);
-    return Run("UPDATE documents SET mesh=$1 WHERE id=$2", {Param::Text(mesh), Param::Text(id)});
+    return FencedLocked(id, [&] {
+      return Run("UPDATE documents SET mesh=$1 WHERE id=$2", {Param::Text(mesh), Param::Text(id)});
+    });
   }
 
   Status DeleteDocument(const std::string& id) override {
     std::lock_guard lock(mu_);
     return InTransaction([&]() -> Status {
+      SKL_RETURN_IF_ERROR(FenceLocked(id));
       SKL_RETURN_IF_ERROR(Run("DELETE FROM documents WHERE id=$1", {Param::Text(id)}));
       for (const char* sql :
            {"DELETE FROM revisions WHERE doc=$1", "DELETE FROM snapshots WHERE doc=$1",
             "DELETE FROM stacks WHERE doc=$1", "DELETE FROM selections WHERE doc=$1",
             "DELETE FROM comments WHERE doc=$1", "DELETE FROM shares WHERE doc=$1",
             "DELETE FROM requests WHERE doc=$1", "DELETE FROM reviews WHERE doc=$1",
-            "DELETE FROM annotations WHERE doc=$1"})
+            "DELETE FROM annotations WHERE doc=$1", "DELETE FROM leases WHERE doc=$1"})
         SKL_RETURN_IF_ERROR(Run(sql, {Param::Text(id)}));
+      held_.erase(id);
       return Status::Ok();
     });
   }
@@ -308,7 +431,7 @@ class PostgresStore final : public Store {
                            std::int64_t update_time_ms, std::uint64_t nodes,
                            const std::optional<DocumentCounts>& counts) override {
     std::lock_guard lock(mu_);
-    return UpdateRowLocked(id, revision, update_time_ms, nodes, counts);
+    return FencedLocked(id, [&] { return UpdateRowLocked(id, revision, update_time_ms, nodes, counts); });
   }
 
   StatusOr<std::vector<std::string>> DocumentsBehindTheirRevisions() override {
@@ -370,7 +493,7 @@ class PostgresStore final : public Store {
   Status PutSelection(const std::string& doc, const std::string& user,
                       const std::string& blob) override {
     std::lock_guard lock(mu_);
-    return PutSelectionLocked(doc, user, blob);
+    return FencedLocked(doc, [&] { return PutSelectionLocked(doc, user, blob); });
   }
 
   Status PutAnnotations(const std::string& doc,
@@ -378,6 +501,7 @@ class PostgresStore final : public Store {
     if (rows.empty()) return Status::Ok();
     std::lock_guard lock(mu_);
     return InTransaction([&]() -> Status {
+      SKL_RETURN_IF_ERROR(FenceLocked(doc));
       for (const AnnotationRow& a : rows) SKL_RETURN_IF_ERROR(PutAnnotationLocked(doc, a));
       return Status::Ok();
     });
@@ -442,12 +566,14 @@ class PostgresStore final : public Store {
   Status PutShare(const std::string& doc, const std::string& user,
                   const std::string& role) override {
     std::lock_guard lock(mu_);
-    if (role.empty())
-      return Run("DELETE FROM shares WHERE doc=$1 AND usr=$2",
-                 {Param::Text(doc), Param::Text(user)});
-    return Run("INSERT INTO shares(doc,usr,role) VALUES($1,$2,$3) "
-               "ON CONFLICT(doc,usr) DO UPDATE SET role=EXCLUDED.role",
-               {Param::Text(doc), Param::Text(user), Param::Text(role)});
+    return FencedLocked(doc, [&] {
+      if (role.empty())
+        return Run("DELETE FROM shares WHERE doc=$1 AND usr=$2",
+                   {Param::Text(doc), Param::Text(user)});
+      return Run("INSERT INTO shares(doc,usr,role) VALUES($1,$2,$3) "
+                 "ON CONFLICT(doc,usr) DO UPDATE SET role=EXCLUDED.role",
+                 {Param::Text(doc), Param::Text(user), Param::Text(role)});
+    });
   }
 
   StatusOr<std::vector<std::pair<std::string, std::string>>> SharesOf(
@@ -526,8 +652,9 @@ class PostgresStore final : public Store {
   }
 
   // A connection lost between transactions (the database restarted, a
-  // network cut) is opened again, with its statements and the server's
-  // advisory lock; one lost inside a transaction fails that transaction.
+  // network cut) is opened again, with its statements; one lost inside a
+  // transaction fails that transaction. (Leases live in the database, not in
+  // the session: they survive a reconnect.)
   Status EnsureConnected() {
     if (PQstatus(conn_) == CONNECTION_OK) return Status::Ok();
     if (PQtransactionStatus(conn_) == PQTRANS_INTRANS ||
@@ -536,12 +663,6 @@ class PostgresStore final : public Store {
     PQreset(conn_);
     if (PQstatus(conn_) != CONNECTION_OK) return Error("reconnecting to the database", nullptr);
     prepared_.clear();
-    const std::string take = "SELECT pg_try_advisory_lock(" + std::to_string(kServerLock) + ")";
-    ResultPtr lock(PQexec(conn_, take.c_str()), &PQclear);
-    if (PQresultStatus(lock.get()) != PGRES_TUPLES_OK || PQntuples(lock.get()) != 1 ||
-        PQgetvalue(lock.get(), 0, 0)[0] != 't')
-      return Status::FailedPrecondition(
-          "after reconnecting, another SkeletonLab server holds this database");
     Log(LogLevel::kWarning, "reconnected to the database", {});
     return Status::Ok();
   }
@@ -709,6 +830,33 @@ class PostgresStore final : public Store {
     return Status::Internal("bad stack change");
   }
 
+  // Inside a transaction: whether this instance still holds the document's
+  // lease with the epoch it took. The row stays locked (FOR SHARE) until the
+  // transaction ends, so a takeover waits for this write and then raises the
+  // epoch; a write after a takeover fails here (LEASE_LOST) and changes
+  // nothing.
+  Status FenceLocked(const std::string& doc) {
+    auto it = held_.find(doc);
+    if (it == held_.end()) return LeaseLost(doc);
+    SKL_ASSIGN_OR_RETURN(ResultPtr r,
+                         Query("SELECT 1 FROM leases WHERE doc=$1 AND holder=$2 AND epoch=$3 "
+                               "FOR SHARE",
+                               {Param::Text(doc), Param::Text(options_.instance),
+                                Param::Uint(it->second)}));
+    if (PQntuples(r.get()) == 1) return Status::Ok();
+    held_.erase(it);
+    lost_.insert(doc);
+    return LeaseLost(doc);
+  }
+  // `write` in a transaction with the fence.
+  template <typename F>
+  Status FencedLocked(const std::string& doc, F write) {
+    return InTransaction([&]() -> Status {
+      SKL_RETURN_IF_ERROR(FenceLocked(doc));
+      return write();
+    });
+  }
+
   Status PutSelectionLocked(const std::string& doc, const std::string& user,
                             const std::string& blob) {
     return Run("INSERT INTO selections(doc,usr,state) VALUES($1,$2,$3) "
@@ -765,6 +913,7 @@ class PostgresStore final : public Store {
   }
 
   Status CommitLocked(const CommitRecord& r) {
+    SKL_RETURN_IF_ERROR(FenceLocked(r.document));
     SKL_RETURN_IF_ERROR(InsertRevision(r.document, r.revision));
     if (r.write_row)
       SKL_RETURN_IF_ERROR(UpdateRowLocked(r.document, r.revision.revision, r.update_time_ms,
@@ -793,6 +942,11 @@ class PostgresStore final : public Store {
 
   std::mutex mu_;
   PGconn* conn_;
+  PostgresOptions options_;
+  // The leases this instance holds (document -> epoch), and the ones it lost
+  // since RenewLeases last said so. Guarded by mu_.
+  std::map<std::string, std::uint64_t> held_;
+  std::set<std::string> lost_;
   int upgraded_from_ = 0;
   std::map<std::string, std::string> prepared_;  // SQL -> statement name
   GroupCommit group_;
@@ -823,7 +977,8 @@ std::string StoreUriForLog(const std::string& uri) {
   return out;
 }
 
-StatusOr<std::unique_ptr<Store>> OpenPostgresStore(const std::string& uri) {
+StatusOr<std::unique_ptr<Store>> OpenPostgresStore(const std::string& uri,
+                                                   const PostgresOptions& options) {
   if (!IsPostgresUri(uri))
     return Status::InvalidArgument("a PostgreSQL store is named by a postgresql:// URI, not " +
                                    uri);
@@ -837,7 +992,7 @@ StatusOr<std::unique_ptr<Store>> OpenPostgresStore(const std::string& uri) {
   }
   // Notices (a table that exists already) are not for the server's stderr.
   PQsetNoticeProcessor(conn, [](void*, const char*) {}, nullptr);
-  auto store = std::make_unique<PostgresStore>(conn);
+  auto store = std::make_unique<PostgresStore>(conn, options);
   SKL_RETURN_IF_ERROR(store->Init());
   if (store->upgraded_from() != 0)
     Log(LogLevel::kInfo, "store upgraded",

@@ -162,9 +162,65 @@ struct MeshRow {
   std::string data;  // the file's bytes
 };
 
+// A document's lease, in a store that several server instances share
+// (docs/instances.md): the one instance that may change the document.
+struct Lease {
+  std::string holder;   // the holding instance's id; empty: nobody
+  std::string address;  // where the holder takes calls (its --advertise address)
+  std::uint64_t epoch = 0;        // raised each time the lease passes to another instance
+  std::int64_t remaining_ms = 0;  // until it expires (by the store's clock)
+  bool mine = false;              // held by this store's instance
+};
+
 class Store {
  public:
   virtual ~Store() = default;
+
+  // Whether other server instances may use this store at the same time. Then
+  // every document is leased: one instance at a time loads and changes it,
+  // and the store refuses the writes of an instance that no longer holds the
+  // lease (fencing). False for SQLite (one server per data directory), whose
+  // lease calls below grant everything.
+  virtual bool shared() const { return false; }
+  // Takes the document's lease for this store's instance, or renews it when
+  // the instance holds it already (same epoch). Taken from another instance
+  // only when theirs expired, or when it names this instance's own address
+  // (an earlier process at this address, gone since: this one listens there
+  // now); the epoch then rises, and every later write of the document by the
+  // earlier holder fails. Otherwise returns the holder's lease (mine false).
+  // NOT_FOUND when no such document exists.
+  virtual StatusOr<Lease> AcquireLease(const std::string& doc) {
+    Lease l;
+    l.mine = true;
+    l.remaining_ms = INT64_MAX;
+    (void)doc;
+    return l;
+  }
+  // Renews every lease this instance holds; returns the documents it held but
+  // lost (another instance took them after they expired): from now on the
+  // store refuses this instance's writes to them.
+  virtual StatusOr<std::vector<std::string>> RenewLeases() {
+    return std::vector<std::string>{};
+  }
+  // Gives the lease up (at shutdown), so that another instance takes the
+  // document at once, without waiting for the expiry.
+  virtual Status ReleaseLease(const std::string& doc) {
+    (void)doc;
+    return Status::Ok();
+  }
+  // Whether this instance holds the document's lease as far as the store
+  // knows (it took it, and no write or renewal found it lost since). A write
+  // of a document whose lease was lost fails with UNAVAILABLE (LEASE_LOST)
+  // and changes nothing.
+  virtual bool Holds(const std::string& doc) {
+    (void)doc;
+    return true;
+  }
+  // The address other instances forward this instance's calls to (known
+  // once the server listens).
+  virtual void SetAdvertisedAddress(const std::string& address) { (void)address; }
+  // How long a lease lasts without renewal.
+  virtual std::int64_t lease_ms() const { return INT64_MAX; }
 
   virtual Status CreateDocument(const DocumentRow& row, const RevisionRow& first,
                                 const std::string& snapshot) = 0;
@@ -253,13 +309,24 @@ StatusOr<std::unique_ptr<Store>> OpenSqliteStore(const std::string& data_dir, Sy
 // ("postgresql:///skeletonlab?host=/run/postgresql&user=postgres"; Unix-socket
 // hosts included), creating its schema in an empty database and upgrading an
 // older one in place; one written by a newer version is refused
-// (FAILED_PRECONDITION), never altered. Takes a session-level advisory lock on
-// the database: FAILED_PRECONDITION while another server holds it. Every
+// (FAILED_PRECONDITION), never altered. Several servers may share one
+// database: documents are leased (Store::AcquireLease) and every write of a
+// document is fenced by its lease's epoch, in the write's transaction. Every
 // Commit is one transaction, acknowledged after PostgreSQL committed it
 // (synchronous_commit as the server is configured; on by default). Meshes are
 // stored in the database, content-addressed as in SQLite. UNAVAILABLE when
 // the database cannot be reached.
-StatusOr<std::unique_ptr<Store>> OpenPostgresStore(const std::string& uri);
+struct PostgresOptions {
+  // This server instance: its id (empty: a random one, new at every start)
+  // and the address other instances forward its documents' calls to.
+  std::string instance;
+  std::string address;
+  // How long a lease lasts without renewal (the holder renews it several
+  // times within this).
+  std::int64_t lease_ms = 5000;
+};
+StatusOr<std::unique_ptr<Store>> OpenPostgresStore(const std::string& uri,
+                                                   const PostgresOptions& options = {});
 
 // True for a URI OpenPostgresStore takes ("postgresql://" or "postgres://").
 bool IsPostgresUri(const std::string& uri);

@@ -11,11 +11,16 @@
 //     edit's cost over the health check (target <= 40 us at p50);
 //   - edits per second from 8 concurrent clients on one document, and on 8
 //     documents (one each: their commits share store transactions);
-//   - p50/p99 delivery latency of a change to 32 watchers (target p99 < 5 ms).
+//   - p50/p99 delivery latency of a change to 32 watchers (target p99 < 5 ms);
+//   - with --store: a second instance on the same database, the move and the
+//     throughput through it (every call forwarded to the holder), and the
+//     time from kill -9 of the holder to the first edit the second instance
+//     accepts (it takes the document over when the lease expires).
 // It is a benchmark, not a test: it asserts nothing.
 //
 //   skeletonlab-bench [--server-binary PATH] [--edits N] [--big-nodes N] [--sync normal|full]
 //                     [--store URI]   (a PostgreSQL store; default: SQLite in a temporary folder)
+//                     [--lease-seconds S]  (with --store; default 5)
 #include <grpcpp/generic/generic_stub.h>
 #include <grpcpp/grpcpp.h>
 #include <netinet/in.h>
@@ -217,12 +222,44 @@ double Throughput(int port, const std::vector<std::string>& docs, int clients, i
 
 }  // namespace
 
+// Starts skeletonlab-server on 127.0.0.1:`port`: SQLite under `dir`, or the
+// PostgreSQL `store` with leases of `lease` seconds.
+pid_t StartServer(const std::string& binary, int port, const std::string& dir,
+                  const std::string& sync, const std::string& store, const std::string& lease) {
+  pid_t pid = fork();
+  if (pid != 0) return pid;
+  std::string listen = "127.0.0.1:" + std::to_string(port);
+  if (store.empty())
+    execl(binary.c_str(), binary.c_str(), "--listen", listen.c_str(), "--data-dir", dir.c_str(),
+          "--log-level", "warning", "--max-watchers", "1000", "--sync", sync.c_str(),
+          static_cast<char*>(nullptr));
+  else
+    execl(binary.c_str(), binary.c_str(), "--listen", listen.c_str(), "--store", store.c_str(),
+          "--log-level", "warning", "--max-watchers", "1000", "--lease-seconds", lease.c_str(),
+          static_cast<char*>(nullptr));
+  _exit(127);
+}
+
+std::shared_ptr<grpc::Channel> ChannelTo(int port) {
+  grpc::ChannelArguments args;
+  args.SetMaxReceiveMessageSize(1 << 30);
+  args.SetMaxSendMessageSize(1 << 30);
+  auto channel = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(port),
+                                           grpc::InsecureChannelCredentials(), args);
+  if (!channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(30))) {
+    std::fprintf(stderr, "the server on port %d did not start\n", port);
+    std::exit(1);
+  }
+  return channel;
+}
+
 int main(int argc, char** argv) {
   std::string binary = SKELETONLAB_SERVER_BINARY;
   int edits_n = 2000;
   int big = 1'000'000;
   std::string sync = "normal";
   std::string store;
+  std::string lease = "5";
   for (int i = 1; i < argc; ++i) {
     std::string a = argv[i];
     if (a == "--server-binary" && i + 1 < argc) binary = argv[++i];
@@ -230,9 +267,11 @@ int main(int argc, char** argv) {
     else if (a == "--big-nodes" && i + 1 < argc) big = std::atoi(argv[++i]);
     else if (a == "--sync" && i + 1 < argc) sync = argv[++i];
     else if (a == "--store" && i + 1 < argc) store = argv[++i];
+    else if (a == "--lease-seconds" && i + 1 < argc) lease = argv[++i];
     else {
       std::fprintf(stderr, "usage: skeletonlab-bench [--server-binary PATH] [--edits N] "
-                           "[--big-nodes N] [--sync normal|full] [--store URI]\n");
+                           "[--big-nodes N] [--sync normal|full] [--store URI] "
+                           "[--lease-seconds S]\n");
       return 2;
     }
   }
@@ -240,27 +279,8 @@ int main(int argc, char** argv) {
                      ("skeletonlab-bench-" + std::to_string(getpid())))
                         .string();
   int port = FreePort();
-  pid_t pid = fork();
-  if (pid == 0) {
-    std::string listen = "127.0.0.1:" + std::to_string(port);
-    if (store.empty())
-      execl(binary.c_str(), binary.c_str(), "--listen", listen.c_str(), "--data-dir", dir.c_str(),
-            "--log-level", "warning", "--max-watchers", "1000", "--sync", sync.c_str(),
-            static_cast<char*>(nullptr));
-    else
-      execl(binary.c_str(), binary.c_str(), "--listen", listen.c_str(), "--store", store.c_str(),
-            "--log-level", "warning", "--max-watchers", "1000", static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  grpc::ChannelArguments args;
-  args.SetMaxReceiveMessageSize(1 << 30);
-  args.SetMaxSendMessageSize(1 << 30);
-  auto channel = grpc::CreateCustomChannel("127.0.0.1:" + std::to_string(port),
-                                           grpc::InsecureChannelCredentials(), args);
-  if (!channel->WaitForConnected(std::chrono::system_clock::now() + std::chrono::seconds(30))) {
-    std::fprintf(stderr, "the server did not start\n");
-    return 1;
-  }
+  pid_t pid = StartServer(binary, port, dir, sync, store, lease);
+  auto channel = ChannelTo(port);
   auto docs = v1::DocumentService::NewStub(channel);
   auto edits = v1::EditService::NewStub(channel);
   auto collab = v1::CollaborationService::NewStub(channel);
@@ -392,6 +412,36 @@ int main(int argc, char** argv) {
   for (auto& t : watchers) t.join();
   Stats delivery = Summarize(delivery_us);
 
+  // 6. A second instance on the same database: every call to it for the
+  // documents above is forwarded to their holder. Then kill -9 of the holder,
+  // and the time until the second instance accepts an edit.
+  Stats forwarded{};
+  double forwarded_per_s = 0, takeover_s = -1;
+  if (!store.empty()) {
+    int port2 = FreePort();
+    pid_t pid2 = StartServer(binary, port2, dir, sync, store, lease);
+    auto channel2 = ChannelTo(port2);
+    auto edits2 = v1::EditService::NewStub(channel2);
+    TimeMoves(edits2.get(), small, 200, 10'000);  // warm up
+    forwarded = Summarize(TimeMoves(edits2.get(), small, edits_n, 10'000));
+    forwarded_per_s = Throughput(port2, {small}, kClients, per);
+    kill(pid, SIGKILL);
+    waitpid(pid, nullptr, 0);
+    auto killed = Clock::now();
+    for (int i = 0; Clock::now() - killed < std::chrono::seconds(120); ++i) {
+      v1::ApplyCommandsRequest req = MoveRequest(small, i % 10'000, 0.01);
+      v1::ApplyCommandsResponse resp;
+      grpc::ClientContext c;
+      c.set_deadline(std::chrono::system_clock::now() + std::chrono::seconds(2));
+      if (edits2->ApplyCommands(&c, req, &resp).ok()) {
+        takeover_s = std::chrono::duration<double>(Clock::now() - killed).count();
+        break;
+      }
+      std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    }
+    pid = pid2;
+  }
+
   kill(pid, SIGTERM);
   waitpid(pid, nullptr, 0);
   std::filesystem::remove_all(dir);
@@ -416,6 +466,14 @@ int main(int argc, char** argv) {
               foreign.p50 - health.p50);
   std::printf("edits per second, 8 clients: %.0f on one document, %.0f on 8 documents\n",
               edits_per_s, edits_per_s_8docs);
+  if (!store.empty()) {
+    std::printf("%-44s %8.1fus %8.1fus\n", "one-node move forwarded to the holder",
+                forwarded.p50, forwarded.p99);
+    std::printf("edits per second, 8 clients through the other instance: %.0f\n",
+                forwarded_per_s);
+    std::printf("takeover after kill -9 of the holder: first edit accepted after %.2f s "
+                "(lease %s s)\n", takeover_s, lease.c_str());
+  }
   std::printf(
       "{\"echo_p50_us\":%.1f,\"echo_p99_us\":%.1f,\"read_p50_us\":%.1f,\"read_p99_us\":%.1f,"
       "\"move_10k_p50_us\":%.1f,\"move_10k_p99_us\":%.1f,"
@@ -423,9 +481,12 @@ int main(int argc, char** argv) {
       "\"move_echo_ratio_p99\":%.3f,\"big_small_ratio\":%.3f,\"edits_per_second_8_clients\":%.0f,"
       "\"delivery_p50_us\":%.1f,\"delivery_p99_us\":%.1f,\"watchers\":%d,"
       "\"edits_per_second_8_documents\":%.0f,\"generic_health_p50_us\":%.1f,"
-      "\"generic_move_p50_us\":%.1f,\"generic_move_over_health_us\":%.1f}\n",
+      "\"generic_move_p50_us\":%.1f,\"generic_move_over_health_us\":%.1f,"
+      "\"forwarded_move_p50_us\":%.1f,\"forwarded_move_p99_us\":%.1f,"
+      "\"forwarded_edits_per_second_8_clients\":%.0f,\"takeover_seconds\":%.2f}\n",
       echo10k.p50, echo10k.p99, read10k.p50, read10k.p99, move10k.p50, move10k.p99, move1m.p50, move1m.p99, big, ratio,
       ratio99, size_ratio, edits_per_s, delivery.p50, delivery.p99, kWatchers, edits_per_s_8docs,
-      health.p50, foreign.p50, foreign.p50 - health.p50);
+      health.p50, foreign.p50, foreign.p50 - health.p50, forwarded.p50, forwarded.p99,
+      forwarded_per_s, takeover_s);
   return 0;
 }

@@ -1,60 +1,18 @@
 """The server on a PostgreSQL store, end to end: a real PostgreSQL 15 started
 in a temporary folder (initdb, a Unix socket only, no TCP; as the postgres
 user when the tests run as root), the real server with --store, the real CLI.
-Edits, comments, review marks and undo stacks survive a restart; a second
-server on the same database is refused; bad --store arguments are usage
-errors. Fails (never skips) when PostgreSQL cannot start."""
+Edits, comments, review marks and undo stacks survive a restart; bad
+--store arguments are usage errors (several servers on one database:
+tests/python/test_instances.py). Fails (never skips) when PostgreSQL cannot start."""
 import os
-import pwd
-import shutil
 import subprocess
-import tempfile
+import sys
 import pytest
 
 from conftest import SERVER, SMALL_SKEL, Cli, ServerProcess, skeleton_of
 
-BINDIR = os.environ.get("SKELETONLAB_POSTGRES_BINDIR", "/usr/lib/postgresql/15/bin")
-
-
-class Postgres:
-    """A throwaway PostgreSQL server; `uri(name)` names a new database on it."""
-
-    def __init__(self):
-        self.dir = tempfile.mkdtemp(prefix="skl-pg-cli-", dir="/tmp")
-        self.user = None
-        if os.geteuid() == 0:
-            # initdb and postgres refuse root: run them as an unprivileged user.
-            for name in ("postgres", "nobody"):
-                try:
-                    self.user = pwd.getpwnam(name)
-                    break
-                except KeyError:
-                    continue
-            os.chown(self.dir, self.user.pw_uid, self.user.pw_gid)
-        self.data = os.path.join(self.dir, "data")
-        self._run([os.path.join(BINDIR, "initdb"), "-D", self.data, "-A", "trust",
-                   "-U", "postgres", "--no-sync", "-E", "UTF8"])
-        self._run([os.path.join(BINDIR, "pg_ctl"), "-D", self.data, "-w", "-l",
-                   os.path.join(self.dir, "log"), "-o",
-                   "-k %s -c listen_addresses= -p 5432" % self.dir, "start"])
-
-    def _run(self, cmd):
-        if self.user is not None:
-            cmd = ["runuser", "-u", self.user.pw_name, "--"] + cmd
-        p = subprocess.run(cmd, capture_output=True, text=True, timeout=120)
-        assert p.returncode == 0, "%s failed:\n%s%s" % (cmd[0], p.stdout, p.stderr)
-        return p
-
-    def uri(self, name):
-        self._run(["psql", "-h", self.dir, "-p", "5432", "-U", "postgres", "-qc",
-                   "CREATE DATABASE %s" % name])
-        return "postgresql:///%s?host=%s&port=5432&user=postgres" % (name, self.dir)
-
-    def stop(self):
-        try:
-            self._run([os.path.join(BINDIR, "pg_ctl"), "-D", self.data, "-m", "fast", "stop"])
-        finally:
-            shutil.rmtree(self.dir, ignore_errors=True)
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "testing"))
+from postgres_server import Postgres  # noqa: E402
 
 
 @pytest.fixture(scope="module")
@@ -77,12 +35,7 @@ def test_edits_annotations_and_undo_survive_a_restart(postgres, tmp_path):
         before = cli.ok("info", doc)
         log = cli.ok("log", doc, "--limit", "0")["revisions"]
         server.stop()
-        # A second server on the same database while the first runs: refused.
         server.start()
-        second = subprocess.run([SERVER, "--listen", "127.0.0.1:0", "--store", uri],
-                                capture_output=True, text=True, timeout=60)
-        assert second.returncode == 1, second
-        assert "another SkeletonLab server holds this database" in second.stderr
         assert cli.ok("info", doc) == before
         assert cli.ok("log", doc, "--limit", "0")["revisions"] == log
         (comment,) = cli.ok("comments", doc)["comments"]
@@ -103,7 +56,10 @@ def test_store_arguments_are_checked(postgres):
     for args, text in (
             (["--store", uri, "--data-dir", "/nonexistent"], "name two stores"),
             (["--store", uri, "--sync", "full"], "synchronous_commit"),
-            (["--store", "mysql://x"], "postgresql:// URI")):
+            (["--store", "mysql://x"], "postgresql:// URI"),
+            (["--advertise", "127.0.0.1:1"], "sharing a PostgreSQL --store"),
+            (["--store", uri, "--advertise", "nocolon"], "HOST:PORT"),
+            (["--store", uri, "--lease-seconds", "0"], "0.1 to 600")):
         p = subprocess.run([SERVER, "--listen", "127.0.0.1:0"] + args, capture_output=True,
                            text=True, timeout=60)
         assert p.returncode == 2 and text in p.stderr, p

@@ -20,6 +20,7 @@ set(SKELETONLAB_PYTHON_TESTS
   test_replica
   test_review
   test_swc
+  test_instances
 )
 
 foreach(t ${SKELETONLAB_PYTHON_TESTS})

@@ -39,11 +39,14 @@ def free_port():
 
 
 class ServerProcess:
-    """A skeletonlab-server child process on a free port and a data directory."""
+    """A skeletonlab-server child process on a free port and a data directory
+    (its log lives there), on the embedded store in it or, with `store` (a
+    postgresql:// URI), on that database."""
 
-    def __init__(self, data_dir, extra_args=()):
+    def __init__(self, data_dir, extra_args=(), store=None):
         self.binary = _env_path("SKELETONLAB_SERVER_BIN")
         self.data_dir = data_dir
+        self.store = store
         self.extra_args = list(extra_args)
         self.port = free_port()
         self.address = f"127.0.0.1:{self.port}"
@@ -53,7 +56,8 @@ class ServerProcess:
     def start(self, timeout=30.0):
         log = open(self.log_path, "ab")
         self.process = subprocess.Popen(
-            [self.binary, "--listen", self.address, "--data-dir", self.data_dir,
+            [self.binary, "--listen", self.address,
+             *(["--store", self.store] if self.store else ["--data-dir", self.data_dir]),
              "--log-level", "warning", *self.extra_args],
             stdout=log, stderr=subprocess.STDOUT)
         log.close()
@@ -94,9 +98,9 @@ class ServerProcess:
             return ""
 
 
-def start_server(extra_args=()):
+def start_server(extra_args=(), store=None):
     data_dir = tempfile.mkdtemp(prefix="skeletonlab-pytest-")
-    server = ServerProcess(data_dir, extra_args)
+    server = ServerProcess(data_dir, extra_args, store=store)
     server.start()
     return server
 

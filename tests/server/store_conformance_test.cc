@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <atomic>
 #include <cctype>
+#include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <memory>
@@ -319,14 +320,29 @@ class StoreConformanceTest : public ::testing::TestWithParam<std::string> {
   bool IsPostgres() const { return GetParam() == "postgres"; }
 
   // A store on this test's data, beside the one open (or not).
+  // On PostgreSQL, one server instance ("conformance") at one address, so a
+  // reopened store is the same instance and takes its documents' leases back.
   StatusOr<std::unique_ptr<Store>> OpenAnother() {
-    if (IsPostgres()) return server::OpenPostgresStore(uri_);
+    if (IsPostgres()) {
+      server::PostgresOptions o;
+      o.instance = "conformance";
+      o.address = "127.0.0.1:1";
+      return server::OpenPostgresStore(uri_, o);
+    }
     return server::OpenSqliteStore(dir_->path(), server::SyncMode::kNormal);
   }
   void Open() {
     auto s = OpenAnother();
     ASSERT_TRUE(s.ok()) << s.status().ToString();
     store_ = std::move(s).value();
+    // A shared store writes only the documents whose lease it holds.
+    auto rows = store_->ListDocuments();
+    ASSERT_TRUE(rows.ok()) << rows.status().ToString();
+    for (const DocumentRow& row : *rows) {
+      auto lease = store_->AcquireLease(row.id);
+      ASSERT_TRUE(lease.ok()) << lease.status().ToString();
+      ASSERT_TRUE(lease->mine) << row.id;
+    }
   }
   // Closes the store and opens it again on the same directory or database.
   void Reopen() {
@@ -335,6 +351,7 @@ class StoreConformanceTest : public ::testing::TestWithParam<std::string> {
   }
 
   Store& store() { return *store_; }
+  const std::string& uri() const { return uri_; }
 
   Status Create(const std::string& id, const std::string& owner = "alice") {
     return store().CreateDocument(Row(id, owner), FirstRevision(), FirstSnapshot(id));
@@ -1183,12 +1200,28 @@ TEST_P(StoreConformanceTest, ReopeningSeesEverything) {
   EXPECT_EQ(Load("doc-a").row.revision, 5u);
 }
 
-// One store on a directory or database at a time; the next may open it once
-// the first is closed.
-TEST_P(StoreConformanceTest, ASecondStoreIsRefusedWhileTheFirstIsOpen) {
+// One SQLite store on a directory at a time; the next may open it once the
+// first is closed. A PostgreSQL store is shared: a second one opens, sees the
+// documents, and may not write the ones the first holds (more in the lease
+// tests below).
+TEST_P(StoreConformanceTest, ASecondStoreIsRefusedOrSharesWithoutWriting) {
   ASSERT_OK(Create("d"));
-  auto second = OpenAnother();
-  EXPECT_EQ(second.status().code(), StatusCode::kFailedPrecondition) << second.status().ToString();
+  {
+    server::PostgresOptions o;
+    o.instance = "another";
+    o.address = "127.0.0.1:2";
+    auto second = IsPostgres() ? server::OpenPostgresStore(uri(), o) : OpenAnother();
+    if (IsPostgres()) {
+      ASSERT_TRUE(second.ok()) << second.status().ToString();
+      EXPECT_TRUE((*second)->shared());
+      EXPECT_EQ(ShowAll(*(*second)->ListDocuments()), Listed());
+      EXPECT_EQ((*second)->Commit(Edit("d", 1)).reason(), "LEASE_LOST");
+    } else {
+      EXPECT_FALSE(store().shared());
+      EXPECT_EQ(second.status().code(), StatusCode::kFailedPrecondition)
+          << second.status().ToString();
+    }
+  }
   // The first is undisturbed.
   ASSERT_OK(store().Commit(Edit("d", 1)));
   EXPECT_EQ(Load("d").row.revision, 1u);
@@ -1263,7 +1296,7 @@ TEST_F(PostgresStoreTest, ANewerSchemaIsRefusedAndLeftAlone) {
   EXPECT_NE(s.status().message().find("newer"), std::string::npos) << s.status().ToString();
   EXPECT_EQ(Value(uri, "SELECT value FROM meta WHERE key='schema_version'"), "99");
   EXPECT_EQ(Value(uri, "SELECT count(*) FROM documents"), "1");
-  // Back at a version it knows, it opens with its data.
+  // Back at a version it knows, it opens (upgraded) with its data.
   ASSERT_EQ(Sql(uri, "UPDATE meta SET value='1' WHERE key='schema_version'"), 1);
   s = server::OpenPostgresStore(uri);
   ASSERT_TRUE(s.ok()) << s.status().ToString();
@@ -1272,24 +1305,184 @@ TEST_F(PostgresStoreTest, ANewerSchemaIsRefusedAndLeftAlone) {
   EXPECT_EQ(rows->size(), 1u);
 }
 
-TEST_F(PostgresStoreTest, ASecondStoreOnTheSameDatabaseIsRefused) {
+// Two server instances on one database, by their stores: instance "a" at
+// one address, "b" at another, leases of `lease_ms`.
+struct TwoInstances {
+  std::unique_ptr<Store> a, b;
+};
+TwoInstances OpenTwo(const std::string& uri, std::int64_t lease_ms) {
+  TwoInstances t;
+  server::PostgresOptions o;
+  o.lease_ms = lease_ms;
+  o.instance = "a";
+  o.address = "127.0.0.1:7001";
+  auto a = server::OpenPostgresStore(uri, o);
+  EXPECT_TRUE(a.ok()) << a.status().ToString();
+  o.instance = "b";
+  o.address = "127.0.0.1:7002";
+  auto b = server::OpenPostgresStore(uri, o);
+  EXPECT_TRUE(b.ok()) << b.status().ToString();
+  if (a.ok()) t.a = std::move(a).value();
+  if (b.ok()) t.b = std::move(b).value();
+  return t;
+}
+
+std::uint64_t LatestRevision(Store& store, const std::string& doc) {
+  auto loaded = store.LoadDocument(doc);
+  EXPECT_TRUE(loaded.ok()) << loaded.status().ToString();
+  return loaded.ok() ? loaded->row.revision : 0;
+}
+
+// Several stores open one database; each document is written by the one
+// instance that holds its lease, and an instance that lost it writes nothing.
+TEST_F(PostgresStoreTest, LeasesFenceEveryWriteOfAnInstanceThatLostTheDocument) {
   std::string error;
   const std::string uri = pg_->CreateDatabase(UniqueDatabaseName(), &error);
   ASSERT_FALSE(uri.empty()) << error;
-  auto first = server::OpenPostgresStore(uri);
-  ASSERT_TRUE(first.ok()) << first.status().ToString();
-  auto second = server::OpenPostgresStore(uri);
-  EXPECT_EQ(second.status().code(), StatusCode::kFailedPrecondition)
-      << second.status().ToString();
-  // Another database of the same server is another store.
-  const std::string other = pg_->CreateDatabase(UniqueDatabaseName() + "_other", &error);
-  ASSERT_FALSE(other.empty()) << error;
-  auto beside = server::OpenPostgresStore(other);
-  EXPECT_TRUE(beside.ok()) << beside.status().ToString();
-  // Closed, it may be opened again.
-  first.value().reset();
-  auto again = server::OpenPostgresStore(uri);
-  EXPECT_TRUE(again.ok()) << again.status().ToString();
+  TwoInstances t = OpenTwo(uri, 400);
+  ASSERT_TRUE(t.a && t.b);
+  EXPECT_TRUE(t.a->shared());
+  ASSERT_OK(t.a->CreateDocument(Row("d"), FirstRevision(), FirstSnapshot("d")));
+  ASSERT_OK(t.a->Commit(Edit("d", 1)));
+  // b sees a's lease, with a's address, and may not write.
+  auto seen = t.b->AcquireLease("d");
+  ASSERT_TRUE(seen.ok()) << seen.status().ToString();
+  EXPECT_FALSE(seen->mine);
+  EXPECT_EQ(seen->holder, "a");
+  EXPECT_EQ(seen->address, "127.0.0.1:7001");
+  EXPECT_EQ(seen->epoch, 1u);
+  EXPECT_GT(seen->remaining_ms, 0);
+  Status refused = t.b->Commit(Edit("d", 2, "bob"));
+  EXPECT_EQ(refused.code(), StatusCode::kUnavailable) << refused.ToString();
+  EXPECT_EQ(refused.reason(), "LEASE_LOST");
+  for (Status st : {t.b->PutSelection("d", "bob", "sel"), t.b->PutShare("d", "bob", "editor"),
+                    t.b->RenameDocument("d", "stolen", kT0),
+                    t.b->UpdateDocumentRow("d", 9, kT0, 1, std::nullopt)})
+    EXPECT_EQ(st.reason(), "LEASE_LOST") << st.ToString();
+  EXPECT_EQ(LatestRevision(*t.a, "d"), 1u);
+  // Renewed, a keeps it past its length.
+  for (int i = 0; i < 6; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    auto lost = t.a->RenewLeases();
+    ASSERT_TRUE(lost.ok()) << lost.status().ToString();
+    EXPECT_TRUE(lost->empty());
+  }
+  seen = t.b->AcquireLease("d");
+  ASSERT_TRUE(seen.ok());
+  EXPECT_FALSE(seen->mine);
+  // Not renewed (a paused, say), it expires and b takes it, with a new epoch.
+  std::this_thread::sleep_for(std::chrono::milliseconds(500));
+  auto taken = t.b->AcquireLease("d");
+  ASSERT_TRUE(taken.ok()) << taken.status().ToString();
+  EXPECT_TRUE(taken->mine);
+  EXPECT_EQ(taken->epoch, 2u);
+  EXPECT_TRUE(t.b->Holds("d"));
+  // a comes back: every write of the document is refused and changes nothing.
+  EXPECT_TRUE(t.a->Holds("d"));  // it does not know yet
+  refused = t.a->Commit(Edit("d", 2, "alice"));
+  EXPECT_EQ(refused.reason(), "LEASE_LOST") << refused.ToString();
+  EXPECT_FALSE(t.a->Holds("d"));
+  EXPECT_EQ(t.a->PutAnnotations("d", {AnnotationRow{.kind = Kind::kComment,
+                                                    .key = "c1",
+                                                    .state = Bin("comment"),
+                                                    .revision = 1,
+                                                    .time_ms = kT0,
+                                                    .user = "alice",
+                                                    .op = "comment"}})
+                .reason(),
+            "LEASE_LOST");
+  EXPECT_EQ(t.a->DeleteDocument("d").reason(), "LEASE_LOST");
+  auto lost = t.a->RenewLeases();
+  ASSERT_TRUE(lost.ok());
+  EXPECT_EQ(*lost, std::vector<std::string>{"d"});
+  // One history: b goes on from a's last revision.
+  LoadedDocument d = [&] {
+    auto l = t.b->LoadDocument("d");
+    EXPECT_TRUE(l.ok());
+    return l.ok() ? std::move(l).value() : LoadedDocument{};
+  }();
+  EXPECT_EQ(d.row.revision, 1u);
+  EXPECT_TRUE(d.comments.empty());
+  ASSERT_OK(t.b->Commit(Edit("d", 2, "bob")));
+  EXPECT_EQ(LatestRevision(*t.a, "d"), 2u);
+  // a asks again: b holds it now.
+  seen = t.a->AcquireLease("d");
+  ASSERT_TRUE(seen.ok());
+  EXPECT_FALSE(seen->mine);
+  EXPECT_EQ(seen->address, "127.0.0.1:7002");
+}
+
+TEST_F(PostgresStoreTest, AReleasedLeaseIsTakenAtOnceAndALeaseAtOnesOwnAddressToo) {
+  std::string error;
+  const std::string uri = pg_->CreateDatabase(UniqueDatabaseName(), &error);
+  ASSERT_FALSE(uri.empty()) << error;
+  TwoInstances t = OpenTwo(uri, 60'000);
+  ASSERT_TRUE(t.a && t.b);
+  ASSERT_OK(t.a->CreateDocument(Row("d"), FirstRevision(), FirstSnapshot("d")));
+  ASSERT_OK(t.a->CreateDocument(Row("e"), FirstRevision(), FirstSnapshot("e")));
+  // A shutdown releases: the other instance need not wait a minute.
+  ASSERT_OK(t.a->ReleaseLease("d"));
+  EXPECT_FALSE(t.a->Holds("d"));
+  auto taken = t.b->AcquireLease("d");
+  ASSERT_TRUE(taken.ok()) << taken.status().ToString();
+  EXPECT_TRUE(taken->mine);
+  EXPECT_EQ(taken->epoch, 2u);
+  // A server restarted at a's address after a crash takes a's leases: the
+  // earlier process cannot be listening there any more.
+  server::PostgresOptions o;
+  o.lease_ms = 60'000;
+  o.instance = "a-restarted";
+  o.address = "127.0.0.1:7001";
+  auto restarted = server::OpenPostgresStore(uri, o);
+  ASSERT_TRUE(restarted.ok()) << restarted.status().ToString();
+  auto again = (*restarted)->AcquireLease("e");
+  ASSERT_TRUE(again.ok()) << again.status().ToString();
+  EXPECT_TRUE(again->mine);
+  EXPECT_EQ(again->epoch, 2u);
+  EXPECT_EQ(t.a->Commit(Edit("e", 1)).reason(), "LEASE_LOST");
+  ASSERT_OK((*restarted)->Commit(Edit("e", 1)));
+  // But not b's, at another address, unexpired.
+  auto not_b = (*restarted)->AcquireLease("d");
+  ASSERT_TRUE(not_b.ok());
+  EXPECT_FALSE(not_b->mine);
+  // No document, no lease.
+  EXPECT_EQ(t.b->AcquireLease("nothing").status().code(), StatusCode::kNotFound);
+  EXPECT_EQ(Value(uri, "SELECT count(*) FROM leases WHERE doc='nothing'"), "0");
+  // A deleted document's lease goes with it.
+  ASSERT_OK(t.b->DeleteDocument("d"));
+  EXPECT_EQ(Value(uri, "SELECT count(*) FROM leases WHERE doc='d'"), "0");
+}
+
+// A takeover waits for a write in flight, and the write's fence holds: the
+// old holder's transaction either commits before the new epoch, or not at
+// all. Many rounds of a racing commit against a takeover.
+TEST_F(PostgresStoreTest, ATakeoverAndACommitNeverBothSucceedOutOfOrder) {
+  std::string error;
+  const std::string uri = pg_->CreateDatabase(UniqueDatabaseName(), &error);
+  ASSERT_FALSE(uri.empty()) << error;
+  TwoInstances t = OpenTwo(uri, 100);
+  ASSERT_TRUE(t.a && t.b);
+  ASSERT_OK(t.a->CreateDocument(Row("d"), FirstRevision(), FirstSnapshot("d")));
+  Store* holder = t.a.get();
+  Store* other = t.b.get();
+  std::uint64_t revision = 0;
+  for (int round = 0; round < 20; ++round) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(120));  // the lease expires
+    std::atomic<bool> committed{false};
+    std::thread writer([&] {
+      committed = holder->Commit(Edit("d", revision + 1)).ok();
+    });
+    auto taken = other->AcquireLease("d");
+    writer.join();
+    ASSERT_TRUE(taken.ok()) << taken.status().ToString();
+    ASSERT_TRUE(taken->mine);
+    // Whatever the order, what the new holder loads is all there is.
+    const std::uint64_t stored = LatestRevision(*other, "d");
+    EXPECT_EQ(stored, revision + (committed ? 1 : 0)) << "round " << round;
+    revision = stored;
+    EXPECT_EQ(holder->Commit(Edit("d", revision + 1)).reason(), "LEASE_LOST");
+    std::swap(holder, other);
+  }
 }
 
 TEST_F(PostgresStoreTest, AnUnreachableDatabaseIsUnavailable) {
