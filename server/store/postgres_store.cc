@@ -913,9 +913,43 @@ class PostgresStore final : public Store {
   }
 
   Status CommitLocked(const CommitRecord& r) {
-    SKL_RETURN_IF_ERROR(FenceLocked(r.document));
-    SKL_RETURN_IF_ERROR(InsertRevision(r.document, r.revision));
-    if (r.write_row)
+    // The fence, the revision and (most commits on a shared store) the row's
+    // revision in one statement, one round trip: the revision is inserted only
+    // from the lease row this instance still holds, which stays locked until
+    // the transaction ends, and the row follows only a revision inserted.
+    auto held = held_.find(r.document);
+    if (held == held_.end()) return LeaseLost(r.document);
+    const RevisionRow& rev = r.revision;
+    std::vector<Param> p = {Param::Text(r.document),  Param::Uint(rev.revision),
+                            Param::Text(rev.author),  Param::Int(rev.time_ms),
+                            Param::Text(rev.op),      Param::Text(rev.kind),
+                            Param::Text(rev.summary), Param::Bytes(rev.delta),
+                            rev.of_revision ? Param::Uint(*rev.of_revision) : Param::Null(),
+                            Param::Text(options_.instance), Param::Uint(held->second)};
+#define SKL_FENCED_REVISION                                                                   \
+  "INSERT INTO revisions(doc,revision,author,time,op,kind,summary,delta,of_revision) "      \
+  "SELECT $1::text,$2::bigint,$3::text,$4::bigint,$5::text,$6::text,$7::text,$8::bytea,"    \
+  "$9::bigint FROM (SELECT 1 FROM leases WHERE doc=$1 AND holder=$10 AND epoch=$11 FOR "    \
+  "SHARE) fence"
+    const bool row_here = r.write_row && !r.counts;
+    if (row_here) {
+      p.push_back(Param::Int(r.update_time_ms));
+      p.push_back(Param::Uint(r.nodes));
+    }
+    SKL_ASSIGN_OR_RETURN(
+        ResultPtr written,
+        Query(row_here ? "WITH ins AS (" SKL_FENCED_REVISION " RETURNING 1) UPDATE documents SET "
+                         "revision=$2::bigint, update_time=GREATEST(update_time, $12::bigint), "
+                         "nodes=$13::bigint WHERE id=$1::text AND EXISTS(SELECT 1 FROM ins)"
+                       : SKL_FENCED_REVISION,
+              p));
+#undef SKL_FENCED_REVISION
+    if (std::atoi(PQcmdTuples(written.get())) != 1) {
+      held_.erase(held);
+      lost_.insert(r.document);
+      return LeaseLost(r.document);
+    }
+    if (r.write_row && !row_here)
       SKL_RETURN_IF_ERROR(UpdateRowLocked(r.document, r.revision.revision, r.update_time_ms,
                                           r.nodes, r.counts));
     for (const StackChange& c : r.stack_changes) SKL_RETURN_IF_ERROR(ApplyStack(r.document, c));

@@ -1352,7 +1352,9 @@ TEST_F(PostgresStoreTest, LeasesFenceEveryWriteOfAnInstanceThatLostTheDocument) 
   EXPECT_EQ(seen->address, "127.0.0.1:7001");
   EXPECT_EQ(seen->epoch, 1u);
   EXPECT_GT(seen->remaining_ms, 0);
-  Status refused = t.b->Commit(Edit("d", 2, "bob"));
+  CommitRecord with_row = Edit("d", 2, "bob");
+  with_row.write_row = true;  // as every commit on a shared store
+  Status refused = t.b->Commit(with_row);
   EXPECT_EQ(refused.code(), StatusCode::kUnavailable) << refused.ToString();
   EXPECT_EQ(refused.reason(), "LEASE_LOST");
   for (Status st : {t.b->PutSelection("d", "bob", "sel"), t.b->PutShare("d", "bob", "editor"),
@@ -1403,8 +1405,15 @@ TEST_F(PostgresStoreTest, LeasesFenceEveryWriteOfAnInstanceThatLostTheDocument) 
   }();
   EXPECT_EQ(d.row.revision, 1u);
   EXPECT_TRUE(d.comments.empty());
-  ASSERT_OK(t.b->Commit(Edit("d", 2, "bob")));
+  auto listed = t.a->ListDocuments();
+  ASSERT_TRUE(listed.ok());
+  EXPECT_NE(listed->at(0).revision, 2u);  // the refused commits wrote no row either
+  ASSERT_OK(t.b->Commit(with_row));
   EXPECT_EQ(LatestRevision(*t.a, "d"), 2u);
+  listed = t.a->ListDocuments();
+  ASSERT_TRUE(listed.ok());
+  EXPECT_EQ(listed->at(0).revision, 2u);
+  EXPECT_EQ(listed->at(0).nodes, with_row.nodes);
   // a asks again: b holds it now.
   seen = t.a->AcquireLease("d");
   ASSERT_TRUE(seen.ok());
