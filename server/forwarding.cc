@@ -139,4 +139,26 @@ void Forwarder::Unary(const grpc::CallbackServerContext& ctx, const std::string&
                        });
 }
 
+std::uint64_t Forwarder::AddStream(const std::string& document, std::function<void()> on_taken) {
+  std::lock_guard lock(mu_);
+  std::uint64_t key = ++next_stream_;
+  streams_[document].emplace(key, std::move(on_taken));
+  return key;
+}
+
+void Forwarder::RemoveStream(const std::string& document, std::uint64_t key) {
+  std::lock_guard lock(mu_);
+  auto it = streams_.find(document);
+  if (it == streams_.end()) return;
+  it->second.erase(key);
+  if (it->second.empty()) streams_.erase(it);
+}
+
+void Forwarder::DocumentTaken(const std::string& document) {
+  std::lock_guard lock(mu_);
+  auto it = streams_.find(document);
+  if (it == streams_.end()) return;
+  for (auto& [key, on_taken] : it->second) on_taken();
+}
+
 }  // namespace skeletonlab::server

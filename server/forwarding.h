@@ -60,11 +60,22 @@ class Forwarder {
              const std::string& method_path, const google::protobuf::Message& request,
              google::protobuf::Message* response, std::function<void(grpc::Status)> done);
 
+  // Streams piped to another instance, by document: when this instance takes
+  // the document over, each one's `on_taken` runs (it ends the stream, which
+  // its client resumes here). `on_taken` runs under this object's lock: it
+  // must be quick and must not call back in. Returns the stream's key.
+  std::uint64_t AddStream(const std::string& document, std::function<void()> on_taken);
+  void RemoveStream(const std::string& document, std::uint64_t key);
+  // The registry took the document's lease from another instance.
+  void DocumentTaken(const std::string& document);
+
  private:
   std::shared_ptr<grpc::ChannelCredentials> credentials_;
   std::mutex mu_;
   std::shared_ptr<grpc::Channel> self_;
   std::map<std::string, std::shared_ptr<grpc::Channel>> channels_;
+  std::uint64_t next_stream_ = 0;
+  std::map<std::string, std::map<std::uint64_t, std::function<void()>>> streams_;
 };
 
 }  // namespace skeletonlab::server

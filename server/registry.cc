@@ -77,10 +77,11 @@ StatusOr<Placement> Registry::Place(const std::string& id, bool load) {
       }
       const auto trusted = std::min<std::chrono::milliseconds>(
           TrustedLease(), std::chrono::milliseconds(std::max<std::int64_t>(lease->remaining_ms, 0)));
-      bool stale = false;
+      bool stale = false, taken = false;
       {
         std::lock_guard lock(mu_);
         auto h = held_.find(id);
+        taken = lease->mine && elsewhere_.count(id) > 0;
         // In memory, but someone else held it in between (or holds it now):
         // what memory has is not the document any more.
         stale = loaded_.count(id) > 0 &&
@@ -94,6 +95,7 @@ StatusOr<Placement> Registry::Place(const std::string& id, bool load) {
         }
       }
       if (stale) HandOver(id, "another server instance held it meanwhile", lease->mine);
+      if (taken && on_taken_) on_taken_(id);
       if (!lease->mine) return Placement{false, lease->address};
     }
   }

@@ -6,6 +6,7 @@
 #pragma once
 
 #include <chrono>
+#include <functional>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -62,6 +63,9 @@ class Registry {
   // Gives every lease up (at shutdown, after FlushRows): other instances take
   // the documents over at once.
   void ReleaseLeases();
+  // Runs when this instance takes a document's lease that another instance
+  // held (streams forwarded there end and resume here).
+  void OnTaken(std::function<void(const std::string& id)> taken) { on_taken_ = std::move(taken); }
   // Creates a document owned by `owner` with a fresh id.
   StatusOr<std::shared_ptr<DocumentState>> Create(const std::string& name,
                                                   const std::string& owner, Skeleton skeleton,
@@ -122,6 +126,7 @@ class Registry {
     std::chrono::steady_clock::time_point until;
   };
   std::map<std::string, Held> held_;
+  std::function<void(const std::string&)> on_taken_;
   std::map<std::string, Elsewhere> elsewhere_;
   std::mutex mesh_mu_;
   std::map<std::string, std::shared_ptr<const LiveMesh>> meshes_;

@@ -170,6 +170,10 @@ StatusOr<std::unique_ptr<SkeletonLabServer>> SkeletonLabServer::Start(const Serv
   s->env_.shutting_down = &s->shutting_down_;
   s->env_.pool = s->pool_.get();
   s->env_.forwarder = s->forwarder_.get();
+  if (s->forwarder_) {
+    Forwarder* forwarder = s->forwarder_.get();
+    s->registry_->OnTaken([forwarder](const std::string& id) { forwarder->DocumentTaken(id); });
+  }
   s->services_.push_back(MakeDocumentService(&s->env_));
   s->services_.push_back(MakeEditService(&s->env_));
   s->services_.push_back(MakeHistoryService(&s->env_));

@@ -8,6 +8,7 @@
 
 #include <grpcpp/grpcpp.h>
 
+#include <atomic>
 #include <memory>
 #include <mutex>
 #include <optional>
@@ -99,6 +100,14 @@ class ForwardedStream final : public grpc::ServerWriteReactor<Response> {
                                     document_));
       return;
     }
+    if (!where->local) {
+      // Taken over here later (its holder paused or cut off): the stream
+      // ends, and its client resumes it here.
+      stream_key_ = env_->forwarder->AddStream(document_, [this] {
+        moved_ = true;
+        client_.context.TryCancel();
+      });
+    }
     stub_ = std::make_unique<grpc::GenericStub>(channel);
     stub_->PrepareBidiStreamingCall(&client_.context, path, grpc::StubOptions(), &client_);
     client_started_ = true;
@@ -125,11 +134,17 @@ class ForwardedStream final : public grpc::ServerWriteReactor<Response> {
   }
 
   void HolderDone(const grpc::Status& st) {
+    if (stream_key_ != 0) env_->forwarder->RemoveStream(document_, stream_key_);
     bool last;
     {
       std::lock_guard lock(mu_);
       client_done_ = true;
-      if (!done_status_) done_status_ = st;
+      if (!done_status_)
+        done_status_ = moved_ ? ToGrpc(Status::Unavailable("document " + document_ +
+                                                           " moved to this server instance; "
+                                                           "call again to resume")
+                                           .WithReason("LEASE_LOST"))
+                              : st;
       if (!writing_) FinishLocked(*done_status_);
       last = server_done_;
     }
@@ -151,6 +166,8 @@ class ForwardedStream final : public grpc::ServerWriteReactor<Response> {
   Response out_;
   std::mutex mu_;
   std::optional<grpc::Status> done_status_;
+  std::uint64_t stream_key_ = 0;  // in the forwarder's streams (remote only)
+  std::atomic<bool> moved_{false};
   bool writing_ = false;
   bool finished_ = false;
   bool client_started_ = false;

@@ -8,7 +8,8 @@ PostgreSQL 15 (tests/testing/postgres_server.py), real server processes with
 - kill -9 of the holder under load from four writers: another instance takes
   the document over within seconds, no acknowledged edit is lost (each once),
   and the undo stacks are there.
-- SIGSTOP of the holder past its lease: another instance takes over; after
+- SIGSTOP of the holder past its lease: another instance takes over (and
+  watchers piped through it to the paused one resume on its copy); after
   SIGCONT the paused instance hands the document over and its callers are
   served by the new holder: one history, no fork.
 Fails (never skips) when PostgreSQL cannot start."""
@@ -234,6 +235,10 @@ def test_a_paused_holder_is_fenced_and_its_callers_served_by_the_new_holder(inst
         time.sleep(LEASE_S + 2.5)  # past the lease: b takes over on the next call
         on_b = [t for w in writers if w.user == "on-b" for _, _, t in w.acked if t > paused]
         assert on_b, "b did not take the document over while a was paused"
+        # The watcher through b was piped to a; b's takeover ended that pipe and
+        # the replica resumed on b's copy, while a is still paused.
+        last_on_b = max(rev for w in writers if w.user == "on-b" for _, rev, _ in w.acked)
+        watched.sync(last_on_b, timeout=10)
         a.process.send_signal(signal.SIGCONT)
         time.sleep(2.5)  # a hands over, its callers go to b
         resumed = time.monotonic()
