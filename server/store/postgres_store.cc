@@ -169,7 +169,7 @@ class PostgresStore final : public Store {
   // The schema: created in an empty database, upgraded in place from an older
   // version, a newer one refused before anything changes.
   Status Init() {
-    SKL_RETURN_IF_ERROR(Exec("SET client_min_messages = warning"));
+    SKL_RETURN_IF_ERROR(SessionSettings());
     // Servers starting together on one database: one at a time reads and
     // writes the schema (a lock held until this transaction ends).
     return InTransaction([&]() -> Status {
@@ -663,7 +663,22 @@ class PostgresStore final : public Store {
     PQreset(conn_);
     if (PQstatus(conn_) != CONNECTION_OK) return Error("reconnecting to the database", nullptr);
     prepared_.clear();
+    SKL_RETURN_IF_ERROR(SessionSettings());
     Log(LogLevel::kWarning, "reconnected to the database", {});
+    return Status::Ok();
+  }
+
+  // Every session: no notices; and a transaction left open (this process
+  // paused or cut off in the middle of a commit) ends after half a lease, so
+  // that its lock on a lease row cannot hold a takeover back. Its commit then
+  // fails, unacknowledged, and changes nothing.
+  Status SessionSettings() {
+    ResultPtr r(PQexec(conn_, ("SET client_min_messages = warning; "
+                               "SET idle_in_transaction_session_timeout = " +
+                               std::to_string(std::max<std::int64_t>(options_.lease_ms / 2, 50)))
+                                  .c_str()),
+                &PQclear);
+    if (PQresultStatus(r.get()) != PGRES_COMMAND_OK) return Error("the store", r.get());
     return Status::Ok();
   }
 

@@ -234,7 +234,8 @@ def test_a_paused_holder_is_fenced_and_its_callers_served_by_the_new_holder(inst
         paused = time.monotonic()
         time.sleep(LEASE_S + 2.5)  # past the lease: b takes over on the next call
         on_b = [t for w in writers if w.user == "on-b" for _, _, t in w.acked if t > paused]
-        assert on_b, "b did not take the document over while a was paused"
+        assert on_b, "b did not take the document over while a was paused: %r" % (
+            [(w.user, w.error, w.failures) for w in writers],)
         # The watcher through b was piped to a; b's takeover ended that pipe and
         # the replica resumed on b's copy, while a is still paused.
         last_on_b = max(rev for w in writers if w.user == "on-b" for _, rev, _ in w.acked)
