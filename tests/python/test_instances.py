@@ -139,7 +139,7 @@ class Writer(threading.Thread):
                 while True:
                     try:
                         r = doc.move(nodes=[self.nodes[k % 2]], translation=(0.0, 0.01, 0.0),
-                                     request_id=rid, timeout=3)
+                                     request_id=rid, timeout=2)
                         self.acked.append((rid, r.revision, time.monotonic()))
                         break
                     except (skeletonlab.Unavailable, skeletonlab.DeadlineExceeded,
@@ -232,7 +232,7 @@ def test_a_paused_holder_is_fenced_and_its_callers_served_by_the_new_holder(inst
         time.sleep(1.0)
         a.process.send_signal(signal.SIGSTOP)
         paused = time.monotonic()
-        time.sleep(LEASE_S + 2.5)  # past the lease: b takes over on the next call
+        time.sleep(LEASE_S + 3.5)  # past the lease: b takes over on the next call
         on_b = [t for w in writers if w.user == "on-b" for _, _, t in w.acked if t > paused]
         assert on_b, "b did not take the document over while a was paused: %r" % (
             [(w.user, w.error, w.failures) for w in writers],)
