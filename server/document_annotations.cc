@@ -119,7 +119,7 @@ StatusOr<v1::Comment> DocumentState::AddComment(const std::string& user,
     }
     SKL_RETURN_IF_ERROR(shared_->store->PutAnnotations(
         id_, {CommentChange(c, false, user, c.reply_to().empty() ? "comment" : "reply",
-                            c.update_time_ms())}));
+                            c.update_time_ms())}, lease_epoch_));
   }
   PublishComment(v1::CommentEvent::ADDED, c, user);
   return c;
@@ -142,7 +142,7 @@ StatusOr<v1::Comment> DocumentState::EditComment(const std::string& user,
                      : kind == v1::CommentEvent::REOPENED ? "reopen"
                                                           : "edit-comment";
     SKL_RETURN_IF_ERROR(
-        shared_->store->PutAnnotations(id_, {CommentChange(c, false, user, op, c.update_time_ms())}));
+        shared_->store->PutAnnotations(id_, {CommentChange(c, false, user, op, c.update_time_ms())}, lease_epoch_));
   }
   PublishComment(kind, c, user);
   return c;
@@ -161,7 +161,7 @@ Status DocumentState::DeleteComment(const std::string& user, const std::string& 
     v1::Comment gone = c;
     gone.set_revision(revision);
     SKL_RETURN_IF_ERROR(shared_->store->PutAnnotations(
-        id_, {CommentChange(gone, true, user, "delete-comment", NowMs())}));
+        id_, {CommentChange(gone, true, user, "delete-comment", NowMs())}, lease_epoch_));
   }
   PublishComment(v1::CommentEvent::DELETED, c, user);
   return Status::Ok();

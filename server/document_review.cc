@@ -110,7 +110,7 @@ StatusOr<v1::ReviewStatus> DocumentState::Review(const std::string& user,
                  .user = user,
                  .op = clear ? "clear-review" : "review",
                  .summary = std::move(what),
-                 .nodes = changed.size()}}));
+                 .nodes = changed.size()}}, lease_epoch_));
       std::map<std::string, UserMarks> adopt;
       adopt.emplace(user, std::move(after));
       std::unique_lock lock(state_mu_);
@@ -327,7 +327,7 @@ Status DocumentState::ImportAnnotations(const std::string& user, const DocumentE
                     .revision = doc_.revision(),
                     .time_ms = now,
                     .user = user});
-  SKL_RETURN_IF_ERROR(shared_->store->PutAnnotations(id_, rows));
+  SKL_RETURN_IF_ERROR(shared_->store->PutAnnotations(id_, rows, lease_epoch_));
   {
     std::unique_lock lock(state_mu_);
     for (const auto& [id, c] : comments)

@@ -370,6 +370,7 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
                                .user = user});
   // The last moment a call may still be stopped: after this, it commits.
   if (stop) SKL_RETURN_IF_ERROR(stop());
+  rec.lease_epoch = lease_epoch_;
   Status st = shared_->store->Commit(rec);
   if (!st.ok() && st.reason() == "LEASE_LOST") {
     Log(LogLevel::kWarning, "commit fenced: the lease passed to another instance",
@@ -436,7 +437,7 @@ Status DocumentState::Persist(PreparedCommit prepared, CommitDelta delta, const 
   // After the commit (a comment that follows its node is not worth refusing
   // the edit for): a failure leaves the stored comment at its old place, and
   // is logged.
-  if (Status st = shared_->store->PutAnnotations(id_, comment_rows); !st.ok())
+  if (Status st = shared_->store->PutAnnotations(id_, comment_rows, lease_epoch_); !st.ok())
     Log(LogLevel::kError, "comment anchors not stored", {{"document", id_}, {"error", st.ToString()}});
   hub_.Publish(event);
   // Watchers see the comments the edit moved, orphaned or anchored again.
@@ -754,7 +755,7 @@ StatusOr<v1::RestoreRevisionResponse> DocumentState::Restore(const std::string& 
 Status DocumentState::Rename(const std::string& name) {
   std::lock_guard seq(command_mu_);
   std::int64_t now = NowMs();
-  SKL_RETURN_IF_ERROR(shared_->store->RenameDocument(id_, name, now));
+  SKL_RETURN_IF_ERROR(shared_->store->RenameDocument(id_, name, now, lease_epoch_));
   std::unique_lock lock(state_mu_);
   row_.name = name;
   row_.update_time_ms = now;
@@ -767,7 +768,7 @@ StatusOr<v1::Mesh> DocumentState::AttachMesh(const std::string& mesh_id) {
   if (!mesh_id.empty()) {
     SKL_ASSIGN_OR_RETURN(mesh, shared_->load_mesh(mesh_id));
   }
-  SKL_RETURN_IF_ERROR(shared_->store->SetDocumentMesh(id_, mesh_id));
+  SKL_RETURN_IF_ERROR(shared_->store->SetDocumentMesh(id_, mesh_id, lease_epoch_));
   std::unique_lock lock(state_mu_);
   mesh_ = mesh;
   row_.mesh = mesh_id;
@@ -776,7 +777,7 @@ StatusOr<v1::Mesh> DocumentState::AttachMesh(const std::string& mesh_id) {
 
 Status DocumentState::Share(const std::string& user, const std::string& role) {
   std::lock_guard seq(command_mu_);
-  SKL_RETURN_IF_ERROR(shared_->store->PutShare(id_, user, role));
+  SKL_RETURN_IF_ERROR(shared_->store->PutShare(id_, user, role, lease_epoch_));
   {
     std::unique_lock lock(state_mu_);
     if (role.empty()) {
@@ -854,7 +855,7 @@ Status DocumentState::FlushRow() {
     row.counts = CountsFromProto(CountsLocked());
   }
   SKL_RETURN_IF_ERROR(shared_->store->UpdateDocumentRow(id_, row.revision, row.update_time_ms,
-                                                        row.nodes, row.counts));
+                                                        row.nodes, row.counts, lease_epoch_));
   std::unique_lock lock(state_mu_);
   row_dirty_ = false;
   return Status::Ok();

@@ -146,6 +146,11 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
   // UNAVAILABLE (LEASE_LOST), so that they resume through the new holder.
   void HandOver();
   bool handed_over() const { return handed_over_.load(); }
+  // The lease epoch this copy was loaded or created under (shared stores;
+  // 0 otherwise): every store write of it carries it, so that a copy older
+  // than the instance's current lease never writes (Store).
+  void set_lease_epoch(std::uint64_t epoch) { lease_epoch_ = epoch; }
+  std::uint64_t lease_epoch() const { return lease_epoch_; }
   // Writes the stored row's revision, update time and node count when commits
   // left them behind (at shutdown, and to repair a listing after a crash).
   Status FlushRow();
@@ -286,6 +291,7 @@ class DocumentState : public std::enable_shared_from_this<DocumentState> {
 
   std::mutex command_mu_;  // the command sequence
   std::atomic<bool> handed_over_{false};
+  std::atomic<std::uint64_t> lease_epoch_{0};
   mutable std::shared_mutex state_mu_;
   // Guarded by state_mu_:
   Document doc_;

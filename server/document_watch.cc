@@ -100,7 +100,7 @@ StatusOr<v1::Selection> DocumentState::SetSelection(const std::string& user,
       out = SelectionOf(user);
       blob = SelectionBlob(doc_.FindSelection(user)->ToData());
     }
-    SKL_RETURN_IF_ERROR(shared_->store->PutSelection(id_, user, blob));
+    SKL_RETURN_IF_ERROR(shared_->store->PutSelection(id_, user, blob, lease_epoch_));
   }
   PublishPresence();
   return out;
@@ -122,7 +122,7 @@ StatusOr<v1::Selection> DocumentState::SelectionHistory(const std::string& user,
       out = SelectionOf(user);
       blob = SelectionBlob(doc_.FindSelection(user)->ToData());
     }
-    SKL_RETURN_IF_ERROR(shared_->store->PutSelection(id_, user, blob));
+    SKL_RETURN_IF_ERROR(shared_->store->PutSelection(id_, user, blob, lease_epoch_));
   }
   PublishPresence();
   return out;

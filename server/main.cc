@@ -46,7 +46,8 @@ options:
                        is then served by one of them at a time, and the others
                        forward its calls there (docs/instances.md)
   --advertise HOST:PORT  with --store: where the other servers reach this one
-                       (default: the --listen address)
+                       (default: the --listen address; required when that
+                       is 0.0.0.0)
   --lease-seconds S    with --store: how long a document stays with a server
                        that stopped answering before another takes it over
                        (default 5; 0.1 to 600)
@@ -279,6 +280,16 @@ int main(int argc, char** argv) {
                  "skeletonlab-server: --advertise and --lease-seconds are for servers sharing a "
                  "PostgreSQL --store\n");
     return 2;
+  }
+  if (!o.store_uri.empty() && o.advertise.empty() && !skeletonlab::server::IsLoopback(o.listen)) {
+    const std::string host = o.listen.substr(0, o.listen.rfind(':'));
+    if (host == "0.0.0.0" || host == "[::]" || host == "::" || host.empty()) {
+      std::fprintf(stderr,
+                   "skeletonlab-server: --listen %s names no address the other servers sharing "
+                   "the store can reach: give --advertise HOST:PORT\n",
+                   o.listen.c_str());
+      return 2;
+    }
   }
   if (sync_given && !o.store_uri.empty()) {
     std::fprintf(stderr,

@@ -225,6 +225,16 @@ StatusOr<std::shared_ptr<DocumentState>> Registry::Find(const std::string& id) {
       }
       doc = *loaded;
       std::lock_guard lock(mu_);
+      if (shares_store()) {
+        // Its writes carry the lease it was loaded under (Store).
+        auto h = held_.find(id);
+        if (h == held_.end()) {
+          loading_.erase(id);
+          return Status::Unavailable("document " + id + " moved to another server instance")
+              .WithReason("LEASE_LOST");
+        }
+        doc->set_lease_epoch(h->second.epoch);
+      }
       loaded_[id] = doc;
       loading_.erase(id);
       RebalanceHistoryLocked();
@@ -244,7 +254,10 @@ StatusOr<std::shared_ptr<DocumentState>> Registry::Create(const std::string& nam
   std::lock_guard lock(mu_);
   loaded_[id] = doc;
   // Its creator holds its lease from the start (epoch 1: Store::CreateDocument).
-  if (shares_store()) held_[id] = {1, std::chrono::steady_clock::now() + TrustedLease()};
+  if (shares_store()) {
+    held_[id] = {1, std::chrono::steady_clock::now() + TrustedLease()};
+    doc->set_lease_epoch(1);
+  }
   RebalanceHistoryLocked();
   return doc;
 }
@@ -267,7 +280,7 @@ void Registry::RebalanceHistoryLocked() {
 
 Status Registry::Delete(const std::string& id, const std::string& user) {
   SKL_ASSIGN_OR_RETURN(auto doc, Get(id, user, Access::kOwn));
-  SKL_RETURN_IF_ERROR(shared_.store->DeleteDocument(id));
+  SKL_RETURN_IF_ERROR(shared_.store->DeleteDocument(id, doc->lease_epoch()));
   {
     std::lock_guard lock(mu_);
     loaded_.erase(id);

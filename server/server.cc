@@ -74,9 +74,7 @@ std::string AdvertisedAddress(const ServerOptions& o, int bound_port) {
   if (o.listen.rfind("unix:", 0) == 0 || bound_port == 0) return o.listen;
   std::size_t colon = o.listen.rfind(':');
   if (colon == std::string::npos) return o.listen;
-  std::string host = o.listen.substr(0, colon);
-  if (host == "0.0.0.0" || host == "[::]" || host.empty()) host = "localhost";
-  return host + ":" + std::to_string(bound_port);
+  return o.listen.substr(0, colon) + ":" + std::to_string(bound_port);
 }
 
 // How this instance calls the others: TLS when it serves TLS, trusting the

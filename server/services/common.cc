@@ -4,6 +4,7 @@
 #include <mutex>
 
 #include "convert/convert.h"
+#include "skeletonlab/v1/errors.pb.h"
 #include "services/services.h"
 
 namespace skeletonlab::server {
@@ -65,14 +66,26 @@ bool SendOn(grpc::CallbackServerContext* ctx, const ServiceEnv& env, const char*
   return true;
 }
 
-// After a call failed: when its document's lease was lost meanwhile (a write
-// was fenced), the call is sent on to the new holder.
+// Whether a refusal carries `reason` (its ErrorInfo, convert.cc's ToGrpc).
+bool HasReason(const grpc::Status& st, const char* reason) {
+  v1::RpcStatus rpc;
+  if (st.error_details().empty() || !rpc.ParseFromString(st.error_details())) return false;
+  for (const google::protobuf::Any& any : rpc.details()) {
+    v1::SkeletonErrorDetail detail;
+    if (any.UnpackTo(&detail) && detail.reason() == reason) return true;
+  }
+  return false;
+}
+
+// After a call failed because its document's lease was lost meanwhile (a
+// write was fenced: LEASE_LOST, nothing written), the call is sent on to the
+// new holder.
 bool SendOnAfterLostLease(grpc::CallbackServerContext* ctx, const ServiceEnv& env,
                           const char* method, const std::string& document,
                           const Forwardable& forward, grpc::ServerUnaryReactor* reactor,
                           const grpc::Status& st) {
   if (st.ok() || env.forwarder == nullptr || document.empty() ||
-      !env.registry->LeaseLost(document))
+      !HasReason(st, "LEASE_LOST") || !env.registry->LeaseLost(document))
     return false;
   return SendOn(ctx, env, method, document, forward, reactor);
 }

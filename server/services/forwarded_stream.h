@@ -39,16 +39,17 @@ class ForwardedStream final : public grpc::ServerWriteReactor<Response> {
   void OnWriteDone(bool ok) override {
     std::unique_lock lock(mu_);
     writing_ = false;
-    if (!ok) {
-      // The caller went away: so does the call to the holder.
-      client_.context.TryCancel();
-      return;
-    }
-    if (done_status_) {
-      FinishLocked(*done_status_);
+    if (!ok || done_status_) {
+      // The caller went away (so does the call to the holder), or the stream
+      // is over: no more reads.
+      if (!ok) client_.context.TryCancel();
+      if (done_status_) FinishLocked(*done_status_);
+      lock.unlock();
+      DropHold();
       return;
     }
     lock.unlock();
+    // The hold keeps the call to the holder alive until this read is started.
     client_.StartRead(&client_.in);
   }
 
@@ -111,6 +112,9 @@ class ForwardedStream final : public grpc::ServerWriteReactor<Response> {
     stub_ = std::make_unique<grpc::GenericStub>(channel);
     stub_->PrepareBidiStreamingCall(&client_.context, path, grpc::StubOptions(), &client_);
     client_started_ = true;
+    // Reads are started from the caller's side too (OnWriteDone): the hold
+    // keeps the call to the holder from completing before the last of them.
+    client_.AddHold();
     client_.StartWriteLast(&client_.request, grpc::WriteOptions());
     client_.StartRead(&client_.in);
     client_.StartCall();
@@ -119,18 +123,27 @@ class ForwardedStream final : public grpc::ServerWriteReactor<Response> {
   // A message from the holder: written to the caller, and the next one read
   // once it went out.
   void FromHolder(bool ok) {
-    if (!ok) return;  // the stream ended: HolderDone follows
-    std::lock_guard lock(mu_);
-    if (finished_) return;
-    if (!FromByteBuffer(client_.in, &out_)) {
-      client_.context.TryCancel();
-      done_status_ = grpc::Status(grpc::StatusCode::INTERNAL,
-                                  "the instance holding document " + document_ +
-                                      " sent an unreadable message");
-      return;
+    {
+      std::lock_guard lock(mu_);
+      if (ok && !finished_) {
+        if (FromByteBuffer(client_.in, &out_)) {
+          writing_ = true;
+          this->StartWrite(&out_);
+          return;  // OnWriteDone reads the next one
+        }
+        client_.context.TryCancel();
+        done_status_ = grpc::Status(grpc::StatusCode::INTERNAL,
+                                    "the instance holding document " + document_ +
+                                        " sent an unreadable message");
+      }
     }
-    writing_ = true;
-    this->StartWrite(&out_);
+    // The stream ended (HolderDone follows), or it is given up: no more reads.
+    DropHold();
+  }
+
+  // Removes the hold once (outside mu_: it may complete the call at once).
+  void DropHold() {
+    if (!hold_dropped_.exchange(true)) client_.RemoveHold();
   }
 
   void HolderDone(const grpc::Status& st) {
@@ -141,8 +154,9 @@ class ForwardedStream final : public grpc::ServerWriteReactor<Response> {
       client_done_ = true;
       if (!done_status_)
         done_status_ = moved_ ? ToGrpc(Status::Unavailable("document " + document_ +
-                                                           " moved to this server instance; "
-                                                           "call again to resume")
+                                                           " moved to this server instance; call "
+                                                           "again to resume (an edit with the "
+                                                           "same request id)")
                                            .WithReason("LEASE_LOST"))
                               : st;
       if (!writing_) FinishLocked(*done_status_);
@@ -168,6 +182,7 @@ class ForwardedStream final : public grpc::ServerWriteReactor<Response> {
   std::optional<grpc::Status> done_status_;
   std::uint64_t stream_key_ = 0;  // in the forwarder's streams (remote only)
   std::atomic<bool> moved_{false};
+  std::atomic<bool> hold_dropped_{false};
   bool writing_ = false;
   bool finished_ = false;
   bool client_started_ = false;

@@ -92,7 +92,9 @@ const Migration kMigrations[] = {{1, ""}, {2, ""}};
 // by one clock, whatever the instances' clocks say.
 // The lock servers take while they read or write the schema (transaction
 // level: released when the transaction ends).
-constexpr std::int64_t kSchemaLock = 0x736b6c6162;  // "sklab"
+// (Not the key of schema 1's session lock, which a server of that version
+// holds for as long as it runs.)
+constexpr std::int64_t kSchemaLock = 0x736b6c61625f73;  // "sklab_s"
 
 #define SKL_NOW_MS "(extract(epoch from clock_timestamp()) * 1000)::bigint"
 
@@ -385,25 +387,26 @@ class PostgresStore final : public Store {
   }
 
   Status RenameDocument(const std::string& id, const std::string& name,
-                        std::int64_t time_ms) override {
+                        std::int64_t time_ms, std::uint64_t epoch) override {
     std::lock_guard lock(mu_);
-    return FencedLocked(id, [&] {
+    return FencedLocked(id, epoch, [&] {
       return Run("UPDATE documents SET name=$1, update_time=$2 WHERE id=$3",
                  {Param::Text(name), Param::Int(time_ms), Param::Text(id)});
     });
   }
 
-  Status SetDocumentMesh(const std::string& id, const std::string& mesh) override {
+  Status SetDocumentMesh(const std::string& id, const std::string& mesh,
+                         std::uint64_t epoch) override {
     std::lock_guard lock(mu_);
-    return FencedLocked(id, [&] {
+    return FencedLocked(id, epoch, [&] {
       return Run("UPDATE documents SET mesh=$1 WHERE id=$2", {Param::Text(mesh), Param::Text(id)});
     });
   }
 
-  Status DeleteDocument(const std::string& id) override {
+  Status DeleteDocument(const std::string& id, std::uint64_t epoch) override {
     std::lock_guard lock(mu_);
     return InTransaction([&]() -> Status {
-      SKL_RETURN_IF_ERROR(FenceLocked(id));
+      SKL_RETURN_IF_ERROR(FenceLocked(id, epoch));
       SKL_RETURN_IF_ERROR(Run("DELETE FROM documents WHERE id=$1", {Param::Text(id)}));
       for (const char* sql :
            {"DELETE FROM revisions WHERE doc=$1", "DELETE FROM snapshots WHERE doc=$1",
@@ -429,9 +432,10 @@ class PostgresStore final : public Store {
 
   Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
                            std::int64_t update_time_ms, std::uint64_t nodes,
-                           const std::optional<DocumentCounts>& counts) override {
+                           const std::optional<DocumentCounts>& counts,
+                           std::uint64_t epoch) override {
     std::lock_guard lock(mu_);
-    return FencedLocked(id, [&] { return UpdateRowLocked(id, revision, update_time_ms, nodes, counts); });
+    return FencedLocked(id, epoch, [&] { return UpdateRowLocked(id, revision, update_time_ms, nodes, counts); });
   }
 
   StatusOr<std::vector<std::string>> DocumentsBehindTheirRevisions() override {
@@ -491,17 +495,18 @@ class PostgresStore final : public Store {
   }
 
   Status PutSelection(const std::string& doc, const std::string& user,
-                      const std::string& blob) override {
+                      const std::string& blob, std::uint64_t epoch) override {
     std::lock_guard lock(mu_);
-    return FencedLocked(doc, [&] { return PutSelectionLocked(doc, user, blob); });
+    return FencedLocked(doc, epoch, [&] { return PutSelectionLocked(doc, user, blob); });
   }
 
   Status PutAnnotations(const std::string& doc,
-                        const std::vector<AnnotationRow>& rows) override {
+                        const std::vector<AnnotationRow>& rows,
+                        std::uint64_t epoch) override {
     if (rows.empty()) return Status::Ok();
     std::lock_guard lock(mu_);
     return InTransaction([&]() -> Status {
-      SKL_RETURN_IF_ERROR(FenceLocked(doc));
+      SKL_RETURN_IF_ERROR(FenceLocked(doc, epoch));
       for (const AnnotationRow& a : rows) SKL_RETURN_IF_ERROR(PutAnnotationLocked(doc, a));
       return Status::Ok();
     });
@@ -564,9 +569,9 @@ class PostgresStore final : public Store {
   }
 
   Status PutShare(const std::string& doc, const std::string& user,
-                  const std::string& role) override {
+                  const std::string& role, std::uint64_t epoch) override {
     std::lock_guard lock(mu_);
-    return FencedLocked(doc, [&] {
+    return FencedLocked(doc, epoch, [&] {
       if (role.empty())
         return Run("DELETE FROM shares WHERE doc=$1 AND usr=$2",
                    {Param::Text(doc), Param::Text(user)});
@@ -850,9 +855,11 @@ class PostgresStore final : public Store {
   // transaction ends, so a takeover waits for this write and then raises the
   // epoch; a write after a takeover fails here (LEASE_LOST) and changes
   // nothing.
-  Status FenceLocked(const std::string& doc) {
+  Status FenceLocked(const std::string& doc, std::uint64_t epoch) {
     auto it = held_.find(doc);
     if (it == held_.end()) return LeaseLost(doc);
+    // A copy loaded under an older lease of this instance.
+    if (epoch != 0 && epoch != it->second) return LeaseLost(doc);
     SKL_ASSIGN_OR_RETURN(ResultPtr r,
                          Query("SELECT 1 FROM leases WHERE doc=$1 AND holder=$2 AND epoch=$3 "
                                "FOR SHARE",
@@ -865,9 +872,9 @@ class PostgresStore final : public Store {
   }
   // `write` in a transaction with the fence.
   template <typename F>
-  Status FencedLocked(const std::string& doc, F write) {
+  Status FencedLocked(const std::string& doc, std::uint64_t epoch, F write) {
     return InTransaction([&]() -> Status {
-      SKL_RETURN_IF_ERROR(FenceLocked(doc));
+      SKL_RETURN_IF_ERROR(FenceLocked(doc, epoch));
       return write();
     });
   }
@@ -934,6 +941,7 @@ class PostgresStore final : public Store {
     // the transaction ends, and the row follows only a revision inserted.
     auto held = held_.find(r.document);
     if (held == held_.end()) return LeaseLost(r.document);
+    if (r.lease_epoch != 0 && r.lease_epoch != held->second) return LeaseLost(r.document);
     const RevisionRow& rev = r.revision;
     std::vector<Param> p = {Param::Text(r.document),  Param::Uint(rev.revision),
                             Param::Text(rev.author),  Param::Int(rev.time_ms),

@@ -286,7 +286,7 @@ class SqliteStore final : public Store {
   }
 
   Status RenameDocument(const std::string& id, const std::string& name,
-                        std::int64_t time_ms) override {
+                        std::int64_t time_ms, std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
     Stmt& q = S("UPDATE documents SET name=?, update_time=? WHERE id=?");
     q.BindText(1, name);
@@ -295,7 +295,8 @@ class SqliteStore final : public Store {
     return Done(q);
   }
 
-  Status SetDocumentMesh(const std::string& id, const std::string& mesh) override {
+  Status SetDocumentMesh(const std::string& id, const std::string& mesh,
+                         std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
     Stmt& q = S("UPDATE documents SET mesh=? WHERE id=?");
     q.BindText(1, mesh);
@@ -303,7 +304,7 @@ class SqliteStore final : public Store {
     return Done(q);
   }
 
-  Status DeleteDocument(const std::string& id) override {
+  Status DeleteDocument(const std::string& id, std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = Status::Ok();
@@ -331,7 +332,8 @@ class SqliteStore final : public Store {
 
   Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
                            std::int64_t update_time_ms, std::uint64_t nodes,
-                           const std::optional<DocumentCounts>& counts) override {
+                           const std::optional<DocumentCounts>& counts,
+                           std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
     return UpdateRowLocked(id, revision, update_time_ms, nodes, counts);
   }
@@ -406,13 +408,14 @@ class SqliteStore final : public Store {
   }
 
   Status PutSelection(const std::string& doc, const std::string& user,
-                      const std::string& blob) override {
+                      const std::string& blob, std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
     return PutSelectionLocked(doc, user, blob);
   }
 
   Status PutAnnotations(const std::string& doc,
-                        const std::vector<AnnotationRow>& rows) override {
+                        const std::vector<AnnotationRow>& rows,
+                        std::uint64_t /*epoch: one server per directory*/) override {
     if (rows.empty()) return Status::Ok();
     std::lock_guard lock(mu_);
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
@@ -489,7 +492,7 @@ class SqliteStore final : public Store {
   }
 
   Status PutShare(const std::string& doc, const std::string& user,
-                  const std::string& role) override {
+                  const std::string& role, std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
     if (role.empty()) {
       Stmt& q = S("DELETE FROM shares WHERE doc=? AND user=?");

@@ -123,6 +123,8 @@ struct CommitRecord {
   std::vector<AnnotationRow> annotations;
   // The idempotency record of the request, when it had a request id.
   std::string request_user, request_id, request_response;
+  // The lease epoch of the writer's copy (see Store; 0: the one held now).
+  std::uint64_t lease_epoch = 0;
   // A full snapshot (serialized StoredSnapshot), when due, of the document at
   // `snapshot_revision`: the server takes it of the state the commit starts
   // from (its memory changes only after the commit), so usually the revision
@@ -172,6 +174,12 @@ struct Lease {
   bool mine = false;              // held by this store's instance
 };
 
+// The writes of one document below take `epoch`: on a shared store, the epoch
+// of the lease under which the writer loaded the document (0: whatever this
+// instance holds now). A write under an older epoch than the one this
+// instance holds is refused like one without the lease (LEASE_LOST): a copy
+// loaded before the lease passed to another instance and back never writes.
+// Stores that are not shared ignore it.
 class Store {
  public:
   virtual ~Store() = default;
@@ -228,9 +236,10 @@ class Store {
   // NOT_FOUND when absent.
   virtual StatusOr<LoadedDocument> LoadDocument(const std::string& id) = 0;
   virtual Status RenameDocument(const std::string& id, const std::string& name,
-                                std::int64_t time_ms) = 0;
-  virtual Status SetDocumentMesh(const std::string& id, const std::string& mesh) = 0;
-  virtual Status DeleteDocument(const std::string& id) = 0;
+                                std::int64_t time_ms, std::uint64_t epoch = 0) = 0;
+  virtual Status SetDocumentMesh(const std::string& id, const std::string& mesh,
+                                 std::uint64_t epoch = 0) = 0;
+  virtual Status DeleteDocument(const std::string& id, std::uint64_t epoch = 0) = 0;
 
   // Appends a revision and everything that goes with it atomically; returns
   // after the transaction committed (durably, as the store's sync mode says).
@@ -239,7 +248,8 @@ class Store {
   // (`counts` nullopt: not known, see DocumentRow::counts).
   virtual Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
                                    std::int64_t update_time_ms, std::uint64_t nodes,
-                                   const std::optional<DocumentCounts>& counts) = 0;
+                                   const std::optional<DocumentCounts>& counts,
+                                   std::uint64_t epoch = 0) = 0;
   // The documents whose listing needs repairing: their row lags their latest
   // stored revision (the server stopped without writing it), or has no counts
   // for its revision (DocumentRow::counts).
@@ -260,11 +270,12 @@ class Store {
                                                            const std::string& request_id) = 0;
 
   virtual Status PutSelection(const std::string& doc, const std::string& user,
-                              const std::string& blob) = 0;
+                              const std::string& blob, std::uint64_t epoch = 0) = 0;
   // Writes annotations' new states and journals the changes, in one
   // transaction, in the order given.
   virtual Status PutAnnotations(const std::string& doc,
-                                const std::vector<AnnotationRow>& rows) = 0;
+                                const std::vector<AnnotationRow>& rows,
+                                std::uint64_t epoch = 0) = 0;
   // The journal's listed changes (op not empty) at or before the position
   // (revision, seq) — all of `revision`'s when seq is 0 — newest first, at
   // most `limit`. Their state is not read.
@@ -279,7 +290,8 @@ class Store {
                                                              AnnotationRow::Kind kind,
                                                              std::uint64_t revision) = 0;
   virtual Status PutShare(const std::string& doc, const std::string& user,
-                          const std::string& role) = 0;  // empty role revokes
+                          const std::string& role,
+                          std::uint64_t epoch = 0) = 0;  // empty role revokes
   // The documents shared with `user`: (document id, role), by id.
   virtual StatusOr<std::vector<std::pair<std::string, std::string>>> SharesOf(
       const std::string& user) = 0;

@@ -59,7 +59,8 @@ def test_store_arguments_are_checked(postgres):
             (["--store", "mysql://x"], "postgresql:// URI"),
             (["--advertise", "127.0.0.1:1"], "sharing a PostgreSQL --store"),
             (["--store", uri, "--advertise", "nocolon"], "HOST:PORT"),
-            (["--store", uri, "--lease-seconds", "0"], "0.1 to 600")):
+            (["--store", uri, "--lease-seconds", "0"], "0.1 to 600"),
+            (["--store", uri, "--listen", "0.0.0.0:0"], "give --advertise")):
         p = subprocess.run([SERVER, "--listen", "127.0.0.1:0"] + args, capture_output=True,
                            text=True, timeout=60)
         assert p.returncode == 2 and text in p.stderr, p

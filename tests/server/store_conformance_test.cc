@@ -1436,6 +1436,16 @@ TEST_F(PostgresStoreTest, AReleasedLeaseIsTakenAtOnceAndALeaseAtOnesOwnAddressTo
   ASSERT_TRUE(taken.ok()) << taken.status().ToString();
   EXPECT_TRUE(taken->mine);
   EXPECT_EQ(taken->epoch, 2u);
+  // A copy loaded under an older lease writes nothing, even where the
+  // instance holds the lease now.
+  EXPECT_EQ(t.b->PutSelection("d", "bob", "old copy", 1).reason(), "LEASE_LOST");
+  CommitRecord old_copy = Edit("d", 1);
+  old_copy.lease_epoch = 1;
+  EXPECT_EQ(t.b->Commit(old_copy).reason(), "LEASE_LOST");
+  EXPECT_TRUE(t.b->Holds("d"));
+  ASSERT_OK(t.b->PutSelection("d", "bob", "current copy", 2));
+  old_copy.lease_epoch = 2;
+  ASSERT_OK(t.b->Commit(old_copy));
   // A server restarted at a's address after a crash takes a's leases: the
   // earlier process cannot be listening there any more.
   server::PostgresOptions o;
