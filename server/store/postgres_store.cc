@@ -1,6 +1,6 @@
 // The PostgreSQL store (libpq): the same tables and blobs as the SQLite store,
-// one connection guarded by a mutex, statements prepared once, every value
-// sent and read in binary. Commits go through group commit
+// one connection for documents guarded by a mutex (and one for leases),
+// statements prepared once, every value sent and read in binary. Commits go through group commit
 // (store/group_commit.h). Several servers may share the database: each
 // document is leased to one of them at a time (table leases), and every write
 // of a document's rows checks, in its own transaction, that the writer still
@@ -13,6 +13,7 @@
 #include <map>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <random>
 #include <set>
 
@@ -159,19 +160,126 @@ std::string Bytes(const PGresult* r, int row, int col) {
 }
 bool IsNull(const PGresult* r, int row, int col) { return PQgetisnull(r, row, col) != 0; }
 
+// One connection to the database with its prepared statements. The store
+// has two: one for documents, one for leases, so that a long load or commit
+// never holds a renewal back. Not thread-safe: each is used under its own
+// mutex.
+class Session {
+ public:
+  Session(PGconn* conn, std::int64_t lease_ms) : conn_(conn), lease_ms_(lease_ms) {}
+  ~Session() { PQfinish(conn_); }
+  Session(const Session&) = delete;
+  Session& operator=(const Session&) = delete;
+
+  // An error of the connection or of a statement, with PostgreSQL's words.
+  Status Error(const std::string& what, const PGresult* r) const {
+    std::string msg = r ? PQresultErrorMessage(r) : PQerrorMessage(conn_);
+    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+    if (PQstatus(conn_) != CONNECTION_OK)
+      return Status::Unavailable(what + ": the database connection is lost (" + msg + ")");
+    const char* state = r ? PQresultErrorField(r, PG_DIAG_SQLSTATE) : nullptr;
+    // Class 53: insufficient resources (disk full, out of memory).
+    if (state && std::strncmp(state, "53", 2) == 0)
+      return Status::ResourceExhausted(what + ": " + msg);
+    return Status::Internal(what + ": " + msg);
+  }
+
+  // A connection lost between transactions (the database restarted, a
+  // network cut) is opened again, with its statements; one lost inside a
+  // transaction fails that transaction. (Leases live in the database, not in
+  // the session: they survive a reconnect.)
+  Status EnsureConnected() {
+    if (PQstatus(conn_) == CONNECTION_OK) return Status::Ok();
+    if (PQtransactionStatus(conn_) == PQTRANS_INTRANS ||
+        PQtransactionStatus(conn_) == PQTRANS_INERROR)
+      return Error("the store", nullptr);
+    PQreset(conn_);
+    if (PQstatus(conn_) != CONNECTION_OK) return Error("reconnecting to the database", nullptr);
+    prepared_.clear();
+    SKL_RETURN_IF_ERROR(SessionSettings());
+    Log(LogLevel::kWarning, "reconnected to the database", {});
+    return Status::Ok();
+  }
+
+  // Every session: no notices; and a transaction left open (this process
+  // paused or cut off in the middle of a commit) ends after half a lease, so
+  // that its lock on a lease row cannot hold a takeover back. Its commit then
+  // fails, unacknowledged, and changes nothing.
+  Status SessionSettings() {
+    ResultPtr r(PQexec(conn_, ("SET client_min_messages = warning; "
+                               "SET idle_in_transaction_session_timeout = " +
+                               std::to_string(std::max<std::int64_t>(lease_ms_ / 2, 50)))
+                                  .c_str()),
+                &PQclear);
+    if (PQresultStatus(r.get()) != PGRES_COMMAND_OK) return Error("the store", r.get());
+    return Status::Ok();
+  }
+
+  // Runs a statement without parameters (several may be given at once).
+  Status Exec(const std::string& sql) {
+    SKL_RETURN_IF_ERROR(EnsureConnected());
+    ResultPtr r(PQexec(conn_, sql.c_str()), &PQclear);
+    ExecStatusType st = PQresultStatus(r.get());
+    if (st == PGRES_COMMAND_OK || st == PGRES_TUPLES_OK) return Status::Ok();
+    return Error("the store", r.get());
+  }
+
+  // Runs a prepared statement (prepared on first use) with binary parameters
+  // and results.
+  StatusOr<ResultPtr> Query(const char* sql, const std::vector<Param>& params) {
+    SKL_RETURN_IF_ERROR(EnsureConnected());
+    auto it = prepared_.find(sql);
+    if (it == prepared_.end()) {
+      // The parameters' types from this first call (NULL: from the context).
+      std::vector<Oid> types(params.size(), 0);
+      for (std::size_t i = 0; i < params.size(); ++i)
+        types[i] = params[i].type == Param::Type::kText    ? 25    // text
+                   : params[i].type == Param::Type::kBytes ? 17    // bytea
+                   : params[i].type == Param::Type::kInt   ? 20    // int8
+                                                           : 0;
+      std::string name = "s" + std::to_string(prepared_.size());
+      ResultPtr p(PQprepare(conn_, name.c_str(), sql, static_cast<int>(types.size()),
+                            types.data()),
+                  &PQclear);
+      if (PQresultStatus(p.get()) != PGRES_COMMAND_OK) return Error("preparing a statement", p.get());
+      it = prepared_.emplace(sql, std::move(name)).first;
+    }
+    std::vector<const char*> values(params.size());
+    std::vector<int> lengths(params.size()), formats(params.size(), 1);
+    for (std::size_t i = 0; i < params.size(); ++i) {
+      values[i] = params[i].type == Param::Type::kNull ? nullptr : params[i].bytes.data();
+      lengths[i] = static_cast<int>(params[i].bytes.size());
+    }
+    ResultPtr r(PQexecPrepared(conn_, it->second.c_str(), static_cast<int>(params.size()),
+                               values.data(), lengths.data(), formats.data(), 1),
+                &PQclear);
+    ExecStatusType st = PQresultStatus(r.get());
+    if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) return Error("the store", r.get());
+    return r;
+  }
+  Status Run(const char* sql, const std::vector<Param>& params) {
+    SKL_ASSIGN_OR_RETURN(ResultPtr r, Query(sql, params));
+    return Status::Ok();
+  }
+
+ private:
+  PGconn* conn_;
+  std::int64_t lease_ms_;
+  std::map<std::string, std::string> prepared_;  // SQL -> statement name
+};
+
 class PostgresStore final : public Store {
  public:
-  PostgresStore(PGconn* conn, PostgresOptions options)
-      : conn_(conn), options_(std::move(options)) {
-    if (options_.instance.empty()) options_.instance = RandomInstanceId();
-    options_.lease_ms = std::max<std::int64_t>(options_.lease_ms, 100);
-  }
-  ~PostgresStore() override { PQfinish(conn_); }
+  PostgresStore(PGconn* conn, PGconn* lease_conn, const PostgresOptions& options)
+      : options_(Normalized(options)),
+        main_(conn, options_.lease_ms),
+        leases_(lease_conn, options_.lease_ms) {}
 
   // The schema: created in an empty database, upgraded in place from an older
   // version, a newer one refused before anything changes.
   Status Init() {
-    SKL_RETURN_IF_ERROR(SessionSettings());
+    SKL_RETURN_IF_ERROR(main_.SessionSettings());
+    SKL_RETURN_IF_ERROR(leases_.SessionSettings());
     // Servers starting together on one database: one at a time reads and
     // writes the schema (a lock held until this transaction ends).
     return InTransaction([&]() -> Status {
@@ -230,26 +338,26 @@ class PostgresStore final : public Store {
                               "VALUES($1,$2,$3,1," SKL_NOW_MS " + $4)",
                               {Param::Text(row.id), Param::Text(options_.instance),
                                Param::Text(options_.address), Param::Int(options_.lease_ms)}));
-      held_[row.id] = 1;
+      SetHeld(row.id, 1);
       return Status::Ok();
     });
   }
 
   bool shared() const override { return true; }
   void SetAdvertisedAddress(const std::string& address) override {
-    std::lock_guard lock(mu_);
+    std::scoped_lock lock(mu_, lease_mu_);
     options_.address = address;
   }
   std::int64_t lease_ms() const override { return options_.lease_ms; }
 
   StatusOr<Lease> AcquireLease(const std::string& doc) override {
-    std::lock_guard lock(mu_);
+    std::lock_guard lock(lease_mu_);
     // Taken when nobody holds it, it expired, this instance holds it, or the
     // holder named this instance's address (gone: this one listens there).
     // The epoch rises whenever it passes to another instance.
     SKL_ASSIGN_OR_RETURN(
         ResultPtr taken,
-        Query("INSERT INTO leases(doc,holder,address,epoch,expires) "
+        leases_.Query("INSERT INTO leases(doc,holder,address,epoch,expires) "
               "SELECT $1,$2,$3,1," SKL_NOW_MS " + $4 WHERE EXISTS(SELECT 1 FROM documents "
               "WHERE id=$1) ON CONFLICT(doc) DO UPDATE SET holder=EXCLUDED.holder, "
               "address=EXCLUDED.address, epoch=CASE WHEN leases.holder=EXCLUDED.holder THEN "
@@ -268,11 +376,11 @@ class PostgresStore final : public Store {
       l.mine = true;
       // (A new epoch for a document held before: someone held it in between;
       // the registry compares epochs and reloads.)
-      held_[doc] = l.epoch;
+      SetHeld(doc, l.epoch);
       return l;
     }
     SKL_ASSIGN_OR_RETURN(ResultPtr other,
-                         Query("SELECT holder, address, epoch, expires - " SKL_NOW_MS
+                         leases_.Query("SELECT holder, address, epoch, expires - " SKL_NOW_MS
                                " FROM leases WHERE doc=$1",
                                {Param::Text(doc)}));
     if (PQntuples(other.get()) == 0) return Status::NotFound("no document " + doc);
@@ -280,44 +388,53 @@ class PostgresStore final : public Store {
     l.address = Bytes(other.get(), 0, 1);
     l.epoch = Uint(other.get(), 0, 2);
     l.remaining_ms = Int(other.get(), 0, 3);
-    if (held_.erase(doc) > 0) lost_.insert(doc);
+    if (std::optional<std::uint64_t> was = HeldEpoch(doc)) MarkLost(doc, *was);
     return l;
   }
 
   StatusOr<std::vector<std::string>> RenewLeases() override {
-    std::lock_guard lock(mu_);
-    std::vector<std::string> lost(lost_.begin(), lost_.end());
-    lost_.clear();
-    if (held_.empty()) return lost;
-    SKL_ASSIGN_OR_RETURN(ResultPtr r,
-                         Query("UPDATE leases SET expires=" SKL_NOW_MS " + $2 WHERE holder=$1 "
-                               "RETURNING doc, epoch",
-                               {Param::Text(options_.instance), Param::Int(options_.lease_ms)}));
+    std::lock_guard lock(lease_mu_);
+    std::map<std::string, std::uint64_t> held;
+    std::vector<std::string> lost;
+    {
+      std::lock_guard h(held_mu_);
+      lost.assign(lost_.begin(), lost_.end());
+      lost_.clear();
+      held = held_;
+    }
+    if (held.empty()) return lost;
+    // On the lease connection: a long load or commit on the other one never
+    // holds a renewal back.
+    SKL_ASSIGN_OR_RETURN(ResultPtr r, leases_.Query("UPDATE leases SET expires=" SKL_NOW_MS
+                                                    " + $2 WHERE holder=$1 RETURNING doc, epoch",
+                                                    {Param::Text(options_.instance),
+                                                     Param::Int(options_.lease_ms)}));
     std::map<std::string, std::uint64_t> renewed;
     for (int i = 0; i < PQntuples(r.get()); ++i)
       renewed.emplace(Bytes(r.get(), i, 0), Uint(r.get(), i, 1));
-    for (auto it = held_.begin(); it != held_.end();) {
-      auto found = renewed.find(it->first);
-      if (found == renewed.end() || found->second != it->second) {
-        lost.push_back(it->first);
-        it = held_.erase(it);
-      } else {
-        ++it;
-      }
+    for (const auto& [doc, epoch] : held) {
+      auto found = renewed.find(doc);
+      if (found != renewed.end() && found->second == epoch) continue;
+      std::lock_guard h(held_mu_);
+      auto it = held_.find(doc);
+      if (it == held_.end() || it->second != epoch) continue;  // changed meanwhile
+      held_.erase(it);
+      lost.push_back(doc);
     }
     return lost;
   }
 
-  bool Holds(const std::string& doc) override {
-    std::lock_guard lock(mu_);
-    return held_.count(doc) > 0;
-  }
+  bool Holds(const std::string& doc) override { return HeldEpoch(doc).has_value(); }
 
   Status ReleaseLease(const std::string& doc) override {
-    std::lock_guard lock(mu_);
-    if (held_.erase(doc) == 0) return Status::Ok();
-    return Run("UPDATE leases SET holder='', address='', expires=0 WHERE doc=$1 AND holder=$2",
-               {Param::Text(doc), Param::Text(options_.instance)});
+    std::lock_guard lock(lease_mu_);
+    {
+      std::lock_guard h(held_mu_);
+      if (held_.erase(doc) == 0) return Status::Ok();
+    }
+    return leases_.Run(
+        "UPDATE leases SET holder='', address='', expires=0 WHERE doc=$1 AND holder=$2",
+        {Param::Text(doc), Param::Text(options_.instance)});
   }
 
   StatusOr<std::vector<DocumentRow>> ListDocuments() override {
@@ -415,6 +532,7 @@ class PostgresStore final : public Store {
             "DELETE FROM requests WHERE doc=$1", "DELETE FROM reviews WHERE doc=$1",
             "DELETE FROM annotations WHERE doc=$1", "DELETE FROM leases WHERE doc=$1"})
         SKL_RETURN_IF_ERROR(Run(sql, {Param::Text(id)}));
+      std::lock_guard h(held_mu_);
       held_.erase(id);
       return Status::Ok();
     });
@@ -643,96 +761,11 @@ class PostgresStore final : public Store {
   }
 
  private:
-  // An error of the connection or of a statement, with PostgreSQL's words.
-  Status Error(const std::string& what, const PGresult* r) const {
-    std::string msg = r ? PQresultErrorMessage(r) : PQerrorMessage(conn_);
-    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
-    if (PQstatus(conn_) != CONNECTION_OK)
-      return Status::Unavailable(what + ": the database connection is lost (" + msg + ")");
-    const char* state = r ? PQresultErrorField(r, PG_DIAG_SQLSTATE) : nullptr;
-    // Class 53: insufficient resources (disk full, out of memory).
-    if (state && std::strncmp(state, "53", 2) == 0)
-      return Status::ResourceExhausted(what + ": " + msg);
-    return Status::Internal(what + ": " + msg);
-  }
-
-  // A connection lost between transactions (the database restarted, a
-  // network cut) is opened again, with its statements; one lost inside a
-  // transaction fails that transaction. (Leases live in the database, not in
-  // the session: they survive a reconnect.)
-  Status EnsureConnected() {
-    if (PQstatus(conn_) == CONNECTION_OK) return Status::Ok();
-    if (PQtransactionStatus(conn_) == PQTRANS_INTRANS ||
-        PQtransactionStatus(conn_) == PQTRANS_INERROR)
-      return Error("the store", nullptr);
-    PQreset(conn_);
-    if (PQstatus(conn_) != CONNECTION_OK) return Error("reconnecting to the database", nullptr);
-    prepared_.clear();
-    SKL_RETURN_IF_ERROR(SessionSettings());
-    Log(LogLevel::kWarning, "reconnected to the database", {});
-    return Status::Ok();
-  }
-
-  // Every session: no notices; and a transaction left open (this process
-  // paused or cut off in the middle of a commit) ends after half a lease, so
-  // that its lock on a lease row cannot hold a takeover back. Its commit then
-  // fails, unacknowledged, and changes nothing.
-  Status SessionSettings() {
-    ResultPtr r(PQexec(conn_, ("SET client_min_messages = warning; "
-                               "SET idle_in_transaction_session_timeout = " +
-                               std::to_string(std::max<std::int64_t>(options_.lease_ms / 2, 50)))
-                                  .c_str()),
-                &PQclear);
-    if (PQresultStatus(r.get()) != PGRES_COMMAND_OK) return Error("the store", r.get());
-    return Status::Ok();
-  }
-
-  // Runs a statement without parameters (several may be given at once).
-  Status Exec(const std::string& sql) {
-    SKL_RETURN_IF_ERROR(EnsureConnected());
-    ResultPtr r(PQexec(conn_, sql.c_str()), &PQclear);
-    ExecStatusType st = PQresultStatus(r.get());
-    if (st == PGRES_COMMAND_OK || st == PGRES_TUPLES_OK) return Status::Ok();
-    return Error("the store", r.get());
-  }
-
-  // Runs a prepared statement (prepared on first use) with binary parameters
-  // and results.
+  Status Exec(const std::string& sql) { return main_.Exec(sql); }
   StatusOr<ResultPtr> Query(const char* sql, const std::vector<Param>& params) {
-    SKL_RETURN_IF_ERROR(EnsureConnected());
-    auto it = prepared_.find(sql);
-    if (it == prepared_.end()) {
-      // The parameters' types from this first call (NULL: from the context).
-      std::vector<Oid> types(params.size(), 0);
-      for (std::size_t i = 0; i < params.size(); ++i)
-        types[i] = params[i].type == Param::Type::kText    ? 25    // text
-                   : params[i].type == Param::Type::kBytes ? 17    // bytea
-                   : params[i].type == Param::Type::kInt   ? 20    // int8
-                                                           : 0;
-      std::string name = "s" + std::to_string(prepared_.size());
-      ResultPtr p(PQprepare(conn_, name.c_str(), sql, static_cast<int>(types.size()),
-                            types.data()),
-                  &PQclear);
-      if (PQresultStatus(p.get()) != PGRES_COMMAND_OK) return Error("preparing a statement", p.get());
-      it = prepared_.emplace(sql, std::move(name)).first;
-    }
-    std::vector<const char*> values(params.size());
-    std::vector<int> lengths(params.size()), formats(params.size(), 1);
-    for (std::size_t i = 0; i < params.size(); ++i) {
-      values[i] = params[i].type == Param::Type::kNull ? nullptr : params[i].bytes.data();
-      lengths[i] = static_cast<int>(params[i].bytes.size());
-    }
-    ResultPtr r(PQexecPrepared(conn_, it->second.c_str(), static_cast<int>(params.size()),
-                               values.data(), lengths.data(), formats.data(), 1),
-                &PQclear);
-    ExecStatusType st = PQresultStatus(r.get());
-    if (st != PGRES_COMMAND_OK && st != PGRES_TUPLES_OK) return Error("the store", r.get());
-    return r;
+    return main_.Query(sql, params);
   }
-  Status Run(const char* sql, const std::vector<Param>& params) {
-    SKL_ASSIGN_OR_RETURN(ResultPtr r, Query(sql, params));
-    return Status::Ok();
-  }
+  Status Run(const char* sql, const std::vector<Param>& params) { return main_.Run(sql, params); }
 
   // Runs `body` in a transaction: committed when it succeeds, rolled back
   // when not.
@@ -856,19 +889,38 @@ class PostgresStore final : public Store {
   // epoch; a write after a takeover fails here (LEASE_LOST) and changes
   // nothing.
   Status FenceLocked(const std::string& doc, std::uint64_t epoch) {
-    auto it = held_.find(doc);
-    if (it == held_.end()) return LeaseLost(doc);
+    std::optional<std::uint64_t> held = HeldEpoch(doc);
+    if (!held) return LeaseLost(doc);
     // A copy loaded under an older lease of this instance.
-    if (epoch != 0 && epoch != it->second) return LeaseLost(doc);
+    if (epoch != 0 && epoch != *held) return LeaseLost(doc);
     SKL_ASSIGN_OR_RETURN(ResultPtr r,
                          Query("SELECT 1 FROM leases WHERE doc=$1 AND holder=$2 AND epoch=$3 "
                                "FOR SHARE",
                                {Param::Text(doc), Param::Text(options_.instance),
-                                Param::Uint(it->second)}));
+                                Param::Uint(*held)}));
     if (PQntuples(r.get()) == 1) return Status::Ok();
+    MarkLost(doc, *held);
+    return LeaseLost(doc);
+  }
+
+  // The leases held (held_mu_ only, never while waiting for the database).
+  std::optional<std::uint64_t> HeldEpoch(const std::string& doc) {
+    std::lock_guard h(held_mu_);
+    auto it = held_.find(doc);
+    if (it == held_.end()) return std::nullopt;
+    return it->second;
+  }
+  void SetHeld(const std::string& doc, std::uint64_t epoch) {
+    std::lock_guard h(held_mu_);
+    held_[doc] = epoch;
+  }
+  // Lost, unless taken again meanwhile (another epoch).
+  void MarkLost(const std::string& doc, std::uint64_t epoch) {
+    std::lock_guard h(held_mu_);
+    auto it = held_.find(doc);
+    if (it == held_.end() || it->second != epoch) return;
     held_.erase(it);
     lost_.insert(doc);
-    return LeaseLost(doc);
   }
   // `write` in a transaction with the fence.
   template <typename F>
@@ -939,16 +991,16 @@ class PostgresStore final : public Store {
     // revision in one statement, one round trip: the revision is inserted only
     // from the lease row this instance still holds, which stays locked until
     // the transaction ends, and the row follows only a revision inserted.
-    auto held = held_.find(r.document);
-    if (held == held_.end()) return LeaseLost(r.document);
-    if (r.lease_epoch != 0 && r.lease_epoch != held->second) return LeaseLost(r.document);
+    std::optional<std::uint64_t> held = HeldEpoch(r.document);
+    if (!held) return LeaseLost(r.document);
+    if (r.lease_epoch != 0 && r.lease_epoch != *held) return LeaseLost(r.document);
     const RevisionRow& rev = r.revision;
     std::vector<Param> p = {Param::Text(r.document),  Param::Uint(rev.revision),
                             Param::Text(rev.author),  Param::Int(rev.time_ms),
                             Param::Text(rev.op),      Param::Text(rev.kind),
                             Param::Text(rev.summary), Param::Bytes(rev.delta),
                             rev.of_revision ? Param::Uint(*rev.of_revision) : Param::Null(),
-                            Param::Text(options_.instance), Param::Uint(held->second)};
+                            Param::Text(options_.instance), Param::Uint(*held)};
 #define SKL_FENCED_REVISION                                                                   \
   "INSERT INTO revisions(doc,revision,author,time,op,kind,summary,delta,of_revision) "      \
   "SELECT $1::text,$2::bigint,$3::text,$4::bigint,$5::text,$6::text,$7::text,$8::bytea,"    \
@@ -968,8 +1020,7 @@ class PostgresStore final : public Store {
               p));
 #undef SKL_FENCED_REVISION
     if (std::atoi(PQcmdTuples(written.get())) != 1) {
-      held_.erase(held);
-      lost_.insert(r.document);
+      MarkLost(r.document, *held);
       return LeaseLost(r.document);
     }
     if (r.write_row && !row_here)
@@ -997,15 +1048,23 @@ class PostgresStore final : public Store {
     return Status::Ok();
   }
 
-  std::mutex mu_;
-  PGconn* conn_;
+  static PostgresOptions Normalized(PostgresOptions o) {
+    if (o.instance.empty()) o.instance = RandomInstanceId();
+    o.lease_ms = std::max<std::int64_t>(o.lease_ms, 100);
+    return o;
+  }
+
   PostgresOptions options_;
+  std::mutex mu_;  // main_ and everything written through it
+  Session main_;
+  std::mutex lease_mu_;  // leases_
+  Session leases_;
   // The leases this instance holds (document -> epoch), and the ones it lost
-  // since RenewLeases last said so. Guarded by mu_.
+  // since RenewLeases last said so.
+  std::mutex held_mu_;
   std::map<std::string, std::uint64_t> held_;
   std::set<std::string> lost_;
   int upgraded_from_ = 0;
-  std::map<std::string, std::string> prepared_;  // SQL -> statement name
   GroupCommit group_;
 };
 
@@ -1039,17 +1098,22 @@ StatusOr<std::unique_ptr<Store>> OpenPostgresStore(const std::string& uri,
   if (!IsPostgresUri(uri))
     return Status::InvalidArgument("a PostgreSQL store is named by a postgresql:// URI, not " +
                                    uri);
-  PGconn* conn = PQconnectdb(uri.c_str());
-  if (conn == nullptr) return Status::Unavailable("cannot reach the database (out of memory)");
-  if (PQstatus(conn) != CONNECTION_OK) {
-    std::string msg = PQerrorMessage(conn);
-    PQfinish(conn);
-    while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
-    return Status::Unavailable("cannot reach the database: " + msg);
+  // Two sessions: documents, and leases (renewed even while a long load or
+  // commit runs on the first).
+  PGconn* conns[2] = {nullptr, nullptr};
+  for (PGconn*& conn : conns) {
+    conn = PQconnectdb(uri.c_str());
+    if (conn == nullptr || PQstatus(conn) != CONNECTION_OK) {
+      std::string msg = conn ? PQerrorMessage(conn) : "out of memory";
+      for (PGconn* c : conns)
+        if (c) PQfinish(c);
+      while (!msg.empty() && (msg.back() == '\n' || msg.back() == ' ')) msg.pop_back();
+      return Status::Unavailable("cannot reach the database: " + msg);
+    }
+    // Notices (a table that exists already) are not for the server's stderr.
+    PQsetNoticeProcessor(conn, [](void*, const char*) {}, nullptr);
   }
-  // Notices (a table that exists already) are not for the server's stderr.
-  PQsetNoticeProcessor(conn, [](void*, const char*) {}, nullptr);
-  auto store = std::make_unique<PostgresStore>(conn, options);
+  auto store = std::make_unique<PostgresStore>(conns[0], conns[1], options);
   SKL_RETURN_IF_ERROR(store->Init());
   if (store->upgraded_from() != 0)
     Log(LogLevel::kInfo, "store upgraded",

@@ -118,9 +118,10 @@ class Writer(threading.Thread):
     (same id) until it is acknowledged: what it records is exactly what was
     acknowledged. (Own nodes: each writer's undo is its own to take back.)"""
 
-    def __init__(self, target, user, doc_id, stop, nodes):
+    def __init__(self, target, user, doc_id, stop, nodes, pace=0.0):
         super().__init__(daemon=True)
         self.nodes = nodes
+        self.pace = pace
         self.client = skeletonlab.connect(target, user=user)
         self.user = user
         self.doc_id = doc_id
@@ -141,6 +142,7 @@ class Writer(threading.Thread):
                         r = doc.move(nodes=[self.nodes[k % 2]], translation=(0.0, 0.01, 0.0),
                                      request_id=rid, timeout=2)
                         self.acked.append((rid, r.revision, time.monotonic()))
+                        time.sleep(self.pace)
                         break
                     except (skeletonlab.Unavailable, skeletonlab.DeadlineExceeded,
                             skeletonlab.Cancelled):
@@ -155,9 +157,9 @@ class Writer(threading.Thread):
             self.client.close()
 
 
-def run_writers(targets, doc_id, users):
+def run_writers(targets, doc_id, users, pace=0.0):
     stop = threading.Event()
-    writers = [Writer(t, u, doc_id, stop, (1 + 2 * i, 2 + 2 * i))
+    writers = [Writer(t, u, doc_id, stop, (1 + 2 * i, 2 + 2 * i), pace)
                for i, (t, u) in enumerate(zip(targets, users))]
     for w in writers:
         w.start()
@@ -178,6 +180,11 @@ def check_one_history(reader, doc_id, writers):
         assert by_revision[rev].author == user and by_revision[rev].op == "move", (rid, rev)
     # Nothing but the acknowledged edits (and the creation): no edit twice.
     edits = [h for h in history if h.kind == "edit"]
+    unacked = sorted(h.revision for h in edits if h.revision not in {rev for _, _, rev in acked})
+    assert not unacked, "edits nobody acknowledged: %s" % [
+        (r, by_revision[r].author, by_revision[r].time_ms,
+         [(u, rid, rev) for u, rid, rev in acked if u == by_revision[r].author and
+          abs(rev - r) < 4]) for r in unacked]
     assert len(edits) == len(acked)
     return doc
 
@@ -223,9 +230,13 @@ def test_a_paused_holder_is_fenced_and_its_callers_served_by_the_new_holder(inst
     with skeletonlab.connect(a.address, user="owner") as owner:
         nodes, links = star_nodes()
         doc_id = owner.create("paused", nodes=nodes, links=links).id  # held by a
-    # Writers on a only, on b only, and one on both.
+    # Writers on a only, on b only, and one on both. The ones on a retry an
+    # edit for the whole pause; paced, the others make fewer revisions
+    # meanwhile than the server keeps request ids for (the last 1 000), so
+    # the retry is recognized.
     ab = "ipv4:%s,%s" % (a.address, b.address)
-    stop, writers = run_writers([a.address, b.address, ab], doc_id, ["on-a", "on-b", "on-ab"])
+    stop, writers = run_writers([a.address, b.address, ab], doc_id, ["on-a", "on-b", "on-ab"],
+                                pace=0.01)
     watcher_client = skeletonlab.connect(b.address)
     watched = watcher_client.open(doc_id)  # a replica through b
     try:
