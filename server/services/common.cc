@@ -126,7 +126,8 @@ grpc::ServerUnaryReactor* RunUnary(grpc::CallbackServerContext* ctx, const Servi
   // The body runs on the pool: a read may convert a large document or read
   // the store, and gRPC's threads must stay free for everyone else.
   env.pool->Post([ctx, &env, method, document, body = std::move(body), reactor, forward] {
-    if (!env.registry->IsLoaded(document) &&
+    // (No registry lookup at all when the store is not shared.)
+    if (env.forwarder != nullptr && !env.registry->IsLoaded(document) &&
         SendOn(ctx, env, method, document, forward, reactor))
       return;
     std::string user;

@@ -157,6 +157,20 @@ class Writer(threading.Thread):
             self.client.close()
 
 
+def create_on(server, name):
+    """A new star document, made through `server` (which holds it)."""
+    with skeletonlab.connect(server.address, user="owner") as owner:
+        nodes, links = star_nodes()
+        return owner.create(name, nodes=nodes, links=links).id
+
+
+def stop_writers(stop, writers):
+    stop.set()
+    for w in writers:
+        w.join(60)
+        assert w.error is None, "%s: %r" % (w.user, w.error)
+
+
 def run_writers(targets, doc_id, users, pace=0.0):
     stop = threading.Event()
     writers = [Writer(t, u, doc_id, stop, (1 + 2 * i, 2 + 2 * i), pace)
@@ -191,9 +205,7 @@ def check_one_history(reader, doc_id, writers):
 
 def test_kill_9_of_the_holder_loses_no_acknowledged_edit(instances):
     a, b = instances(2)
-    with skeletonlab.connect(a.address, user="owner") as owner:
-        nodes, links = star_nodes()
-        doc_id = owner.create("under load", nodes=nodes, links=links).id  # held by a
+    doc_id = create_on(a, "under load")
     # Four writers: two reaching a first, two b first; each falls back to the
     # other instance when its first is gone.
     ab = "ipv4:%s,%s" % (a.address, b.address)
@@ -206,10 +218,7 @@ def test_kill_9_of_the_holder_loses_no_acknowledged_edit(instances):
     a.process.wait()
     killed = time.monotonic()
     time.sleep(LEASE_S + 4)
-    stop.set()
-    for w in writers:
-        w.join(60)
-        assert w.error is None, "%s: %r" % (w.user, w.error)
+    stop_writers(stop, writers)
     after = [t for w in writers for _, _, t in w.acked if t > killed]
     assert after, "no edit was acknowledged after the holder died"
     takeover = min(after) - killed
@@ -227,9 +236,7 @@ def test_kill_9_of_the_holder_loses_no_acknowledged_edit(instances):
 
 def test_a_paused_holder_is_fenced_and_its_callers_served_by_the_new_holder(instances):
     a, b = instances(2)
-    with skeletonlab.connect(a.address, user="owner") as owner:
-        nodes, links = star_nodes()
-        doc_id = owner.create("paused", nodes=nodes, links=links).id  # held by a
+    doc_id = create_on(a, "paused")
     # Writers on a only, on b only, and one on both. The ones on a retry an
     # edit for the whole pause; paced, the others make fewer revisions
     # meanwhile than the server keeps request ids for (the last 1 000), so
@@ -255,10 +262,7 @@ def test_a_paused_holder_is_fenced_and_its_callers_served_by_the_new_holder(inst
         time.sleep(2.5)  # a hands over, its callers go to b
         resumed = time.monotonic()
         time.sleep(1.5)
-        stop.set()
-        for w in writers:
-            w.join(60)
-            assert w.error is None, "%s: %r" % (w.user, w.error)
+        stop_writers(stop, writers)
         on_a = [t for w in writers if w.user == "on-a" for _, _, t in w.acked if t > resumed]
         assert on_a, "a's callers were not served after it resumed"
         with skeletonlab.connect(b.address) as reader:
