@@ -43,6 +43,7 @@ add_library(skeletonlab_server_lib STATIC
   services/history_service.cc
   services/mesh_service.cc
   services/request_errors.cc
+  store/commit_journal.cc
   store/group_commit.cc
   store/postgres_store.cc
   store/record_codec.cc

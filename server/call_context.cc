@@ -68,13 +68,15 @@ grpc::Status Guarded(const char* method, const std::string& user, const std::str
 
 void LogCall(const char* method, const std::string& user, const std::string& document,
              const grpc::Status& st, std::chrono::steady_clock::time_point start) {
+  LogLevel level = st.ok() ? LogLevel::kInfo
+                   : st.error_code() == grpc::StatusCode::INTERNAL ? LogLevel::kError
+                                                                   : LogLevel::kInfo;
+  // Nothing is formatted for a line the level leaves out.
+  if (static_cast<int>(level) < static_cast<int>(GetLogLevel())) return;
   double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                   .count();
   char latency[32];
   std::snprintf(latency, sizeof latency, "%.3f", ms);
-  LogLevel level = st.ok() ? LogLevel::kInfo
-                   : st.error_code() == grpc::StatusCode::INTERNAL ? LogLevel::kError
-                                                                   : LogLevel::kInfo;
   Log(level, "call",
       {{"method", method},
        {"user", user},

@@ -36,47 +36,66 @@ UndoStackMirror::Pending UndoStackMirror::Mirror(const PreparedCommit& commit,
                                                  std::vector<StackChange>* out) const {
   Pending p;
   p.user_ = commit.user;
-  if (auto it = users_.find(commit.user); it != users_.end()) {
-    p.undo_ = it->second.undo;
-    p.redo_ = it->second.redo;
-  }
+  static const Stacks kNone;
+  auto it = users_.find(commit.user);
+  const Stacks& rows = it != users_.end() ? it->second : kNone;
   p.next_seq_ = next_seq_;
-  MirrorEffect(commit.user, 0, commit.undo, delta_blob, &p.undo_, &p.next_seq_, out);
-  MirrorEffect(commit.user, 1, commit.redo, delta_blob, &p.redo_, &p.next_seq_, out);
+  MirrorEffect(commit.user, 0, commit.undo, delta_blob, rows.undo, &p.next_seq_, out, &p.steps_);
+  MirrorEffect(commit.user, 1, commit.redo, delta_blob, rows.redo, &p.next_seq_, out, &p.steps_);
   return p;
 }
 
 void UndoStackMirror::Adopt(Pending pending) {
   Stacks& m = users_[pending.user_];
-  m.undo = std::move(pending.undo_);
-  m.redo = std::move(pending.redo_);
+  for (const Pending::Step& s : pending.steps_) {
+    Rows& rows = s.stack == 0 ? m.undo : m.redo;
+    switch (s.kind) {
+      case Pending::Step::Kind::kClear:
+        rows.seqs.clear();
+        rows.stale = 0;
+        break;
+      case Pending::Step::Kind::kPopBack:
+        rows.seqs.pop_back();
+        break;
+      case Pending::Step::Kind::kEraseFront:
+        rows.seqs.erase(rows.seqs.begin(),
+                        rows.seqs.begin() + static_cast<std::ptrdiff_t>(s.value));
+        break;
+      case Pending::Step::Kind::kPushBack:
+        rows.seqs.push_back(s.value);
+        break;
+      case Pending::Step::Kind::kSetStale:
+        rows.stale = static_cast<std::size_t>(s.value);
+        break;
+    }
+  }
   next_seq_ = pending.next_seq_;
 }
 
 void UndoStackMirror::MirrorEffect(const std::string& user, int stack, const StackEffect& effect,
-                                   std::string_view edit_delta, Rows* rows, std::uint64_t* next_seq,
-                                   std::vector<StackChange>* out) {
-  std::deque<std::uint64_t>& seqs = rows->seqs;
-  const bool has_live = seqs.size() > rows->stale;
+                                   std::string_view edit_delta, const Rows& rows,
+                                   std::uint64_t* next_seq, std::vector<StackChange>* out,
+                                   std::vector<Pending::Step>* steps) {
+  using Step = Pending::Step;
+  const std::deque<std::uint64_t>& seqs = rows.seqs;
+  const bool has_live = seqs.size() > rows.stale;
   switch (effect.kind) {
     case StackEffect::Kind::kNone:
       return;
     case StackEffect::Kind::kClear:
       if (!seqs.empty()) out->push_back({StackChange::Kind::kClear, user, stack, 0, {}});
-      seqs.clear();
-      rows->stale = 0;
+      steps->push_back({stack, Step::Kind::kClear, 0});
       return;
     case StackEffect::Kind::kPop:
       if (!has_live) return;
       out->push_back({StackChange::Kind::kDelete, user, stack, seqs.back(), {}});
-      seqs.pop_back();
+      steps->push_back({stack, Step::Kind::kPopBack, 0});
       // The stack is no longer full: its stale rows go now, or a loader that
       // keeps the newest rows up to the depth would count them as live.
-      if (rows->stale > 0) {
-        out->push_back(
-            {StackChange::Kind::kDeleteThrough, user, stack, seqs[rows->stale - 1], {}});
-        seqs.erase(seqs.begin(), seqs.begin() + static_cast<std::ptrdiff_t>(rows->stale));
-        rows->stale = 0;
+      if (rows.stale > 0) {
+        out->push_back({StackChange::Kind::kDeleteThrough, user, stack, seqs[rows.stale - 1], {}});
+        steps->push_back({stack, Step::Kind::kEraseFront, rows.stale});
+        steps->push_back({stack, Step::Kind::kSetStale, 0});
       }
       return;
     case StackEffect::Kind::kReplaceTop:
@@ -84,24 +103,25 @@ void UndoStackMirror::MirrorEffect(const std::string& user, int stack, const Sta
       out->push_back({StackChange::Kind::kPut, user, stack, seqs.back(),
                       StepBlob(effect.step, effect.step.edit)});
       return;
-    case StackEffect::Kind::kPush:
+    case StackEffect::Kind::kPush: {
       // On a full stack the oldest step is dropped: its row becomes stale, and
       // stale rows go in bulk (one page write per kStaleRows edits instead of
       // one per edit); a loader keeps only the newest steps.
       if (effect.drops_oldest && has_live) {
-        ++rows->stale;
-        if (rows->stale >= kStaleRows) {
-          out->push_back(
-              {StackChange::Kind::kDeleteThrough, user, stack, seqs[rows->stale - 1], {}});
-          seqs.erase(seqs.begin(), seqs.begin() + static_cast<std::ptrdiff_t>(rows->stale));
-          rows->stale = 0;
+        std::size_t stale = rows.stale + 1;
+        if (stale >= kStaleRows) {
+          out->push_back({StackChange::Kind::kDeleteThrough, user, stack, seqs[stale - 1], {}});
+          steps->push_back({stack, Step::Kind::kEraseFront, stale});
+          stale = 0;
         }
+        steps->push_back({stack, Step::Kind::kSetStale, stale});
       }
       std::uint64_t seq = (*next_seq)++;
-      seqs.push_back(seq);
+      steps->push_back({stack, Step::Kind::kPushBack, seq});
       out->push_back(
           {StackChange::Kind::kPut, user, stack, seq, StepBlob(effect.step, edit_delta)});
       return;
+    }
   }
 }
 

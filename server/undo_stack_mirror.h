@@ -14,9 +14,9 @@
 // and a loader keeping the newest rows up to the depth would take them for
 // live ones.
 //
-// A commit's changes are computed on a copy (Mirror), written with the commit
-// and adopted (Adopt) only once the commit is durable: a refused or failed
-// store write leaves the mirror as it was.
+// A commit's changes are computed without changing the rows (Mirror), written
+// with the commit and applied to the rows (Adopt) only once the commit is
+// durable: a refused or failed store write leaves the mirror as it was.
 //
 // Thread-safety: none; the document's command sequence owns it.
 #pragma once
@@ -40,19 +40,25 @@ class UndoStackMirror {
  public:
   static constexpr std::size_t kStaleRows = 64;
 
-  // One user's rows after a commit's stack effects, until adopted.
+  struct Rows {
+    std::deque<std::uint64_t> seqs;  // oldest first
+    std::size_t stale = 0;           // the first `stale` seqs
+  };
+  // What a commit's stack effects do to one user's rows, until adopted: a few
+  // steps, so that a commit never copies a long stack.
   class Pending {
    private:
     friend class UndoStackMirror;
-    struct Rows {
-      std::deque<std::uint64_t> seqs;  // oldest first
-      std::size_t stale = 0;           // the first `stale` seqs
+    struct Step {
+      enum class Kind { kClear, kPopBack, kEraseFront, kPushBack, kSetStale };
+      int stack;
+      Kind kind;
+      std::uint64_t value;  // kEraseFront: how many; kPushBack: the seq; kSetStale: the count
     };
     std::string user_;
-    Rows undo_, redo_;
+    std::vector<Step> steps_;
     std::uint64_t next_seq_ = 1;
   };
-
   // Takes the stored stacks (Store::LoadDocument): their steps go to
   // `history` (HistoryData::users, for Document::RestoreHistory), their rows
   // here. DATA_LOSS for an unreadable step.
@@ -82,16 +88,16 @@ class UndoStackMirror {
   std::uint64_t next_seq() const { return next_seq_; }
 
  private:
-  using Rows = Pending::Rows;
   struct Stacks {
     Rows undo, redo;
   };
 
-  // The changes mirroring one stack effect on `rows`; `edit_delta` is the
+  // The changes mirroring one stack effect on `rows` (as they are before
+  // it): the store's in `out`, the rows' in `steps`; `edit_delta` is the
   // commit's edit, serialized.
   static void MirrorEffect(const std::string& user, int stack, const StackEffect& effect,
-                           std::string_view edit_delta, Rows* rows, std::uint64_t* next_seq,
-                           std::vector<StackChange>* out);
+                           std::string_view edit_delta, const Rows& rows, std::uint64_t* next_seq,
+                           std::vector<StackChange>* out, std::vector<Pending::Step>* steps);
   const Rows* Find(const std::string& user, int stack) const;
 
   std::map<std::string, Stacks> users_;

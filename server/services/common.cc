@@ -96,9 +96,10 @@ std::function<Status()> CallCheck(const std::atomic<bool>* client_gone,
                                   std::chrono::system_clock::time_point deadline,
                                   const ServiceEnv& env) {
   const double start = ThreadCpuSeconds();
+  const auto wall_start = std::chrono::steady_clock::now();
   const double budget = env.limits.max_call_cpu_seconds;
   std::atomic<bool>* shutting_down = env.shutting_down;
-  return [client_gone, deadline, start, budget, shutting_down]() -> Status {
+  return [client_gone, deadline, start, wall_start, budget, shutting_down]() -> Status {
     if (client_gone && client_gone->load(std::memory_order_relaxed))
       return Status::Cancelled("the client cancelled the call").WithReason("CANCELLED");
     if (shutting_down && shutting_down->load(std::memory_order_relaxed))
@@ -106,7 +107,12 @@ std::function<Status()> CallCheck(const std::atomic<bool>* client_gone,
     if (std::chrono::system_clock::now() > deadline)
       return Status(StatusCode::kDeadlineExceeded, "the call's deadline passed")
           .WithReason("DEADLINE_EXCEEDED");
-    if (budget > 0 && ThreadCpuSeconds() - start > budget) {
+    // The CPU clock is a system call; a thread's CPU time never runs ahead of
+    // the wall clock, so it is read only once the call has run for its budget.
+    if (budget > 0 &&
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - wall_start).count() >
+            budget &&
+        ThreadCpuSeconds() - start > budget) {
       char text[64];
       std::snprintf(text, sizeof text, "%g", budget);
       return Status::ResourceExhausted(std::string("the call used its CPU budget of ") + text +

@@ -1,7 +1,10 @@
 // The embedded store on SQLite (WAL mode). One connection guarded by a mutex;
 // prepared statements are cached.
 //
-// Commits go through group commit (store/group_commit.h).
+// Commits go through group commit (store/group_commit.h) into the commit
+// journal (store/commit_journal.h), and from there into SQLite in batches on
+// the applier thread. Every other call first writes what is pending, so it
+// sees every acknowledged commit.
 #include <fcntl.h>
 #include <sqlite3.h>
 #include <sys/file.h>
@@ -9,13 +12,19 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <atomic>
 #include <cerrno>
+#include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <cstring>
 #include <filesystem>
 #include <map>
 #include <mutex>
+#include <thread>
 
 #include "log.h"
+#include "store/commit_journal.h"
 #include "store/group_commit.h"
 #include "store/store.h"
 
@@ -182,6 +191,7 @@ class SqliteStore final : public Store {
  public:
   SqliteStore(sqlite3* db, int lock_fd) : db_(db), lock_fd_(lock_fd) {}
   ~SqliteStore() override {
+    CloseJournal();
     statements_.clear();
     sqlite3_close(db_);
     if (lock_fd_ >= 0) close(lock_fd_);
@@ -190,6 +200,7 @@ class SqliteStore final : public Store {
   Status CreateDocument(const DocumentRow& row, const RevisionRow& first,
                         const std::string& snapshot) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = [&]() -> Status {
       Stmt& d = S("INSERT INTO documents(" SKL_DOCUMENT_COLUMNS
@@ -207,11 +218,13 @@ class SqliteStore final : public Store {
       SKL_RETURN_IF_ERROR(InsertRevision(row.id, first));
       return InsertSnapshot(row.id, row.revision, snapshot);
     }();
+    ForgetLatestRevision(row.id);
     return Finish(st);
   }
 
   StatusOr<std::vector<DocumentRow>> ListDocuments() override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     Stmt& q = S("SELECT " SKL_DOCUMENT_COLUMNS " FROM documents ORDER BY id");
     std::vector<DocumentRow> out;
     int rc;
@@ -223,6 +236,7 @@ class SqliteStore final : public Store {
 
   StatusOr<LoadedDocument> LoadDocument(const std::string& id) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     LoadedDocument out;
     {
       Stmt& q = S("SELECT " SKL_DOCUMENT_COLUMNS " FROM documents WHERE id=?");
@@ -288,6 +302,7 @@ class SqliteStore final : public Store {
   Status RenameDocument(const std::string& id, const std::string& name,
                         std::int64_t time_ms, std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     Stmt& q = S("UPDATE documents SET name=?, update_time=? WHERE id=?");
     q.BindText(1, name);
     q.Bind(2, time_ms);
@@ -298,6 +313,7 @@ class SqliteStore final : public Store {
   Status SetDocumentMesh(const std::string& id, const std::string& mesh,
                          std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     Stmt& q = S("UPDATE documents SET mesh=? WHERE id=?");
     q.BindText(1, mesh);
     q.BindText(2, id);
@@ -306,6 +322,7 @@ class SqliteStore final : public Store {
 
   Status DeleteDocument(const std::string& id, std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = Status::Ok();
     for (const char* table : {"documents", "revisions", "snapshots", "stacks", "selections",
@@ -317,17 +334,19 @@ class SqliteStore final : public Store {
       st = Done(q);
       if (!st.ok()) break;
     }
-    return Finish(st);
+    st = Finish(st);
+    if (st.ok()) ForgetLatestRevision(id);
+    return st;
   }
 
+  // Journaled commits (the default, --sync normal) are durable once their
+  // record is in the journal: one write(2) for the group, and the applier
+  // writes them into SQLite afterwards. A commit with a snapshot (megabytes,
+  // rare) and every commit under --sync full (one fsync each, as SQLite's
+  // FULL gives) go into SQLite directly, after the journal's backlog.
   Status Commit(const CommitRecord& r) override {
     return group_.Commit(r, [this](const std::vector<const CommitRecord*>& group,
-                                   std::vector<Status>* out) {
-      std::lock_guard lock(mu_);
-      WriteInOneTransaction(
-          group, "BEGIN IMMEDIATE", [this](const std::string& sql) { return Done(S(sql.c_str())); },
-          [this](const CommitRecord& one) { return CommitLocked(one); }, out);
-    });
+                                   std::vector<Status>* out) { WriteGroup(group, out); });
   }
 
   Status UpdateDocumentRow(const std::string& id, std::uint64_t revision,
@@ -335,11 +354,13 @@ class SqliteStore final : public Store {
                            const std::optional<DocumentCounts>& counts,
                            std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     return UpdateRowLocked(id, revision, update_time_ms, nodes, counts);
   }
 
   StatusOr<std::vector<std::string>> DocumentsBehindTheirRevisions() override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     Stmt& q = S("SELECT d.id FROM documents d WHERE d.counts_revision IS NULL OR "
                 "d.counts_revision <> d.revision OR d.revision < "
                 "(SELECT MAX(r.revision) FROM revisions r WHERE r.doc = d.id) ORDER BY d.id");
@@ -354,12 +375,14 @@ class SqliteStore final : public Store {
   StatusOr<std::vector<RevisionRow>> Revisions(const std::string& doc, std::uint64_t from,
                                                std::uint64_t to) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     return RevisionsLocked(doc, from, to);
   }
 
   StatusOr<std::pair<std::uint64_t, std::string>> SnapshotAtOrBefore(
       const std::string& doc, std::uint64_t revision) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     Stmt& q = S("SELECT revision, skeleton FROM snapshots WHERE doc=? AND revision<=? "
                 "ORDER BY revision DESC LIMIT 1");
     q.BindText(1, doc);
@@ -377,6 +400,7 @@ class SqliteStore final : public Store {
                                                    const std::string& user,
                                                    const std::string& request_id) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     Stmt& q = S("SELECT response FROM requests WHERE doc=? AND user=? AND request_id=?");
     q.BindText(1, doc);
     q.BindText(2, user);
@@ -392,6 +416,7 @@ class SqliteStore final : public Store {
   StatusOr<std::string> LoadStep(const std::string& doc, const std::string& user, int stack,
                                  std::uint64_t seq) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     Stmt& q = S("SELECT step FROM stacks WHERE doc=? AND user=? AND stack=? AND seq=?");
     q.BindText(1, doc);
     q.BindText(2, user);
@@ -410,6 +435,7 @@ class SqliteStore final : public Store {
   Status PutSelection(const std::string& doc, const std::string& user,
                       const std::string& blob, std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     return PutSelectionLocked(doc, user, blob);
   }
 
@@ -418,6 +444,7 @@ class SqliteStore final : public Store {
                         std::uint64_t /*epoch: one server per directory*/) override {
     if (rows.empty()) return Status::Ok();
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = Status::Ok();
     for (const AnnotationRow& a : rows) {
@@ -432,6 +459,7 @@ class SqliteStore final : public Store {
                                                          std::uint64_t seq,
                                                          std::size_t limit) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     Stmt& q = S("SELECT seq,revision,time,user,kind,key,op,summary,nodes FROM annotations "
                 "WHERE doc=? AND op<>'' AND (revision<? OR (revision=? AND (?=0 OR seq<=?))) "
                 "ORDER BY revision DESC, seq DESC LIMIT ?");
@@ -465,6 +493,7 @@ class SqliteStore final : public Store {
                                                      AnnotationRow::Kind kind,
                                                      std::uint64_t revision) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     // The last change per key at or before the revision (seq grows with time).
     Stmt& q = S("SELECT a.seq,a.revision,a.time,a.user,a.key,a.state FROM annotations a "
                 "JOIN (SELECT key, MAX(seq) AS last FROM annotations "
@@ -494,6 +523,7 @@ class SqliteStore final : public Store {
   Status PutShare(const std::string& doc, const std::string& user,
                   const std::string& role, std::uint64_t /*epoch: one server per directory*/) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     if (role.empty()) {
       Stmt& q = S("DELETE FROM shares WHERE doc=? AND user=?");
       q.BindText(1, doc);
@@ -510,6 +540,7 @@ class SqliteStore final : public Store {
   StatusOr<std::vector<std::pair<std::string, std::string>>> SharesOf(
       const std::string& user) override {
     std::lock_guard lock(mu_);
+    SKL_RETURN_IF_ERROR(DrainLocked());
     std::vector<std::pair<std::string, std::string>> out;
     SKL_RETURN_IF_ERROR(
         Pairs("SELECT doc, role FROM shares WHERE user=? ORDER BY doc", user, &out));
@@ -926,9 +957,302 @@ class SqliteStore final : public Store {
     return Status::Ok();
   }
 
-  std::mutex mu_;
+  void WriteGroup(const std::vector<const CommitRecord*>& group, std::vector<Status>* out) {
+    out->assign(group.size(), Status::Ok());
+    std::vector<std::size_t> direct, journaled;
+    for (std::size_t i = 0; i < group.size(); ++i)
+      (journaling_ && !group[i]->snapshot ? journaled : direct).push_back(i);
+    if (!direct.empty()) {
+      std::vector<const CommitRecord*> records;
+      for (std::size_t i : direct) records.push_back(group[i]);
+      std::vector<Status> statuses;
+      {
+        std::lock_guard lock(mu_);
+        if (Status st = DrainLocked(); !st.ok()) {
+          statuses.assign(records.size(), st);
+        } else {
+          WriteInOneTransaction(
+              records, "BEGIN IMMEDIATE",
+              [this](const std::string& sql) { return Done(S(sql.c_str())); },
+              [this](const CommitRecord& one) { return CommitLocked(one); }, &statuses);
+        }
+      }
+      std::lock_guard lock(journal_mu_);
+      for (std::size_t k = 0; k < direct.size(); ++k) {
+        (*out)[direct[k]] = statuses[k];
+        if (!statuses[k].ok()) continue;
+        const CommitRecord& r = *records[k];
+        if (auto it = latest_revision_.find(r.document); it != latest_revision_.end())
+          it->second = std::max(it->second, r.revision.revision);
+      }
+    }
+    if (journaled.empty()) return;
+    // While the backlog cannot be written into SQLite (a full disk), commits
+    // are refused: nothing is acknowledged that the database cannot take.
+    if (backlog_failed_.load()) {
+      std::lock_guard lock(mu_);
+      if (Status st = DrainLocked(); !st.ok()) {
+        for (std::size_t i : journaled) (*out)[i] = st;
+        return;
+      }
+    }
+    // A journaled record must be one SQLite will take: its revision must be
+    // new (the one constraint a commit can break), checked against each
+    // document's latest revision, read once per document and kept.
+    for (std::size_t i : journaled) {
+      const std::string& doc = group[i]->document;
+      {
+        std::lock_guard lock(journal_mu_);
+        if (latest_revision_.count(doc)) continue;
+      }
+      StatusOr<std::uint64_t> latest = [&]() -> StatusOr<std::uint64_t> {
+        std::lock_guard lock(mu_);
+        SKL_RETURN_IF_ERROR(DrainLocked());
+        return LatestRevisionLocked(doc);
+      }();
+      if (!latest.ok()) {
+        (*out)[i] = latest.status();
+        continue;
+      }
+      std::lock_guard lock(journal_mu_);
+      std::uint64_t& known = latest_revision_[doc];
+      known = std::max(known, *latest);
+    }
+    std::vector<std::size_t> taken;
+    std::vector<std::string> bytes;
+    std::vector<std::string_view> views;
+    bytes.reserve(journaled.size());
+    for (std::size_t i : journaled)
+      if ((*out)[i].ok()) bytes.push_back(EncodeCommitRecord(*group[i]));
+    bool wake = false, overfull = false;
+    {
+      std::lock_guard lock(journal_mu_);
+      std::size_t b = 0;
+      std::vector<std::string> accepted;
+      std::map<std::string, std::uint64_t> latest_after;
+      for (std::size_t i : journaled) {
+        if (!(*out)[i].ok()) continue;
+        const CommitRecord& r = *group[i];
+        auto it = latest_after.find(r.document);
+        std::uint64_t latest =
+            it != latest_after.end() ? it->second : latest_revision_.at(r.document);
+        if (r.revision.revision <= latest) {
+          (*out)[i] = Status::Internal("store: revision " + std::to_string(r.revision.revision) +
+                                       " of document " + r.document +
+                                       " is not after its latest stored revision " +
+                                       std::to_string(latest));
+          ++b;
+          continue;
+        }
+        latest_after[r.document] = r.revision.revision;
+        taken.push_back(i);
+        accepted.push_back(std::move(bytes[b++]));
+      }
+      if (accepted.empty()) return;
+      for (const std::string& a : accepted) views.push_back(a);
+      std::vector<std::uint64_t> seqs;
+      if (Status st = journal_->Append(views, &seqs); !st.ok()) {
+        for (std::size_t i : taken) (*out)[i] = st;
+        return;
+      }
+      for (const auto& [doc, revision] : latest_after) latest_revision_[doc] = revision;
+      for (std::size_t k = 0; k < accepted.size(); ++k) {
+        pending_bytes_ += accepted[k].size();
+        pending_.push_back({seqs[k], std::move(accepted[k])});
+      }
+      wake = applier_sleeping_ || pending_.size() >= kApplyBatch;
+      overfull = pending_.size() > kMaxPending || pending_bytes_ > kMaxPendingBytes;
+    }
+    if (wake) journal_cv_.notify_one();
+    // The applier fell behind: this writer helps (the records are durable
+    // already; a failure here is the applier's to retry).
+    if (overfull) {
+      std::lock_guard lock(mu_);
+      DrainLocked().ok();
+    }
+  }
+
+  // Writes every journaled record that SQLite does not hold yet, in one
+  // transaction that also records the last one's seq, and empties the journal
+  // file once nothing is pending and it has grown. On a failure the records
+  // stay pending (in order) and new commits are refused until a drain works.
+  // REQUIRES: mu_ held.
+  Status DrainLocked() {
+    std::vector<CommitJournal::Entry> batch;
+    {
+      std::lock_guard lock(journal_mu_);
+      if (pending_.empty()) return Status::Ok();
+      batch.reserve(pending_.size());
+      for (CommitJournal::Entry& e : pending_) batch.push_back(std::move(e));
+      pending_.clear();
+      pending_bytes_ = 0;
+    }
+    Status st = ApplyLocked(batch);
+    std::lock_guard lock(journal_mu_);
+    if (!st.ok()) {
+      for (auto it = batch.rbegin(); it != batch.rend(); ++it) {
+        pending_bytes_ += it->record.size();
+        pending_.push_front(std::move(*it));
+      }
+      if (!backlog_failed_.exchange(true))
+        Log(LogLevel::kError, "journaled commits not written into the store; edits are refused",
+            {{"records", std::to_string(pending_.size())}, {"error", st.ToString()}});
+      return Status(st.code(), "the store cannot take the journal's " +
+                                   std::to_string(pending_.size()) + " records: " + st.message());
+    }
+    if (backlog_failed_.exchange(false))
+      Log(LogLevel::kInfo, "journaled commits written into the store; edits are taken again");
+    if (pending_.empty() && journal_->bytes() >= kClearJournalBytes) {
+      if (Status cleared = journal_->Clear(); !cleared.ok())
+        Log(LogLevel::kWarning, "journal not emptied", {{"error", cleared.ToString()}});
+    }
+    return Status::Ok();
+  }
+
+  void ForgetLatestRevision(const std::string& doc) {
+    std::lock_guard lock(journal_mu_);
+    latest_revision_.erase(doc);
+  }
+
+  StatusOr<std::uint64_t> LatestRevisionLocked(const std::string& doc) {
+    Stmt& q = S("SELECT MAX(revision) FROM revisions WHERE doc=?");
+    q.BindText(1, doc);
+    int rc = sqlite3_step(q.get());
+    std::uint64_t latest = 0;
+    if (rc == SQLITE_ROW && sqlite3_column_type(q.get(), 0) != SQLITE_NULL)
+      latest = static_cast<std::uint64_t>(q.Int(0));
+    q.Reset();
+    if (rc != SQLITE_ROW) return Error("reading the latest revision of " + doc);
+    return latest;
+  }
+
+  Status ApplyLocked(const std::vector<CommitJournal::Entry>& batch) {
+    SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
+    Status st = [&]() -> Status {
+      for (const CommitJournal::Entry& e : batch) {
+        SKL_ASSIGN_OR_RETURN(CommitRecord r, DecodeCommitRecord(e.record));
+        SKL_RETURN_IF_ERROR(CommitLocked(r));
+      }
+      Stmt& q = S("INSERT OR REPLACE INTO meta(key,value) VALUES('journal_seq',?)");
+      q.BindText(1, std::to_string(batch.back().seq));
+      return Done(q);
+    }();
+    if (!st.ok()) {
+      Done(S("ROLLBACK")).ok();
+      return st;
+    }
+    if (Status end = Done(S("COMMIT")); !end.ok()) {
+      Done(S("ROLLBACK")).ok();
+      return end;
+    }
+    return Status::Ok();
+  }
+
+  // The applier: writes pending records into SQLite shortly after they are
+  // journaled, letting those that arrive within kLinger share a transaction
+  // (one page write for many edits of a document).
+  void ApplierLoop() {
+    std::unique_lock lock(journal_mu_);
+    while (!stop_) {
+      if (pending_.empty()) {
+        applier_sleeping_ = true;
+        journal_cv_.wait(lock, [&] { return stop_ || !pending_.empty(); });
+        applier_sleeping_ = false;
+        continue;
+      }
+      journal_cv_.wait_for(lock, kLinger, [&] { return stop_ || pending_.size() >= kApplyBatch; });
+      lock.unlock();
+      Status st = Status::Ok();
+      {
+        std::lock_guard db(mu_);
+        st = DrainLocked();
+      }
+      lock.lock();
+      // A failing store (a full disk) is tried again a little later; commits
+      // meanwhile are refused (WriteGroup).
+      if (!st.ok()) journal_cv_.wait_for(lock, std::chrono::milliseconds(200), [&] { return stop_; });
+    }
+  }
+
+ public:
+  // Opens the journal beside the database, writes into SQLite the records an
+  // earlier process journaled but did not write (a crash, kill -9), and
+  // starts the applier. `journaling`: new commits go through the journal.
+  Status OpenJournal(const std::string& path, bool journaling) {
+    std::uint64_t applied = 0;
+    {
+      Stmt q(db_, "SELECT value FROM meta WHERE key='journal_seq'");
+      int rc = sqlite3_step(q.get());
+      if (rc == SQLITE_ROW) applied = std::strtoull(q.Text(0).c_str(), nullptr, 10);
+      else if (rc != SQLITE_DONE) return Error("reading the journal position");
+    }
+    std::vector<CommitJournal::Entry> unapplied;
+    SKL_ASSIGN_OR_RETURN(journal_, CommitJournal::Open(path, applied, &unapplied));
+    std::size_t n = unapplied.size();
+    {
+      std::lock_guard lock(mu_);
+      for (CommitJournal::Entry& e : unapplied) {
+        pending_bytes_ += e.record.size();
+        pending_.push_back(std::move(e));
+      }
+      if (Status st = DrainLocked(); !st.ok())
+        return Status(st.code(), "the journal " + path + " holds " + std::to_string(n) +
+                                     " commits the store cannot take: " + st.message());
+      if (Status st = journal_->Clear(); !st.ok()) return st;
+    }
+    if (n > 0)
+      Log(LogLevel::kInfo, "journaled commits recovered", {{"path", path}, {"commits", std::to_string(n)}});
+    journaling_ = journaling;
+    if (journaling_) applier_ = std::thread([this] { ApplierLoop(); });
+    return Status::Ok();
+  }
+
+  // Stops the applier and writes what is pending (a clean shutdown leaves an
+  // empty journal).
+  void CloseJournal() {
+    {
+      std::lock_guard lock(journal_mu_);
+      stop_ = true;
+    }
+    journal_cv_.notify_all();
+    if (applier_.joinable()) applier_.join();
+    if (!journal_) return;
+    std::lock_guard lock(mu_);
+    if (Status st = DrainLocked(); !st.ok()) {
+      Log(LogLevel::kError, "journaled commits left for the next start", {{"error", st.ToString()}});
+      return;
+    }
+    if (Status st = journal_->Clear(); !st.ok())
+      Log(LogLevel::kWarning, "journal not emptied", {{"error", st.ToString()}});
+  }
+
+ private:
+  // Records that arrive within kLinger of each other share a transaction;
+  // kApplyBatch of them wake the applier at once.
+  static constexpr auto kLinger = std::chrono::milliseconds(50);
+  static constexpr std::size_t kApplyBatch = 256;
+  // Past these the committing writers help the applier.
+  static constexpr std::size_t kMaxPending = 8192;
+  static constexpr std::size_t kMaxPendingBytes = 64u << 20;
+  // The journal file is emptied when nothing is pending and it has passed this.
+  static constexpr std::uint64_t kClearJournalBytes = 4u << 20;
+
+  std::mutex mu_;  // the connection; taken before journal_mu_ when both are
   sqlite3* db_;
   GroupCommit group_;
+  // The journal, and its records not in SQLite yet, in seq order.
+  std::mutex journal_mu_;
+  std::condition_variable journal_cv_;
+  std::unique_ptr<CommitJournal> journal_;
+  std::deque<CommitJournal::Entry> pending_;
+  std::size_t pending_bytes_ = 0;
+  std::atomic<bool> backlog_failed_{false};
+  // Each journaled document's latest revision, stored or pending.
+  std::map<std::string, std::uint64_t> latest_revision_;
+  bool journaling_ = false;
+  bool applier_sleeping_ = false;
+  bool stop_ = false;
+  std::thread applier_;
   int lock_fd_;
   int upgraded_from_ = 0;
   std::map<std::string, std::unique_ptr<Stmt>> statements_;
@@ -983,6 +1307,7 @@ StatusOr<std::unique_ptr<Store>> OpenSqliteStore(const std::string& data_dir, Sy
   // larger ones (the same hot pages are rewritten by most edits) keep edits
   // quick. The WAL grows to about 32 MiB before one.
   if (st.ok()) st = store->Exec("PRAGMA wal_autocheckpoint=8192");
+  if (st.ok()) st = store->OpenJournal(data_dir + "/skeletonlab.journal", sync == SyncMode::kNormal);
   if (!st.ok()) {
     if (st.code() == StatusCode::kInternal)
       st = Status(StatusCode::kDataLoss, "the store " + path + " is unreadable: " + st.message());

@@ -6,6 +6,7 @@ skeletonlab_add_test(NAME server_tests
     protocol_test.cc
     boundary_test.cc
     store_test.cc
+    commit_journal_test.cc
     e2e_test.cc
     isolation_test.cc
     undo_stack_mirror_test.cc
