@@ -151,10 +151,17 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Create(ServerShared* sha
   d->row_.mesh = mesh_id;
   d->row_.nodes = skeleton.NodeCount();
   d->doc_ = Document(std::move(skeleton), 0, d->DocOptions());
-  {
-    std::shared_lock lock(d->state_mu_);  // (nobody else has d yet)
+  // The listing's counts and the first snapshot both read the whole skeleton:
+  // a large one's are computed side by side (nobody else has d yet).
+  auto count = [&d] {
+    std::shared_lock lock(d->state_mu_);
     d->row_.counts = CountsFromProto(d->CountsLocked());
-  }
+  };
+  std::thread counting;
+  if (d->doc_.skeleton().NodeCount() >= 100'000) counting = std::thread(count);
+  else count();
+  std::string snapshot = d->SnapshotBlob();
+  if (counting.joinable()) counting.join();
   if (!mesh_id.empty()) {
     SKL_ASSIGN_OR_RETURN(d->mesh_, shared->load_mesh(mesh_id));
   }
@@ -167,7 +174,7 @@ StatusOr<std::shared_ptr<DocumentState>> DocumentState::Create(ServerShared* sha
   first.summary = Counted(d->doc_.skeleton().NodeCount(), "node", "nodes") + ", " +
                   Counted(d->doc_.skeleton().LinkCount(), "link", "links");
   first.delta = DeltaBlob(Edit{});
-  SKL_RETURN_IF_ERROR(shared->store->CreateDocument(d->row_, first, d->SnapshotBlob()));
+  SKL_RETURN_IF_ERROR(shared->store->CreateDocument(d->row_, first, snapshot));
   return d;
 }
 

@@ -1,5 +1,6 @@
 // skeletonlab-server: the SkeletonLab editing service.
 #include <signal.h>
+#include <unistd.h>
 
 #include <cstdio>
 #include <cstdlib>
@@ -148,8 +149,38 @@ bool ParseSize(const char* s, std::size_t* out) {
 
 }  // namespace
 
+namespace {
+
+// Large documents are built from large allocations: backed by transparent huge
+// pages (where the kernel offers them on request, madvise mode), a 1 000 000-node
+// import takes a few hundred page faults instead of a hundred thousand. glibc
+// reads its tunables at start only, so the server starts itself again, once,
+// with glibc.malloc.hugetlb=1 added to GLIBC_TUNABLES.
+// SKELETONLAB_NO_HUGEPAGES=1 leaves the allocator as it is.
+void UseHugePages(char** argv) {
+  const char* off = std::getenv("SKELETONLAB_NO_HUGEPAGES");
+  if (off && *off && std::strcmp(off, "0") != 0) return;
+  const char* tunables = std::getenv("GLIBC_TUNABLES");
+  std::string value = tunables ? tunables : "";
+  if (value.find("glibc.malloc.hugetlb") != std::string::npos) return;
+  value += value.empty() ? "glibc.malloc.hugetlb=1" : ":glibc.malloc.hugetlb=1";
+  // The binary by its own path, so that the process keeps its name.
+  char self[4096];
+  ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
+  if (n <= 0) return;
+  self[n] = '\0';
+  if (setenv("GLIBC_TUNABLES", value.c_str(), 1) != 0) return;
+  execv(self, argv);
+  // Not possible here: go on without.
+  if (tunables) setenv("GLIBC_TUNABLES", tunables, 1);
+  else unsetenv("GLIBC_TUNABLES");
+}
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace skeletonlab::server;
+  UseHugePages(argv);
   if (argc >= 2 &&
       (std::strcmp(argv[1], "add-user") == 0 || std::strcmp(argv[1], "remove-user") == 0 ||
        std::strcmp(argv[1], "list-users") == 0))

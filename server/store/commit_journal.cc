@@ -1,20 +1,30 @@
 #include "store/commit_journal.h"
 
 #include <fcntl.h>
+#include <limits.h>
 #include <sys/stat.h>
+#include <sys/uio.h>
+
+#if defined(__x86_64__)
+#include <nmmintrin.h>
+#endif
 #include <unistd.h>
 
+#include <algorithm>
 #include <array>
 #include <cerrno>
 #include <cstring>
+#include <optional>
 
 #include "log.h"
 
 namespace skeletonlab::server {
 namespace {
 
-// The record format's version, the first byte of every encoded record.
+// The record format's version and kind, the first byte of every encoded
+// record: a commit, or a new document.
 constexpr std::uint8_t kRecordFormat = 1;
+constexpr std::uint8_t kCreateFormat = 2;
 // A frame's header: payload length and CRC.
 constexpr std::size_t kHeader = 8;
 // No record is larger (a commit's delta is bounded far below by the request
@@ -83,18 +93,43 @@ class Reader {
   bool ok_ = true;
 };
 
+// CRC-32C (Castagnoli, reflected polynomial 0x82F63B78): by the processor's
+// crc32 instruction where it has one (SSE 4.2), else by a table.
 const std::array<std::uint32_t, 256>& CrcTable() {
   static const std::array<std::uint32_t, 256> table = [] {
     std::array<std::uint32_t, 256> t{};
     for (std::uint32_t i = 0; i < 256; ++i) {
       std::uint32_t c = i;
-      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+      for (int k = 0; k < 8; ++k) c = (c & 1) ? 0x82F63B78u ^ (c >> 1) : c >> 1;
       t[i] = c;
     }
     return t;
   }();
   return table;
 }
+
+std::uint32_t CrcByTable(std::string_view bytes, std::uint32_t c) {
+  const auto& t = CrcTable();
+  for (char ch : bytes) c = t[(c ^ static_cast<std::uint8_t>(ch)) & 0xff] ^ (c >> 8);
+  return c;
+}
+
+#if defined(__x86_64__)
+__attribute__((target("sse4.2"))) std::uint32_t CrcByInstruction(std::string_view bytes,
+                                                                 std::uint32_t c) {
+  const char* p = bytes.data();
+  std::size_t n = bytes.size();
+  std::uint64_t c64 = c;
+  for (; n >= 8; p += 8, n -= 8) {
+    std::uint64_t v;
+    std::memcpy(&v, p, 8);
+    c64 = _mm_crc32_u64(c64, v);
+  }
+  c = static_cast<std::uint32_t>(c64);
+  for (; n > 0; ++p, --n) c = _mm_crc32_u8(c, static_cast<std::uint8_t>(*p));
+  return c;
+}
+#endif
 
 void PutU32(std::string* out, std::uint32_t v) {
   for (int i = 0; i < 4; ++i) out->push_back(static_cast<char>((v >> (8 * i)) & 0xff));
@@ -112,12 +147,56 @@ Status IoError(const std::string& what, int err) {
   return Status::Internal("store: " + what + ": " + std::strerror(err));
 }
 
+void PutRevision(Writer& w, const RevisionRow& r) {
+  w.Varint(r.revision);
+  w.Str(r.author);
+  w.Int(r.time_ms);
+  w.Str(r.op);
+  w.Str(r.kind);
+  w.Str(r.summary);
+  w.Str(r.delta);
+  w.U8(r.of_revision.has_value());
+  if (r.of_revision) w.Varint(*r.of_revision);
+}
+
+void GetRevision(Reader& in, RevisionRow* r) {
+  r->revision = in.Varint();
+  r->author = in.Str();
+  r->time_ms = in.Int();
+  r->op = in.Str();
+  r->kind = in.Str();
+  r->summary = in.Str();
+  r->delta = in.Str();
+  if (in.Flag()) r->of_revision = in.Varint();
+}
+
+void PutCounts(Writer& w, const std::optional<DocumentCounts>& c) {
+  w.U8(c.has_value());
+  if (!c) return;
+  for (std::uint64_t v : {c->links, c->components, c->loops, c->branches, c->leaf, c->joint,
+                          c->branching, c->articulation, c->isolated})
+    w.Varint(v);
+}
+
+void GetCounts(Reader& in, std::optional<DocumentCounts>* out) {
+  if (!in.Flag()) return;
+  DocumentCounts c;
+  for (std::uint64_t* v : {&c.links, &c.components, &c.loops, &c.branches, &c.leaf, &c.joint,
+                           &c.branching, &c.articulation, &c.isolated})
+    *v = in.Varint();
+  *out = c;
+}
+
 }  // namespace
 
-std::uint32_t Crc32(std::string_view bytes) {
-  const auto& t = CrcTable();
-  std::uint32_t c = 0xFFFFFFFFu;
-  for (char ch : bytes) c = t[(c ^ static_cast<std::uint8_t>(ch)) & 0xff] ^ (c >> 8);
+std::uint32_t Crc32c(std::string_view bytes, std::uint32_t crc) {
+  std::uint32_t c = crc ^ 0xFFFFFFFFu;
+#if defined(__x86_64__)
+  static const bool instruction = __builtin_cpu_supports("sse4.2");
+  c = instruction ? CrcByInstruction(bytes, c) : CrcByTable(bytes, c);
+#else
+  c = CrcByTable(bytes, c);
+#endif
   return c ^ 0xFFFFFFFFu;
 }
 
@@ -127,24 +206,10 @@ std::string EncodeCommitRecord(const CommitRecord& r) {
   Writer w(&out);
   w.U8(kRecordFormat);
   w.Str(r.document);
-  w.Varint(r.revision.revision);
-  w.Str(r.revision.author);
-  w.Int(r.revision.time_ms);
-  w.Str(r.revision.op);
-  w.Str(r.revision.kind);
-  w.Str(r.revision.summary);
-  w.Str(r.revision.delta);
-  w.U8(r.revision.of_revision.has_value());
-  if (r.revision.of_revision) w.Varint(*r.revision.of_revision);
+  PutRevision(w, r.revision);
   w.Int(r.update_time_ms);
   w.Varint(r.nodes);
-  w.U8(r.counts.has_value());
-  if (r.counts) {
-    for (std::uint64_t v : {r.counts->links, r.counts->components, r.counts->loops,
-                            r.counts->branches, r.counts->leaf, r.counts->joint,
-                            r.counts->branching, r.counts->articulation, r.counts->isolated})
-      w.Varint(v);
-  }
+  PutCounts(w, r.counts);
   w.Varint(r.stack_changes.size());
   for (const StackChange& c : r.stack_changes) {
     w.U8(static_cast<std::uint8_t>(c.kind));
@@ -188,23 +253,10 @@ StatusOr<CommitRecord> DecodeCommitRecord(std::string_view bytes) {
     return Status(StatusCode::kDataLoss, "a journal record of an unknown format");
   CommitRecord r;
   r.document = in.Str();
-  r.revision.revision = in.Varint();
-  r.revision.author = in.Str();
-  r.revision.time_ms = in.Int();
-  r.revision.op = in.Str();
-  r.revision.kind = in.Str();
-  r.revision.summary = in.Str();
-  r.revision.delta = in.Str();
-  if (in.Flag()) r.revision.of_revision = in.Varint();
+  GetRevision(in, &r.revision);
   r.update_time_ms = in.Int();
   r.nodes = in.Varint();
-  if (in.Flag()) {
-    DocumentCounts c;
-    for (std::uint64_t* v : {&c.links, &c.components, &c.loops, &c.branches, &c.leaf, &c.joint,
-                             &c.branching, &c.articulation, &c.isolated})
-      *v = in.Varint();
-    r.counts = c;
-  }
+  GetCounts(in, &r.counts);
   // Counts are checked against what is left, so that a bad count cannot
   // reserve memory it does not describe.
   for (std::uint64_t n = in.Varint(); in.ok() && n > 0; --n) {
@@ -253,6 +305,51 @@ StatusOr<CommitRecord> DecodeCommitRecord(std::string_view bytes) {
   return r;
 }
 
+std::string EncodeCreateRecord(const DocumentRow& row, const RevisionRow& first,
+                               std::string_view snapshot) {
+  std::string out;
+  out.reserve(128 + snapshot.size());
+  Writer w(&out);
+  w.U8(kCreateFormat);
+  w.Str(row.id);
+  w.Str(row.name);
+  w.Str(row.owner);
+  w.Int(row.create_time_ms);
+  w.Int(row.update_time_ms);
+  w.Varint(row.revision);
+  w.Str(row.mesh);
+  w.Varint(row.nodes);
+  PutCounts(w, row.counts);
+  PutRevision(w, first);
+  w.Str(snapshot);
+  return out;
+}
+
+bool IsCreateRecord(std::string_view bytes) {
+  return !bytes.empty() && static_cast<std::uint8_t>(bytes[0]) == kCreateFormat;
+}
+
+StatusOr<CreateRecord> DecodeCreateRecord(std::string_view bytes) {
+  Reader in(bytes);
+  if (in.U8() != kCreateFormat)
+    return Status(StatusCode::kDataLoss, "a journal record of an unknown format");
+  CreateRecord r;
+  r.row.id = in.Str();
+  r.row.name = in.Str();
+  r.row.owner = in.Str();
+  r.row.create_time_ms = in.Int();
+  r.row.update_time_ms = in.Int();
+  r.row.revision = in.Varint();
+  r.row.mesh = in.Str();
+  r.row.nodes = in.Varint();
+  GetCounts(in, &r.row.counts);
+  GetRevision(in, &r.first);
+  r.snapshot = in.Str();
+  if (!in.ok() || !in.done())
+    return Status(StatusCode::kDataLoss, "a journal record is truncated or malformed");
+  return r;
+}
+
 StatusOr<std::unique_ptr<CommitJournal>> CommitJournal::Open(const std::string& path,
                                                              std::uint64_t applied_seq,
                                                              std::vector<Entry>* unapplied) {
@@ -287,7 +384,7 @@ StatusOr<std::unique_ptr<CommitJournal>> CommitJournal::Open(const std::string& 
     std::uint32_t crc = GetU32(data.data() + pos + 4);
     if (len == 0 || len > kMaxPayload || len > data.size() - pos - kHeader) break;
     std::string_view payload(data.data() + pos + kHeader, len);
-    if (Crc32(payload) != crc) break;
+    if (Crc32c(payload) != crc) break;
     Reader in(payload);
     std::uint64_t seq = in.Varint();
     if (!in.ok()) break;
@@ -318,23 +415,35 @@ CommitJournal::~CommitJournal() { close(fd_); }
 
 Status CommitJournal::Append(const std::vector<std::string_view>& records,
                              std::vector<std::uint64_t>* seqs) {
-  buffer_.clear();
   seqs->clear();
+  // Each frame is its header and seq (in heads_) and the record's own bytes,
+  // written together by one pwritev: a large record is not copied.
+  heads_.clear();
+  heads_.reserve(records.size());
   std::uint64_t seq = next_seq_;
-  std::string payload;
+  std::size_t total = 0;
   for (std::string_view r : records) {
-    payload.clear();
-    Writer(&payload).Varint(seq);
-    payload.append(r);
-    PutU32(&buffer_, static_cast<std::uint32_t>(payload.size()));
-    PutU32(&buffer_, Crc32(payload));
-    buffer_.append(payload);
+    std::string seq_bytes;
+    Writer(&seq_bytes).Varint(seq);
+    std::string head;
+    PutU32(&head, static_cast<std::uint32_t>(seq_bytes.size() + r.size()));
+    PutU32(&head, Crc32c(r, Crc32c(seq_bytes)));
+    head += seq_bytes;
+    total += head.size() + r.size();
+    heads_.push_back(std::move(head));
     seqs->push_back(seq++);
   }
-  std::size_t done = 0;
-  while (done < buffer_.size()) {
-    ssize_t n = pwrite(fd_, buffer_.data() + done, buffer_.size() - done,
-                       static_cast<off_t>(size_ + done));
+  std::vector<iovec> iov;
+  iov.reserve(2 * records.size());
+  for (std::size_t i = 0; i < records.size(); ++i) {
+    iov.push_back({heads_[i].data(), heads_[i].size()});
+    iov.push_back({const_cast<char*>(records[i].data()), records[i].size()});
+  }
+  std::size_t done = 0, first = 0;
+  while (done < total) {
+    // At most IOV_MAX buffers per call; a short write goes on where it stopped.
+    int count = static_cast<int>(std::min<std::size_t>(iov.size() - first, IOV_MAX));
+    ssize_t n = pwritev(fd_, iov.data() + first, count, static_cast<off_t>(size_ + done));
     if (n < 0 && errno == EINTR) continue;
     if (n <= 0) {
       int err = n < 0 ? errno : ENOSPC;
@@ -346,10 +455,17 @@ Status CommitJournal::Append(const std::vector<std::string_view>& records,
       return IoError("writing the journal", err);
     }
     done += static_cast<std::size_t>(n);
+    for (auto left = static_cast<std::size_t>(n); left > 0;) {
+      std::size_t step = std::min(left, iov[first].iov_len);
+      iov[first].iov_base = static_cast<char*>(iov[first].iov_base) + step;
+      iov[first].iov_len -= step;
+      left -= step;
+      if (iov[first].iov_len == 0) ++first;
+    }
+    while (first < iov.size() && iov[first].iov_len == 0) ++first;
   }
-  size_ += buffer_.size();
+  size_ += total;
   next_seq_ = seq;
-  if (buffer_.capacity() > (1u << 20)) std::string().swap(buffer_);
   return Status::Ok();
 }
 

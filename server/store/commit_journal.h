@@ -7,7 +7,7 @@
 //
 // A crash or kill -9 after write(2) returned loses nothing: the bytes are in
 // the kernel's page cache, and the next open finds every record that SQLite
-// does not hold yet. Each record is framed with its length and a CRC-32, and
+// does not hold yet. Each record is framed with its length and a CRC-32C, and
 // carries a sequence number; the database keeps the number of the last record
 // it holds (meta.journal_seq, written in the transaction that applies it), so
 // a record is applied exactly once. A torn tail (a crash inside a write, or a
@@ -15,7 +15,7 @@
 // readable journal: the records before it are kept, the rest is dropped.
 //
 // File format: records, each
-//   u32 payload length (little-endian), u32 CRC-32 (IEEE) of the payload,
+//   u32 payload length (little-endian), u32 CRC-32C of the payload,
 //   payload = varint seq, then EncodeCommitRecord's bytes.
 //
 // Thread-safety: CommitJournal is not thread-safe; its owner serializes calls.
@@ -38,8 +38,21 @@ namespace skeletonlab::server {
 std::string EncodeCommitRecord(const CommitRecord& record);
 StatusOr<CommitRecord> DecodeCommitRecord(std::string_view bytes);
 
-// CRC-32 (IEEE 802.3, as zlib's crc32) of `bytes`.
-std::uint32_t Crc32(std::string_view bytes);
+// A new document (Store::CreateDocument's arguments) as bytes, and back.
+// IsCreateRecord tells the two kinds of record apart.
+struct CreateRecord {
+  DocumentRow row;
+  RevisionRow first;
+  std::string snapshot;
+};
+std::string EncodeCreateRecord(const DocumentRow& row, const RevisionRow& first,
+                               std::string_view snapshot);
+StatusOr<CreateRecord> DecodeCreateRecord(std::string_view bytes);
+bool IsCreateRecord(std::string_view bytes);
+
+// CRC-32C (Castagnoli, as iSCSI and ext4 use it) of `bytes`; `crc`, the CRC
+// of bytes before them, continues it (Crc32c(b, Crc32c(a)) == Crc32c(a + b)).
+std::uint32_t Crc32c(std::string_view bytes, std::uint32_t crc = 0);
 
 class CommitJournal {
  public:
@@ -79,7 +92,7 @@ class CommitJournal {
   std::string path_;
   std::uint64_t size_;
   std::uint64_t next_seq_;
-  std::string buffer_;  // reused by Append
+  std::vector<std::string> heads_;  // reused by Append
 };
 
 }  // namespace skeletonlab::server

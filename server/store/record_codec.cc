@@ -3,6 +3,7 @@
 #include <google/protobuf/arena.h>
 #include <google/protobuf/io/coded_stream.h>
 #include <google/protobuf/io/zero_copy_stream_impl_lite.h>
+#include <google/protobuf/wire_format_lite.h>
 
 #include <cstdint>
 #include <map>
@@ -115,21 +116,27 @@ StatusOr<SelectionData> ParseSelection(const std::string& blob) {
 }
 
 std::string SnapshotBlob(const Skeleton& skeleton, const HistoryData& records) {
-  // One message per node: on an arena they cost a bump each and are freed at
-  // once (a 1 000 000-node snapshot took a million mallocs and frees).
-  google::protobuf::ArenaOptions options;
-  options.start_block_size = 64 << 10;
-  options.max_block_size = 8 << 20;
-  google::protobuf::Arena arena(options);
-  store_pb::StoredSnapshot& snap =
-      *google::protobuf::Arena::CreateMessage<store_pb::StoredSnapshot>(&arena);
-  ToProto(skeleton, snap.mutable_skeleton());
+  // The skeleton is written node by node and link by link through one reused
+  // message each (a 1 000 000-node snapshot built as one message made three
+  // million of them first), into a buffer of the exact size (a first pass
+  // adds the sizes up). The bytes are a StoredSnapshot all the same: a
+  // message's fields may come in any order and in several runs, and a parser
+  // merges them.
+  using google::protobuf::io::CodedOutputStream;
+  using google::protobuf::internal::WireFormatLite;
+  v1::Node node;
+  v1::Link link;
+  v1::Skeleton rest;  // the skeleton but its nodes and links
+  rest.set_next_id(Value(skeleton.next_id()));
+  if (!skeleton.header().empty()) rest.set_header(skeleton.header());
+  store_pb::StoredSnapshot snap;  // the snapshot but its skeleton
   std::map<std::string, std::uint32_t> user_index;
   auto index_of = [&](const std::string& u) {
     auto [it, inserted] = user_index.emplace(u, static_cast<std::uint32_t>(user_index.size()));
     if (inserted) snap.add_users(u);
     return it->second;
   };
+  snap.mutable_node_changes()->Reserve(static_cast<int>(records.node_changes.size()));
   for (const auto& [n, lc] : records.node_changes) {
     auto* r = snap.add_node_changes();
     r->set_node(Value(n));
@@ -142,7 +149,46 @@ std::string SnapshotBlob(const Skeleton& skeleton, const HistoryData& records) {
     r->set_user(index_of(lc.user));
     r->set_revision(lc.revision);
   }
-  return snap.SerializeAsString();
+  auto field_size = [](std::size_t n) {
+    return 1 + CodedOutputStream::VarintSize64(n) + n;  // fields 1 and 2: one-byte tags
+  };
+  std::size_t skeleton_size = rest.ByteSizeLong();
+  skeleton.ForEachNode([&](const Node& n) {
+    node.Clear();
+    ToProto(n, &node);
+    skeleton_size += field_size(node.ByteSizeLong());
+  });
+  skeleton.ForEachLink([&](Link l) {
+    ToProto(l, &link);
+    skeleton_size += field_size(link.ByteSizeLong());
+  });
+  const std::size_t total = field_size(skeleton_size) + snap.ByteSizeLong();
+  std::string out(total, '\0');
+  {
+    google::protobuf::io::ArrayOutputStream stream(out.data(), static_cast<int>(out.size()));
+    CodedOutputStream coded(&stream);
+    auto write = [&](int field, const google::protobuf::MessageLite& m) {
+      coded.WriteTag(WireFormatLite::MakeTag(field, WireFormatLite::WIRETYPE_LENGTH_DELIMITED));
+      coded.WriteVarint64(m.ByteSizeLong());
+      m.SerializeWithCachedSizes(&coded);
+    };
+    coded.WriteTag(WireFormatLite::MakeTag(store_pb::StoredSnapshot::kSkeletonFieldNumber,
+                                           WireFormatLite::WIRETYPE_LENGTH_DELIMITED));
+    coded.WriteVarint64(skeleton_size);
+    skeleton.ForEachNode([&](const Node& n) {
+      node.Clear();
+      ToProto(n, &node);
+      write(v1::Skeleton::kNodesFieldNumber, node);
+    });
+    skeleton.ForEachLink([&](Link l) {
+      ToProto(l, &link);
+      write(v1::Skeleton::kLinksFieldNumber, link);
+    });
+    rest.SerializeWithCachedSizes(&coded);
+    snap.SerializeWithCachedSizes(&coded);
+    SKL_CHECK(!coded.HadError() && static_cast<std::size_t>(coded.ByteCount()) == total);
+  }
+  return out;
 }
 
 StatusOr<SnapshotRecord> ParseSnapshot(const std::string& blob, std::string_view what) {

@@ -6,8 +6,10 @@
 // the applier thread. Every other call first writes what is pending, so it
 // sees every acknowledged commit.
 #include <fcntl.h>
+#include <malloc.h>
 #include <sqlite3.h>
 #include <sys/file.h>
+#include <sys/resource.h>
 #include <sys/stat.h>
 #include <unistd.h>
 
@@ -167,6 +169,11 @@ class Stmt {
   void Bind(int i, const std::string& v) {
     sqlite3_bind_blob(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
   }
+  // The bytes must outlive the statement's next step (a large blob is not
+  // copied).
+  void BindStatic(int i, const std::string& v) {
+    sqlite3_bind_blob64(s_, i, v.data(), v.size(), SQLITE_STATIC);
+  }
   void BindText(int i, const std::string& v) {
     sqlite3_bind_text(s_, i, v.data(), static_cast<int>(v.size()), SQLITE_TRANSIENT);
   }
@@ -199,10 +206,56 @@ class SqliteStore final : public Store {
 
   Status CreateDocument(const DocumentRow& row, const RevisionRow& first,
                         const std::string& snapshot) override {
+    if (journaling_) return JournalCreate(row, first, snapshot);
     std::lock_guard lock(mu_);
     SKL_RETURN_IF_ERROR(DrainLocked());
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
-    Status st = [&]() -> Status {
+    Status st = CreateLocked(row, first, snapshot);
+    ForgetLatestRevision(row.id);
+    return Finish(st);
+  }
+
+  // A new document is durable once journaled, like a commit: SQLite takes a
+  // large import's megabytes of snapshot on the applier. Its id must be new
+  // (the one constraint its rows could break), which is checked first.
+  Status JournalCreate(const DocumentRow& row, const RevisionRow& first,
+                       const std::string& snapshot) {
+    auto exists = [&] {
+      return Status::Internal("store: document " + row.id + " exists already");
+    };
+    {
+      std::lock_guard lock(journal_mu_);
+      if (latest_revision_.count(row.id)) return exists();
+    }
+    {
+      std::lock_guard lock(mu_);
+      SKL_RETURN_IF_ERROR(DrainLocked());
+      Stmt& q = S("SELECT 1 FROM documents WHERE id=?");
+      q.BindText(1, row.id);
+      int rc = sqlite3_step(q.get());
+      q.Reset();
+      if (rc == SQLITE_ROW) return exists();
+      if (rc != SQLITE_DONE) return Error("reading document " + row.id);
+    }
+    std::string bytes = EncodeCreateRecord(row, first, snapshot);
+    bool wake = false;
+    {
+      std::lock_guard lock(journal_mu_);
+      if (latest_revision_.count(row.id)) return exists();
+      std::vector<std::uint64_t> seqs;
+      SKL_RETURN_IF_ERROR(journal_->Append({bytes}, &seqs));
+      latest_revision_[row.id] = first.revision;
+      pending_bytes_ += bytes.size();
+      pending_.push_back({seqs[0], std::move(bytes)});
+      wake = applier_sleeping_ || pending_.size() >= kApplyBatch;
+    }
+    if (wake) journal_cv_.notify_one();
+    return Status::Ok();
+  }
+
+  Status CreateLocked(const DocumentRow& row, const RevisionRow& first,
+                      const std::string& snapshot) {
+    {
       Stmt& d = S("INSERT INTO documents(" SKL_DOCUMENT_COLUMNS
                   ") VALUES(?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?,?)");
       d.BindText(1, row.id);
@@ -215,11 +268,9 @@ class SqliteStore final : public Store {
       d.Bind(8, static_cast<std::int64_t>(row.nodes));
       BindCounts(d, 9, row.revision, row.counts);
       SKL_RETURN_IF_ERROR(Done(d));
-      SKL_RETURN_IF_ERROR(InsertRevision(row.id, first));
-      return InsertSnapshot(row.id, row.revision, snapshot);
-    }();
-    ForgetLatestRevision(row.id);
-    return Finish(st);
+    }
+    SKL_RETURN_IF_ERROR(InsertRevision(row.id, first));
+    return InsertSnapshot(row.id, row.revision, snapshot);
   }
 
   StatusOr<std::vector<DocumentRow>> ListDocuments() override {
@@ -786,7 +837,7 @@ class SqliteStore final : public Store {
     Stmt& q = S("INSERT OR REPLACE INTO snapshots(doc,revision,skeleton) VALUES(?,?,?)");
     q.BindText(1, doc);
     q.Bind(2, static_cast<std::int64_t>(revision));
-    q.Bind(3, blob);
+    q.BindStatic(3, blob);
     return Done(q);
   }
 
@@ -1088,23 +1139,33 @@ class SqliteStore final : public Store {
       pending_bytes_ = 0;
     }
     Status st = ApplyLocked(batch);
-    std::lock_guard lock(journal_mu_);
-    if (!st.ok()) {
-      for (auto it = batch.rbegin(); it != batch.rend(); ++it) {
-        pending_bytes_ += it->record.size();
-        pending_.push_front(std::move(*it));
+    std::size_t applied = 0;
+    {
+      std::lock_guard lock(journal_mu_);
+      if (!st.ok()) {
+        for (auto it = batch.rbegin(); it != batch.rend(); ++it) {
+          pending_bytes_ += it->record.size();
+          pending_.push_front(std::move(*it));
+        }
+        if (!backlog_failed_.exchange(true))
+          Log(LogLevel::kError, "journaled commits not written into the store; edits are refused",
+              {{"records", std::to_string(pending_.size())}, {"error", st.ToString()}});
+        return Status(st.code(), "the store cannot take the journal's " +
+                                     std::to_string(pending_.size()) + " records: " +
+                                     st.message());
       }
-      if (!backlog_failed_.exchange(true))
-        Log(LogLevel::kError, "journaled commits not written into the store; edits are refused",
-            {{"records", std::to_string(pending_.size())}, {"error", st.ToString()}});
-      return Status(st.code(), "the store cannot take the journal's " +
-                                   std::to_string(pending_.size()) + " records: " + st.message());
+      if (backlog_failed_.exchange(false))
+        Log(LogLevel::kInfo, "journaled commits written into the store; edits are taken again");
+      if (pending_.empty() && journal_->bytes() >= kClearJournalBytes) {
+        if (Status cleared = journal_->Clear(); !cleared.ok())
+          Log(LogLevel::kWarning, "journal not emptied", {{"error", cleared.ToString()}});
+      }
     }
-    if (backlog_failed_.exchange(false))
-      Log(LogLevel::kInfo, "journaled commits written into the store; edits are taken again");
-    if (pending_.empty() && journal_->bytes() >= kClearJournalBytes) {
-      if (Status cleared = journal_->Clear(); !cleared.ok())
-        Log(LogLevel::kWarning, "journal not emptied", {{"error", cleared.ToString()}});
+    for (const CommitJournal::Entry& e : batch) applied += e.record.size();
+    // A large import's record was held until now: its memory goes back.
+    if (applied >= kTrimAfterBytes) {
+      std::vector<CommitJournal::Entry>().swap(batch);
+      malloc_trim(0);
     }
     return Status::Ok();
   }
@@ -1130,6 +1191,11 @@ class SqliteStore final : public Store {
     SKL_RETURN_IF_ERROR(Done(S("BEGIN IMMEDIATE")));
     Status st = [&]() -> Status {
       for (const CommitJournal::Entry& e : batch) {
+        if (IsCreateRecord(e.record)) {
+          SKL_ASSIGN_OR_RETURN(CreateRecord c, DecodeCreateRecord(e.record));
+          SKL_RETURN_IF_ERROR(CreateLocked(c.row, c.first, c.snapshot));
+          continue;
+        }
         SKL_ASSIGN_OR_RETURN(CommitRecord r, DecodeCommitRecord(e.record));
         SKL_RETURN_IF_ERROR(CommitLocked(r));
       }
@@ -1203,7 +1269,13 @@ class SqliteStore final : public Store {
     if (n > 0)
       Log(LogLevel::kInfo, "journaled commits recovered", {{"path", path}, {"commits", std::to_string(n)}});
     journaling_ = journaling;
-    if (journaling_) applier_ = std::thread([this] { ApplierLoop(); });
+    if (journaling_)
+      applier_ = std::thread([this] {
+        // Below the threads that answer calls: on a busy machine the applier
+        // takes what they leave (and the committers help past kMaxPending).
+        setpriority(PRIO_PROCESS, static_cast<id_t>(gettid()), 10);
+        ApplierLoop();
+      });
     return Status::Ok();
   }
 
@@ -1234,6 +1306,8 @@ class SqliteStore final : public Store {
   // Past these the committing writers help the applier.
   static constexpr std::size_t kMaxPending = 8192;
   static constexpr std::size_t kMaxPendingBytes = 64u << 20;
+  // After writing this much, the freed records' memory is given back.
+  static constexpr std::size_t kTrimAfterBytes = 16u << 20;
   // The journal file is emptied when nothing is pending and it has passed this.
   static constexpr std::uint64_t kClearJournalBytes = 4u << 20;
 

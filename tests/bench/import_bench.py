@@ -3,7 +3,8 @@
 imported through a real skeletonlab-server with the CLI, three times, each
 into a new server on a new data directory. Prints, per run, the CLI's wall
 clock and the server's resident memory the import added (VmRSS 1.5 s after
-the reply, less VmRSS before it), then the ranges and one JSON line.
+the reply, less VmRSS before it), then the ranges and one JSON line. Each run
+starts after sync(2), with nothing left to write back.
 
 It is a benchmark, not a test: it asserts nothing.
 
@@ -50,6 +51,9 @@ def wait_listening(port, proc, seconds=30):
 
 
 def one_run(args, swc, nodes):
+    # What earlier runs (and the file's generation) wrote is on disk first, so
+    # that no write-back runs beside this one.
+    os.sync()
     with tempfile.TemporaryDirectory(prefix="skeletonlab-import-bench-") as data:
         port = free_port()
         server = subprocess.Popen(

@@ -107,9 +107,57 @@ TEST(CommitJournalTest, TruncatedOrMalformedRecordsAreDataLoss) {
   EXPECT_EQ(server::DecodeCommitRecord(other_format).status().code(), StatusCode::kDataLoss);
 }
 
-TEST(CommitJournalTest, CrcIsTheIeeeOne) {
-  EXPECT_EQ(server::Crc32("123456789"), 0xCBF43926u);
-  EXPECT_EQ(server::Crc32(""), 0u);
+TEST(CommitJournalTest, CrcIsCrc32cAndContinues) {
+  EXPECT_EQ(server::Crc32c("123456789"), 0xE3069283u);
+  EXPECT_EQ(server::Crc32c(""), 0u);
+  EXPECT_EQ(server::Crc32c("56789", server::Crc32c("1234")), 0xE3069283u);
+  // Lengths around the 8-byte steps agree with a byte at a time.
+  std::string bytes;
+  for (int i = 0; i < 40; ++i) bytes.push_back(static_cast<char>(i * 37 + 1));
+  for (std::size_t n = 0; n <= bytes.size(); ++n) {
+    std::uint32_t stepwise = 0;
+    for (std::size_t k = 0; k < n; ++k) stepwise = server::Crc32c(bytes.substr(k, 1), stepwise);
+    EXPECT_EQ(server::Crc32c(bytes.substr(0, n)), stepwise) << n;
+  }
+}
+
+TEST(CommitJournalTest, CreateRecordsRoundTripAndAreToldApart) {
+  server::DocumentRow row;
+  row.id = "d9";
+  row.name = "caf\xc3\xa9";
+  row.owner = "alice";
+  row.create_time_ms = 1'700'000'000'000;
+  row.update_time_ms = 1'700'000'000'001;
+  row.revision = 0;
+  row.mesh = "m1";
+  row.nodes = 1'000'000;
+  row.counts = server::DocumentCounts{1, 2, 3, 4, 5, 6, 7, 8, 9};
+  server::RevisionRow first;
+  first.author = "alice";
+  first.op = first.kind = "import";
+  first.summary = "3 nodes";
+  first.delta = std::string("\0d", 2);
+  const std::string snapshot(100000, '\x7f');
+  const std::string bytes = server::EncodeCreateRecord(row, first, snapshot);
+  ASSERT_TRUE(server::IsCreateRecord(bytes));
+  EXPECT_FALSE(server::IsCreateRecord(server::EncodeCommitRecord(Everything())));
+  EXPECT_EQ(server::DecodeCommitRecord(bytes).status().code(), StatusCode::kDataLoss);
+  auto back = server::DecodeCreateRecord(bytes);
+  ASSERT_TRUE(back.ok()) << back.status().ToString();
+  EXPECT_EQ(back->row.id, row.id);
+  EXPECT_EQ(back->row.name, row.name);
+  EXPECT_EQ(back->row.owner, row.owner);
+  EXPECT_EQ(back->row.create_time_ms, row.create_time_ms);
+  EXPECT_EQ(back->row.update_time_ms, row.update_time_ms);
+  EXPECT_EQ(back->row.mesh, row.mesh);
+  EXPECT_EQ(back->row.nodes, row.nodes);
+  EXPECT_TRUE(back->row.counts == row.counts);
+  EXPECT_EQ(back->first.summary, first.summary);
+  EXPECT_EQ(back->first.delta, first.delta);
+  EXPECT_EQ(back->snapshot, snapshot);
+  for (std::size_t n : {std::size_t{0}, std::size_t{5}, bytes.size() - 1})
+    EXPECT_EQ(server::DecodeCreateRecord(bytes.substr(0, n)).status().code(),
+              StatusCode::kDataLoss);
 }
 
 std::vector<std::string> Records(const std::vector<CommitJournal::Entry>& entries) {
@@ -259,23 +307,14 @@ CommitRecord Edit(const std::string& doc, std::uint64_t revision) {
   return c;
 }
 
-// Commits acknowledged by a process that is then killed (before the store
-// wrote them into SQLite: it lets them gather for a while) are all there at
-// the next open, once each, with their undo steps; the journal is emptied;
-// and a torn frame the kill left at the end is dropped without loss.
+// A document created and edited by a process that is then killed (before the
+// store wrote them into SQLite: it lets them gather for a while) is there at
+// the next open with every acknowledged commit, once each, with their undo
+// steps; the journal is emptied; and a torn frame the kill left at the end is
+// dropped without loss. A second creation of the same id is refused.
 TEST(CommitJournalTest, AcknowledgedCommitsSurviveKillNine) {
   TempDir dir;
   constexpr int kCommits = 300;
-  {
-    auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
-    ASSERT_TRUE(s.ok()) << s.status().ToString();
-    server::DocumentRow row;
-    row.id = row.name = "d";
-    row.owner = "alice";
-    server::RevisionRow first;
-    first.kind = first.op = "create";
-    ASSERT_TRUE((*s)->CreateDocument(row, first, "snapshot").ok());
-  }
   int acks[2];
   ASSERT_EQ(pipe(acks), 0);
   pid_t child = fork();
@@ -284,6 +323,13 @@ TEST(CommitJournalTest, AcknowledgedCommitsSurviveKillNine) {
     close(acks[0]);
     auto s = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);
     if (!s.ok()) _exit(2);
+    // The document is new in this process too: its creation is journaled.
+    server::DocumentRow row;
+    row.id = row.name = "d";
+    row.owner = "alice";
+    server::RevisionRow first;
+    first.kind = first.op = "create";
+    if (!(*s)->CreateDocument(row, first, std::string(1 << 20, 's')).ok()) _exit(6);
     for (int r = 1; r <= kCommits; ++r) {
       if (!(*s)->Commit(Edit("d", static_cast<std::uint64_t>(r))).ok()) _exit(3);
       char one = 1;
@@ -317,12 +363,20 @@ TEST(CommitJournalTest, AcknowledgedCommitsSurviveKillNine) {
   for (int r = 1; r <= kCommits; ++r)
     EXPECT_EQ(revs->at(r - 1).delta, "delta " + std::to_string(r));
   auto loaded = (*s)->LoadDocument("d");
-  ASSERT_TRUE(loaded.ok());
+  ASSERT_TRUE(loaded.ok()) << loaded.status().ToString();
   EXPECT_EQ(loaded->row.revision, static_cast<std::uint64_t>(kCommits));
+  EXPECT_EQ(loaded->row.owner, "alice");
+  EXPECT_EQ(loaded->snapshot, std::string(1 << 20, 's'));
   ASSERT_EQ(loaded->stacks.size(), 1u);
   EXPECT_EQ(loaded->stacks[0].steps.size(), static_cast<std::size_t>(kCommits));
   // A replayed commit is not replayed again, and the next revision follows.
   ASSERT_TRUE((*s)->Commit(Edit("d", kCommits + 1)).ok());
+  server::RevisionRow again_first;
+  again_first.kind = again_first.op = "create";
+  server::DocumentRow same;
+  same.id = same.name = "d";
+  same.owner = "bob";
+  EXPECT_FALSE((*s)->CreateDocument(same, again_first, "x").ok());
   EXPECT_FALSE((*s)->Commit(Edit("d", kCommits)).ok());
   s->reset();
   auto again = server::OpenSqliteStore(dir.path(), server::SyncMode::kNormal);

@@ -1,6 +1,7 @@
 #include "skeletonlab/graph/skeleton.h"
 
 #include <algorithm>
+#include <random>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -132,23 +133,87 @@ void NeighborList::clear() {
   cap_ = kInline;
 }
 
+// ---------------------------------------------------------------- SlotIndex
+
+namespace graph_internal {
+
+SlotIndex::SlotIndex() {
+  static const std::uint64_t seed = [] {
+    std::random_device rd;
+    return (static_cast<std::uint64_t>(rd()) << 32) ^ rd();
+  }();
+  seed_ = seed;
+}
+
+void SlotIndex::Insert(NodeId id, std::uint32_t slot) {
+  // At most 70 % full, so that probes stay short.
+  if ((size_ + 1) * 10 > entries_.size() * 7) Rehash(std::max<std::size_t>(16, entries_.size() * 2));
+  std::size_t i = Home(id);
+  while (entries_[i].slot != kEmpty) i = (i + 1) & mask_;
+  entries_[i] = {id, slot};
+  ++size_;
+}
+
+void SlotIndex::Erase(NodeId id) {
+  if (entries_.empty()) return;
+  std::size_t i = Home(id);
+  while (true) {
+    if (entries_[i].slot == kEmpty) return;
+    if (entries_[i].id == id) break;
+    i = (i + 1) & mask_;
+  }
+  // Backward shift: later entries of the run move up when the hole lies
+  // between their home and where they are.
+  std::size_t hole = i;
+  for (std::size_t j = (hole + 1) & mask_; entries_[j].slot != kEmpty; j = (j + 1) & mask_) {
+    std::size_t home = Home(entries_[j].id);
+    bool movable = hole <= j ? (home <= hole || home > j) : (home <= hole && home > j);
+    if (movable) {
+      entries_[hole] = entries_[j];
+      hole = j;
+    }
+  }
+  entries_[hole] = Entry{};
+  --size_;
+}
+
+void SlotIndex::Reserve(std::size_t n) {
+  std::size_t capacity = 16;
+  while (capacity * 7 < n * 10) capacity *= 2;
+  if (capacity > entries_.size()) Rehash(capacity);
+}
+
+void SlotIndex::Rehash(std::size_t capacity) {
+  std::vector<Entry> old = std::move(entries_);
+  entries_.assign(capacity, Entry{});
+  mask_ = capacity - 1;
+  for (const Entry& e : old) {
+    if (e.slot == kEmpty) continue;
+    std::size_t i = Home(e.id);
+    while (entries_[i].slot != kEmpty) i = (i + 1) & mask_;
+    entries_[i] = e;
+  }
+}
+
+}  // namespace graph_internal
+
 // ---------------------------------------------------------------- Skeleton
 
 Skeleton::Slot& Skeleton::SlotOf(NodeId id) {
-  auto it = index_.find(id);
-  SKL_CHECK(it != index_.end());
-  return slots_[it->second];
+  std::uint32_t slot = index_.Find(id);
+  SKL_CHECK(slot != graph_internal::SlotIndex::kEmpty);
+  return slots_[slot];
 }
 
 const Skeleton::Slot& Skeleton::SlotOf(NodeId id) const {
-  auto it = index_.find(id);
-  SKL_CHECK(it != index_.end());
-  return slots_[it->second];
+  std::uint32_t slot = index_.Find(id);
+  SKL_CHECK(slot != graph_internal::SlotIndex::kEmpty);
+  return slots_[slot];
 }
 
 const Node* Skeleton::Find(NodeId id) const {
-  auto it = index_.find(id);
-  return it == index_.end() ? nullptr : &slots_[it->second].node;
+  std::uint32_t slot = index_.Find(id);
+  return slot == graph_internal::SlotIndex::kEmpty ? nullptr : &slots_[slot].node;
 }
 
 const Node& Skeleton::Get(NodeId id) const { return SlotOf(id).node; }
@@ -158,11 +223,11 @@ std::span<const NodeId> Skeleton::Neighbors(NodeId id) const {
 }
 
 bool Skeleton::HasLink(NodeId a, NodeId b) const {
-  auto ia = index_.find(a);
-  auto ib = index_.find(b);
-  if (ia == index_.end() || ib == index_.end()) return false;
-  const NeighborList& na = slots_[ia->second].neighbors;
-  const NeighborList& nb = slots_[ib->second].neighbors;
+  constexpr std::uint32_t kNo = graph_internal::SlotIndex::kEmpty;
+  std::uint32_t ia = index_.Find(a), ib = index_.Find(b);
+  if (ia == kNo || ib == kNo) return false;
+  const NeighborList& na = slots_[ia].neighbors;
+  const NeighborList& nb = slots_[ib].neighbors;
   return na.size() <= nb.size() ? na.contains(b) : nb.contains(a);
 }
 
@@ -184,7 +249,7 @@ std::vector<Link> Skeleton::SortedLinks() const {
 
 void Skeleton::Reserve(std::size_t nodes) {
   slots_.reserve(nodes);
-  index_.reserve(nodes);
+  index_.Reserve(nodes);
 }
 
 Status Skeleton::AddNode(const Node& node) {
@@ -204,7 +269,7 @@ Status Skeleton::AddNode(const Node& node) {
   s.node = node;
   s.neighbors.clear();
   s.alive = true;
-  index_.emplace(node.id, slot);
+  index_.Insert(node.id, slot);
   const std::uint64_t v = Value(node.id);
   ReserveIdsBelow(NodeId{v == std::numeric_limits<std::uint64_t>::max() ? v : v + 1});
   return Status::Ok();
@@ -223,14 +288,14 @@ NodeId Skeleton::AddNewNode(const Vec3& position, double radius) {
 void Skeleton::SetNode(const Node& node) { SlotOf(node.id).node = node; }
 
 void Skeleton::RemoveNode(NodeId id) {
-  auto it = index_.find(id);
-  SKL_CHECK(it != index_.end());
-  Slot& s = slots_[it->second];
+  std::uint32_t slot = index_.Find(id);
+  SKL_CHECK(slot != graph_internal::SlotIndex::kEmpty);
+  Slot& s = slots_[slot];
   SKL_CHECK(s.neighbors.size() == 0);
   s.alive = false;
   s.neighbors.clear();
-  free_slots_.push_back(it->second);
-  index_.erase(it);
+  free_slots_.push_back(slot);
+  index_.Erase(id);
 }
 
 Status Skeleton::AddLink(NodeId a, NodeId b) {
@@ -238,14 +303,14 @@ Status Skeleton::AddLink(NodeId a, NodeId b) {
     return Status::InvalidArgument("a link needs two distinct nodes (" + ToString(a) + ")")
         .WithReason("SELF_LINK")
         .WithNodes({a});
-  auto ia = index_.find(a);
-  auto ib = index_.find(b);
-  if (ia == index_.end() || ib == index_.end()) {
-    NodeId missing = ia == index_.end() ? a : b;
+  constexpr std::uint32_t kNo = graph_internal::SlotIndex::kEmpty;
+  std::uint32_t ia = index_.Find(a), ib = index_.Find(b);
+  if (ia == kNo || ib == kNo) {
+    NodeId missing = ia == kNo ? a : b;
     return Status::NotFound("node " + ToString(missing) + " does not exist").WithNodes({missing});
   }
-  Slot& sa = slots_[ia->second];
-  Slot& sb = slots_[ib->second];
+  Slot& sa = slots_[ia];
+  Slot& sb = slots_[ib];
   if (sa.neighbors.contains(b))
     return Status::AlreadyExists("nodes " + ToString(a) + " and " + ToString(b) +
                                  " are already linked")
@@ -258,13 +323,13 @@ Status Skeleton::AddLink(NodeId a, NodeId b) {
 }
 
 Status Skeleton::RemoveLink(NodeId a, NodeId b) {
-  auto ia = index_.find(a);
-  auto ib = index_.find(b);
-  if (ia == index_.end() || ib == index_.end() || !slots_[ia->second].neighbors.erase(b))
+  constexpr std::uint32_t kNo = graph_internal::SlotIndex::kEmpty;
+  std::uint32_t ia = index_.Find(a), ib = index_.Find(b);
+  if (ia == kNo || ib == kNo || !slots_[ia].neighbors.erase(b))
     return Status::NotFound("nodes " + ToString(a) + " and " + ToString(b) + " are not linked")
         .WithReason("NOT_LINKED")
         .WithNodes({a, b});
-  bool erased = slots_[ib->second].neighbors.erase(a);
+  bool erased = slots_[ib].neighbors.erase(a);
   SKL_CHECK(erased);
   --link_count_;
   return Status::Ok();

@@ -6,6 +6,9 @@
 #include <deque>
 #include <limits>
 #include <numeric>
+#include <span>
+#include <unordered_map>
+#include <vector>
 
 #include "graph/topology_walk.h"
 #include "internal/seed_search.h"
@@ -126,6 +129,59 @@ double BranchLength(const Skeleton& s, const Branch& b) {
   return len;
 }
 
+namespace {
+
+// The skeleton as arrays, for counts over the whole graph: node k (in slot
+// order) and its neighbours' indices, with no hash map built per node. Node
+// ids map to indices through a table when they are dense (at most about twice
+// the node count), else through one hash map.
+class DenseGraph {
+ public:
+  explicit DenseGraph(const Skeleton& s) : n_(s.NodeCount()) {
+    std::uint64_t max_id = 0;
+    s.ForEachNode([&](const Node& node) { max_id = std::max(max_id, Value(node.id)); });
+    const bool dense = max_id < 2 * static_cast<std::uint64_t>(n_) + 1024;
+    std::vector<std::uint32_t> table;
+    std::unordered_map<NodeId, std::uint32_t> map;
+    std::uint32_t k = 0;
+    if (dense) {
+      table.assign(static_cast<std::size_t>(max_id) + 1, 0);
+      s.ForEachNode([&](const Node& node) { table[static_cast<std::size_t>(Value(node.id))] = k++; });
+    } else {
+      map.reserve(n_);
+      s.ForEachNode([&](const Node& node) { map.emplace(node.id, k++); });
+    }
+    auto index = [&](NodeId id) {
+      return dense ? table[static_cast<std::size_t>(Value(id))] : map.at(id);
+    };
+    offsets_.assign(n_ + 1, 0);
+    s.ForEachLink([&](Link l) {
+      ++offsets_[index(l.a) + 1];
+      ++offsets_[index(l.b) + 1];
+    });
+    for (std::size_t i = 0; i < n_; ++i) offsets_[i + 1] += offsets_[i];
+    adj_.resize(offsets_[n_]);
+    std::vector<std::uint32_t> fill(offsets_.begin(), offsets_.end() - 1);
+    s.ForEachLink([&](Link l) {
+      std::uint32_t a = index(l.a), b = index(l.b);
+      adj_[fill[a]++] = b;
+      adj_[fill[b]++] = a;
+    });
+  }
+  std::uint32_t size() const { return static_cast<std::uint32_t>(n_); }
+  std::uint32_t Degree(std::uint32_t k) const { return offsets_[k + 1] - offsets_[k]; }
+  std::span<const std::uint32_t> Neighbors(std::uint32_t k) const {
+    return {adj_.data() + offsets_[k], Degree(k)};
+  }
+
+ private:
+  std::size_t n_;
+  std::vector<std::uint32_t> offsets_;
+  std::vector<std::uint32_t> adj_;
+};
+
+}  // namespace
+
 ComponentLabels Components(const Skeleton& s) {
   ComponentLabels c;
   c.label.reserve(s.NodeCount());
@@ -146,7 +202,31 @@ ComponentLabels Components(const Skeleton& s) {
   return c;
 }
 
-std::size_t CountComponents(const Skeleton& s) { return Components(s).count; }
+std::size_t CountComponents(const Skeleton& s) {
+  // Union-find on arrays (DenseGraph): no label map.
+  const DenseGraph g(s);
+  std::vector<std::uint32_t> parent(g.size());
+  std::iota(parent.begin(), parent.end(), 0u);
+  auto root = [&](std::uint32_t x) {
+    while (parent[x] != x) {
+      parent[x] = parent[parent[x]];
+      x = parent[x];
+    }
+    return x;
+  };
+  std::size_t components = g.size();
+  for (std::uint32_t u = 0; u < g.size(); ++u) {
+    if ((u & 1023) == 0) PollInterrupt();
+    for (std::uint32_t v : g.Neighbors(u)) {
+      if (v < u) continue;
+      std::uint32_t a = root(u), b = root(v);
+      if (a == b) continue;
+      parent[std::max(a, b)] = std::min(a, b);
+      --components;
+    }
+  }
+  return components;
+}
 
 std::size_t CountLoops(const Skeleton& s) {
   return s.LinkCount() + CountComponents(s) - s.NodeCount();
@@ -169,13 +249,44 @@ KindCounts CountKinds(const Skeleton& s) {
 }
 
 BranchCounts CountBranches(const Skeleton& s) {
+  // Counted on arrays (DenseGraph): no branch is built. A chain is walked from
+  // each of its non-joint ends, and counted from the end whose first link is
+  // the smaller (from the smaller end when both first links are the one link
+  // the chain is); joints the walks did not reach are on rings.
   BranchCounts c;
-  for (const Branch& b : Branches(s)) {
-    switch (b.kind) {
-      case BranchKind::kLeafEnding: ++c.leaf_ending; break;
-      case BranchKind::kInternal: ++c.internal; break;
-      case BranchKind::kLooping: ++c.looping; break;
-      case BranchKind::kRing: ++c.ring; break;
+  const DenseGraph g(s);
+  std::vector<char> seen(g.size(), 0);
+  for (std::uint32_t u = 0; u < g.size(); ++u) {
+    if ((u & 1023) == 0) PollInterrupt();
+    if (g.Degree(u) == 2) continue;
+    for (std::uint32_t v : g.Neighbors(u)) {
+      std::uint32_t prev = u, cur = v;
+      while (g.Degree(cur) == 2) {
+        seen[cur] = 1;
+        std::span<const std::uint32_t> nb = g.Neighbors(cur);
+        std::uint32_t next = nb[0] == prev ? nb[1] : nb[0];
+        prev = cur;
+        cur = next;
+      }
+      const std::pair<std::uint32_t, std::uint32_t> first{std::min(u, v), std::max(u, v)};
+      const std::pair<std::uint32_t, std::uint32_t> last{std::min(cur, prev), std::max(cur, prev)};
+      if (!(first < last || (first == last && u < cur))) continue;
+      if (g.Degree(u) == 1 || g.Degree(cur) == 1) ++c.leaf_ending;
+      else if (u == cur) ++c.looping;
+      else ++c.internal;
+    }
+  }
+  for (std::uint32_t j = 0; j < g.size(); ++j) {
+    if (g.Degree(j) != 2 || seen[j]) continue;
+    ++c.ring;
+    std::uint32_t prev = j, cur = g.Neighbors(j)[0];
+    seen[j] = 1;
+    while (cur != j) {
+      seen[cur] = 1;
+      std::span<const std::uint32_t> nb = g.Neighbors(cur);
+      std::uint32_t next = nb[0] == prev ? nb[1] : nb[0];
+      prev = cur;
+      cur = next;
     }
   }
   return c;

@@ -58,6 +58,37 @@ Status ReadSample(std::string_view text, std::int64_t line, Sample* s, bool* ext
   return Status::Ok();
 }
 
+// Sample id -> the index of its first sample: a table when the ids are dense
+// (at most about twice the sample count, as files number them), else a hash
+// map.
+class FirstSamples {
+ public:
+  static constexpr std::uint32_t kNone = 0xffffffffu;
+  FirstSamples(std::uint64_t max_id, std::size_t samples)
+      : dense_(max_id < 2 * static_cast<std::uint64_t>(samples) + 1024) {
+    if (dense_) table_.assign(static_cast<std::size_t>(max_id) + 1, kNone);
+    else map_.reserve(samples);
+  }
+  // False when the id has a first sample already.
+  bool Insert(std::uint64_t id, std::uint32_t index) {
+    if (!dense_) return map_.emplace(id, index).second;
+    std::uint32_t& slot = table_[static_cast<std::size_t>(id)];
+    if (slot != kNone) return false;
+    slot = index;
+    return true;
+  }
+  std::uint32_t Find(std::uint64_t id) const {
+    if (dense_) return id < table_.size() ? table_[static_cast<std::size_t>(id)] : kNone;
+    auto it = map_.find(id);
+    return it == map_.end() ? kNone : it->second;
+  }
+
+ private:
+  bool dense_;
+  std::vector<std::uint32_t> table_;
+  std::unordered_map<std::uint64_t, std::uint32_t> map_;
+};
+
 }  // namespace
 
 StatusOr<ImportResult> ReadSwc(std::string_view content) {
@@ -108,8 +139,7 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
 
   // Pass 2: nodes. The first sample of an id wins; repeats are set aside.
   assembler.Reserve(samples.size(), samples.size());
-  std::unordered_map<std::uint64_t, std::uint32_t> first;  // id -> its first sample
-  first.reserve(samples.size());
+  FirstSamples first(max_id, samples.size());  // id -> its first sample
   std::vector<std::size_t> repeats;
   auto make_node = [&](std::uint64_t id, const Sample& s) {
     Node node;
@@ -126,7 +156,7 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
   };
   for (std::size_t i = 0; i < samples.size(); ++i) {
     const Sample& s = samples[i];
-    if (!first.emplace(s.id, static_cast<std::uint32_t>(i)).second) {
+    if (!first.Insert(s.id, static_cast<std::uint32_t>(i))) {
       repeats.push_back(i);
       continue;
     }
@@ -139,7 +169,7 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
   std::uint64_t fresh = max_id + 1;
   for (std::size_t i : repeats) {
     const Sample& s = samples[i];
-    const Sample& f = samples[first.at(s.id)];
+    const Sample& f = samples[first.Find(s.id)];
     bool identical = f.type == s.type && f.position == s.position && f.radius == s.radius &&
                      f.parent == s.parent;
     const char* message =
@@ -158,12 +188,13 @@ StatusOr<ImportResult> ReadSwc(std::string_view content) {
   std::size_t roots = 0;
   auto link_to_parent = [&](std::uint64_t child, std::size_t index) {
     const Sample& s = samples[index];
-    auto parent = s.parent >= 0 ? first.find(static_cast<std::uint64_t>(s.parent)) : first.end();
-    if (parent == first.end() || s.parent == static_cast<std::int64_t>(child)) {
+    const std::uint32_t parent =
+        s.parent >= 0 ? first.Find(static_cast<std::uint64_t>(s.parent)) : FirstSamples::kNone;
+    if (parent == FirstSamples::kNone || s.parent == static_cast<std::int64_t>(child)) {
       ++roots;  // a root, a sample whose parent does not exist, or its own parent
       log.Add(repair_kind::kSeveralRoots, "several roots (each starts a tree)", 0, NodeId{child},
               0);
-    } else if (parent->second > index) {
+    } else if (parent > index) {
       log.Add(repair_kind::kUnorderedSamples, "samples listed before their parent, linked", s.line,
               NodeId{child});
     }

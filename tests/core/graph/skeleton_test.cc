@@ -3,6 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <random>
+#include <set>
+#include <vector>
 
 #include "testing/test_skeletons.h"
 #include "testing/test_util.h"
@@ -11,6 +14,51 @@ namespace skeletonlab {
 namespace {
 
 using testing::MakeChain;
+
+// The id index (open addressing, deletion by backward shift) against a plain
+// set, under many random additions and removals of ids anywhere in 64 bits,
+// clustered ones (long probe runs) among them.
+TEST(SkeletonTest, TheIdIndexFindsExactlyTheNodesPresent) {
+  std::mt19937_64 rng(11);
+  Skeleton s;
+  std::set<std::uint64_t> model;
+  std::vector<std::uint64_t> pool = {0, 1, std::numeric_limits<std::uint64_t>::max(),
+                                     std::numeric_limits<std::uint64_t>::max() - 1};
+  for (int i = 0; i < 400; ++i) pool.push_back(rng());
+  for (std::uint64_t i = 0; i < 400; ++i) pool.push_back(1000 + i);  // a dense run
+  for (int step = 0; step < 20000; ++step) {
+    std::uint64_t id = pool[rng() % pool.size()];
+    NodeId n{id};
+    if (model.count(id)) {
+      ASSERT_TRUE(s.Contains(n));
+      if (rng() % 2) {
+        s.RemoveNode(n);
+        model.erase(id);
+      }
+    } else {
+      ASSERT_FALSE(s.Contains(n)) << id;
+      EXPECT_EQ(s.Find(n), nullptr);
+      Node node;
+      node.id = n;
+      node.radius = static_cast<double>(id % 7);
+      ASSERT_TRUE(s.AddNode(node).ok());
+      model.insert(id);
+    }
+    ASSERT_EQ(s.NodeCount(), model.size());
+    if (step % 997 == 0) {
+      for (std::uint64_t p : pool) {
+        ASSERT_EQ(s.Contains(NodeId{p}), model.count(p) == 1) << p;
+        if (model.count(p)) {
+          EXPECT_EQ(s.Get(NodeId{p}).id, NodeId{p});
+          EXPECT_EQ(s.Get(NodeId{p}).radius, static_cast<double>(p % 7));
+        }
+      }
+    }
+  }
+  // A copy keeps the index.
+  Skeleton copy = s;
+  for (std::uint64_t p : pool) EXPECT_EQ(copy.Contains(NodeId{p}), model.count(p) == 1) << p;
+}
 
 TEST(SkeletonTest, AddNewNodeGivesIncreasingIdsThatAreNeverReused) {
   Skeleton s;

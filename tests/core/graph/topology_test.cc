@@ -2,6 +2,8 @@
 
 #include <gtest/gtest.h>
 
+#include <random>
+
 #include "testing/test_skeletons.h"
 #include "testing/test_util.h"
 
@@ -104,6 +106,61 @@ TEST(TopologyTest, EveryLinkBelongsToExactlyOneBranch) {
       }
     }
     EXPECT_EQ(links, s.LinkCount()) << ns.name;
+  }
+}
+
+// The counts are computed apart from Branches() and Components() (on arrays,
+// without building branches): they agree with them on every shape, with ids
+// dense or sparse.
+TEST(TopologyTest, CountsAgreeWithTheBranchesAndComponents) {
+  std::vector<NamedSkeleton> cases = HandMadeSkeletons();
+  std::mt19937 rng(7);
+  for (int round = 0; round < 60; ++round) {
+    Skeleton s;
+    const int n = 1 + static_cast<int>(rng() % 60);
+    const std::uint64_t stride = round % 2 ? 1 : 1'000'003;  // dense or sparse ids
+    for (int i = 0; i < n; ++i) {
+      Node node;
+      node.id = NodeId{static_cast<std::uint64_t>(i) * stride + 5};
+      node.radius = 1;
+      ASSERT_OK(s.AddNode(node));
+    }
+    // A few rings, then random links (chains, loops, branchings, isolated).
+    int at = 0;
+    for (int ring = 0; ring < static_cast<int>(rng() % 3) && at + 3 <= n; ++ring) {
+      int len = 3 + static_cast<int>(rng() % 4);
+      if (at + len > n) break;
+      for (int k = 0; k < len; ++k)
+        s.AddLink(NodeId{static_cast<std::uint64_t>(at + k) * stride + 5},
+                  NodeId{static_cast<std::uint64_t>(at + (k + 1) % len) * stride + 5})
+            .ok();
+      at += len;
+    }
+    const int links = static_cast<int>(rng() % (2 * (n - at) + 1));
+    for (int k = 0; k < links && n - at >= 2; ++k) {
+      int a = at + static_cast<int>(rng() % (n - at)), b = at + static_cast<int>(rng() % (n - at));
+      s.AddLink(NodeId{static_cast<std::uint64_t>(a) * stride + 5},
+                NodeId{static_cast<std::uint64_t>(b) * stride + 5})
+          .ok();  // self-links and repeats are refused: fine
+    }
+    cases.push_back({"random " + std::to_string(round), std::move(s)});
+  }
+  for (const NamedSkeleton& ns : cases) {
+    BranchCounts want;
+    for (const Branch& b : Branches(ns.skeleton)) {
+      switch (b.kind) {
+        case BranchKind::kLeafEnding: ++want.leaf_ending; break;
+        case BranchKind::kInternal: ++want.internal; break;
+        case BranchKind::kLooping: ++want.looping; break;
+        case BranchKind::kRing: ++want.ring; break;
+      }
+    }
+    BranchCounts got = CountBranches(ns.skeleton);
+    EXPECT_EQ(got.leaf_ending, want.leaf_ending) << ns.name;
+    EXPECT_EQ(got.internal, want.internal) << ns.name;
+    EXPECT_EQ(got.looping, want.looping) << ns.name;
+    EXPECT_EQ(got.ring, want.ring) << ns.name;
+    EXPECT_EQ(CountComponents(ns.skeleton), Components(ns.skeleton).count) << ns.name;
   }
 }
 

@@ -2,7 +2,8 @@
 // flag and their annotations (type, tags, lock: graph/annotations.h), joined by
 // undirected links.
 //
-// Lookup by id is O(1) (hash map to a slot), neighbour access is O(degree).
+// Lookup by id is O(1) (an open-addressing hash table to a slot), neighbour
+// access is O(degree).
 // Node ids are stable: the skeleton never renumbers, and `next_id()` only grows,
 // so an id given once is never given again (it survives a save and a reload in
 // the native format). Slots are an internal detail and may be reused.
@@ -96,6 +97,56 @@ class NeighborList {
   };
 };
 
+namespace graph_internal {
+
+// Node id -> slot: open addressing with linear probing in one array (a
+// million-node skeleton makes no allocation per node), deletion by backward
+// shift (no tombstones). Any 64-bit id is a key; a slot is below 2^32 - 1,
+// which marks an empty entry.
+class SlotIndex {
+ public:
+  static constexpr std::uint32_t kEmpty = 0xffffffffu;
+  SlotIndex();
+  std::size_t size() const { return size_; }
+  bool empty() const { return size_ == 0; }
+  // The slot of `id`, or kEmpty.
+  std::uint32_t Find(NodeId id) const {
+    if (entries_.empty()) return kEmpty;
+    for (std::size_t i = Home(id);; i = (i + 1) & mask_) {
+      const Entry& e = entries_[i];
+      if (e.slot == kEmpty) return kEmpty;
+      if (e.id == id) return e.slot;
+    }
+  }
+  // REQUIRES: Find(id) == kEmpty, slot != kEmpty.
+  void Insert(NodeId id, std::uint32_t slot);
+  // Removes `id` when present.
+  void Erase(NodeId id);
+  // Room for `n` ids without growing.
+  void Reserve(std::size_t n);
+
+ private:
+  struct Entry {
+    NodeId id{0};
+    std::uint32_t slot = kEmpty;
+  };
+  // Ids within 2^20 of each other keep their order (files and documents
+  // number nodes densely: neighbours by id are neighbours in the table); the
+  // bits above are scrambled with a seed chosen per process, so that no
+  // choice of ids makes long probe runs on purpose.
+  std::size_t Home(NodeId id) const {
+    std::uint64_t x = static_cast<std::uint64_t>(id);
+    return static_cast<std::size_t>(x + ((x >> 20) + seed_) * 0x9E3779B97F4A7C15ULL) & mask_;
+  }
+  void Rehash(std::size_t capacity);
+  std::vector<Entry> entries_;
+  std::size_t mask_ = 0;
+  std::size_t size_ = 0;
+  std::uint64_t seed_;
+};
+
+}  // namespace graph_internal
+
 class Skeleton {
  public:
   Skeleton() = default;
@@ -105,7 +156,7 @@ class Skeleton {
   std::size_t LinkCount() const { return link_count_; }
   bool empty() const { return index_.empty(); }
 
-  bool Contains(NodeId id) const { return index_.count(id) != 0; }
+  bool Contains(NodeId id) const { return index_.Find(id) != graph_internal::SlotIndex::kEmpty; }
   // nullptr when absent.
   const Node* Find(NodeId id) const;
   // REQUIRES: Contains(id).
@@ -189,7 +240,7 @@ class Skeleton {
 
   std::vector<Slot> slots_;
   std::vector<std::uint32_t> free_slots_;
-  std::unordered_map<NodeId, std::uint32_t> index_;
+  graph_internal::SlotIndex index_;
   std::size_t link_count_ = 0;
   NodeId next_id_{0};
   std::string header_;
