@@ -139,7 +139,14 @@ TEST(ExtractTest, RepeatedRunsGiveTheSameTopology) {
     EXPECT_EQ(CountComponents(*s), 1u);
     EXPECT_EQ(CountLoops(*s), 0u);  // genus 0
   }
-  EXPECT_EQ(CountBranches(a->skeleton).leaf_ending, CountBranches(b->skeleton).leaf_ending);
+  // CGAL's contraction is not bit-for-bit repeatable (two runs in one
+  // process give 268 and 280 nodes; which depends on where memory lands), so
+  // the small spurious branches it leaves may differ by one or two; the
+  // topology (one component, no loop) may not.
+  const double leaves_a = static_cast<double>(CountBranches(a->skeleton).leaf_ending);
+  const double leaves_b = static_cast<double>(CountBranches(b->skeleton).leaf_ending);
+  EXPECT_GE(leaves_a, 3);
+  EXPECT_NEAR(leaves_a, leaves_b, 2);
   EXPECT_NEAR(static_cast<double>(a->skeleton.NodeCount()),
               static_cast<double>(b->skeleton.NodeCount()), 0.1 * a->skeleton.NodeCount());
 }
