@@ -1085,8 +1085,14 @@ class SqliteStore final : public Store {
         if (!(*out)[i].ok()) continue;
         const CommitRecord& r = *group[i];
         auto it = latest_after.find(r.document);
-        std::uint64_t latest =
-            it != latest_after.end() ? it->second : latest_revision_.at(r.document);
+        auto known = latest_revision_.find(r.document);
+        if (it == latest_after.end() && known == latest_revision_.end()) {
+          // Deleted meanwhile (DeleteDocument forgets it): nothing to commit to.
+          (*out)[i] = Status::NotFound("store: document " + r.document + " was deleted");
+          ++b;
+          continue;
+        }
+        std::uint64_t latest = it != latest_after.end() ? it->second : known->second;
         if (r.revision.revision <= latest) {
           (*out)[i] = Status::Internal("store: revision " + std::to_string(r.revision.revision) +
                                        " of document " + r.document +
