@@ -15,6 +15,7 @@
 #include <cerrno>
 #include <cstring>
 #include <optional>
+#include <vector>
 
 #include "log.h"
 
@@ -46,6 +47,31 @@ class Writer {
   void Str(std::string_view s) {
     Varint(s.size());
     out_->append(s);
+  }
+  // The calls a record's field list (RecordFields) makes; Reader takes the same.
+  void Field(std::uint64_t v) { Varint(v); }
+  void Field(std::int64_t v) { Int(v); }
+  void Field(int v) { Int(v); }
+  void Field(bool v) { U8(v); }
+  void Field(std::string_view s) { Str(s); }
+  template <typename E>
+  void Kind(E e, E /*max*/) {
+    U8(static_cast<std::uint8_t>(e));
+  }
+  template <typename T>
+  void Optional(const std::optional<T>& o) {
+    U8(o.has_value());
+    if (o) Field(*o);
+  }
+  template <typename T, typename F>
+  void Optional(const std::optional<T>& o, F&& fields) {
+    U8(o.has_value());
+    if (o) fields(*o);
+  }
+  template <typename T, typename F>
+  void List(const std::vector<T>& items, F&& fields) {
+    Varint(items.size());
+    for (const T& item : items) fields(item);
   }
 
  private:
@@ -81,6 +107,32 @@ class Reader {
     return s;
   }
   bool Flag() { return U8() != 0; }
+  void Field(std::uint64_t& v) { v = Varint(); }
+  void Field(std::int64_t& v) { v = Int(); }
+  void Field(int& v) { v = static_cast<int>(Int()); }
+  void Field(bool& v) { v = Flag(); }
+  void Field(std::string& s) { s = Str(); }
+  // An enum's value, at most `max` (else the record is malformed).
+  template <typename E>
+  void Kind(E& e, E max) {
+    std::uint8_t k = U8();
+    if (k > static_cast<std::uint8_t>(max)) Fail();
+    else e = static_cast<E>(k);
+  }
+  template <typename T>
+  void Optional(std::optional<T>& o) {
+    if (Flag()) Field(o.emplace());
+  }
+  template <typename T, typename F>
+  void Optional(std::optional<T>& o, F&& fields) {
+    if (Flag()) fields(o.emplace());
+  }
+  // Items are read while bytes are left, so that a bad count cannot reserve
+  // memory it does not describe.
+  template <typename T, typename F>
+  void List(std::vector<T>& items, F&& fields) {
+    for (std::uint64_t n = Varint(); ok_ && n > 0; --n) fields(items.emplace_back());
+  }
 
  private:
   std::uint8_t Fail() {
@@ -147,44 +199,79 @@ Status IoError(const std::string& what, int err) {
   return Status::Internal("store: " + what + ": " + std::strerror(err));
 }
 
-void PutRevision(Writer& w, const RevisionRow& r) {
-  w.Varint(r.revision);
-  w.Str(r.author);
-  w.Int(r.time_ms);
-  w.Str(r.op);
-  w.Str(r.kind);
-  w.Str(r.summary);
-  w.Str(r.delta);
-  w.U8(r.of_revision.has_value());
-  if (r.of_revision) w.Varint(*r.of_revision);
+// The fields of each record, in order, once for both directions: IO is Writer
+// (the records are const) or Reader.
+template <typename IO, typename R>
+void RevisionFields(IO& io, R& r) {
+  io.Field(r.revision);
+  io.Field(r.author);
+  io.Field(r.time_ms);
+  io.Field(r.op);
+  io.Field(r.kind);
+  io.Field(r.summary);
+  io.Field(r.delta);
+  io.Optional(r.of_revision);
 }
 
-void GetRevision(Reader& in, RevisionRow* r) {
-  r->revision = in.Varint();
-  r->author = in.Str();
-  r->time_ms = in.Int();
-  r->op = in.Str();
-  r->kind = in.Str();
-  r->summary = in.Str();
-  r->delta = in.Str();
-  if (in.Flag()) r->of_revision = in.Varint();
+template <typename IO, typename C>
+void CountFields(IO& io, C& c) {
+  for (auto* v : {&c.links, &c.components, &c.loops, &c.branches, &c.leaf, &c.joint,
+                  &c.branching, &c.articulation, &c.isolated})
+    io.Field(*v);
 }
 
-void PutCounts(Writer& w, const std::optional<DocumentCounts>& c) {
-  w.U8(c.has_value());
-  if (!c) return;
-  for (std::uint64_t v : {c->links, c->components, c->loops, c->branches, c->leaf, c->joint,
-                          c->branching, c->articulation, c->isolated})
-    w.Varint(v);
+template <typename IO, typename R>
+void CommitFields(IO& io, R& r) {
+  io.Field(r.document);
+  RevisionFields(io, r.revision);
+  io.Field(r.update_time_ms);
+  io.Field(r.nodes);
+  io.Optional(r.counts, [&](auto& c) { CountFields(io, c); });
+  io.List(r.stack_changes, [&](auto& c) {
+    io.Kind(c.kind, StackChange::Kind::kDeleteThrough);
+    io.Field(c.user);
+    io.Field(c.stack);
+    io.Field(c.seq);
+    io.Field(c.step);
+  });
+  io.List(r.selections, [&](auto& user_blob) {
+    io.Field(user_blob.first);
+    io.Field(user_blob.second);
+  });
+  io.List(r.annotations, [&](auto& a) {
+    io.Kind(a.kind, AnnotationRow::Kind::kReview);
+    io.Field(a.key);
+    io.Field(a.state);
+    io.Field(a.revision);
+    io.Field(a.time_ms);
+    io.Field(a.user);
+    io.Field(a.op);
+    io.Field(a.summary);
+    io.Field(a.nodes);
+    io.Field(a.seq);
+  });
+  io.Field(r.request_user);
+  io.Field(r.request_id);
+  io.Field(r.request_response);
+  io.Field(r.lease_epoch);
+  io.Optional(r.snapshot);
+  io.Field(r.snapshot_revision);
+  io.Field(r.write_row);
 }
 
-void GetCounts(Reader& in, std::optional<DocumentCounts>* out) {
-  if (!in.Flag()) return;
-  DocumentCounts c;
-  for (std::uint64_t* v : {&c.links, &c.components, &c.loops, &c.branches, &c.leaf, &c.joint,
-                           &c.branching, &c.articulation, &c.isolated})
-    *v = in.Varint();
-  *out = c;
+template <typename IO, typename Row, typename Rev, typename Snapshot>
+void CreateFields(IO& io, Row& row, Rev& first, Snapshot& snapshot) {
+  io.Field(row.id);
+  io.Field(row.name);
+  io.Field(row.owner);
+  io.Field(row.create_time_ms);
+  io.Field(row.update_time_ms);
+  io.Field(row.revision);
+  io.Field(row.mesh);
+  io.Field(row.nodes);
+  io.Optional(row.counts, [&](auto& c) { CountFields(io, c); });
+  RevisionFields(io, first);
+  io.Field(snapshot);
 }
 
 }  // namespace
@@ -205,45 +292,7 @@ std::string EncodeCommitRecord(const CommitRecord& r) {
   out.reserve(128 + r.revision.delta.size() + r.request_response.size());
   Writer w(&out);
   w.U8(kRecordFormat);
-  w.Str(r.document);
-  PutRevision(w, r.revision);
-  w.Int(r.update_time_ms);
-  w.Varint(r.nodes);
-  PutCounts(w, r.counts);
-  w.Varint(r.stack_changes.size());
-  for (const StackChange& c : r.stack_changes) {
-    w.U8(static_cast<std::uint8_t>(c.kind));
-    w.Str(c.user);
-    w.Int(c.stack);
-    w.Varint(c.seq);
-    w.Str(c.step);
-  }
-  w.Varint(r.selections.size());
-  for (const auto& [user, blob] : r.selections) {
-    w.Str(user);
-    w.Str(blob);
-  }
-  w.Varint(r.annotations.size());
-  for (const AnnotationRow& a : r.annotations) {
-    w.U8(static_cast<std::uint8_t>(a.kind));
-    w.Str(a.key);
-    w.Str(a.state);
-    w.Varint(a.revision);
-    w.Int(a.time_ms);
-    w.Str(a.user);
-    w.Str(a.op);
-    w.Str(a.summary);
-    w.Varint(a.nodes);
-    w.Varint(a.seq);
-  }
-  w.Str(r.request_user);
-  w.Str(r.request_id);
-  w.Str(r.request_response);
-  w.Varint(r.lease_epoch);
-  w.U8(r.snapshot.has_value());
-  if (r.snapshot) w.Str(*r.snapshot);
-  w.Varint(r.snapshot_revision);
-  w.U8(r.write_row);
+  CommitFields(w, r);
   return out;
 }
 
@@ -252,54 +301,7 @@ StatusOr<CommitRecord> DecodeCommitRecord(std::string_view bytes) {
   if (in.U8() != kRecordFormat)
     return Status(StatusCode::kDataLoss, "a journal record of an unknown format");
   CommitRecord r;
-  r.document = in.Str();
-  GetRevision(in, &r.revision);
-  r.update_time_ms = in.Int();
-  r.nodes = in.Varint();
-  GetCounts(in, &r.counts);
-  // Counts are checked against what is left, so that a bad count cannot
-  // reserve memory it does not describe.
-  for (std::uint64_t n = in.Varint(); in.ok() && n > 0; --n) {
-    StackChange c;
-    std::uint8_t kind = in.U8();
-    if (kind > static_cast<std::uint8_t>(StackChange::Kind::kDeleteThrough))
-      return Status(StatusCode::kDataLoss, "a journal record with a bad stack change");
-    c.kind = static_cast<StackChange::Kind>(kind);
-    c.user = in.Str();
-    c.stack = static_cast<int>(in.Int());
-    c.seq = in.Varint();
-    c.step = in.Str();
-    r.stack_changes.push_back(std::move(c));
-  }
-  for (std::uint64_t n = in.Varint(); in.ok() && n > 0; --n) {
-    std::string user = in.Str();
-    std::string blob = in.Str();
-    r.selections.emplace_back(std::move(user), std::move(blob));
-  }
-  for (std::uint64_t n = in.Varint(); in.ok() && n > 0; --n) {
-    AnnotationRow a;
-    std::uint8_t kind = in.U8();
-    if (kind > static_cast<std::uint8_t>(AnnotationRow::Kind::kReview))
-      return Status(StatusCode::kDataLoss, "a journal record with a bad annotation");
-    a.kind = static_cast<AnnotationRow::Kind>(kind);
-    a.key = in.Str();
-    a.state = in.Str();
-    a.revision = in.Varint();
-    a.time_ms = in.Int();
-    a.user = in.Str();
-    a.op = in.Str();
-    a.summary = in.Str();
-    a.nodes = in.Varint();
-    a.seq = in.Varint();
-    r.annotations.push_back(std::move(a));
-  }
-  r.request_user = in.Str();
-  r.request_id = in.Str();
-  r.request_response = in.Str();
-  r.lease_epoch = in.Varint();
-  if (in.Flag()) r.snapshot = in.Str();
-  r.snapshot_revision = in.Varint();
-  r.write_row = in.Flag();
+  CommitFields(in, r);
   if (!in.ok() || !in.done())
     return Status(StatusCode::kDataLoss, "a journal record is truncated or malformed");
   return r;
@@ -311,17 +313,7 @@ std::string EncodeCreateRecord(const DocumentRow& row, const RevisionRow& first,
   out.reserve(128 + snapshot.size());
   Writer w(&out);
   w.U8(kCreateFormat);
-  w.Str(row.id);
-  w.Str(row.name);
-  w.Str(row.owner);
-  w.Int(row.create_time_ms);
-  w.Int(row.update_time_ms);
-  w.Varint(row.revision);
-  w.Str(row.mesh);
-  w.Varint(row.nodes);
-  PutCounts(w, row.counts);
-  PutRevision(w, first);
-  w.Str(snapshot);
+  CreateFields(w, row, first, snapshot);
   return out;
 }
 
@@ -334,17 +326,7 @@ StatusOr<CreateRecord> DecodeCreateRecord(std::string_view bytes) {
   if (in.U8() != kCreateFormat)
     return Status(StatusCode::kDataLoss, "a journal record of an unknown format");
   CreateRecord r;
-  r.row.id = in.Str();
-  r.row.name = in.Str();
-  r.row.owner = in.Str();
-  r.row.create_time_ms = in.Int();
-  r.row.update_time_ms = in.Int();
-  r.row.revision = in.Varint();
-  r.row.mesh = in.Str();
-  r.row.nodes = in.Varint();
-  GetCounts(in, &r.row.counts);
-  GetRevision(in, &r.first);
-  r.snapshot = in.Str();
+  CreateFields(in, r.row, r.first, r.snapshot);
   if (!in.ok() || !in.done())
     return Status(StatusCode::kDataLoss, "a journal record is truncated or malformed");
   return r;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "graph/topology_walk.h"
+#include "internal/dense_id_index.h"
 #include "internal/seed_search.h"
 
 namespace skeletonlab {
@@ -132,28 +133,17 @@ double BranchLength(const Skeleton& s, const Branch& b) {
 namespace {
 
 // The skeleton as arrays, for counts over the whole graph: node k (in slot
-// order) and its neighbours' indices, with no hash map built per node. Node
-// ids map to indices through a table when they are dense (at most about twice
-// the node count), else through one hash map.
+// order) and its neighbours' indices, with no hash map built per node (ids map
+// to indices through internal/dense_id_index.h).
 class DenseGraph {
  public:
   explicit DenseGraph(const Skeleton& s) : n_(s.NodeCount()) {
     std::uint64_t max_id = 0;
     s.ForEachNode([&](const Node& node) { max_id = std::max(max_id, Value(node.id)); });
-    const bool dense = max_id < 2 * static_cast<std::uint64_t>(n_) + 1024;
-    std::vector<std::uint32_t> table;
-    std::unordered_map<NodeId, std::uint32_t> map;
+    internal::DenseIdIndex<> ids(max_id, n_);
     std::uint32_t k = 0;
-    if (dense) {
-      table.assign(static_cast<std::size_t>(max_id) + 1, 0);
-      s.ForEachNode([&](const Node& node) { table[static_cast<std::size_t>(Value(node.id))] = k++; });
-    } else {
-      map.reserve(n_);
-      s.ForEachNode([&](const Node& node) { map.emplace(node.id, k++); });
-    }
-    auto index = [&](NodeId id) {
-      return dense ? table[static_cast<std::size_t>(Value(id))] : map.at(id);
-    };
+    s.ForEachNode([&](const Node& node) { ids.Insert(Value(node.id), k++); });
+    auto index = [&](NodeId id) { return ids.Find(Value(id)); };
     offsets_.assign(n_ + 1, 0);
     s.ForEachLink([&](Link l) {
       ++offsets_[index(l.a) + 1];

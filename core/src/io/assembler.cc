@@ -3,8 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
-#include <unordered_map>
 
+#include "internal/dense_id_index.h"
 #include "io/text_scan.h"
 
 namespace skeletonlab::io_internal {
@@ -103,42 +103,23 @@ Status SkeletonAssembler::AddNode(const Node& node, std::int64_t line) {
 
 namespace {
 
-constexpr std::uint32_t kNone32 = 0xffffffffu;
+constexpr std::uint32_t kNone32 = internal::DenseIdIndex<>::kNone;
 
-// Node id -> dense index: a table when ids are dense enough, else a hash map.
-class IdIndex {
- public:
-  // Fills the index; returns the position of the first node whose id repeats an
-  // earlier one, or nodes.size().
-  std::size_t Build(const PopulatedVector<Node>& nodes) {
-    std::uint64_t max_id = 0;
-    for (const Node& n : nodes) max_id = std::max(max_id, Value(n.id));
-    dense_ = max_id < 2 * static_cast<std::uint64_t>(nodes.size()) + 1024;
-    if (dense_) {
-      table_.assign(static_cast<std::size_t>(max_id) + 1, kNone32);
-      for (std::size_t i = 0; i < nodes.size(); ++i) {
-        std::uint32_t& slot = table_[Value(nodes[i].id)];
-        if (slot != kNone32) return i;
-        slot = static_cast<std::uint32_t>(i);
-      }
-    } else {
-      map_.reserve(nodes.size());
-      for (std::size_t i = 0; i < nodes.size(); ++i)
-        if (!map_.emplace(Value(nodes[i].id), static_cast<std::uint32_t>(i)).second) return i;
+// Node id -> dense index (internal/dense_id_index.h) of `nodes`, or the
+// position of the first node whose id repeats an earlier one.
+using IdIndex = internal::DenseIdIndex<PopulatedVector<std::uint32_t>>;
+std::pair<IdIndex, std::size_t> BuildIdIndex(const PopulatedVector<Node>& nodes) {
+  std::uint64_t max_id = 0;
+  for (const Node& n : nodes) max_id = std::max(max_id, Value(n.id));
+  std::pair<IdIndex, std::size_t> out{IdIndex(max_id, nodes.size()), nodes.size()};
+  for (std::size_t i = 0; i < nodes.size(); ++i) {
+    if (!out.first.Insert(Value(nodes[i].id), static_cast<std::uint32_t>(i))) {
+      out.second = i;
+      break;
     }
-    return nodes.size();
   }
-  std::uint32_t Find(std::uint64_t id) const {
-    if (dense_) return id < table_.size() ? table_[static_cast<std::size_t>(id)] : kNone32;
-    auto it = map_.find(id);
-    return it == map_.end() ? kNone32 : it->second;
-  }
-
- private:
-  bool dense_ = true;
-  PopulatedVector<std::uint32_t> table_;
-  std::unordered_map<std::uint64_t, std::uint32_t> map_;
-};
+  return out;
+}
 
 // Union-find over dense indices, for the component count.
 class DisjointSets {
@@ -180,8 +161,8 @@ StatusOr<ImportResult> SkeletonAssembler::Finish(SkeletonFormat format, const Op
                                  " leaves no room for new nodes: it must be at most 2^62 (" +
                                  std::to_string(kNodeIdLimit) + ")");
   const std::size_t n = nodes_.size();
-  IdIndex index;
-  if (std::size_t dup = index.Build(nodes_); dup != n) {
+  auto [index, dup] = BuildIdIndex(nodes_);
+  if (dup != n) {
     Status s = LineError(node_lines_[dup], kDuplicateId,
                          "node id " + ToString(nodes_[dup].id) + " appears twice");
     s.WithNodes({nodes_[dup].id});

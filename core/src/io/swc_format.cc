@@ -5,6 +5,7 @@
 #include <unordered_map>
 #include <vector>
 
+#include "internal/dense_id_index.h"
 #include "io/assembler.h"
 #include "io/export_util.h"
 #include "io/header_text.h"
@@ -58,36 +59,8 @@ Status ReadSample(std::string_view text, std::int64_t line, Sample* s, bool* ext
   return Status::Ok();
 }
 
-// Sample id -> the index of its first sample: a table when the ids are dense
-// (at most about twice the sample count, as files number them), else a hash
-// map.
-class FirstSamples {
- public:
-  static constexpr std::uint32_t kNone = 0xffffffffu;
-  FirstSamples(std::uint64_t max_id, std::size_t samples)
-      : dense_(max_id < 2 * static_cast<std::uint64_t>(samples) + 1024) {
-    if (dense_) table_.assign(static_cast<std::size_t>(max_id) + 1, kNone);
-    else map_.reserve(samples);
-  }
-  // False when the id has a first sample already.
-  bool Insert(std::uint64_t id, std::uint32_t index) {
-    if (!dense_) return map_.emplace(id, index).second;
-    std::uint32_t& slot = table_[static_cast<std::size_t>(id)];
-    if (slot != kNone) return false;
-    slot = index;
-    return true;
-  }
-  std::uint32_t Find(std::uint64_t id) const {
-    if (dense_) return id < table_.size() ? table_[static_cast<std::size_t>(id)] : kNone;
-    auto it = map_.find(id);
-    return it == map_.end() ? kNone : it->second;
-  }
-
- private:
-  bool dense_;
-  std::vector<std::uint32_t> table_;
-  std::unordered_map<std::uint64_t, std::uint32_t> map_;
-};
+// Sample id -> the index of its first sample.
+using FirstSamples = internal::DenseIdIndex<>;
 
 }  // namespace
 
